@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.20)
+project(formsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORMSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FORMSIM_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FORMSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(box2d 2.4 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+find_package(CLI11 REQUIRED)
+
+# Shipped scenes are found through this path by the CLI, tests and benchmarks.
+set(FORMSIM_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+set(FORMSIM_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(engine)
+add_subdirectory(scenes)
+add_subdirectory(ui)
+
+if(FORMSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FORMSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

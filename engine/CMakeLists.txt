@@ -1,0 +1,11 @@
+# formsim_engine: scene model, Box2D physics, controllers, planners, sensing
+# and the simulation loop. Box2D, Eigen, yaml-cpp and nlohmann_json only:
+# never OpenCV.
+file(GLOB_RECURSE FORMSIM_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(formsim_engine STATIC ${FORMSIM_ENGINE_SOURCES})
+target_include_directories(formsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formsim_engine
+  PUBLIC box2d::box2d Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+set_target_properties(formsim_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,47 @@
+// The followers' control laws, DESIGN.md §3 (the paper's eqs. 2-3, corrected).
+// Each follower is controlled at its offset point q = p + delta e(theta).
+#pragma once
+
+#include "formsim/control/unicycle.hpp"
+#include "formsim/scene/scene.hpp"
+
+namespace formsim {
+
+// Separation l and bearing psi of follower f's offset point seen from leader i
+// (psi in i's frame), and gamma = theta_i + psi - theta_f.
+struct Relative {
+  double l = 0;
+  double psi = 0;
+  double gamma = 0;
+};
+Relative relative(const UnicycleState& leader, const UnicycleState& follower, double delta);
+
+struct SbcTarget {
+  double l_d = 0;
+  double psi_d = 0;
+  double l_d_dot = 0;
+  double psi_d_dot = 0;
+};
+
+// SBC, eq. (2) corrected, in the nonsingular form: closed loop e_l' = -k1 e_l,
+// e_psi' = -k2 e_psi for any delta > 0 and l > 0. Unsaturated.
+Command sbc_command(const UnicycleState& leader, const UnicycleState& follower,
+                    const SbcTarget& target, double delta, const Gains& gains);
+
+struct SscResult {
+  Command command;
+  bool guarded = false;  // collinear: SBC on the nearer leader was used instead
+};
+
+// SSC, eq. (3) corrected: holds l_ik and l_jk. Near collinearity
+// (|sin(g_jk - g_ik)| < guard) it falls back to SBC on the nearer leader,
+// holding the bearing `fallback_i` (or `fallback_j`) from that leader.
+SscResult ssc_command(const UnicycleState& leader_i, const UnicycleState& leader_j,
+                      const UnicycleState& follower, double l_ik_d, double l_jk_d,
+                      const SbcTarget& fallback_i, const SbcTarget& fallback_j, double delta,
+                      const Gains& gains, double guard = 0.2);
+
+// Clips v to [-max_v, max_v] and w to [-max_w, max_w]; says whether it clipped.
+bool saturate(Command& u, double max_v, double max_w);
+
+}  // namespace formsim

@@ -1,0 +1,36 @@
+// The unicycle model of eq. (1): x' = v cos(theta), y' = v sin(theta), theta' = w.
+#pragma once
+
+#include "formsim/scene/scene.hpp"
+
+#include <cmath>
+
+namespace formsim {
+
+struct Pose {
+  Vec2 p{0, 0};
+  double theta = 0;  // rad
+};
+
+// A unicycle's pose and the command it is executing.
+struct UnicycleState {
+  Vec2 p{0, 0};
+  double theta = 0;
+  double v = 0;
+  double w = 0;
+};
+
+struct Command {
+  double v = 0;
+  double w = 0;
+};
+
+inline Vec2 heading(double theta) { return {std::cos(theta), std::sin(theta)}; }
+
+// Wraps an angle to (-pi, pi].
+double wrap_angle(double a);
+
+// Exact integral of eq. (1) over dt with constant (v, w): arcs, or a line for w = 0.
+Pose integrate_unicycle(const Pose& pose, const Command& u, double dt);
+
+}  // namespace formsim

@@ -1,0 +1,53 @@
+// The leader's planner interface: once per tick it turns the leader's state
+// (and, for sensing planners, its obstacle memory) into a unicycle command,
+// and describes its reasoning for the overlays.
+#pragma once
+
+#include "formsim/control/formation.hpp"
+#include "formsim/control/unicycle.hpp"
+#include "formsim/scene/scene.hpp"
+#include "formsim/sim/frame.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace formsim {
+
+class PhysicsWorld;
+
+struct PlannerInput {
+  double time = 0;
+  double dt = 0;
+  UnicycleState leader;            // pose and last command
+  const PhysicsWorld* world = nullptr;  // for the leader's own sensor only
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual const char* name() const = 0;
+  // The leader's command for the next step. `view` is the frame's overlay state.
+  virtual Command plan(const PlannerInput& in, PlannerView& view) = 0;
+};
+
+// The planner names a scene or --planner may use.
+const std::vector<std::string>& planner_names();
+// Throws std::invalid_argument for an unknown name.
+std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
+                                      const Formation& formation);
+
+// Leader steering shared by the planners: turn toward `desired` heading at
+// `speed`, with the turn rate limited so the turn radius stays above
+// min_turn_radius (DESIGN.md §3: about 1.5 d keeps the formation stable).
+struct SteeringLimits {
+  double max_speed = 10;
+  double max_turn_rate = 5;      // rad/s, the robot's limit
+  double min_turn_radius = 30;   // scene units
+  double heading_gain = 2.0;     // 1/s
+};
+SteeringLimits steering_limits(const Scene& scene);
+Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
+                      const SteeringLimits& limits);
+
+}  // namespace formsim

@@ -1,0 +1,19 @@
+#pragma once
+
+#include "formsim/planning/planner.hpp"
+
+namespace formsim {
+
+class StraightPlanner : public Planner {
+ public:
+  explicit StraightPlanner(const Scene& scene);
+  const char* name() const override { return "straight"; }
+  Command plan(const PlannerInput& in, PlannerView& view) override;
+
+ private:
+  Vec2 goal_;
+  double speed_;
+  SteeringLimits limits_;
+};
+
+}  // namespace formsim

@@ -1,0 +1,100 @@
+// The scene model: plain structs that mirror the version-1 YAML format
+// (DESIGN.md §5). Angles are degrees here, exactly as in the file, so that a
+// load/save round trip is byte-identical; the engine converts to radians.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace formsim {
+
+using Vec2 = Eigen::Vector2d;
+
+struct TimeSpec {
+  double dt = 0.01;        // fixed physics step, s
+  double duration = 120;   // time limit, s
+  std::uint64_t seed = 1;
+};
+
+struct Bounds {
+  double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
+};
+
+struct Gains {
+  double k1 = 1.0;
+  double k2 = 1.0;
+};
+
+struct FormationSpec {
+  double spacing = 20;        // d, the paper's side length
+  double epsilon = 3;         // clearance from an agent's surface
+  double offset = 1.0;        // delta, the followers' control point
+  double agent_radius = 1.8;
+  double max_speed = 10;
+  double max_turn_rate_deg = 300;
+  Gains gains;
+  double settle_time = 5;     // formation error is measured after this
+};
+
+enum class Role { Leader, Sbc, Ssc };
+
+struct AgentSpec {
+  std::string id;
+  Role role = Role::Leader;
+  std::vector<std::string> leaders;  // sbc: one, ssc: two
+  double x = 0, y = 0, theta_deg = 0;
+  std::optional<Vec2> slot;          // in the leader's frame; default: start pose
+};
+
+struct SensorSpec {
+  double range = 60;
+  int rays = 90;
+  double rate_hz = 10;
+};
+
+struct LeaderSpec {
+  double speed = 5;
+  Vec2 goal{0, 0};
+  double goal_tolerance = 2;
+  std::string planner = "free_region";       // free_region | leader_only | straight
+  SensorSpec sensor;
+  std::string free_region_test = "exact";    // exact | paper (eq. 7)
+  std::string free_region_shape = "rectangle";  // rectangle | circle
+};
+
+struct Obstacle {
+  enum class Kind { Circle, Box, Polygon };
+  Kind kind = Kind::Circle;
+  Vec2 center{0, 0};            // circle, box
+  double radius = 0;            // circle
+  Vec2 size{0, 0};              // box: full width, height
+  double angle_deg = 0;         // box
+  std::vector<Vec2> points;     // polygon, counter-clockwise or not
+};
+
+// Expectations a scripted scene test asserts (issue 3); all optional.
+struct Expect {
+  std::optional<int> contacts;
+  std::optional<bool> reached_goal;
+  std::optional<double> max_formation_error_rms;
+  std::optional<double> max_time_to_goal;
+};
+
+struct Scene {
+  int version = 1;
+  std::string name;
+  TimeSpec time;
+  std::optional<Bounds> bounds;
+  FormationSpec formation;
+  std::vector<AgentSpec> agents;
+  LeaderSpec leader;
+  std::vector<Obstacle> obstacles;
+  std::optional<Expect> expect;
+};
+
+const char* to_string(Role role);
+
+}  // namespace formsim

@@ -1,0 +1,50 @@
+// What the simulation shows the outside world after each step. The renderer,
+// the recorder and the editor read frames; none of them touches Box2D.
+#pragma once
+
+#include "formsim/physics/contact_log.hpp"
+#include "formsim/scene/scene.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace formsim {
+
+// The four steps of the paper's Table 1, plus the end state.
+enum class TableStep { Detect, LookForFreeRegion, Avoid, GoToDestination, Arrived };
+const char* to_string(TableStep step);
+
+struct AgentFrame {
+  Vec2 p{0, 0};
+  double theta = 0;     // rad
+  double v = 0;         // commanded forward speed
+  double w = 0;         // commanded turn rate, rad/s
+  bool saturated = false;
+};
+
+// The planner's reasoning, for the overlays. Empty when the planner has none.
+struct PlannerView {
+  TableStep step = TableStep::GoToDestination;
+  std::vector<Vec2> free_region;   // world polygon (rectangle corners or circle samples)
+  std::vector<Vec2> swept_region;  // world polygon: the region swept over the look-ahead
+  double goal_heading = 0;         // rad
+  double chosen_heading = 0;       // rad
+  std::vector<Vec2> sensed_points; // the leader's obstacle memory
+  std::vector<Vec2> last_scan;     // hits of the latest sensor update
+};
+
+struct Frame {
+  std::uint64_t step = 0;
+  double time = 0;
+  std::vector<AgentFrame> agents;        // same order as Scene::agents
+  int contacts_total = 0;
+  std::vector<ContactEvent> new_contacts;  // begun during the last step
+  double formation_error = 0;            // max over pairs |l - l_d| / d, now
+  double min_clearance = 0;              // smallest surface distance so far in the run
+  PlannerView planner;
+  bool finished = false;
+  bool reached_goal = false;
+};
+
+}  // namespace formsim

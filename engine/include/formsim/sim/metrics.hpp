@@ -1,0 +1,32 @@
+// Run metrics (DESIGN.md §5), accumulated step by step.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace formsim {
+
+struct Metrics {
+  std::string scene;
+  std::string planner;
+  std::uint64_t seed = 0;
+  std::uint64_t steps = 0;
+  double sim_time = 0;
+  int contacts = 0;                 // agent-obstacle plus agent-agent, begun
+  int contacts_agent_obstacle = 0;
+  int contacts_agent_agent = 0;
+  bool reached_goal = false;
+  std::optional<double> time_to_goal;
+  double path_length = 0;           // leader
+  double min_clearance = 0;         // agent surface to obstacle surface
+  double formation_error_rms = 0;   // over pairs, / d, after settle_time
+  double formation_error_max = 0;
+  double saturated_time = 0;        // s during which any agent's command was clipped
+  double wall_time_s = 0;
+};
+
+// JSON text with the keys of DESIGN.md §5 (and a few more).
+std::string to_json(const Metrics& m);
+
+}  // namespace formsim

@@ -1,0 +1,63 @@
+// The fixed-step simulation loop: sense, plan, control, physics, metrics.
+// Observers are called before and after every step and on every contact, in
+// the manner of Flatland's model plugins.
+#pragma once
+
+#include "formsim/sim/frame.hpp"
+#include "formsim/sim/metrics.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace formsim {
+
+class Simulation;
+
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void before_step(const Simulation&) {}
+  virtual void after_step(const Simulation&, const Frame&) {}
+  virtual void on_contact(const Simulation&, const ContactEvent&) {}
+};
+
+struct SimOptions {
+  std::string planner;  // empty: the scene's leader.planner
+};
+
+class Simulation {
+ public:
+  // The scene must be valid (validate_scene). Throws std::invalid_argument
+  // for an unknown planner name.
+  explicit Simulation(Scene scene, SimOptions options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // One fixed step of scene.time.dt. Throws NumericalError on NaN/inf state.
+  void step();
+  // Steps until finished().
+  void run();
+  // The goal is reached or the time limit is over.
+  bool finished() const;
+
+  const Scene& scene() const;
+  const std::string& planner_name() const;
+  const Frame& frame() const;   // state after the last step (or the start)
+  Metrics metrics() const;      // wall_time_s is the caller's to fill
+
+  void add_observer(StepObserver* observer);  // not owned
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace formsim

@@ -1,0 +1,98 @@
+#include "formsim/control/formation.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <unordered_map>
+
+namespace formsim {
+
+namespace {
+
+// Desired separation and bearing of follower slot `f` from leader slot `i`,
+// both in the formation frame: at rest every heading equals the formation's,
+// so the follower's offset point sits at slot_f + delta x.
+SbcTarget target_between(const Vec2& slot_i, const Vec2& slot_f, double delta) {
+  const Vec2 r = slot_f + Vec2(delta, 0) - slot_i;
+  return {r.norm(), std::atan2(r.y(), r.x()), 0, 0};
+}
+
+}  // namespace
+
+Formation::Formation(const Scene& scene)
+    : spacing_(scene.formation.spacing),
+      delta_(scene.formation.offset),
+      gains_(scene.formation.gains),
+      max_v_(scene.formation.max_speed),
+      max_w_(scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0) {
+  const auto& agents = scene.agents;
+  std::unordered_map<std::string, int> index;
+  for (std::size_t i = 0; i < agents.size(); ++i) index[agents[i].id] = static_cast<int>(i);
+
+  const AgentSpec& lead = agents.front();
+  const double th = lead.theta_deg * std::numbers::pi / 180.0;
+  const Eigen::Rotation2Dd to_leader(-th);
+  slots_.reserve(agents.size());
+  for (const AgentSpec& a : agents) {
+    if (a.slot) {
+      slots_.push_back(*a.slot);
+    } else {
+      slots_.push_back(to_leader * (Vec2(a.x, a.y) - Vec2(lead.x, lead.y)));
+    }
+  }
+  slots_[0] = Vec2(0, 0);
+
+  laws_.resize(agents.size());
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    FollowerLaw& law = laws_[k];
+    law.role = agents[k].role;
+    if (law.role == Role::Leader) continue;
+    law.leader_i = index.at(agents[k].leaders.at(0));
+    law.target_i = target_between(slots_[law.leader_i], slots_[k], delta_);
+    if (law.role == Role::Ssc) {
+      law.leader_j = index.at(agents[k].leaders.at(1));
+      law.target_j = target_between(slots_[law.leader_j], slots_[k], delta_);
+    }
+  }
+
+  for (int i = 0; i < size(); ++i)
+    for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, (slots_[i] - slots_[j]).norm()});
+}
+
+void Formation::error(const std::vector<UnicycleState>& states, double& max_err,
+                      double& sum_sq) const {
+  max_err = 0;
+  sum_sq = 0;
+  for (const Pair& pr : pairs_) {
+    const double e = std::abs((states[pr.i].p - states[pr.j].p).norm() - pr.desired) / spacing_;
+    max_err = std::max(max_err, e);
+    sum_sq += e * e;
+  }
+}
+
+int Formation::command_followers(std::vector<UnicycleState>& states,
+                                 std::vector<char>& saturated) const {
+  int guarded = 0;
+  for (int k = 1; k < size(); ++k) {
+    const FollowerLaw& law = laws_[k];
+    Command u;
+    if (law.role == Role::Sbc) {
+      u = sbc_command(states[law.leader_i], states[k], law.target_i, delta_, gains_);
+    } else {
+      const SscResult r =
+          ssc_command(states[law.leader_i], states[law.leader_j], states[k], law.target_i.l_d,
+                      law.target_j.l_d, law.target_i, law.target_j, delta_, gains_);
+      u = r.command;
+      guarded += r.guarded ? 1 : 0;
+    }
+    saturated[k] = saturate(u, max_v_, max_w_) ? 1 : 0;
+    states[k].v = u.v;
+    states[k].w = u.w;
+  }
+  return guarded;
+}
+
+}  // namespace formsim

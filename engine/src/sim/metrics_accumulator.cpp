@@ -1,0 +1,84 @@
+#include "formsim/sim/metrics_accumulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace formsim {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Clearance is looked for this far at first; beyond it an agent is "far".
+constexpr double kFar = 1e6;
+}  // namespace
+
+MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,
+                                       const PhysicsWorld& physics)
+    : scene_(scene), formation_(formation), physics_(physics), dt_(scene.time.dt) {
+  const int n = physics.agent_count();
+  clearance_bound_.assign(n, -kInf);
+  clearance_from_.assign(n, Vec2(0, 0));
+  m_.min_clearance = kInf;
+  std::vector<UnicycleState> start(n);
+  for (int i = 0; i < n; ++i) {
+    const Pose p = physics.agent_pose(i);
+    start[i].p = p.p;
+    start[i].theta = p.theta;
+  }
+  last_leader_ = start[0].p;
+  double sum_sq = 0;
+  formation_.error(start, current_error_, sum_sq);
+  update_clearance(start);
+}
+
+void MetricsAccumulator::update_clearance(const std::vector<UnicycleState>& states) {
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const double moved = (states[i].p - clearance_from_[i]).norm();
+    if (clearance_bound_[i] - moved > m_.min_clearance) continue;
+    const double upto = std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar;
+    const double c = physics_.clearance(static_cast<int>(i), upto);
+    clearance_bound_[i] = c;
+    clearance_from_[i] = states[i].p;
+    if (c < upto) m_.min_clearance = std::min(m_.min_clearance, c);
+  }
+}
+
+void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState>& states,
+                                    const std::vector<char>& saturated,
+                                    const std::vector<ContactEvent>& contacts) {
+  for (const ContactEvent& ev : contacts) {
+    ++m_.contacts;
+    if (ev.other_kind == ContactEvent::Other::Agent)
+      ++m_.contacts_agent_agent;
+    else
+      ++m_.contacts_agent_obstacle;
+  }
+  m_.path_length += (states[0].p - last_leader_).norm();
+  last_leader_ = states[0].p;
+  if (std::any_of(saturated.begin(), saturated.end(), [](char s) { return s != 0; }))
+    m_.saturated_time += dt_;
+
+  double sum_sq = 0;
+  formation_.error(states, current_error_, sum_sq);
+  if (time > scene_.formation.settle_time && !formation_.pairs().empty()) {
+    error_sum_sq_ += sum_sq;
+    error_samples_ += formation_.pairs().size();
+    m_.formation_error_max = std::max(m_.formation_error_max, current_error_);
+  }
+  update_clearance(states);
+
+  if (!m_.reached_goal &&
+      (states[0].p - scene_.leader.goal).norm() <= scene_.leader.goal_tolerance) {
+    m_.reached_goal = true;
+    m_.time_to_goal = time;
+  }
+}
+
+Metrics MetricsAccumulator::result() const {
+  Metrics out = m_;
+  out.formation_error_rms =
+      error_samples_ ? std::sqrt(error_sum_sq_ / static_cast<double>(error_samples_)) : 0.0;
+  return out;
+}
+
+}  // namespace formsim

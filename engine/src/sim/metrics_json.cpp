@@ -1,0 +1,31 @@
+#include "formsim/sim/metrics.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace formsim {
+
+std::string to_json(const Metrics& m) {
+  nlohmann::ordered_json j;
+  j["scene"] = m.scene;
+  j["planner"] = m.planner;
+  j["seed"] = m.seed;
+  j["steps"] = m.steps;
+  j["sim_time"] = m.sim_time;
+  j["contacts"] = m.contacts;
+  j["contacts_agent_obstacle"] = m.contacts_agent_obstacle;
+  j["contacts_agent_agent"] = m.contacts_agent_agent;
+  j["reached_goal"] = m.reached_goal;
+  j["time_to_goal"] = m.time_to_goal ? nlohmann::ordered_json(*m.time_to_goal) : nullptr;
+  j["path_length"] = m.path_length;
+  // No obstacle or wall at all: there is no clearance to report.
+  j["min_clearance"] =
+      std::isfinite(m.min_clearance) ? nlohmann::ordered_json(m.min_clearance) : nullptr;
+  j["formation_error_rms"] = m.formation_error_rms;
+  j["formation_error_max"] = m.formation_error_max;
+  j["saturated_time"] = m.saturated_time;
+  j["wall_time_s"] = m.wall_time_s;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace formsim

@@ -1,0 +1,147 @@
+#include "formsim/sim/simulation.hpp"
+
+#include "formsim/control/formation.hpp"
+#include "formsim/physics/world.hpp"
+#include "formsim/planning/planner.hpp"
+#include "formsim/sim/metrics_accumulator.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace formsim {
+
+struct Simulation::Impl {
+  Scene scene;
+  std::string planner_name;
+  Formation formation;
+  PhysicsWorld physics;
+  std::unique_ptr<Planner> planner;
+  MetricsAccumulator metrics;
+  std::vector<UnicycleState> states;
+  std::vector<char> saturated;
+  std::vector<StepObserver*> observers;
+  Frame frame;
+  bool finished = false;
+
+  Impl(Scene s, const SimOptions& opt)
+      : scene(std::move(s)),
+        planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
+        formation(scene),
+        physics(scene),
+        planner(make_planner(planner_name, scene, formation)),
+        metrics(scene, formation, physics) {
+    const int n = physics.agent_count();
+    states.resize(n);
+    saturated.assign(n, 0);
+    frame.agents.resize(n);
+    read_poses();
+    publish(0, 0.0);
+  }
+
+  void read_poses() {
+    for (int i = 0; i < physics.agent_count(); ++i) {
+      const Pose pose = physics.agent_pose(i);
+      states[i].p = pose.p;
+      states[i].theta = pose.theta;
+    }
+  }
+
+  void publish(std::uint64_t step, double time) {
+    frame.step = step;
+    frame.time = time;
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      AgentFrame& a = frame.agents[i];
+      a.p = states[i].p;
+      a.theta = states[i].theta;
+      a.v = states[i].v;
+      a.w = states[i].w;
+      a.saturated = saturated[i] != 0;
+    }
+    frame.new_contacts = physics.new_contacts();
+    frame.contacts_total = metrics.contacts();
+    frame.formation_error = metrics.current_formation_error();
+    frame.min_clearance = metrics.min_clearance();
+    frame.reached_goal = metrics.reached_goal();
+    frame.finished = finished;
+  }
+
+  void check_finite(std::uint64_t step) const {
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const UnicycleState& s = states[i];
+      if (!std::isfinite(s.p.x()) || !std::isfinite(s.p.y()) || !std::isfinite(s.theta) ||
+          !std::isfinite(s.v) || !std::isfinite(s.w))
+        throw NumericalError("agent " + scene.agents[i].id + " has a non-finite state at step " +
+                             std::to_string(step));
+    }
+  }
+};
+
+Simulation::Simulation(Scene scene, SimOptions options)
+    : impl_(std::make_unique<Impl>(std::move(scene), options)) {}
+
+Simulation::~Simulation() = default;
+
+void Simulation::step() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  for (StepObserver* o : m.observers) o->before_step(*this);
+
+  const double dt = m.scene.time.dt;
+  const std::uint64_t step_index = m.frame.step + 1;
+  const double time_after = static_cast<double>(step_index) * dt;
+
+  // Sense and plan (leader), then the followers in graph order (DESIGN.md §3).
+  PlannerInput in;
+  in.time = m.frame.time;
+  in.dt = dt;
+  in.leader = m.states[0];
+  in.world = &m.physics;
+  Command lead = m.planner->plan(in, m.frame.planner);
+  m.saturated[0] = saturate(lead, m.scene.formation.max_speed,
+                            m.scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
+                       ? 1
+                       : 0;
+  m.states[0].v = lead.v;
+  m.states[0].w = lead.w;
+  m.formation.command_followers(m.states, m.saturated);
+  m.check_finite(step_index);
+
+  for (int i = 0; i < m.physics.agent_count(); ++i)
+    m.physics.set_command(i, {m.states[i].v, m.states[i].w});
+  m.physics.step(dt, step_index, time_after);
+  m.read_poses();
+  m.check_finite(step_index);
+
+  m.metrics.after_step(time_after, m.states, m.saturated, m.physics.new_contacts());
+  if (m.metrics.reached_goal()) m.frame.planner.step = TableStep::Arrived;
+  m.finished = m.metrics.reached_goal() || time_after >= m.scene.time.duration - 1e-9;
+  m.publish(step_index, time_after);
+
+  for (StepObserver* o : m.observers) {
+    for (const ContactEvent& ev : m.frame.new_contacts) o->on_contact(*this, ev);
+    o->after_step(*this, m.frame);
+  }
+}
+
+void Simulation::run() {
+  while (!finished()) step();
+}
+
+bool Simulation::finished() const { return impl_->finished; }
+const Scene& Simulation::scene() const { return impl_->scene; }
+const std::string& Simulation::planner_name() const { return impl_->planner_name; }
+const Frame& Simulation::frame() const { return impl_->frame; }
+void Simulation::add_observer(StepObserver* observer) { impl_->observers.push_back(observer); }
+
+Metrics Simulation::metrics() const {
+  Metrics out = impl_->metrics.result();
+  out.scene = impl_->scene.name;
+  out.planner = impl_->planner_name;
+  out.seed = impl_->scene.time.seed;
+  out.steps = impl_->frame.step;
+  out.sim_time = impl_->frame.time;
+  return out;
+}
+
+}  // namespace formsim

@@ -1,0 +1,14 @@
+# formsim_ui: OpenCV renderer, video sink, plots and the interactive editor.
+# It reads engine frames; it never touches Box2D.
+file(GLOB_RECURSE FORMSIM_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(formsim_ui STATIC ${FORMSIM_UI_SOURCES})
+target_include_directories(formsim_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes ${OpenCV_LIBS}
+                                 PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_include_directories(formsim_ui SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(formsim_ui PRIVATE FORMSIM_ASSETS_DIR="${FORMSIM_ASSETS_DIR}")
+
+file(GLOB FORMSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(formsim ${FORMSIM_APP_SOURCES})
+target_link_libraries(formsim PRIVATE formsim_ui CLI11::CLI11 nlohmann_json::nlohmann_json)
