@@ -1,4 +1,5 @@
 #include "formsim/planning/planner.hpp"
+#include "formsim/planning/free_region_planner.hpp"
 #include "formsim/planning/straight_planner.hpp"
 
 #include <stdexcept>
@@ -11,11 +12,10 @@ const std::vector<std::string>& planner_names() {
 }
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
-                                      const Formation& /*formation*/) {
+                                      const Formation& formation) {
   if (name == "straight") return std::make_unique<StraightPlanner>(scene);
-  // free_region and leader_only arrive with the sensing leader (issue 3);
-  // until then they drive straight.
-  if (name == "free_region" || name == "leader_only") return std::make_unique<StraightPlanner>(scene);
+  if (name == "free_region") return std::make_unique<FreeRegionPlanner>(scene, formation, false);
+  if (name == "leader_only") return std::make_unique<FreeRegionPlanner>(scene, formation, true);
   throw std::invalid_argument("unknown planner '" + name +
                               "' (expected free_region, leader_only or straight)");
 }

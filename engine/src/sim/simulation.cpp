@@ -3,6 +3,8 @@
 #include "formsim/control/formation.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/planning/planner.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/range_sensor.hpp"
 #include "formsim/sim/metrics_accumulator.hpp"
 
 #include <cmath>
@@ -17,6 +19,8 @@ struct Simulation::Impl {
   Formation formation;
   PhysicsWorld physics;
   std::unique_ptr<Planner> planner;
+  std::unique_ptr<RangeSensor> sensor;   // the leader's, for sensing planners only
+  std::unique_ptr<ObstacleMemory> memory;
   MetricsAccumulator metrics;
   std::vector<UnicycleState> states;
   std::vector<char> saturated;
@@ -31,6 +35,11 @@ struct Simulation::Impl {
         physics(scene),
         planner(make_planner(planner_name, scene, formation)),
         metrics(scene, formation, physics) {
+    if (planner->uses_sensor()) {
+      sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt);
+      memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
+                                                scene.bounds ? 4 : 0);
+    }
     const int n = physics.agent_count();
     states.resize(n);
     saturated.assign(n, 0);
@@ -96,7 +105,13 @@ void Simulation::step() {
   in.time = m.frame.time;
   in.dt = dt;
   in.leader = m.states[0];
-  in.world = &m.physics;
+  if (m.sensor && m.sensor->due(m.frame.step)) {
+    m.sensor->scan(m.physics, {m.states[0].p, m.states[0].theta}, *m.memory,
+                   m.frame.planner.last_scan);
+    m.frame.planner.sensed_points = m.memory->points();
+    in.scanned = true;
+  }
+  in.memory = m.memory.get();
   Command lead = m.planner->plan(in, m.frame.planner);
   m.saturated[0] = saturate(lead, m.scene.formation.max_speed,
                             m.scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)

@@ -14,19 +14,22 @@
 
 namespace formsim {
 
-class PhysicsWorld;
+class ObstacleMemory;
 
 struct PlannerInput {
   double time = 0;
   double dt = 0;
-  UnicycleState leader;            // pose and last command
-  const PhysicsWorld* world = nullptr;  // for the leader's own sensor only
+  UnicycleState leader;                   // pose and last command
+  const ObstacleMemory* memory = nullptr;  // what the leader has sensed (sensing planners)
+  bool scanned = false;                   // the memory was updated by a scan this tick
 };
 
 class Planner {
  public:
   virtual ~Planner() = default;
   virtual const char* name() const = 0;
+  // Planners that sense get the leader's range sensor and obstacle memory.
+  virtual bool uses_sensor() const { return false; }
   // The leader's command for the next step. `view` is the frame's overlay state.
   virtual Command plan(const PlannerInput& in, PlannerView& view) = 0;
 };

@@ -1,0 +1,69 @@
+// The free region (the paper's Figure 2, eqs. 5-6): the space the whole
+// formation needs, in the leader's frame (x forward). It is the bounding box
+// (or bounding circle) of the formation's slots grown by r + epsilon, so that
+// every agent keeps epsilon from its surface to any obstacle while the
+// formation stays inside. With the paper's triangle and r = 0 the rectangle is
+// x = sqrt(3)/2 d + 2 eps by y = d + 2 eps, the leader at the front centre.
+#pragma once
+
+#include "formsim/control/unicycle.hpp"
+#include "formsim/scene/scene.hpp"
+
+#include <vector>
+
+class b2Shape;
+class b2Fixture;
+
+namespace formsim {
+
+class ObstacleMemory;
+
+struct FreeRegion {
+  enum class Shape { Rectangle, Circle };
+  Shape shape = Shape::Rectangle;
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;  // rectangle, leader frame
+  Vec2 centre{0, 0};                              // circle centre, leader frame
+  double radius = 0;                              // circle
+
+  // The centre of the region in the leader's frame (both shapes).
+  Vec2 middle() const;
+  // Outline in world coordinates at a leader pose (4 corners, or 24 samples).
+  void outline(const Pose& leader, std::vector<Vec2>& out) const;
+};
+
+FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeRegion::Shape shape);
+
+// How a region placement is checked against the leader's memory.
+enum class RegionTest {
+  Exact,  // region (swept between two poses) against the recognised shapes, with Box2D
+  Paper   // eq. (7): every sensed point at least d + 2 eps from the region's centre
+};
+
+// Which known shapes a sweep is tested against: all but `list`, or only `list`.
+struct ShapeFilter {
+  const std::vector<const b2Fixture*>* list = nullptr;
+  bool only = false;
+  bool admits(const b2Fixture* f) const;
+};
+
+// Does the region, swept from leader pose a to leader pose b (a short move),
+// stay clear of the (filtered) shapes in `memory`?
+bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
+                 const ObstacleMemory& memory, RegionTest test, double paper_threshold,
+                 ShapeFilter filter = {});
+
+// The known shapes the region already meets at `pose`.
+void overlapping_shapes(const FreeRegion& region, const Pose& pose, const ObstacleMemory& memory,
+                        std::vector<const b2Fixture*>& out);
+
+// Eq. (7): the distance from an obstacle point to the free region's centre by
+// the law of cosines, from l_o (leader to obstacle), l_s (leader to the
+// region's centre) and the angle theta_l2 between them.
+double eq7_distance(double l_o, double l_s, double theta_l2);
+
+// Smallest distance between the region at `pose` and any known shape within
+// `upto` (returns `upto` when none), with the direction pushing the region away.
+double region_distance(const FreeRegion& region, const Pose& pose, const ObstacleMemory& memory,
+                       double upto, Vec2& away);
+
+}  // namespace formsim

@@ -1,0 +1,77 @@
+// The paper's planner (Section 3, Table 1): the leader looks for a heading
+// along which the whole formation's free region stays clear of what it has
+// sensed, and leads the followers through it.
+//
+// Table 1 as explicit states, decided at every sensor update:
+//   Detect            no known obstacle meets the free region swept along the
+//                     goal direction: keep moving in formation;
+//   LookForFreeRegion no candidate heading is clear: slow down, widen the
+//                     search, follow the boundary (the longest clear heading),
+//                     or stop and keep looking;
+//   Avoid             steer along the clear heading of smallest deviation;
+//   GoToDestination   the goal direction has stayed clear for a while
+//                     (hysteresis): turn back toward the goal.
+// `leader_only` is the same planner with the free region shrunk to the
+// leader's own disk plus epsilon (the paper's Figure 5).
+#pragma once
+
+#include "formsim/planning/free_region.hpp"
+#include "formsim/planning/planner.hpp"
+
+namespace formsim {
+
+struct FreeRegionParams {
+  double horizon = 6.0;            // s: look-ahead L = speed * horizon + region length
+  double heading_step_deg = 5;     // candidate spacing
+  double max_deviation_deg = 180;  // widest search
+  double hold_time = 1.0;          // s the goal direction must stay clear to return
+  double segment = 6.0;            // path sampling for the swept region, scene units
+  double slow_factor = 0.5;        // speed while following the boundary
+  double repulsion_gain = 2.0;     // potential field, measured to the free region
+};
+
+class FreeRegionPlanner : public Planner {
+ public:
+  FreeRegionPlanner(const Scene& scene, const Formation& formation, bool leader_only,
+                    FreeRegionParams params = {});
+  const char* name() const override { return leader_only_ ? "leader_only" : "free_region"; }
+  bool uses_sensor() const override { return true; }
+  Command plan(const PlannerInput& in, PlannerView& view) override;
+
+  const FreeRegion& region() const { return region_; }
+  // Length along heading `psi` from `from` that the swept free region stays clear,
+  // following the leader's own steering law (so the formation's swing in the
+  // turn is part of the sweep). Returns `length` when wholly clear.
+  double clear_length(const UnicycleState& from, double psi, double length,
+                      const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
+
+ private:
+  void decide(const PlannerInput& in, PlannerView& view);
+  bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
+  double desired_with_repulsion(const PlannerInput& in, double psi) const;
+
+  bool leader_only_;
+  FreeRegionParams params_;
+  FreeRegion region_;
+  FreeRegion hard_region_;   // bodies plus a third of epsilon
+  FreeRegion touch_region_;  // the free region plus a touching margin
+  std::vector<const b2Fixture*> intruding_;  // shapes the region meets at the decision's pose
+  RegionTest test_;
+  double paper_threshold_;
+  double region_length_;
+  double grow_;
+  double epsilon_;
+  Vec2 goal_;
+  double speed_;
+  double tolerance_;
+  SteeringLimits limits_;
+
+  TableStep step_ = TableStep::Detect;
+  double chosen_ = 0;          // heading being followed, world frame
+  double command_speed_ = 0;
+  double goal_clear_since_ = -1;
+  bool avoiding_ = false;
+  double steer_heading_ = 0;   // chosen_ with the repulsion applied
+};
+
+}  // namespace formsim

@@ -1,0 +1,40 @@
+// The leader's range sensor: `rays` rays over 360 degrees out to `range`, at
+// `rate_hz`. Rays are cast only against the obstacle fixtures whose bounds
+// meet the sensor's disk, found with one broadphase query, so the cost
+// follows what can be hit rather than the size of the world.
+#pragma once
+
+#include "formsim/control/unicycle.hpp"
+#include "formsim/scene/scene.hpp"
+
+#include <vector>
+
+class b2Fixture;
+
+namespace formsim {
+
+class PhysicsWorld;
+class ObstacleMemory;
+
+class RangeSensor {
+ public:
+  RangeSensor(const SensorSpec& spec, double dt);
+
+  // True when a scan is due at this step (the first step scans).
+  bool due(std::uint64_t step) const { return step % period_steps_ == 0; }
+  // Casts the rays from `pose`; hits go to `memory` and to `scan` (world points).
+  void scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
+            std::vector<Vec2>& scan);
+  int rays_cast_last() const { return rays_cast_; }
+
+ private:
+  SensorSpec spec_;
+  std::uint64_t period_steps_;
+  std::vector<const b2Fixture*> candidates_;
+  std::vector<double> best_;
+  std::vector<int> best_fixture_;
+  std::vector<Vec2> best_point_;
+  int rays_cast_ = 0;
+};
+
+}  // namespace formsim

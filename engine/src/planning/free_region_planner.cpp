@@ -1,0 +1,223 @@
+#include "formsim/planning/free_region_planner.hpp"
+
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+// A shape this close to the free region counts as touching it: sliding along
+// an obstacle's edge must not read as a collision.
+constexpr double kTouch = 0.5;
+}
+
+FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
+                                     bool leader_only, FreeRegionParams params)
+    : leader_only_(leader_only),
+      params_(params),
+      grow_(scene.formation.agent_radius + scene.formation.epsilon),
+      epsilon_(scene.formation.epsilon),
+      goal_(scene.leader.goal),
+      speed_(scene.leader.speed),
+      tolerance_(scene.leader.goal_tolerance),
+      limits_(steering_limits(scene)) {
+  // The inner region keeps a third of epsilon: the hard limit for obstacles the
+  // formation is already closer to than epsilon (it may still move away from them).
+  const double hard_grow = scene.formation.agent_radius + scene.formation.epsilon / 3;
+  if (leader_only_) {
+    // The paper's Figure 5: only the leader's own disk plus epsilon must stay clear.
+    region_ = make_free_region({Vec2(0, 0)}, grow_, FreeRegion::Shape::Circle);
+    hard_region_ = make_free_region({Vec2(0, 0)}, hard_grow, FreeRegion::Shape::Circle);
+    touch_region_ = make_free_region({Vec2(0, 0)}, grow_ + kTouch, FreeRegion::Shape::Circle);
+  } else {
+    const auto shape = scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
+                                                                  : FreeRegion::Shape::Rectangle;
+    region_ = make_free_region(formation.slots(), grow_, shape);
+    hard_region_ = make_free_region(formation.slots(), hard_grow, shape);
+    touch_region_ = make_free_region(formation.slots(), grow_ + kTouch, shape);
+  }
+  test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
+  // Eq. (7)'s threshold d + 2 eps, with eps measured from the agents' surfaces,
+  // and never below the region's own circumradius (so the test stays conservative).
+  const double circum = std::max((Vec2(region_.xmax, region_.ymax) - region_.middle()).norm(),
+                                 (Vec2(region_.xmin, region_.ymin) - region_.middle()).norm());
+  paper_threshold_ = leader_only_ ? grow_ : std::max(scene.formation.spacing + 2 * grow_, circum);
+  region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
+                                                              : region_.xmax - region_.xmin;
+  const AgentSpec& lead = scene.agents.front();
+  chosen_ = steer_heading_ = lead.theta_deg * kDeg;
+  command_speed_ = speed_;
+}
+
+bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
+  if (!sweep_clear(region_, a, b, memory, test_, paper_threshold_, {&intruding_, false}))
+    return false;
+  // Shapes already inside the epsilon band only have to stay clear of the bodies.
+  return intruding_.empty() ||
+         sweep_clear(hard_region_, a, b, memory, RegionTest::Exact, 0, {&intruding_, true});
+}
+
+double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
+                                       const ObstacleMemory& memory,
+                                       std::vector<Vec2>* footprint) const {
+  Pose pose{from.p, from.theta};
+  Pose last = pose;
+  UnicycleState s = from;
+  double travelled = 0, since_test = 0;
+  const double dt = 0.2;
+  const double ds_max = params_.segment;
+  auto record = [&](const Pose& p) {
+    if (footprint) {
+      std::vector<Vec2> corners;
+      region_.outline(p, corners);
+      footprint->insert(footprint->end(), corners.begin(), corners.end());
+    }
+  };
+  record(pose);
+  // The turn, integrated with the leader's own steering law: the formation
+  // rotates about the leader, so the region's placements carry its swing.
+  while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
+    const Command u = steer_towards(s, psi, speed_, limits_);
+    const Pose next = integrate_unicycle(pose, u, dt);
+    const double ds = u.v * dt;
+    travelled += ds;
+    since_test += ds;
+    pose = next;
+    s.p = pose.p;
+    s.theta = pose.theta;
+    if (since_test >= ds_max || travelled >= length) {
+      if (!sweep_ok(last, pose, memory))
+        return std::max(0.0, travelled - since_test);
+      record(pose);
+      last = pose;
+      since_test = 0;
+    }
+    if (u.v <= 0) break;
+  }
+  if (travelled < length) {
+    // Straight on: one sweep covers the rest exactly (a pure translation).
+    const double rest = length - travelled;
+    Pose end{pose.p + rest * heading(pose.theta), pose.theta};
+    if (test_ == RegionTest::Paper) {
+      // Eq. (7) looks at the region's centre: sample it along the way.
+      const int n = std::max(1, static_cast<int>(std::ceil(rest / ds_max)));
+      for (int i = 1; i <= n; ++i) {
+        const Pose p{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
+        if (!sweep_ok(last, p, memory))
+          return travelled + rest * (i - 1) / n;
+        last = p;
+      }
+    } else if (!sweep_ok(last, end, memory)) {
+      // Find how far it is clear, by halving.
+      double lo = 0, hi = rest;
+      for (int it = 0; it < 6; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const Pose p{pose.p + mid * heading(pose.theta), pose.theta};
+        (sweep_ok(last, p, memory) ? lo : hi) = mid;
+      }
+      return travelled + lo;
+    }
+    record(end);
+  }
+  return length;
+}
+
+double FreeRegionPlanner::desired_with_repulsion(const PlannerInput& in, double psi) const {
+  // Potential field: attraction along the chosen free heading, repulsion from
+  // known obstacles measured to the free region rather than to the leader.
+  const double rho0 = std::max(epsilon_, 1.0);
+  Vec2 away;
+  const double rho =
+      region_distance(region_, {in.leader.p, in.leader.theta}, *in.memory, rho0, away);
+  if (rho >= rho0) return psi;
+  const double push = params_.repulsion_gain * (1.0 / std::max(rho, 0.5) - 1.0 / rho0);
+  const Vec2 f = heading(psi) + push * away;
+  return std::atan2(f.y(), f.x());
+}
+
+void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
+  const Vec2 to_goal = goal_ - in.leader.p;
+  const double dist = to_goal.norm();
+  const double goal_dir = std::atan2(to_goal.y(), to_goal.x());
+  const double full = speed_ * params_.horizon + region_length_;
+  const double look = std::max(std::min(full, dist), params_.segment);
+  const ObstacleMemory& memory = *in.memory;
+  view.goal_heading = goal_dir;
+  // Shapes the region grazes or meets already get the inner test (see sweep_ok).
+  overlapping_shapes(touch_region_, {in.leader.p, in.leader.theta}, memory, intruding_);
+
+  // Step 1: detect. Is the goal direction's swept region clear?
+  const bool goal_clear = clear_length(in.leader, goal_dir, look, memory, nullptr) >= look;
+  if (!goal_clear) {
+    goal_clear_since_ = -1;
+  } else if (goal_clear_since_ < 0) {
+    goal_clear_since_ = in.time;
+  }
+
+  if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {
+    // Step 4 (or plain Step 1 when nothing was ever in the way).
+    step_ = avoiding_ || std::abs(wrap_angle(goal_dir - in.leader.theta)) > 5 * kDeg
+                ? TableStep::GoToDestination
+                : TableStep::Detect;
+    avoiding_ = false;
+    chosen_ = goal_dir;
+    command_speed_ = speed_;
+  } else if (avoiding_ && clear_length(in.leader, chosen_, look, memory, nullptr) >= look &&
+             goal_clear) {
+    // Hysteresis: the goal direction is clear, but not yet for long; hold the course.
+    step_ = TableStep::Avoid;
+  } else {
+    // Step 2: look for a free region, smallest deviation from the goal direction first,
+    // on the side already taken when both are free.
+    const double side = wrap_angle(chosen_ - goal_dir) >= 0 ? 1.0 : -1.0;
+    const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
+    double best_len = -1, best_psi = chosen_;
+    bool found = false;
+    for (int k = 0; k <= n && !found; ++k) {
+      for (double sgn : {side, -side}) {
+        if (k == 0 && sgn != side) continue;
+        const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
+        const double len = clear_length(in.leader, psi, look, memory, nullptr);
+        if (len >= look) {
+          best_psi = psi;
+          found = true;
+          break;
+        }
+        if (len > best_len) {
+          best_len = len;
+          best_psi = psi;
+        }
+      }
+    }
+    avoiding_ = true;
+    chosen_ = best_psi;
+    if (found) {
+      step_ = TableStep::Avoid;
+      command_speed_ = speed_;
+    } else {
+      // No free region: follow the longest clear heading slowly, or stop and keep looking.
+      step_ = TableStep::LookForFreeRegion;
+      command_speed_ = best_len > 0.5 * region_length_ ? params_.slow_factor * speed_ : 0.0;
+    }
+  }
+  // Step 3: avoid, steering by the potential field around the chosen heading.
+  steer_heading_ = desired_with_repulsion(in, chosen_);
+
+  view.chosen_heading = chosen_;
+  view.swept_region.clear();
+  clear_length(in.leader, chosen_, look, memory, &view.swept_region);
+}
+
+Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
+  if (in.scanned && in.memory) decide(in, view);
+  view.step = step_;
+  region_.outline({in.leader.p, in.leader.theta}, view.free_region);
+  if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
+  return steer_towards(in.leader, steer_heading_, command_speed_, limits_);
+}
+
+}  // namespace formsim

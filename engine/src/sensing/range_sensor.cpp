@@ -1,0 +1,99 @@
+#include "formsim/sensing/range_sensor.hpp"
+
+#include "formsim/physics/world.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+
+RangeSensor::RangeSensor(const SensorSpec& spec, double dt) : spec_(spec) {
+  const double steps = std::round(1.0 / (spec.rate_hz * dt));
+  period_steps_ = static_cast<std::uint64_t>(std::max(1.0, steps));
+  best_.resize(static_cast<std::size_t>(spec.rays));
+  best_fixture_.resize(static_cast<std::size_t>(spec.rays));
+  best_point_.resize(static_cast<std::size_t>(spec.rays));
+}
+
+void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
+                       std::vector<Vec2>& scan) {
+  scan.clear();
+  rays_cast_ = 0;
+  const float range = static_cast<float>(spec_.range);
+  const b2Vec2 origin(static_cast<float>(pose.p.x()), static_cast<float>(pose.p.y()));
+
+  // One broadphase query for everything the sensor's disk can reach.
+  struct Query : b2QueryCallback {
+    std::vector<const b2Fixture*>* out;
+    bool ReportFixture(b2Fixture* f) override {
+      if (fixture_tag(f).kind != FixtureTag::Kind::Agent) out->push_back(f);
+      return true;
+    }
+  } q;
+  candidates_.clear();
+  q.out = &candidates_;
+  b2AABB box;
+  box.lowerBound = origin - b2Vec2(range, range);
+  box.upperBound = origin + b2Vec2(range, range);
+  world.world().QueryAABB(&q, box);
+  if (candidates_.empty()) return;
+
+  const int n = spec_.rays;
+  std::fill(best_.begin(), best_.end(), 2.0);
+  std::fill(best_fixture_.begin(), best_fixture_.end(), -1);
+  const double step = 2 * std::numbers::pi / n;
+  for (int c = 0; c < static_cast<int>(candidates_.size()); ++c) {
+    const b2Fixture* f = candidates_[c];
+    const b2AABB& fb = f->GetAABB(0);
+    // The rays that can meet this fixture: the angular span of its AABB seen from the
+    // origin (all rays when the origin is inside it).
+    int first = 0, last = n - 1;
+    const b2Vec2 lo = fb.lowerBound - origin, hi = fb.upperBound - origin;
+    if (!(lo.x <= 0 && lo.y <= 0 && hi.x >= 0 && hi.y >= 0)) {
+      const double base = std::atan2(0.5 * (lo.y + hi.y), 0.5 * (lo.x + hi.x));
+      double dmin = 0, dmax = 0;
+      const b2Vec2 corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+      for (const b2Vec2& k : corners) {
+        const double d = wrap_angle(std::atan2(k.y, k.x) - base);
+        dmin = std::min(dmin, d);
+        dmax = std::max(dmax, d);
+      }
+      // Ray k points at theta + k * step.
+      first = static_cast<int>(std::floor((base + dmin - pose.theta) / step));
+      last = static_cast<int>(std::ceil((base + dmax - pose.theta) / step));
+    }
+    const b2Shape* shape = f->GetShape();
+    const b2Transform& xf = f->GetBody()->GetTransform();
+    for (int k = first; k <= last; ++k) {
+      const int ray = ((k % n) + n) % n;
+      const double a = pose.theta + ray * step;
+      b2RayCastInput in;
+      in.p1 = origin;
+      in.p2 = origin + b2Vec2(range * static_cast<float>(std::cos(a)),
+                              range * static_cast<float>(std::sin(a)));
+      in.maxFraction = 1.0f;
+      b2RayCastOutput out;
+      ++rays_cast_;
+      if (shape->RayCast(&out, in, xf, 0) && out.fraction < best_[ray]) {
+        best_[ray] = out.fraction;
+        best_fixture_[ray] = c;
+        best_point_[ray] = Vec2(in.p1.x + out.fraction * (in.p2.x - in.p1.x),
+                                in.p1.y + out.fraction * (in.p2.y - in.p1.y));
+      }
+    }
+  }
+  for (int ray = 0; ray < n; ++ray) {
+    if (best_fixture_[ray] < 0) continue;
+    const b2Fixture* f = candidates_[best_fixture_[ray]];
+    const FixtureTag tag = fixture_tag(f);
+    memory.record_hit(tag.kind == FixtureTag::Kind::Wall, tag.index, *f->GetShape(),
+                      best_point_[ray]);
+    scan.push_back(best_point_[ray]);
+  }
+}
+
+}  // namespace formsim
