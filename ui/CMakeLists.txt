@@ -12,3 +12,4 @@ target_compile_definitions(formsim_ui PRIVATE FORMSIM_ASSETS_DIR="${FORMSIM_ASSE
 file(GLOB FORMSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(formsim ${FORMSIM_APP_SOURCES})
 target_link_libraries(formsim PRIVATE formsim_ui CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(formsim PRIVATE FORMSIM_VERSION="${PROJECT_VERSION}")

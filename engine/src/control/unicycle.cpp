@@ -13,16 +13,13 @@ double wrap_angle(double a) {
 }
 
 Pose integrate_unicycle(const Pose& pose, const Command& u, double dt) {
+  // Eq. (1) integrated exactly along the arc, written as chord length times the
+  // mean heading so that tiny turn rates lose no precision (sin x / x form).
+  const double half = 0.5 * u.w * dt;
+  const double sinc = std::abs(half) < 1e-4 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
   Pose out;
   out.theta = pose.theta + u.w * dt;
-  if (std::abs(u.w) < 1e-12) {
-    out.p = pose.p + u.v * dt * heading(pose.theta);
-  } else {
-    // Eq. (1) integrated along the arc of radius v/w.
-    const double r = u.v / u.w;
-    out.p = pose.p + r * Vec2(std::sin(out.theta) - std::sin(pose.theta),
-                              -std::cos(out.theta) + std::cos(pose.theta));
-  }
+  out.p = pose.p + (u.v * dt * sinc) * heading(pose.theta + half);
   return out;
 }
 

@@ -194,12 +194,17 @@ double PhysicsWorld::clearance(int agent, double upto) const {
     in.proxyB.Set(f->GetShape(), 0);
     in.transformA = body->GetTransform();
     in.transformB = f->GetBody()->GetTransform();
-    in.useRadii = true;
+    in.useRadii = false;  // core shapes: a polygon's core is its exact outline
     b2SimplexCache cache;
     cache.count = 0;
     b2DistanceOutput out;
     b2Distance(&out, &cache, &in);
-    best = std::min(best, static_cast<double>(out.distance));
+    // Subtract the real radii only: a polygon's m_radius is Box2D's collision
+    // skin (b2_polygonRadius), not part of the obstacle.
+    const b2Shape* shape = f->GetShape();
+    const double obstacle_radius =
+        shape->GetType() == b2Shape::e_circle ? static_cast<double>(shape->m_radius) : 0.0;
+    best = std::min(best, static_cast<double>(out.distance) - agent_radius_ - obstacle_radius);
   }
   return std::max(best, 0.0);
 }

@@ -1,0 +1,40 @@
+# formsim renderer theme. Colours are sRGB "#RRGGBB" or "#RRGGBBAA" (alpha:
+# 00 transparent .. FF opaque). Widths are pixels at a 720-pixel-high image
+# and scale with the image height. Keys left out keep their built-in value.
+version: 1
+colors:
+  background:     "#F7F6F2"   # warm paper white
+  grid:           "#E6E4DE"
+  bounds:         "#5A5E66"   # the walls
+  obstacle:       "#3E424C"   # dark slate
+  obstacle_edge:  "#26282E"
+  leader:         "#D66026"   # orange
+  followers:      ["#266EBE", "#2E966E", "#8C5AB4", "#C89628"]  # blue, green, purple, ochre
+  agent_outline:  "#1E1E22"
+  heading:        "#FFFFFF"
+  formation_edge: "#787C86C8"
+  goal:           "#C8285A"
+  free_region:    "#46AA7846"  # translucent green
+  swept_region:   "#46966E"
+  chosen_heading: "#1E8C50"
+  goal_heading:   "#C8285A"
+  sensed_point:   "#E88C1E"
+  contact:        "#DC1E1E"
+  hud_text:       "#232428"
+  hud_background: "#FFFFFFC8"
+widths:
+  bounds: 2
+  obstacle_edge: 1
+  trail: 2
+  trail_opacity: 0.55
+  formation_edge: 1.5
+  agent_outline: 1
+  heading: 2
+  overlay: 1.5
+  arrow: 2
+  contact: 2
+  contact_size: 10
+  sensed_point_radius: 1.5
+  grid_spacing: 20        # scene units; 0 turns the grid off
+  font_scale: 0.5
+  margin_px: 16

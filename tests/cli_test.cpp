@@ -1,0 +1,217 @@
+// The formsim executable, run as a user would (DESIGN.md §5 contracts).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int n = 0;
+    path = fs::temp_directory_path() /
+           ("formsim-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+// Runs `formsim ARGS` (ARGS already shell-quoted), capturing stdout and stderr.
+Result formsim(const std::string& args, const std::string& env = "") {
+  TempDir dir;
+  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
+  const std::string cmd = env + " " + quote(FORMSIM_BINARY) + " " + args + " >" +
+                          quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<std::string> shipped_scenes() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(FORMSIM_SCENES_DIR))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string scene(const std::string& stem) {
+  return (fs::path(FORMSIM_SCENES_DIR) / (stem + ".yaml")).string();
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndVersion) {
+  const Result v = formsim("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("formsim"), std::string::npos);
+  for (const char* sub : {"run", "check", "edit"}) {
+    const Result h = formsim(std::string(sub) + " --help");
+    EXPECT_EQ(h.code, 0) << sub;
+    EXPECT_NE(h.out.find("SCENE"), std::string::npos) << sub << ": " << h.out;
+  }
+  EXPECT_EQ(formsim("").code, 2);  // a subcommand is required
+  EXPECT_EQ(formsim("frobnicate").code, 2);
+  EXPECT_EQ(formsim("run --no-such-option x.yaml").code, 2);
+}
+
+TEST(Cli, CheckShippedScenesPrintsOk) {
+  const auto files = shipped_scenes();
+  ASSERT_FALSE(files.empty());
+  std::string args = "check";
+  for (const auto& f : files) {
+    args += ' ';
+    args += quote(f);
+  }
+  const Result r = formsim(args);
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const auto& f : files) {
+    std::string line = "ok ";
+    line += f;
+    line += '\n';
+    EXPECT_NE(r.out.find(line), std::string::npos) << f;
+  }
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Cli, CheckBadFileExits2WithFileLine) {
+  TempDir dir;
+  const fs::path bad = dir.path / "bad.yaml";
+  std::ofstream(bad) << slurp(scene("open-field")) << "no_such_key: 1\n";
+  const Result r = formsim("check " + quote(scene("open-field")) + " " + quote(bad.string()));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("ok " + scene("open-field")), std::string::npos);
+  EXPECT_EQ(r.out.find("ok " + bad.string()), std::string::npos);
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(std::regex_replace(
+                                           bad.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"),
+                                           R"(\$&)") +
+                                       ":[0-9]+: ")))
+      << r.err;
+  // One line per bad file.
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(Cli, RunWritesMetricsJson) {
+  TempDir dir;
+  const fs::path metrics = dir.path / "m.json";
+  const Result r = formsim("run " + quote(scene("open-field")) + " --quiet --metrics " +
+                           quote(metrics.string()));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err;
+  const auto j = nlohmann::json::parse(slurp(metrics));
+  for (const char* key : {"scene", "planner", "seed", "steps", "sim_time", "contacts",
+                          "reached_goal", "time_to_goal", "path_length", "min_clearance",
+                          "formation_error_rms", "formation_error_max", "wall_time_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(r.code == 3, j["contacts"].get<int>() > 0);
+  EXPECT_GT(j["steps"].get<long>(), 0);
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(j["reached_goal"].is_boolean());
+  // One summary line on stdout, nothing on stderr with --quiet.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("steps"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"m.json"});
+}
+
+TEST(Cli, RunAppliesSetAndPlannerOverrides) {
+  TempDir dir;
+  const fs::path metrics = dir.path / "m.json";
+  const Result r = formsim("run --set time.duration=1.5 --planner straight " +
+                           quote(scene("open-field")) + " -q --metrics " + quote(metrics.string()));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
+  const auto j = nlohmann::json::parse(slurp(metrics));
+  EXPECT_EQ(j["planner"], "straight");
+  EXPECT_LE(j["sim_time"].get<double>(), 1.5 + 1e-6);
+}
+
+TEST(Cli, RunBadInputExits2) {
+  const Result planner = formsim("run " + quote(scene("open-field")) + " --planner warp_drive");
+  EXPECT_EQ(planner.code, 2);
+  EXPECT_NE(planner.err.find("planner"), std::string::npos) << planner.err;
+  EXPECT_EQ(std::count(planner.err.begin(), planner.err.end(), '\n'), 1) << planner.err;
+
+  const Result size = formsim("run " + quote(scene("open-field")) + " --size 12by7");
+  EXPECT_EQ(size.code, 2);
+  EXPECT_NE(size.err.find("--size"), std::string::npos) << size.err;
+
+  const Result missing = formsim("run /no/such/scene.yaml");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("/no/such/scene.yaml"), std::string::npos) << missing.err;
+
+  const Result set = formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
+  EXPECT_EQ(set.code, 2);
+  EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
+}
+
+TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {
+  TempDir dir;
+  const fs::path blocker = dir.path / "file";
+  std::ofstream(blocker) << "x";
+  const fs::path metrics = blocker / "m.json";  // under a regular file: unwritable even for root
+  const Result r = formsim("run " + quote(scene("open-field")) + " -q --metrics " +
+                           quote(metrics.string()));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.rfind("formsim: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(metrics.string()), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"file"});
+}
+
+TEST(Cli, RunWritesVideoAndTrace) {
+  TempDir dir;
+  const fs::path video = dir.path / "v.mp4", trace = dir.path / "t.csv";
+  const Result r = formsim("run " + quote(scene("open-field")) +
+                           " -q --set time.duration=1 --size 320x180 --video " +
+                           quote(video.string()) + " --trace " + quote(trace.string()));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"t.csv", "v.mp4"}));
+  EXPECT_GT(fs::file_size(video), 0u);
+  EXPECT_EQ(slurp(trace).rfind("t,id,x,y,theta,v,omega", 0), 0u);
+}
+
+TEST(Cli, EditWithoutDisplayExits1) {
+  const Result r = formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "formsim: no display\n");
+}

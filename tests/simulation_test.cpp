@@ -1,0 +1,216 @@
+// Tests of the simulation loop on small scenes built in code: goal reaching,
+// formation keeping, determinism of the trace, metrics and the time limit.
+#include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+
+namespace formsim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The paper's start poses in an open field, the goal up and to the right:
+// the leader has to turn by about 60 deg (atan2(170, 97.7) = 60.1 deg).
+Scene open_field() {
+  Scene s;
+  s.name = "open-field";
+  s.time = {0.01, 120, 1};
+  s.bounds = Bounds{0, 0, 300, 300};
+  s.formation.spacing = 20;
+  s.formation.offset = 1.0;
+  s.agents = {{"A1", Role::Leader, {}, 22.3, 110, 0, std::nullopt},
+              {"A2", Role::Sbc, {"A1"}, 5, 120, 0, std::nullopt},
+              {"A3", Role::Ssc, {"A1", "A2"}, 5, 100, 0, std::nullopt}};
+  s.leader.speed = 5;
+  s.leader.goal = Vec2(120, 280);
+  s.leader.goal_tolerance = 2;
+  s.leader.planner = "straight";
+  return s;
+}
+
+TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
+  const Scene scene = open_field();
+  const Vec2 start(22.3, 110);
+  const double turn = std::atan2(280 - 110, 120 - 22.3);
+  ASSERT_GT(turn, 60 * kPi / 180);
+
+  Simulation sim(scene);
+  EXPECT_EQ(sim.planner_name(), "straight");
+  EXPECT_EQ(sim.frame().step, 0u);
+  EXPECT_FALSE(sim.finished());
+  sim.run();
+  const Metrics m = sim.metrics();
+  const Frame& f = sim.frame();
+
+  EXPECT_TRUE(sim.finished());
+  EXPECT_TRUE(f.finished);
+  EXPECT_TRUE(f.reached_goal);
+  EXPECT_TRUE(m.reached_goal);
+  ASSERT_TRUE(m.time_to_goal.has_value());
+  // The run stops on arrival: the last step is the arrival step.
+  EXPECT_DOUBLE_EQ(*m.time_to_goal, m.sim_time);
+  EXPECT_LT(m.sim_time, scene.time.duration);
+  EXPECT_EQ(m.steps, static_cast<std::uint64_t>(std::lround(m.sim_time / scene.time.dt)));
+  EXPECT_LE((f.agents[0].p - scene.leader.goal).norm(), scene.leader.goal_tolerance);
+  // It turned: the leader's final heading is about the goal direction.
+  EXPECT_GT(f.agents[0].theta, 55 * kPi / 180);
+
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.contacts_agent_agent, 0);
+  EXPECT_EQ(m.contacts_agent_obstacle, 0);
+  EXPECT_EQ(f.contacts_total, 0);
+  EXPECT_LT(m.formation_error_rms, 0.02);
+  EXPECT_GT(m.formation_error_rms, 0.0);  // it was measured
+  EXPECT_GE(m.formation_error_max, m.formation_error_rms);
+  EXPECT_LT(m.formation_error_max, 0.05);
+  EXPECT_NEAR(f.formation_error, 0.0, 0.02);  // straight again at the end
+
+  // Leader path: at least the straight line (minus the goal tolerance), at
+  // most 1.5 times it. With a minimum turn radius of 30 it is a little longer.
+  const double straight = (scene.leader.goal - start).norm();
+  EXPECT_GE(m.path_length, straight - scene.leader.goal_tolerance - 1e-6);
+  EXPECT_LE(m.path_length, 1.5 * straight);
+  EXPECT_GT(m.path_length, straight - scene.leader.goal_tolerance + 0.5);  // the arc costs
+  // Distance driven at constant speed 5.
+  EXPECT_NEAR(m.path_length, scene.leader.speed * m.sim_time, 0.01 * m.path_length);
+
+  // Clearance: only walls here. The nearest any agent comes to one is at the
+  // start: A2 and A3 at x = 5, 5 - r = 3.2 from the left wall's surface.
+  EXPECT_NEAR(m.min_clearance, 5.0 - scene.formation.agent_radius, 1e-3);
+  EXPECT_EQ(m.scene, "open-field");
+  EXPECT_EQ(m.planner, "straight");
+  EXPECT_EQ(m.seed, 1u);
+}
+
+TEST(Simulation, FollowersKeepTheirSlotsAtTheEnd) {
+  Simulation sim(open_field());
+  sim.run();
+  const Frame& f = sim.frame();
+  // Pairwise centre distances are d again (the leader drives straight at the end).
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      EXPECT_NEAR((f.agents[i].p - f.agents[j].p).norm(), 20.0, 0.2) << i << "," << j;
+  for (const AgentFrame& a : f.agents) {
+    EXPECT_NEAR(a.v, 5.0, 0.05);
+    EXPECT_NEAR(a.theta, f.agents[0].theta, 0.02);
+  }
+}
+
+class Counter : public StepObserver {
+ public:
+  int before = 0, after = 0, contacts = 0;
+  std::uint64_t last_step = 0;
+  void before_step(const Simulation&) override { ++before; }
+  void after_step(const Simulation&, const Frame& f) override {
+    ++after;
+    EXPECT_EQ(f.step, last_step + 1);
+    last_step = f.step;
+  }
+  void on_contact(const Simulation&, const ContactEvent&) override { ++contacts; }
+};
+
+TEST(Simulation, TraceIsDeterministic) {
+  auto trace = [](const Scene& scene, int* rows) {
+    Simulation sim(scene);
+    TraceRecorder rec(sim);
+    Counter count;
+    sim.add_observer(&rec);
+    sim.add_observer(&count);
+    sim.run();
+    EXPECT_EQ(count.before, static_cast<int>(sim.frame().step));
+    EXPECT_EQ(count.after, static_cast<int>(sim.frame().step));
+    if (rows) *rows = static_cast<int>(sim.frame().step + 1) * 3;
+    return rec.csv();
+  };
+  int rows = 0;
+  const std::string a = trace(open_field(), &rows);
+  const std::string b = trace(open_field(), nullptr);
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "traces differ (sizes " << a.size() << ", " << b.size() << ")";
+  EXPECT_EQ(a.rfind("t,id,x,y,theta,v,omega\n", 0), 0u);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), rows + 1);
+  // The start state is recorded (Box2D keeps poses in float: 22.3f).
+  EXPECT_NE(a.find("\n0,A1," + format_double(static_cast<float>(22.3)) + ",110,0,0,0\n"),
+            std::string::npos);
+
+  // The comparison can fail: a perturbation of 1e-4 changes the trace.
+  Scene moved = open_field();
+  moved.agents[2].y += 1e-4;
+  EXPECT_FALSE(a == trace(moved, nullptr));
+}
+
+TEST(Simulation, FormatDoubleRoundTrips) {
+  for (double v : {0.0, 0.1, 22.3, -1.0 / 3.0, 1e-300, 123456789.125, std::nextafter(1.0, 2.0)}) {
+    const std::string s = format_double(v);
+    EXPECT_EQ(std::stod(s), v) << s;
+  }
+  EXPECT_EQ(format_double(0.1), "0.1");
+  EXPECT_EQ(format_double(22.3), "22.3");
+}
+
+TEST(Simulation, TimeLimitBeforeTheGoal) {
+  Scene s = open_field();
+  s.time.duration = 10;  // 50 units of ~196: far from the goal
+  Simulation sim(s);
+  sim.run();
+  const Metrics m = sim.metrics();
+  EXPECT_TRUE(sim.finished());
+  EXPECT_TRUE(sim.frame().finished);
+  EXPECT_FALSE(m.reached_goal);
+  EXPECT_FALSE(sim.frame().reached_goal);
+  EXPECT_FALSE(m.time_to_goal.has_value());
+  EXPECT_EQ(m.steps, 1000u);
+  EXPECT_NEAR(m.sim_time, 10.0, 1e-9);
+  EXPECT_NEAR(m.path_length, 50.0, 0.05);
+  // Further steps do nothing once finished.
+  sim.step();
+  EXPECT_EQ(sim.metrics().steps, 1000u);
+  EXPECT_NEAR(sim.metrics().sim_time, 10.0, 1e-9);
+
+  // A duration that is not a multiple of dt stops at the first step past it.
+  Scene odd = open_field();
+  odd.time.duration = 0.055;
+  Simulation sim2(odd);
+  sim2.run();
+  EXPECT_EQ(sim2.metrics().steps, 6u);
+  EXPECT_FALSE(sim2.metrics().reached_goal);
+}
+
+TEST(Simulation, UnknownPlannerThrows) {
+  EXPECT_THROW(Simulation(open_field(), SimOptions{"no_such_planner"}), std::invalid_argument);
+  Scene s = open_field();
+  s.leader.planner = "bogus";
+  EXPECT_THROW(Simulation{s}, std::invalid_argument);
+  // --planner overrides the scene's.
+  Simulation ok(s, SimOptions{"straight"});
+  EXPECT_EQ(ok.planner_name(), "straight");
+}
+
+TEST(Simulation, NonFiniteStateThrowsNumericalError) {
+  // A safety net, not a scene the validator would accept: a NaN goal makes
+  // the leader's command NaN (saturation lets NaN through), which must be
+  // caught before it reaches Box2D.
+  Scene s = open_field();
+  s.leader.goal = Vec2(std::numeric_limits<double>::quiet_NaN(), 280);
+  Simulation sim(s);
+  try {
+    sim.step();
+    FAIL() << "no NumericalError";
+  } catch (const NumericalError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("A1"), std::string::npos) << what;
+    EXPECT_NE(what.find("step 1"), std::string::npos) << what;
+  }
+  // Nothing was published.
+  EXPECT_EQ(sim.frame().step, 0u);
+}
+
+}  // namespace
+}  // namespace formsim

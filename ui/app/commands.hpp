@@ -1,0 +1,35 @@
+// The formsim subcommands. Each add_*_command registers its options on the
+// app and returns the function that runs it once parsing succeeded.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace formsim::app {
+
+// Exit codes (DESIGN.md §5).
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitContacts = 3;
+
+struct Command {
+  CLI::App* app = nullptr;    // the subcommand
+  std::function<int()> run;  // called when it was given
+};
+
+Command add_run_command(CLI::App& app);
+Command add_check_command(CLI::App& app);
+Command add_edit_command(CLI::App& app);
+
+// A scene argument: an existing path, or the stem of a shipped scene
+// ("paper" -> scenes/paper.yaml). Unknown names are returned unchanged so
+// that the loader reports them.
+std::string resolve_scene_path(const std::string& arg);
+
+// "formsim: " + message on stderr.
+void print_error(const std::string& message);
+
+}  // namespace formsim::app

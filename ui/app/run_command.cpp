@@ -1,0 +1,241 @@
+#include "commands.hpp"
+
+#include "formsim/io/atomic_file.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
+#include "formsim/ui/theme.hpp"
+#include "formsim/ui/video.hpp"
+
+#include <chrono>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <csignal>
+#include <unistd.h>
+
+namespace formsim::app {
+
+namespace {
+
+struct RunOptions {
+  std::string scene;
+  std::string video, metrics, trace;
+  std::string planner;
+  std::string size = "1280x720";
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Bad input on the command line: one line, exit 2.
+struct BadInput {
+  std::string message;
+};
+
+cv::Size parse_size(const std::string& text) {
+  static const std::regex re(R"((\d{1,5})[xX](\d{1,5}))");
+  std::smatch m;
+  if (!std::regex_match(text, m, re))
+    throw BadInput{"--size: expected WxH such as 1280x720, got '" + text + "'"};
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 64 || h < 64 || w > 7680 || h > 4320)
+    throw BadInput{"--size: " + text + " is out of range (64x64 to 7680x4320)"};
+  return {w, h};
+}
+
+// Fails early, before a long run, when an output cannot be written.
+void check_writable(const std::string& target) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw OutputError("cannot write " + target + ": is a directory");
+  fs::path dir = fs::path(target).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec))
+    throw OutputError("cannot write " + target + ": " + dir.string() + " is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw OutputError("cannot write " + target + ": " + std::strerror(errno));
+}
+
+// Progress on stderr: a live line on a terminal, occasional plain lines otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, double duration)
+      : enabled_(!quiet), tty_(::isatty(STDERR_FILENO) == 1), duration_(duration) {}
+
+  void update(const Frame& frame, std::uint64_t steps) {
+    if (!enabled_) return;
+    const double wall = seconds_since(start_);
+    if (wall < 1.0) return;  // short runs stay silent
+    const double interval = tty_ ? 0.2 : 5.0;
+    if (shown_ && wall - last_ < interval) return;
+    last_ = wall;
+    shown_ = true;
+    const double pct = duration_ > 0 ? 100.0 * frame.time / duration_ : 0.0;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "formsim: t = %.1f / %.0f s (%3.0f%%), %.0f steps/s, contacts %d",
+                  frame.time, duration_, pct, static_cast<double>(steps) / wall,
+                  frame.contacts_total);
+    if (tty_)
+      std::cerr << '\r' << buf << "\033[K" << std::flush;
+    else
+      std::cerr << buf << '\n' << std::flush;
+  }
+
+  void done() {
+    if (enabled_ && tty_ && shown_) std::cerr << "\r\033[K" << std::flush;
+  }
+
+ private:
+  bool enabled_;
+  bool tty_;
+  double duration_;
+  Clock::time_point start_ = Clock::now();
+  double last_ = 0;
+  bool shown_ = false;
+};
+
+int run(const RunOptions& o) {
+  cv::Size size;
+  try {
+    size = parse_size(o.size);
+    if (!o.video.empty() && (size.width % 2 || size.height % 2))
+      throw BadInput{"--size: video needs an even width and height, got " + o.size};
+    for (const auto& s : o.sets)
+      if (s.find('=') == std::string::npos || s.front() == '=')
+        throw BadInput{"--set: expected key=value, got '" + s + "'"};
+  } catch (const BadInput& e) {
+    print_error(e.message);
+    return kExitBadInput;
+  }
+
+  LoadedScene loaded;
+  try {
+    loaded = load_scene_file(resolve_scene_path(o.scene), o.sets);
+  } catch (const SceneError& e) {
+    std::cerr << e.what() << '\n';
+    return kExitBadInput;
+  }
+
+  std::unique_ptr<Simulation> sim;
+  try {
+    sim = std::make_unique<Simulation>(loaded.scene, SimOptions{o.planner});
+  } catch (const std::invalid_argument& e) {
+    if (o.planner.empty()) {
+      print_error(o.scene + ": " + e.what());
+    } else {
+      print_error("--planner: unknown planner '" + o.planner +
+                  "' (expected free_region, leader_only or straight)");
+    }
+    return kExitBadInput;
+  }
+
+  try {
+    for (const std::string* out : {&o.video, &o.metrics, &o.trace})
+      if (!out->empty()) check_writable(*out);
+
+    std::unique_ptr<TraceRecorder> trace;
+    if (!o.trace.empty()) {
+      trace = std::make_unique<TraceRecorder>(*sim);
+      sim->add_observer(trace.get());
+    }
+    std::unique_ptr<ui::VideoRecorder> video;
+    if (!o.video.empty()) {
+      video = std::make_unique<ui::VideoRecorder>(*sim, o.video, size, ui::load_default_theme());
+      sim->add_observer(video.get());
+    }
+
+    Progress progress(o.quiet, sim->scene().time.duration);
+    const auto t0 = Clock::now();
+    std::uint64_t steps = 0;
+    // Ctrl-C stops the run; unfinished outputs are discarded on the way out.
+    g_interrupted = 0;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    while (!sim->finished() && !g_interrupted) {
+      sim->step();
+      if ((++steps & 15u) == 0) progress.update(sim->frame(), steps);
+    }
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (g_interrupted) {
+      progress.done();
+      print_error("interrupted; no outputs written");
+      return 130;
+    }
+    const double wall = seconds_since(t0);
+    progress.done();
+
+    Metrics m = sim->metrics();
+    m.wall_time_s = wall;
+
+    // Write every output even if one fails; report the first failure.
+    std::optional<std::string> failure;
+    auto attempt = [&failure](auto&& write) {
+      try {
+        write();
+      } catch (const std::exception& e) {
+        if (!failure) failure = e.what();
+      }
+    };
+    if (video) attempt([&] { video->finish(); });
+    if (trace) attempt([&] { write_file_atomic(o.trace, trace->csv()); });
+    if (!o.metrics.empty()) attempt([&] { write_file_atomic(o.metrics, to_json(m)); });
+
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "%s: %llu steps, sim time %.2f s, contacts %d, reached_goal %s, %.0f steps/s",
+                  m.scene.empty() ? o.scene.c_str() : m.scene.c_str(),
+                  static_cast<unsigned long long>(m.steps), m.sim_time, m.contacts,
+                  m.reached_goal ? "true" : "false",
+                  wall > 0 ? static_cast<double>(m.steps) / wall : 0.0);
+    std::cout << buf << '\n' << std::flush;
+
+    if (failure) {
+      print_error(*failure);
+      return kExitFailure;
+    }
+    return m.contacts > 0 ? kExitContacts : kExitOk;
+  } catch (const NumericalError& e) {
+    print_error(std::string("numerical failure: ") + e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+Command add_run_command(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* sub = app.add_subcommand("run", "Run a scene headless and write video, metrics and trace");
+  sub->add_option("SCENE", o->scene, "Scene file (YAML), or the name of a shipped scene")
+      ->required();
+  sub->add_option("--video", o->video, "Write an MP4 video (30 frames per simulated second)")
+      ->type_name("OUT.mp4");
+  sub->add_option("--metrics", o->metrics, "Write the run metrics as JSON")->type_name("OUT.json");
+  sub->add_option("--trace", o->trace, "Write the per-step trace as CSV")->type_name("OUT.csv");
+  sub->add_option("--planner", o->planner,
+                  "Override leader.planner (free_region, leader_only, straight)")
+      ->type_name("NAME");
+  sub->add_option("--size", o->size, "Video size in pixels")->type_name("WxH")->capture_default_str();
+  sub->add_option("--set", o->sets, "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");
+  return {sub, [o]() { return run(*o); }};
+}
+
+}  // namespace formsim::app

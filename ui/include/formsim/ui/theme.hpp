@@ -1,0 +1,84 @@
+// The renderer's palette and line widths, read from assets/theme.yaml.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace formsim::ui {
+
+// An sRGB colour with opacity; theme files write it as "#RRGGBB" or "#RRGGBBAA".
+struct Color {
+  std::uint8_t r = 0, g = 0, b = 0, a = 255;
+  cv::Scalar bgr() const { return cv::Scalar(b, g, r); }
+  double alpha() const { return a / 255.0; }
+};
+
+Color parse_color(const std::string& text);  // throws ThemeError
+std::string to_string(const Color& c);       // "#RRGGBB" or "#RRGGBBAA"
+
+struct Theme {
+  // Scene
+  Color background{247, 246, 242};
+  Color grid{230, 228, 222};
+  Color bounds{90, 94, 102};
+  Color obstacle{62, 66, 76};
+  Color obstacle_edge{38, 40, 46};
+  // Agents
+  Color leader{214, 96, 38};
+  std::vector<Color> followers{{38, 110, 190}, {46, 150, 110}, {140, 90, 180}, {200, 150, 40}};
+  Color agent_outline{30, 30, 34};
+  Color heading{255, 255, 255};
+  Color formation_edge{120, 124, 134, 200};
+  double trail_opacity = 0.55;          // trails use the agent colour at this opacity
+  Color goal{200, 40, 90};
+  // Planner overlays
+  Color free_region{70, 170, 120, 70};
+  Color swept_region{70, 150, 110, 255};
+  Color chosen_heading{30, 140, 80};
+  Color goal_heading{200, 40, 90};
+  Color sensed_point{232, 140, 30};
+  Color contact{220, 30, 30};
+  // HUD
+  Color hud_text{35, 36, 40};
+  Color hud_background{255, 255, 255, 200};
+
+  // Line widths in pixels at a 720-pixel-high image; scaled with the height.
+  double bounds_width = 2;
+  double obstacle_edge_width = 1;
+  double trail_width = 2;
+  double formation_edge_width = 1.5;
+  double agent_outline_width = 1;
+  double heading_width = 2;
+  double overlay_width = 1.5;
+  double arrow_width = 2;
+  double contact_width = 2;
+  double contact_size = 10;     // marker size, px
+  double sensed_point_radius = 1.5;
+  double grid_spacing = 20;     // scene units; 0 turns the grid off
+  double font_scale = 0.5;      // OpenCV Hershey scale at 720 px
+  int margin_px = 16;           // camera margin around the scene
+
+  const Color& agent_color(std::size_t agent_index, bool is_leader) const;
+};
+
+class ThemeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The built-in palette (what Theme{} holds).
+Theme builtin_theme();
+// Reads a theme file; keys not present keep their built-in value. Throws
+// ThemeError ("FILE: key: what is wrong") on a malformed file or unknown key.
+Theme load_theme_file(const std::string& path);
+// The assets folder: $FORMSIM_ASSETS if set, else the build's FORMSIM_ASSETS_DIR.
+std::string assets_dir();
+// assets_dir()/theme.yaml if it exists, else the built-in theme. Throws
+// ThemeError if the file exists but is malformed.
+Theme load_default_theme();
+
+}  // namespace formsim::ui
