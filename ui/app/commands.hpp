@@ -23,6 +23,9 @@ struct Command {
 Command add_run_command(CLI::App& app);
 Command add_check_command(CLI::App& app);
 Command add_edit_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
+Command add_sweep_command(CLI::App& app);
 
 // A scene argument: an existing path, or the stem of a shipped scene
 // ("paper" -> scenes/paper.yaml). Unknown names are returned unchanged so

@@ -48,6 +48,59 @@ bool shape_clear(const b2Shape& shape, const b2AABB& box, const ObstacleMemory& 
   return clear;
 }
 
+// b2PolygonShape::Set's gift wrapping asserts on nearly collinear input (as a
+// zero-length sweep gives). This builds the convex hull itself (monotone
+// chain, collinear and near-duplicate points dropped) and fills the shape.
+void set_hull(b2PolygonShape& shape, const b2Vec2* in, int n) {
+  b2Vec2 pts[16];
+  n = std::min(n, 16);
+  std::copy(in, in + n, pts);
+  std::sort(pts, pts + n, [](const b2Vec2& a, const b2Vec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  auto cross = [](const b2Vec2& o, const b2Vec2& a, const b2Vec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  b2Vec2 hull[32];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {  // lower hull
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-6f) --k;
+    hull[k++] = pts[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {  // upper hull
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-6f) --k;
+    hull[k++] = pts[i];
+  }
+  int m = std::max(k - 1, 0);  // the last point repeats the first
+  // Drop vertices closer than Box2D's linear slop to the previous one.
+  int w = 0;
+  for (int i = 0; i < m; ++i)
+    if (w == 0 || b2DistanceSquared(hull[i], hull[w - 1]) > 4 * b2_linearSlop * b2_linearSlop)
+      hull[w++] = hull[i];
+  if (w > 1 && b2DistanceSquared(hull[w - 1], hull[0]) <= 4 * b2_linearSlop * b2_linearSlop) --w;
+  if (w < 3 || w > b2_maxPolygonVertices) {
+    // Degenerate (or, impossibly for two rectangles, too many): use the bounding box.
+    b2Vec2 lo = pts[0], hi = pts[0];
+    for (int i = 1; i < n; ++i) {
+      lo = b2Min(lo, pts[i]);
+      hi = b2Max(hi, pts[i]);
+    }
+    const b2Vec2 half = 0.5f * (hi - lo) + b2Vec2(b2_linearSlop, b2_linearSlop);
+    shape.SetAsBox(half.x, half.y, 0.5f * (lo + hi), 0.0f);
+    return;
+  }
+  shape.m_count = w;
+  b2Vec2 c(0, 0);
+  for (int i = 0; i < w; ++i) {
+    shape.m_vertices[i] = hull[i];
+    b2Vec2 edge = hull[(i + 1) % w] - hull[i];
+    shape.m_normals[i] = b2Cross(edge, 1.0f);
+    shape.m_normals[i].Normalize();
+    c += hull[i];
+  }
+  shape.m_centroid = (1.0f / static_cast<float>(w)) * c;
+}
+
 // The region at a pose as a Box2D shape (polygon or disk) with its AABB.
 struct PlacedRegion {
   b2PolygonShape poly;
@@ -98,6 +151,19 @@ void FreeRegion::outline(const Pose& leader, std::vector<Vec2>& out) const {
   }
 }
 
+void FreeRegion::append_flanks(const Pose& leader, std::vector<Vec2>& left,
+                               std::vector<Vec2>& right) const {
+  if (shape == Shape::Rectangle) {
+    left.push_back(to_world(leader, {xmin, ymax}));
+    left.push_back(to_world(leader, {xmax, ymax}));
+    right.push_back(to_world(leader, {xmin, ymin}));
+    right.push_back(to_world(leader, {xmax, ymin}));
+  } else {
+    left.push_back(to_world(leader, centre + Vec2(0, radius)));
+    right.push_back(to_world(leader, centre - Vec2(0, radius)));
+  }
+}
+
 FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeRegion::Shape shape) {
   FreeRegion r;
   r.shape = shape;
@@ -138,7 +204,7 @@ bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     rect_corners(region, a, pts);
     rect_corners(region, b, pts + 4);
     b2PolygonShape hull;
-    hull.Set(pts, 8);
+    set_hull(hull, pts, 8);
     return shape_clear(hull, aabb_of(pts, 8, 0.1f), memory, filter);
   }
   // Circle: a capsule, as two disks and the box between them.
@@ -158,7 +224,7 @@ bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
   const Vec2 n = Vec2(-along.y(), along.x()).normalized() * region.radius;
   b2Vec2 pts[4] = {to_b2(ca + n), to_b2(cb + n), to_b2(cb - n), to_b2(ca - n)};
   b2PolygonShape box;
-  box.Set(pts, 4);
+  set_hull(box, pts, 4);
   return shape_clear(box, aabb_of(pts, 4, 0.1f), memory, filter);
 }
 
@@ -167,7 +233,7 @@ static PlacedRegion place(const FreeRegion& region, const Pose& pose, double gro
   if (region.shape == FreeRegion::Shape::Rectangle) {
     b2Vec2 pts[4];
     rect_corners(region, pose, pts);
-    out.poly.Set(pts, 4);
+    set_hull(out.poly, pts, 4);
     out.box = aabb_of(pts, 4, static_cast<float>(grow));
   } else {
     out.disk.m_p = to_b2(to_world(pose, region.centre));

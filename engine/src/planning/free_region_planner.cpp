@@ -13,6 +13,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // A shape this close to the free region counts as touching it: sliding along
 // an obstacle's edge must not read as a collision.
 constexpr double kTouch = 0.5;
+// A heading not already held must be clear this much further (hysteresis).
+constexpr double kSwitchMargin = 1.15;
 }
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -64,6 +66,17 @@ bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMem
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
+  if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr);
+  std::vector<Vec2> left, right;
+  const double len = sweep_path(from, psi, length, memory, &left, &right, nullptr);
+  footprint->assign(left.begin(), left.end());
+  footprint->insert(footprint->end(), right.rbegin(), right.rend());
+  return len;
+}
+
+double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
+                                     const ObstacleMemory& memory, std::vector<Vec2>* left,
+                                     std::vector<Vec2>* right, Pose* end_pose) const {
   Pose pose{from.p, from.theta};
   Pose last = pose;
   UnicycleState s = from;
@@ -71,11 +84,7 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
   const double dt = 0.2;
   const double ds_max = params_.segment;
   auto record = [&](const Pose& p) {
-    if (footprint) {
-      std::vector<Vec2> corners;
-      region_.outline(p, corners);
-      footprint->insert(footprint->end(), corners.begin(), corners.end());
-    }
+    if (left) region_.append_flanks(p, *left, *right);
   };
   record(pose);
   // The turn, integrated with the leader's own steering law: the formation
@@ -122,8 +131,36 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
       return travelled + lo;
     }
     record(end);
+    pose = end;
   }
+  if (end_pose) *end_pose = pose;
   return length;
+}
+
+bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
+                                 const ObstacleMemory& memory) const {
+  // Not a trap: from the end of the look-ahead, some heading within 90 degrees
+  // stays clear for `exit_len` (the dead-end pocket).
+  UnicycleState s;
+  s.p = end.p;
+  s.theta = end.theta;
+  for (double dev : {0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0})
+    if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr) >=
+        exit_len)
+      return true;
+  return false;
+}
+
+double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
+                                  double full_look, const ObstacleMemory& memory) const {
+  Pose end;
+  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end);
+  if (len < look) return len;
+  // A path that ends at the goal needs no way out.
+  if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
+  // The way out must reach as far as a full look-ahead would have, plus a turn.
+  const double exit_len = std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
+  return has_exit(end, exit_len, memory) ? look : 0.99 * look;
 }
 
 double FreeRegionPlanner::desired_with_repulsion(const PlannerInput& in, double psi) const {
@@ -150,8 +187,15 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   overlapping_shapes(touch_region_, {in.leader.p, in.leader.theta}, memory, intruding_);
 
+  // A new heading must be clear a little further than the one being held, so
+  // that the choice does not flicker at the edge of an obstacle.
+  auto clear = [&](double psi, double length, bool held) {
+    const double need = held ? length : std::min(kSwitchMargin * length, std::max(dist, length));
+    return verdict(in.leader, psi, need, std::max(need, look), memory) >= need;
+  };
+
   // Step 1: detect. Is the goal direction's swept region clear?
-  const bool goal_clear = clear_length(in.leader, goal_dir, look, memory, nullptr) >= look;
+  const bool goal_clear = clear(goal_dir, look, !avoiding_);
   if (!goal_clear) {
     goal_clear_since_ = -1;
   } else if (goal_clear_since_ < 0) {
@@ -166,38 +210,47 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     avoiding_ = false;
     chosen_ = goal_dir;
     command_speed_ = speed_;
-  } else if (avoiding_ && clear_length(in.leader, chosen_, look, memory, nullptr) >= look &&
-             goal_clear) {
+  } else if (avoiding_ && goal_clear && clear(chosen_, look, true)) {
     // Hysteresis: the goal direction is clear, but not yet for long; hold the course.
     step_ = TableStep::Avoid;
   } else {
-    // Step 2: look for a free region, smallest deviation from the goal direction first,
-    // on the side already taken when both are free.
+    // Step 2: look for a free region, smallest deviation from the goal direction
+    // first, on the side already taken when both are free. If none is clear over
+    // the whole look-ahead, widen the search to shorter look-aheads at lower speed.
     const double side = wrap_angle(chosen_ - goal_dir) >= 0 ? 1.0 : -1.0;
     const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
     double best_len = -1, best_psi = chosen_;
     bool found = false;
-    for (int k = 0; k <= n && !found; ++k) {
-      for (double sgn : {side, -side}) {
-        if (k == 0 && sgn != side) continue;
-        const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
-        const double len = clear_length(in.leader, psi, look, memory, nullptr);
-        if (len >= look) {
-          best_psi = psi;
-          found = true;
-          break;
-        }
-        if (len > best_len) {
-          best_len = len;
-          best_psi = psi;
+    double found_look = look;
+    for (double scale : {1.0, 0.6, 0.35}) {
+      const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
+      for (int k = 0; k <= n && !found; ++k) {
+        for (double sgn : {side, -side}) {
+          if (k == 0 && sgn != side) continue;
+          const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
+          const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
+          if (clear(psi, l, held)) {
+            best_psi = psi;
+            found = true;
+            found_look = l;
+            break;
+          }
+          if (scale == 1.0) {
+            const double len = verdict(in.leader, psi, look, look, memory);
+            if (len > best_len) {
+              best_len = len;
+              best_psi = psi;
+            }
+          }
         }
       }
+      if (found) break;
     }
     avoiding_ = true;
     chosen_ = best_psi;
     if (found) {
       step_ = TableStep::Avoid;
-      command_speed_ = speed_;
+      command_speed_ = found_look >= look ? speed_ : params_.slow_factor * speed_;
     } else {
       // No free region: follow the longest clear heading slowly, or stop and keep looking.
       step_ = TableStep::LookForFreeRegion;
@@ -208,7 +261,6 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   steer_heading_ = desired_with_repulsion(in, chosen_);
 
   view.chosen_heading = chosen_;
-  view.swept_region.clear();
   clear_length(in.leader, chosen_, look, memory, &view.swept_region);
 }
 

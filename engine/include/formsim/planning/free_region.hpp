@@ -29,6 +29,9 @@ struct FreeRegion {
   Vec2 middle() const;
   // Outline in world coordinates at a leader pose (4 corners, or 24 samples).
   void outline(const Pose& leader, std::vector<Vec2>& out) const;
+  // The region's left and right flanks at a pose, rear to front, for drawing
+  // the outline of a sweep (left flanks forward, then right flanks backward).
+  void append_flanks(const Pose& leader, std::vector<Vec2>& left, std::vector<Vec2>& right) const;
 };
 
 FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeRegion::Shape shape);

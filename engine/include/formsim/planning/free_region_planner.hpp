@@ -47,6 +47,14 @@ class FreeRegionPlanner : public Planner {
 
  private:
   void decide(const PlannerInput& in, PlannerView& view);
+  double sweep_path(const UnicycleState& from, double psi, double length,
+                    const ObstacleMemory& memory, std::vector<Vec2>* left,
+                    std::vector<Vec2>* right, Pose* end_pose) const;
+  bool has_exit(const Pose& end, double exit_len, const ObstacleMemory& memory) const;
+  // Clear length of a candidate over `look`, just under `look` when its end is a
+  // trap: no way out reaching as far as `full_look` would, plus a turn.
+  double verdict(const UnicycleState& from, double psi, double look, double full_look,
+                 const ObstacleMemory& memory) const;
   bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
 

@@ -1,0 +1,28 @@
+version: 1
+name: slalom
+time: {dt: 0.01, duration: 120, seed: 1}
+bounds: [0, 0, 300, 220]
+formation:
+  spacing: 20
+  epsilon: 3
+  offset: 1.0
+  agent_radius: 1.8
+  max_speed: 10
+  max_turn_rate_deg: 300
+  gains: {k1: 1.0, k2: 1.0}
+  settle_time: 5
+agents:
+  - {id: A1, role: leader, pose: [22.3, 110, 0]}
+  - {id: A2, role: sbc, leader: A1, pose: [5, 120, 0]}
+  - {id: A3, role: ssc, leaders: [A1, A2], pose: [5, 100, 0]}
+leader:
+  speed: 5
+  goal: [280, 110]
+  goal_tolerance: 2
+  planner: free_region
+  sensor: {range: 60, rays: 90, rate_hz: 10}
+obstacles:
+  - circle: {center: [75, 95], radius: 8}
+  - circle: {center: [125, 125], radius: 8}
+  - circle: {center: [175, 95], radius: 8}
+  - circle: {center: [225, 125], radius: 8}

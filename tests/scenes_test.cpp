@@ -1,0 +1,96 @@
+// Scripted scene tests: every shipped scene runs headless and meets the
+// expectations in its `expect:` block, and no scene ever sees a contact
+// under the free-region planner. Generated scenes check the planner on
+// worlds nobody tuned it for.
+#include "formsim/generator.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace formsim {
+namespace {
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+Metrics run(const Scene& scene, const std::string& planner = "") {
+  Simulation sim(scene, {planner});
+  sim.run();
+  return sim.metrics();
+}
+
+class ShippedScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedScene, MeetsItsExpectations) {
+  const Scene scene = load_scene_file(GetParam()).scene;
+  ASSERT_TRUE(scene.expect.has_value()) << GetParam() << " has no expect: block";
+  const Expect& e = *scene.expect;
+  const Metrics m = run(scene);
+  if (e.contacts) EXPECT_EQ(m.contacts, *e.contacts);
+  if (e.reached_goal) EXPECT_EQ(m.reached_goal, *e.reached_goal);
+  if (e.max_formation_error_rms) EXPECT_LE(m.formation_error_rms, *e.max_formation_error_rms);
+  if (e.max_time_to_goal) {
+    ASSERT_TRUE(m.time_to_goal.has_value());
+    EXPECT_LE(*m.time_to_goal, *e.max_time_to_goal);
+  }
+}
+
+TEST_P(ShippedScene, NoContactsUnderFreeRegion) {
+  const Scene scene = load_scene_file(GetParam()).scene;
+  const Metrics m = run(scene, "free_region");
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_GT(m.min_clearance, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene,
+                         ::testing::ValuesIn(registry::shipped_scene_files()),
+                         [](const auto& info) {
+                           std::string name = stem_of(info.param);
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+// The paper's Figures 5 and 6: the leader alone passes without changing its
+// plan but its followers hit obstacles; the formation takes longer, touches nothing.
+TEST(PaperScene, LeaderOnlyTouchesFreeRegionDoesNot) {
+  const Scene scene = registry::shipped("paper");
+  const Metrics alone = run(scene, "leader_only");
+  const Metrics formation = run(scene, "free_region");
+  EXPECT_GT(alone.contacts, 0);
+  EXPECT_EQ(formation.contacts, 0);
+  ASSERT_TRUE(formation.reached_goal);
+  ASSERT_TRUE(alone.time_to_goal.has_value());
+  EXPECT_GT(*formation.time_to_goal, *alone.time_to_goal);
+  // Leader-only keeps its plan: its path is nearly the straight line.
+  const double straight = (scene.leader.goal - Vec2(scene.agents[0].x, scene.agents[0].y)).norm();
+  EXPECT_LT(alone.path_length, 1.02 * straight);
+  EXPECT_GT(formation.path_length, 1.05 * straight);
+}
+
+// Random solvable scenes (issue 3): zero contacts in all, the goal in >= 95%.
+TEST(GeneratedScenes, ZeroContactsAndMostlyReachTheGoal) {
+  constexpr int kScenes = 60;
+  int reached = 0;
+  for (int seed = 1; seed <= kScenes; ++seed) {
+    const Scene scene = registry::generated_scene(static_cast<std::uint64_t>(seed));
+    ASSERT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
+    const Metrics m = run(scene, "free_region");
+    EXPECT_EQ(m.contacts, 0) << scene.name;
+    reached += m.reached_goal ? 1 : 0;
+  }
+  EXPECT_GE(reached, static_cast<int>(0.95 * kScenes));
+}
+
+TEST(GeneratedScenes, SameSeedSameScene) {
+  EXPECT_EQ(save_scene_string(registry::generated_scene(7)),
+            save_scene_string(registry::generated_scene(7)));
+  EXPECT_NE(save_scene_string(registry::generated_scene(7)),
+            save_scene_string(registry::generated_scene(8)));
+}
+
+}  // namespace
+}  // namespace formsim
