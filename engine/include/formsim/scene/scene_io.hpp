@@ -5,8 +5,10 @@
 #include "formsim/scene/scene.hpp"
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace formsim {
@@ -48,6 +50,9 @@ LoadedScene load_scene_string(const std::string& text, const std::string& name =
 // accepting an edit). Throws SceneError naming `file` and the line from `lines`.
 void validate_scene(const Scene& scene, const std::string& file = "<scene>",
                     const SourceLines& lines = {});
+
+// "leader", "sbc", "ssc" -> Role; nullopt for anything else.
+std::optional<Role> role_from_string(std::string_view name);
 
 // Version-1 YAML text; save(load(save(s))) == save(s) byte for byte.
 std::string save_scene_string(const Scene& scene);

@@ -1,0 +1,256 @@
+// Semantic checks on a scene model (loaded or built in code). The first
+// problem found throws SceneError naming the key path and, via SourceLines,
+// its line (walking up to the nearest recorded parent path when the exact
+// path was not in the file, e.g. a default value).
+#include "formsim/scene/geometry.hpp"
+#include "formsim/scene/scene_io.hpp"
+
+#include <box2d/b2_common.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <set>
+
+namespace formsim {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+int line_for(const SourceLines& lines, std::string path) {
+  while (!path.empty()) {
+    if (auto it = lines.find(path); it != lines.end()) return it->second;
+    const auto cut = path.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    path.erase(cut);
+  }
+  return 0;
+}
+
+class Checker {
+ public:
+  Checker(const std::string& file, const SourceLines& lines) : file_(file), lines_(lines) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw SceneError(file_, line_for(lines_, path), path, message);
+  }
+  void finite(const std::string& path, double v) const {
+    if (!std::isfinite(v)) fail(path, "must be a finite number, got " + num(v));
+  }
+  void positive(const std::string& path, double v) const {
+    finite(path, v);
+    if (!(v > 0)) fail(path, "must be > 0, got " + num(v));
+  }
+  void non_negative(const std::string& path, double v) const {
+    finite(path, v);
+    if (!(v >= 0)) fail(path, "must be >= 0, got " + num(v));
+  }
+  void one_of(const std::string& path, const std::string& v,
+              std::initializer_list<const char*> allowed) const {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    fail(path, "unknown value '" + v + "' (expected one of: " + list + ")");
+  }
+
+ private:
+  const std::string& file_;
+  const SourceLines& lines_;
+};
+
+std::string pt(double x, double y) { return "(" + num(x) + ", " + num(y) + ")"; }
+
+}  // namespace
+
+void validate_scene(const Scene& s, const std::string& file, const SourceLines& lines) {
+  const Checker c(file, lines);
+
+  if (s.version != 1)
+    c.fail("version", "unsupported version " + std::to_string(s.version) + "; this formsim reads version 1");
+  if (s.name.empty()) c.fail("name", "must not be empty");
+
+  // time
+  c.positive("time.dt", s.time.dt);
+  c.positive("time.duration", s.time.duration);
+  if (s.time.duration < s.time.dt)
+    c.fail("time.duration", "is shorter than one step (dt = " + num(s.time.dt) + ")");
+
+  // bounds
+  if (s.bounds) {
+    const Bounds& b = *s.bounds;
+    c.finite("bounds", b.xmin);
+    c.finite("bounds", b.ymin);
+    c.finite("bounds", b.xmax);
+    c.finite("bounds", b.ymax);
+    if (!(b.xmax > b.xmin)) c.fail("bounds", "xmax (" + num(b.xmax) + ") must be greater than xmin (" + num(b.xmin) + ")");
+    if (!(b.ymax > b.ymin)) c.fail("bounds", "ymax (" + num(b.ymax) + ") must be greater than ymin (" + num(b.ymin) + ")");
+  }
+
+  // formation
+  const FormationSpec& f = s.formation;
+  c.positive("formation.spacing", f.spacing);
+  c.non_negative("formation.epsilon", f.epsilon);
+  c.positive("formation.offset", f.offset);
+  c.positive("formation.agent_radius", f.agent_radius);
+  c.positive("formation.max_speed", f.max_speed);
+  c.positive("formation.max_turn_rate_deg", f.max_turn_rate_deg);
+  c.positive("formation.gains.k1", f.gains.k1);
+  c.positive("formation.gains.k2", f.gains.k2);
+  c.non_negative("formation.settle_time", f.settle_time);
+
+  // Box2D moves a body at most b2_maxTranslation per step and turns it at most
+  // b2_maxRotation; faster bodies are silently clamped.
+  const double max_translation = static_cast<double>(b2_maxTranslation);
+  if (f.max_speed * s.time.dt > max_translation)
+    c.fail("time.dt", "is too large: max_speed * dt = " + num(f.max_speed) + " * " + num(s.time.dt) +
+                          " = " + num(f.max_speed * s.time.dt) +
+                          " units per step exceeds Box2D's b2_maxTranslation (" + num(max_translation) +
+                          "); use dt <= " + num(max_translation / f.max_speed));
+  const double max_rotation_deg = static_cast<double>(b2_maxRotation) * 180.0 / 3.14159265358979323846;
+  if (f.max_turn_rate_deg * s.time.dt > max_rotation_deg)
+    c.fail("time.dt", "is too large: max_turn_rate_deg * dt = " + num(f.max_turn_rate_deg * s.time.dt) +
+                          " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
+
+  // agents
+  if (s.agents.empty()) c.fail("agents", "must list at least the leader");
+  std::set<std::string> ids;
+  int leaders = 0;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const AgentSpec& a = s.agents[i];
+    const std::string p = "agents[" + std::to_string(i) + "]";
+    if (a.id.empty()) c.fail(p + ".id", "must not be empty");
+    if (ids.count(a.id)) c.fail(p + ".id", "duplicate agent id '" + a.id + "'");
+    c.finite(p + ".pose", a.x);
+    c.finite(p + ".pose", a.y);
+    c.finite(p + ".pose", a.theta_deg);
+    if (a.slot && !a.slot->allFinite()) c.fail(p + ".slot", "must be finite");
+    switch (a.role) {
+      case Role::Leader:
+        ++leaders;
+        if (leaders > 1) c.fail(p + ".role", "a second leader; a formation has exactly one agent with role leader");
+        if (i != 0) c.fail(p + ".role", "the leader must be listed first in agents");
+        if (!a.leaders.empty()) c.fail(p + ".leader", "the leader follows no one");
+        if (a.slot) c.fail(p + ".slot", "the leader has no slot (slots are in the leader's frame)");
+        break;
+      case Role::Sbc:
+        if (a.leaders.size() != 1)
+          c.fail(p + ".leader", "an sbc follower has exactly one leader, got " + std::to_string(a.leaders.size()));
+        break;
+      case Role::Ssc:
+        if (a.leaders.size() != 2)
+          c.fail(p + ".leaders", "an ssc follower has exactly two leaders, got " + std::to_string(a.leaders.size()));
+        if (a.leaders[0] == a.leaders[1])
+          c.fail(p + ".leaders", "the two leaders must differ, got '" + a.leaders[0] + "' twice");
+        break;
+    }
+    if (i == 0 && a.role != Role::Leader)
+      c.fail(p + ".role", "the first agent must be the leader (role leader), got " + std::string(to_string(a.role)));
+    for (std::size_t k = 0; k < a.leaders.size(); ++k) {
+      const std::string& l = a.leaders[k];
+      const std::string lp = a.role == Role::Sbc ? p + ".leader" : p + ".leaders[" + std::to_string(k) + "]";
+      if (l == a.id) c.fail(lp, "agent '" + a.id + "' cannot follow itself");
+      if (!ids.count(l)) {
+        const bool later = std::any_of(s.agents.begin() + static_cast<long>(i) + 1, s.agents.end(),
+                                       [&](const AgentSpec& b) { return b.id == l; });
+        if (later)
+          c.fail(lp, "'" + a.id + "' follows '" + l + "', which is listed later; list leaders before their followers");
+        std::string known;
+        for (const auto& id : ids) known += (known.empty() ? "" : ", ") + id;
+        c.fail(lp, "unknown agent id '" + l + "' (earlier agents: " + known + ")");
+      }
+    }
+    ids.insert(a.id);
+  }
+  if (leaders == 0) c.fail("agents", "no agent has role leader; a formation has exactly one");
+
+  // leader
+  const LeaderSpec& L = s.leader;
+  c.positive("leader.speed", L.speed);
+  if (L.speed > f.max_speed)
+    c.fail("leader.speed", num(L.speed) + " exceeds formation.max_speed (" + num(f.max_speed) + ")");
+  c.finite("leader.goal", L.goal.x());
+  c.finite("leader.goal", L.goal.y());
+  c.positive("leader.goal_tolerance", L.goal_tolerance);
+  c.one_of("leader.planner", L.planner, {"free_region", "leader_only", "straight"});
+  c.positive("leader.sensor.range", L.sensor.range);
+  if (L.sensor.rays <= 0) c.fail("leader.sensor.rays", "must be > 0, got " + std::to_string(L.sensor.rays));
+  if (L.sensor.rays > 100000) c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
+  c.positive("leader.sensor.rate_hz", L.sensor.rate_hz);
+  c.one_of("leader.free_region_test", L.free_region_test, {"exact", "paper"});
+  c.one_of("leader.free_region_shape", L.free_region_shape, {"rectangle", "circle"});
+
+  // obstacles
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
+    const std::string p = "obstacles[" + std::to_string(i) + "]." + geom::to_string(o.kind);
+    switch (o.kind) {
+      case Obstacle::Kind::Circle:
+        if (!o.center.allFinite()) c.fail(p + ".center", "must be finite");
+        c.positive(p + ".radius", o.radius);
+        break;
+      case Obstacle::Kind::Box:
+        if (!o.center.allFinite()) c.fail(p + ".center", "must be finite");
+        c.positive(p + ".size", o.size.x());
+        c.positive(p + ".size", o.size.y());
+        c.finite(p + ".angle_deg", o.angle_deg);
+        break;
+      case Obstacle::Kind::Polygon:
+        if (const std::string why = geom::polygon_defect(o.points); !why.empty())
+          c.fail(p + ".points", "polygon " + why);
+        break;
+    }
+  }
+
+  // agents' start disks vs walls, obstacles and each other
+  const double r = f.agent_radius;
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const AgentSpec& a = s.agents[i];
+    const std::string p = "agents[" + std::to_string(i) + "].pose";
+    const Vec2 pos(a.x, a.y);
+    if (s.bounds) {
+      const Bounds& b = *s.bounds;
+      if (a.x - r <= b.xmin || a.x + r >= b.xmax || a.y - r <= b.ymin || a.y + r >= b.ymax)
+        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " with radius " + num(r) +
+                      " is outside or touching the bounds walls [" + num(b.xmin) + ", " + num(b.ymin) +
+                      ", " + num(b.xmax) + ", " + num(b.ymax) + "]");
+    }
+    for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
+      const Obstacle& o = s.obstacles[j];
+      if (geom::disk_overlaps_obstacle(pos, r, o))
+        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " (disk radius " + num(r) +
+                      ") starts overlapping obstacles[" + std::to_string(j) + "] (" +
+                      geom::to_string(o.kind) + ")");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const AgentSpec& b = s.agents[j];
+      if ((Vec2(b.x, b.y) - pos).norm() <= 2 * r)
+        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " starts overlapping agent '" + b.id +
+                      "' (radius " + num(r) + ")");
+    }
+  }
+  if (s.bounds) {
+    const Bounds& b = *s.bounds;
+    const Vec2 g = L.goal;
+    if (g.x() < b.xmin + r || g.x() > b.xmax - r || g.y() < b.ymin + r || g.y() > b.ymax - r)
+      c.fail("leader.goal", "goal " + pt(g.x(), g.y()) + " is outside the bounds [" + num(b.xmin) + ", " +
+                                num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) +
+                                "] (or closer than agent_radius to a wall)");
+  }
+
+  // expect
+  if (s.expect) {
+    const Expect& e = *s.expect;
+    if (e.contacts && *e.contacts < 0) c.fail("expect.contacts", "must be >= 0, got " + std::to_string(*e.contacts));
+    if (e.max_formation_error_rms) c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
+    if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
+  }
+}
+
+}  // namespace formsim

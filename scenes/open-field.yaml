@@ -1,0 +1,30 @@
+# The paper's triangle in an open field: no obstacles, a goal that needs a
+# turn of about 63 degrees from the start heading (+x), to see the formation
+# swing through a turn.
+version: 1
+name: open-field
+time: {dt: 0.01, duration: 120, seed: 1}
+bounds: [0, 0, 300, 300]
+formation:
+  spacing: 20
+  epsilon: 3
+  offset: 1
+  agent_radius: 1.8
+  max_speed: 10
+  max_turn_rate_deg: 300
+  gains: {k1: 1, k2: 1}
+  settle_time: 5
+agents:
+  - {id: A1, role: leader, pose: [22.3, 110, 0]}
+  - {id: A2, role: sbc, leader: A1, pose: [5, 120, 0]}
+  - {id: A3, role: ssc, leaders: [A1, A2], pose: [5, 100, 0]}
+leader:
+  speed: 5
+  goal: [110, 280]
+  goal_tolerance: 2
+  planner: free_region
+  sensor: {range: 60, rays: 90, rate_hz: 10}
+  free_region_test: exact
+  free_region_shape: rectangle
+obstacles: []
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 50}
