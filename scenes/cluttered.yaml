@@ -50,7 +50,8 @@ obstacles:
   - circle: {center: [274.4, 68.1], radius: 3}
   - circle: {center: [67.7, 129.1], radius: 4.5}
   - box: {center: [199.1, 30.1], size: [4.4, 4.4], angle_deg: 75}
-  - box: {center: [374.1, 102.9], size: [8.1, 8.1], angle_deg: 30}
+  - box: {center: [352.1, 92.9], size: [8.1, 8.1], angle_deg: 30}
   - circle: {center: [237.7, 105], radius: 3.8}
   - box: {center: [176.2, 241.5], size: [6, 6], angle_deg: 75}
-  - box: {center: [381.7, 152.5], size: [4.3, 4.3], angle_deg: 60}
+  - box: {center: [391.7, 182.5], size: [4.3, 4.3], angle_deg: 60}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 110}

@@ -26,3 +26,4 @@ obstacles:
   - box: {center: [95, 78], size: [190, 4], angle_deg: 0}
   - box: {center: [252, 110], size: [4, 220], angle_deg: 0}
   - box: {center: [188, 150], size: [4, 140], angle_deg: 0}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 85}

@@ -25,3 +25,4 @@ obstacles:
   - box: {center: [160, 142], size: [44, 4], angle_deg: 0}
   - box: {center: [160, 78], size: [44, 4], angle_deg: 0}
   - box: {center: [180, 110], size: [4, 60], angle_deg: 0}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 80}

@@ -50,6 +50,9 @@ Scene generated_scene(std::uint64_t seed) {
   s.agents[2].x = 22.3 - dx;
   s.agents[2].y = y0 - dy;
   s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
+  // Rays 2 degrees apart: at the sensor's range they are closer than the
+  // smallest obstacle is wide, so nothing slips between them unseen.
+  s.leader.sensor.rays = 180;
 
   const FormationSpec& f = s.formation;
   // Wider than the free region (d + 2 (r + eps)) by a margin for the turns.

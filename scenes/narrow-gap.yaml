@@ -24,3 +24,4 @@ leader:
 obstacles:
   - box: {center: [120, 81.5], size: [6, 43], angle_deg: 0}
   - box: {center: [120, 138.5], size: [6, 43], angle_deg: 0}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 80}

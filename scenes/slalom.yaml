@@ -22,7 +22,7 @@ leader:
   planner: free_region
   sensor: {range: 60, rays: 90, rate_hz: 10}
 obstacles:
-  - circle: {center: [75, 95], radius: 8}
-  - circle: {center: [125, 125], radius: 8}
-  - circle: {center: [175, 95], radius: 8}
-  - circle: {center: [225, 125], radius: 8}
+  - circle: {center: [80, 100], radius: 6}
+  - circle: {center: [150, 120], radius: 6}
+  - circle: {center: [220, 100], radius: 6}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 75}

@@ -13,8 +13,11 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // A shape this close to the free region counts as touching it: sliding along
 // an obstacle's edge must not read as a collision.
 constexpr double kTouch = 0.5;
-// A heading not already held must be clear this much further (hysteresis).
-constexpr double kSwitchMargin = 1.15;
+// A heading not already held must be clear with the region grown by this
+// much on every side (hysteresis).
+constexpr double kSwitchMargin = 1.0;
+// The last inner region: the bodies plus this.
+constexpr double kBodyMargin = 0.1;
 }
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -30,17 +33,23 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // The inner region keeps a third of epsilon: the hard limit for obstacles the
   // formation is already closer to than epsilon (it may still move away from them).
   const double hard_grow = scene.formation.agent_radius + scene.formation.epsilon / 3;
+  const double body_grow = scene.formation.agent_radius + kBodyMargin;
   if (leader_only_) {
     // The paper's Figure 5: only the leader's own disk plus epsilon must stay clear.
     region_ = make_free_region({Vec2(0, 0)}, grow_, FreeRegion::Shape::Circle);
     hard_region_ = make_free_region({Vec2(0, 0)}, hard_grow, FreeRegion::Shape::Circle);
+    body_region_ = make_free_region({Vec2(0, 0)}, body_grow, FreeRegion::Shape::Circle);
     touch_region_ = make_free_region({Vec2(0, 0)}, grow_ + kTouch, FreeRegion::Shape::Circle);
+    switch_region_ =
+        make_free_region({Vec2(0, 0)}, grow_ + kSwitchMargin, FreeRegion::Shape::Circle);
   } else {
     const auto shape = scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
                                                                   : FreeRegion::Shape::Rectangle;
     region_ = make_free_region(formation.slots(), grow_, shape);
     hard_region_ = make_free_region(formation.slots(), hard_grow, shape);
+    body_region_ = make_free_region(formation.slots(), body_grow, shape);
     touch_region_ = make_free_region(formation.slots(), grow_ + kTouch, shape);
+    switch_region_ = make_free_region(formation.slots(), grow_ + kSwitchMargin, shape);
   }
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
   // Eq. (7)'s threshold d + 2 eps, with eps measured from the agents' surfaces,
@@ -56,11 +65,13 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
 }
 
 bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
-  if (!sweep_clear(region_, a, b, memory, test_, paper_threshold_, {&intruding_, false}))
+  if (!sweep_clear(*active_, a, b, memory, test_, paper_threshold_, {&near_, false}))
     return false;
   // Shapes already inside the epsilon band only have to stay clear of the bodies.
-  return intruding_.empty() ||
-         sweep_clear(hard_region_, a, b, memory, RegionTest::Exact, 0, {&intruding_, true});
+  return (hold_hard_.empty() ||
+          sweep_clear(hard_region_, a, b, memory, RegionTest::Exact, 0, {&hold_hard_, true})) &&
+         (hold_body_.empty() ||
+          sweep_clear(body_region_, a, b, memory, RegionTest::Exact, 0, {&hold_body_, true}));
 }
 
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
@@ -144,7 +155,7 @@ bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
   UnicycleState s;
   s.p = end.p;
   s.theta = end.theta;
-  for (double dev : {0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0})
+  for (double dev : {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
     if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr) >=
         exit_len)
       return true;
@@ -185,13 +196,35 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const ObstacleMemory& memory = *in.memory;
   view.goal_heading = goal_dir;
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
-  overlapping_shapes(touch_region_, {in.leader.p, in.leader.theta}, memory, intruding_);
+  // Each such shape is held to the largest inner region it does not meet yet
+  // (bodies plus eps/3, then bodies plus a hair); one the bodies nearly touch
+  // already is not held at all, so the formation can always move away.
+  const Pose here{in.leader.p, in.leader.theta};
+  overlapping_shapes(touch_region_, here, memory, near_);
+  hold_hard_.clear();
+  hold_body_.clear();
+  scratch_body_.clear();
+  if (!near_.empty()) {
+    overlapping_shapes(hard_region_, here, memory, scratch_hard_);
+    overlapping_shapes(body_region_, here, memory, scratch_body_);
+    auto listed = [](const std::vector<const b2Fixture*>& v, const b2Fixture* f) {
+      return std::find(v.begin(), v.end(), f) != v.end();
+    };
+    for (const b2Fixture* f : near_) {
+      if (!listed(scratch_hard_, f))
+        hold_hard_.push_back(f);
+      else if (!listed(scratch_body_, f))
+        hold_body_.push_back(f);
+    }
+  }
 
   // A new heading must be clear a little further than the one being held, so
   // that the choice does not flicker at the edge of an obstacle.
   auto clear = [&](double psi, double length, bool held) {
-    const double need = held ? length : std::min(kSwitchMargin * length, std::max(dist, length));
-    return verdict(in.leader, psi, need, std::max(need, look), memory) >= need;
+    active_ = held ? &region_ : &switch_region_;
+    const bool ok = verdict(in.leader, psi, length, look, memory) >= length;
+    active_ = &region_;
+    return ok;
   };
 
   // Step 1: detect. Is the goal direction's swept region clear?

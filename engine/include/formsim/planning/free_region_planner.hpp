@@ -62,8 +62,14 @@ class FreeRegionPlanner : public Planner {
   FreeRegionParams params_;
   FreeRegion region_;
   FreeRegion hard_region_;   // bodies plus a third of epsilon
+  FreeRegion body_region_;   // bodies plus a hair
   FreeRegion touch_region_;  // the free region plus a touching margin
-  std::vector<const b2Fixture*> intruding_;  // shapes the region meets at the decision's pose
+  FreeRegion switch_region_; // what a heading not yet held must clear
+  const FreeRegion* active_ = &region_;  // the outer region sweep_ok tests
+  // Known shapes the free region grazes at the decision's pose, and which of
+  // them are held to the hard or the body region instead (see decide()).
+  std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
+  std::vector<const b2Fixture*> scratch_hard_, scratch_body_;
   RegionTest test_;
   double paper_threshold_;
   double region_length_;
