@@ -9,3 +9,9 @@ target_compile_definitions(formsim_tests PRIVATE
   FORMSIM_BINARY="$<TARGET_FILE:formsim>")
 add_dependencies(formsim_tests formsim)
 gtest_discover_tests(formsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The interactive editor driven with xdotool in a virtual X server (issue 4);
+# skipped (exit 77) when Xvfb, xdotool or imagemagick is missing.
+add_test(NAME editor_xvfb
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor_xvfb_test.sh $<TARGET_FILE:formsim>)
+set_tests_properties(editor_xvfb PROPERTIES LABELS "xvfb;ui" SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -4,6 +4,8 @@
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
+#include "formsim/ui/editor.hpp"
+#include "formsim/ui/plot.hpp"
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
@@ -26,10 +28,12 @@ namespace {
 struct RunOptions {
   std::string scene;
   std::string video, metrics, trace;
+  std::string plot;  // --plot OUT.png
   std::string planner;
   std::string size = "1280x720";
   std::vector<std::string> sets;
   bool quiet = false;
+  bool window = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -123,6 +127,26 @@ int run(const RunOptions& o) {
     return kExitBadInput;
   }
 
+  // --window: the interactive editor, started in play mode.
+  if (o.window) {
+    if (!ui::display_available()) {
+      print_error("no display");
+      return kExitFailure;
+    }
+    ui::EditorOptions eo;
+    eo.scene_path = resolve_scene_path(o.scene);
+    eo.size = size;
+    eo.play = true;
+    eo.planner = o.planner;
+    eo.overrides = o.sets;
+    try {
+      return ui::run_editor(eo);
+    } catch (const ui::EditorUnavailable& e) {
+      print_error(e.what());
+      return kExitFailure;
+    }
+  }
+
   LoadedScene loaded;
   try {
     loaded = load_scene_file(resolve_scene_path(o.scene), o.sets);
@@ -145,7 +169,7 @@ int run(const RunOptions& o) {
   }
 
   try {
-    for (const std::string* out : {&o.video, &o.metrics, &o.trace})
+    for (const std::string* out : {&o.video, &o.metrics, &o.trace, &o.plot})
       if (!out->empty()) check_writable(*out);
 
     std::unique_ptr<TraceRecorder> trace;
@@ -157,6 +181,11 @@ int run(const RunOptions& o) {
     if (!o.video.empty()) {
       video = std::make_unique<ui::VideoRecorder>(*sim, o.video, size, ui::load_default_theme());
       sim->add_observer(video.get());
+    }
+    std::unique_ptr<ui::PlotRecorder> plot;
+    if (!o.plot.empty()) {
+      plot = std::make_unique<ui::PlotRecorder>(*sim);
+      sim->add_observer(plot.get());
     }
 
     Progress progress(o.quiet, sim->scene().time.duration);
@@ -195,6 +224,11 @@ int run(const RunOptions& o) {
     if (video) attempt([&] { video->finish(); });
     if (trace) attempt([&] { write_file_atomic(o.trace, trace->csv()); });
     if (!o.metrics.empty()) attempt([&] { write_file_atomic(o.metrics, to_json(m)); });
+    if (plot)
+      attempt([&] {
+        ui::write_png(o.plot, ui::plot_run(sim->scene(), plot->record(), &m,
+                                           ui::load_default_theme()));
+      });
 
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -227,6 +261,10 @@ Command add_run_command(CLI::App& app) {
       ->type_name("OUT.mp4");
   sub->add_option("--metrics", o->metrics, "Write the run metrics as JSON")->type_name("OUT.json");
   sub->add_option("--trace", o->trace, "Write the per-step trace as CSV")->type_name("OUT.csv");
+  sub->add_option("--plot", o->plot,
+                  "Write a PNG figure: paths, formation snapshots with free regions, contacts, "
+                  "and time series")
+      ->type_name("OUT.png");
   sub->add_option("--planner", o->planner,
                   "Override leader.planner (free_region, leader_only, straight)")
       ->type_name("NAME");
@@ -235,6 +273,12 @@ Command add_run_command(CLI::App& app) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");
+  sub->add_flag("--window", o->window,
+                "Watch (and edit) the run in the interactive window; needs a display "
+                "(see `formsim edit --help` for the controls)")
+      ->excludes("--video")
+      ->excludes("--metrics")
+      ->excludes("--trace");
   return {sub, [o]() { return run(*o); }};
 }
 

@@ -1,0 +1,276 @@
+// Results people can look at (issue 5): plots, compare, sweeps, sharding.
+#include "formsim/ui/sweep.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace formsim::ui;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  q += "'";
+  return q;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int n = 0;
+    path = fs::temp_directory_path() /
+           ("formsim-results-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+Result run_formsim(const std::string& args) {
+  TempDir dir;
+  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
+  std::string cmd = quote(FORMSIM_BINARY);
+  cmd += " ";
+  cmd += args;
+  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string scene(const std::string& stem) {
+  return quote((fs::path(FORMSIM_SCENES_DIR) / (stem + ".yaml")).string());
+}
+
+// A short sweep of the open field: 3 epsilons x 2 seeds, 5 simulated seconds.
+const char* kSweepArgs =
+    " --set time.duration=4 --set formation.epsilon=1,2,3 --seeds 1..2 -q";
+
+// The rows without the wall-time column.
+std::vector<std::vector<std::string>> rows_without_wall_time(const std::string& csv) {
+  const CsvTable t = parse_csv(csv);
+  const int wall = t.column("wall_time_s");
+  EXPECT_GE(wall, 0);
+  std::vector<std::vector<std::string>> out;
+  for (auto r : t.rows) {
+    r.erase(r.begin() + wall);
+    out.push_back(r);
+  }
+  return out;
+}
+
+// Distinct colours, and the share of pixels that differ from the corner's.
+std::pair<std::size_t, double> colour_stats(const cv::Mat& img) {
+  std::set<std::uint32_t> colours;
+  const cv::Vec3b bg = img.at<cv::Vec3b>(0, 0);
+  std::size_t other = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      colours.insert(static_cast<std::uint32_t>(p[0]) << 16 | p[1] << 8 | p[2]);
+      other += p != bg;
+    }
+  return {colours.size(), static_cast<double>(other) / (img.rows * img.cols)};
+}
+
+}  // namespace
+
+TEST(SweepValues, SingleListAndRange) {
+  EXPECT_EQ(expand_values("3"), (std::vector<std::string>{"3"}));
+  EXPECT_EQ(expand_values("a,b,c"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(expand_values("0:0.3:0.1"), (std::vector<std::string>{"0", "0.1", "0.2", "0.3"}));
+  EXPECT_EQ(expand_values("1:8:0.5").size(), 15u);
+  EXPECT_EQ(expand_values("1:8:0.5").back(), "8");
+  EXPECT_EQ(expand_values("1:2:0.3"), (std::vector<std::string>{"1", "1.3", "1.6", "1.9"}));
+  EXPECT_EQ(expand_values("5:1:-2"), (std::vector<std::string>{"5", "3", "1"}));
+  EXPECT_EQ(expand_values("1,4:6:1"), (std::vector<std::string>{"1", "4", "5", "6"}));
+  for (const char* bad : {"", "1:2", "1:2:0", "1:2:-1", "a:b:c", "1,,2", "1:2:3:4"})
+    EXPECT_THROW(expand_values(bad), SweepError) << bad;
+  EXPECT_THROW(parse_sweep_set("noequals"), SweepError);
+  EXPECT_EQ(parse_seed_range("1..20"), (std::pair<std::uint64_t, std::uint64_t>{1, 20}));
+  EXPECT_EQ(parse_seed_range("7"), (std::pair<std::uint64_t, std::uint64_t>{7, 7}));
+  EXPECT_THROW(parse_seed_range("5..1"), SweepError);
+  EXPECT_THROW(parse_shard("0/3"), SweepError);
+  EXPECT_THROW(parse_shard("4/3"), SweepError);
+  EXPECT_EQ(shard_indices(7, parse_shard("2/3")), (std::vector<std::size_t>{1, 4}));
+}
+
+TEST(SweepValues, CombinationOrderFirstSlowestSeedFastest) {
+  SweepSpec spec;
+  spec.params = {{"a", {"1", "2"}}, {"b", {"x", "y", "z"}}};
+  spec.seeds = {{10, 11}};
+  ASSERT_EQ(spec.combinations(), 12u);
+  const Combination c = combination(spec, 7);  // a=2 (7/6), b=x ((7/2)%3 = 0), seed 11
+  EXPECT_EQ(c.values, (std::vector<std::string>{"2", "x"}));
+  EXPECT_EQ(*c.seed, 11u);
+  EXPECT_EQ(c.overrides(spec), (std::vector<std::string>{"a=2", "b=x", "time.seed=11"}));
+}
+
+TEST(CsvFields, QuotedWhenNeeded) {
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  const CsvTable t = parse_csv("x,y\n\"a,b\",\"c\"\"d\"\n");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][0], "a,b");
+  EXPECT_EQ(t.rows[0][1], "c\"d");
+}
+
+TEST(Sweep, OneRowPerCombinationAndJobsDoNotChangeRows) {
+  TempDir d;
+  const Result one =
+      run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 1 --out " +
+              quote(d / "one"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  const Result two =
+      run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 2 --out " +
+              quote(d / "two"));
+  ASSERT_EQ(two.code, 0) << two.err;
+
+  const std::string csv1 = slurp(d / "one/results.csv");
+  const CsvTable t = parse_csv(csv1);
+  ASSERT_EQ(t.rows.size(), 6u);
+  const int eps = t.column("formation.epsilon"), seed = t.column("seed");
+  ASSERT_GE(eps, 0);
+  ASSERT_GE(seed, 0);
+  const char* want_eps[] = {"1", "1", "2", "2", "3", "3"};
+  const char* want_seed[] = {"1", "2", "1", "2", "1", "2"};
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    EXPECT_EQ(t.rows[i][0], std::to_string(i));
+    EXPECT_EQ(t.rows[i][eps], want_eps[i]);
+    EXPECT_EQ(t.rows[i][seed], want_seed[i]);
+    EXPECT_EQ(t.rows[i][t.column("status")], "ok");
+  }
+  for (const char* col : {"contacts", "time_to_goal", "min_clearance", "formation_error_rms",
+                          "path_length", "reached_goal", "steps", "wall_time_s"})
+    EXPECT_GE(t.column(col), 0) << col;
+  EXPECT_EQ(rows_without_wall_time(csv1), rows_without_wall_time(slurp(d / "two/results.csv")));
+
+  const cv::Mat summary = cv::imread(d / "one/summary.png");
+  ASSERT_FALSE(summary.empty());
+  EXPECT_GT(colour_stats(summary).first, 20u);
+}
+
+TEST(Sweep, MergedShardsEqualTheUnshardedRun) {
+  TempDir d;
+  const std::string base = std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 2";
+  ASSERT_EQ(run_formsim(base + " --out " + quote(d / "all")).code, 0);
+  std::string dirs;
+  for (int i = 1; i <= 4; ++i) {  // 6 runs over 4 shards: sizes 2, 2, 1, 1
+    const std::string out = d / (std::string("s") + std::to_string(i));
+    const Result r = run_formsim(base + " --shard " + std::to_string(i) + "/4 --out " + quote(out));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_csv(slurp(out + "/results.csv")).rows.size(), i <= 2 ? 2u : 1u);
+    dirs = quote(out) + " " + dirs;  // out of order on purpose
+  }
+  const Result m = run_formsim(std::string("sweep --merge ") + dirs + "--out " + quote(d / "merged"));
+  ASSERT_EQ(m.code, 0) << m.err;
+  const std::string all = slurp(d / "all/results.csv");
+  const std::string merged = slurp(d / "merged/results.csv");
+  EXPECT_EQ(parse_csv(all).header, parse_csv(merged).header);
+  EXPECT_EQ(rows_without_wall_time(all), rows_without_wall_time(merged));
+
+  // A missing shard is reported, not silently merged.
+  const Result missing = run_formsim(std::string("sweep --merge ") + quote(d / "s1") + " " + quote(d / "s2") +
+                                 " --out " + quote(d / "partial"));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("missing"), std::string::npos) << missing.err;
+}
+
+TEST(Sweep, BadInputExitsTwo) {
+  TempDir d;
+  const Result r = run_formsim(std::string("sweep ") + scene("open-field") +
+                           " --set formation.epsilon=1:2:0 --out " + quote(d / "x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("formation.epsilon"), std::string::npos) << r.err;
+  const Result k = run_formsim(std::string("sweep ") + scene("open-field") +
+                           " --set formation.no_such_key=1,2 -q --out " + quote(d / "y"));
+  EXPECT_EQ(k.code, 2);
+  EXPECT_NE(k.err.find("no_such_key"), std::string::npos) << k.err;
+}
+
+TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
+  TempDir d;
+  const Result r = run_formsim(std::string("sweep ") + scene("open-field") +
+                           " --choose-epsilon --set formation.epsilon=1,3 --set time.duration=3 "
+                           "--seeds 1..2 -q --out " +
+                           quote(d / "eps"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("epsilon with the least mean time to goal"), std::string::npos) << r.out;
+  const cv::Mat img = cv::imread(d / "eps/epsilon.png");
+  ASSERT_FALSE(img.empty());
+  EXPECT_GT(colour_stats(img).first, 20u);
+}
+
+TEST(Plot, RunPlotHasTheFigureSizeAndIsNotBlank) {
+  TempDir d;
+  const Result r = run_formsim(std::string("run ") + scene("paper") + " --set time.duration=8 -q --plot " +
+                           quote(d / "fig.png"));
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
+  const cv::Mat img = cv::imread(d / "fig.png");
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 1400);
+  EXPECT_EQ(img.rows, 1800);
+  const auto [colours, ink] = colour_stats(img);
+  EXPECT_GT(colours, 200u);  // obstacles, paths, free regions, antialiased text
+  EXPECT_GT(ink, 0.15);
+  EXPECT_LT(ink, 0.95);
+  // No temporary file left beside it.
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d.path)) ++files;
+  EXPECT_EQ(files, 1u);
+}
+
+TEST(Compare, TableVideoAndPlot) {
+  TempDir d;
+  const Result r = run_formsim(std::string("compare ") + scene("paper") +
+                           " --planners free_region,leader_only --set time.duration=3 -q "
+                           "--size 320x180 --video " +
+                           quote(d / "cmp.mp4") + " --plot " + quote(d / "cmp.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("free_region"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("leader_only"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("contacts"), std::string::npos) << r.out;
+  EXPECT_GT(fs::file_size(d / "cmp.mp4"), 1000u);
+  const cv::Mat img = cv::imread(d / "cmp.png");
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 1400);
+  EXPECT_EQ(img.rows, 1500);
+  EXPECT_GT(colour_stats(img).first, 100u);
+
+  const Result bad = run_formsim(std::string("compare ") + scene("paper") + " --planners free_region,nope -q");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("nope"), std::string::npos);
+}

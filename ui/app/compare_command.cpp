@@ -1,0 +1,290 @@
+// formsim compare: one scene under several planners, stepped in lockstep,
+// with a side-by-side video, an overlay plot and a metrics table.
+#include "commands.hpp"
+
+#include "formsim/io/atomic_file.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/simulation.hpp"
+#include "formsim/ui/compare.hpp"
+#include "formsim/ui/plot.hpp"
+#include "formsim/ui/theme.hpp"
+#include "formsim/ui/video.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <unistd.h>
+
+namespace formsim::app {
+
+namespace {
+
+struct CompareOptions {
+  std::string scene;
+  std::string planners = "free_region,leader_only";
+  std::string video, plot;
+  std::string size = "1280x720";
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_compare_interrupt(int) { g_stop = 1; }
+
+struct BadInput {
+  std::string message;
+};
+
+cv::Size parse_video_size(const std::string& text) {
+  static const std::regex re(R"((\d{1,5})[xX](\d{1,5}))");
+  std::smatch m;
+  std::string msg = "--size: expected WxH such as 1280x720, got '";
+  msg += text;
+  msg += "'";
+  if (!std::regex_match(text, m, re)) throw BadInput{msg};
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 64 || h < 64 || w > 7680 || h > 4320) {
+    std::string r = "--size: ";
+    r += text;
+    r += " is out of range (64x64 to 7680x4320)";
+    throw BadInput{r};
+  }
+  return {w, h};
+}
+
+void check_output(const std::string& target) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::string msg = "cannot write ";
+  msg += target;
+  if (fs::is_directory(target, ec)) throw OutputError(msg + ": is a directory");
+  fs::path dir = fs::path(target).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec)) throw OutputError(msg + ": " + dir.string() + " is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0) throw OutputError(msg + ": " + std::strerror(errno));
+}
+
+std::vector<std::string> split_planners(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else if (c != ' ') {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+std::string cell(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void print_table(const std::vector<Metrics>& ms, std::ostream& out) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %8s %8s %12s %11s %13s %9s %9s %8s", "planner",
+                "contacts", "reached", "time_to_goal", "path_length", "min_clearance", "ferr_rms",
+                "ferr_max", "wall_s");
+  out << line << '\n';
+  for (const auto& m : ms) {
+    const std::string ttg = m.time_to_goal ? cell("%.2f", *m.time_to_goal) : std::string("-");
+    std::snprintf(line, sizeof line, "%-14s %8d %8s %12s %11.2f %13.3f %9.4f %9.4f %8.2f",
+                  m.planner.c_str(), m.contacts, m.reached_goal ? "true" : "false", ttg.c_str(),
+                  m.path_length, m.min_clearance, m.formation_error_rms, m.formation_error_max,
+                  m.wall_time_s);
+    out << line << '\n';
+  }
+}
+
+int compare(const CompareOptions& o) {
+  cv::Size size;
+  std::vector<std::string> planners = split_planners(o.planners);
+  try {
+    size = parse_video_size(o.size);
+    if (!o.video.empty() && (size.width % 2 || size.height % 2))
+      throw BadInput{std::string("--size: video needs an even width and height, got ") + o.size};
+    if (planners.empty()) throw BadInput{"--planners: give at least one planner name"};
+    if (planners.size() > 9) throw BadInput{"--planners: at most 9 planners"};
+    for (const auto& s : o.sets)
+      if (s.find('=') == std::string::npos || s.front() == '=')
+        throw BadInput{std::string("--set: expected key=value, got '") + s + "'"};
+  } catch (const BadInput& e) {
+    print_error(e.message);
+    return kExitBadInput;
+  }
+
+  LoadedScene loaded;
+  try {
+    loaded = load_scene_file(resolve_scene_path(o.scene), o.sets);
+  } catch (const SceneError& e) {
+    std::cerr << e.what() << '\n';
+    return kExitBadInput;
+  }
+  std::vector<std::unique_ptr<Simulation>> sims;
+  for (const auto& p : planners) {
+    try {
+      sims.push_back(std::make_unique<Simulation>(loaded.scene, SimOptions{p}));
+    } catch (const std::invalid_argument&) {
+      std::string msg = "--planners: unknown planner '";
+      msg += p;
+      msg += "' (expected free_region, leader_only or straight)";
+      print_error(msg);
+      return kExitBadInput;
+    }
+  }
+
+  try {
+    for (const std::string* out : {&o.video, &o.plot})
+      if (!out->empty()) check_output(*out);
+    const ui::Theme theme = ui::load_default_theme();
+    const std::size_t n = sims.size();
+
+    std::vector<std::unique_ptr<ui::PlotRecorder>> recorders;
+    if (!o.plot.empty())
+      for (auto& s : sims) {
+        recorders.push_back(std::make_unique<ui::PlotRecorder>(*s));
+        s->add_observer(recorders.back().get());
+      }
+    std::unique_ptr<ui::SplitScreen> split;
+    std::unique_ptr<ui::VideoSink> sink;
+    const double fps = 30;
+    if (!o.video.empty()) {
+      sink = std::make_unique<ui::VideoSink>(o.video, size, fps);
+      split = std::make_unique<ui::SplitScreen>(loaded.scene, planners, size, theme);
+      for (std::size_t i = 0; i < n; ++i) split->draw(i, sims[i]->frame());
+      sink->write(split->image());
+    }
+    long next_frame = 1;
+    std::vector<char> frozen(n, 0);
+    std::vector<double> wall(n, 0);
+    using Clock = std::chrono::steady_clock;
+    const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;
+    const auto t0 = Clock::now();
+    double last_progress = 0;
+    g_stop = 0;
+    std::signal(SIGINT, on_compare_interrupt);
+    std::signal(SIGTERM, on_compare_interrupt);
+    auto running = [&] {
+      for (auto& s : sims)
+        if (!s->finished()) return true;
+      return false;
+    };
+    double now = 0;
+    while (running() && !g_stop) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (sims[i]->finished()) continue;
+        const auto ts = Clock::now();
+        sims[i]->step();
+        wall[i] += std::chrono::duration<double>(Clock::now() - ts).count();
+        now = std::max(now, sims[i]->frame().time);
+        if (split) split->accumulate(i, sims[i]->frame());
+      }
+      if (split) {
+        bool emitted = false;
+        while (now + 1e-9 >= static_cast<double>(next_frame) / fps || (!running() && !emitted)) {
+          for (std::size_t i = 0; i < n; ++i) {
+            if (frozen[i]) continue;
+            split->draw(i, sims[i]->frame());
+            if (sims[i]->finished()) frozen[i] = 1;
+          }
+          sink->write(split->image());
+          ++next_frame;
+          emitted = true;
+        }
+      }
+      if (tty) {
+        const double w = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (w - last_progress > 0.2) {
+          last_progress = w;
+          std::fprintf(stderr, "\rformsim: compare t = %.1f / %.0f s\033[K", now,
+                       loaded.scene.time.duration);
+        }
+      }
+    }
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (tty && last_progress > 0) std::fprintf(stderr, "\r\033[K");
+    if (g_stop) {
+      print_error("interrupted; no outputs written");
+      return 130;
+    }
+
+    std::vector<Metrics> ms;
+    for (std::size_t i = 0; i < n; ++i) {
+      ms.push_back(sims[i]->metrics());
+      ms.back().wall_time_s = wall[i];
+    }
+    std::optional<std::string> failure;
+    auto attempt = [&failure](auto&& write) {
+      try {
+        write();
+      } catch (const std::exception& e) {
+        if (!failure) failure = e.what();
+      }
+    };
+    if (sink) attempt([&] { sink->finish(); });
+    if (!o.plot.empty())
+      attempt([&] {
+        std::vector<ui::RunRecord> runs;
+        for (const auto& r : recorders) runs.push_back(r->record());
+        ui::write_png(o.plot, ui::plot_compare(loaded.scene, runs, ms, theme));
+      });
+    std::cout << (loaded.scene.name.empty() ? o.scene : loaded.scene.name) << ": " << n
+              << " planners, sim time " << cell("%.2f", now) << " s\n";
+    print_table(ms, std::cout);
+    std::cout << std::flush;
+    if (failure) {
+      print_error(*failure);
+      return kExitFailure;
+    }
+    return kExitOk;
+  } catch (const NumericalError& e) {
+    print_error(std::string("numerical failure: ") + e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+Command add_compare_command(CLI::App& app) {
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "compare", "Run one scene under several planners side by side (video, plot, metrics table)");
+  sub->add_option("SCENE", o->scene, "Scene file (YAML), or the name of a shipped scene")
+      ->required();
+  sub->add_option("--planners", o->planners, "Comma-separated planners to compare")
+      ->type_name("A,B,...")
+      ->capture_default_str();
+  sub->add_option("--video", o->video,
+                  "Write a split-screen MP4: one panel per planner, synchronised time")
+      ->type_name("OUT.mp4");
+  sub->add_option("--plot", o->plot,
+                  "Write a PNG: the leaders' paths of every planner, and metric bars")
+      ->type_name("OUT.png");
+  sub->add_option("--size", o->size, "Video size in pixels (each panel W/n x H)")
+      ->type_name("WxH")
+      ->capture_default_str();
+  sub->add_option("--set", o->sets, "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");
+  sub->footer(
+      "Prints a metrics table (one row per planner) on stdout. Exit status: 0 when every run "
+      "completed (contacts do not change it, unlike 'run'), 2 on bad input, 1 on any other "
+      "failure, 130 when interrupted.");
+  return {sub, [o]() { return compare(*o); }};
+}
+
+}  // namespace formsim::app
