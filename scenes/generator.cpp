@@ -1,6 +1,7 @@
 #include "formsim/generator.hpp"
 
 #include "formsim/registry.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -10,19 +11,6 @@
 namespace formsim::registry {
 
 namespace {
-
-// Uniform in [lo, hi) from 53 random bits: the same on every platform.
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : rng_(seed) {}
-  double operator()(double lo, double hi) {
-    const double u = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-    return lo + (hi - lo) * u;
-  }
-
- private:
-  std::mt19937_64 rng_;
-};
 
 struct Placed {
   Vec2 c;
@@ -34,7 +22,8 @@ double round1(double v) { return std::round(v * 10) / 10; }
 }  // namespace
 
 Scene generated_scene(std::uint64_t seed) {
-  Uniform u(seed * 0x9E3779B97F4A7C15ull + 1);
+  Rng rng(seed * 0x9E3779B97F4A7C15ull + 1);
+  auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   Scene s = paper_triangle_base();
   s.name = "generated-" + std::to_string(seed);
   s.time.seed = seed;

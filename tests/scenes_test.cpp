@@ -6,6 +6,7 @@
 #include "formsim/registry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -99,6 +100,50 @@ TEST(GeneratedScenes, SameSeedSameScene) {
             save_scene_string(registry::generated_scene(7)));
   EXPECT_NE(save_scene_string(registry::generated_scene(7)),
             save_scene_string(registry::generated_scene(8)));
+}
+
+}  // namespace
+}  // namespace formsim
+
+namespace formsim {
+namespace {
+
+std::string trace_of(Scene scene) {
+  Simulation sim(std::move(scene));
+  TraceRecorder trace(sim);
+  sim.add_observer(&trace);
+  for (int i = 0; i < 300; ++i) sim.step();
+  return trace.csv();
+}
+
+// Seeds mean something (issue 5): start jitter and sensor noise follow
+// time.seed, and the same seed gives the same trace bit for bit.
+TEST(Seeds, DriveStartJitterAndSensorNoise) {
+  Scene scene = registry::shipped("paper");
+  scene.formation.start_jitter = 2;
+  scene.leader.sensor.noise = 0.5;
+  const std::string a = trace_of(scene);
+  EXPECT_EQ(a, trace_of(scene));
+  Scene other = scene;
+  other.time.seed = scene.time.seed + 1;
+  EXPECT_NE(a, trace_of(other));
+  Scene calm = scene;
+  calm.formation.start_jitter = 0;
+  calm.leader.sensor.noise = 0;
+  Scene calm_other = calm;
+  calm_other.time.seed = calm.time.seed + 1;
+  // Without noise or jitter the seed changes nothing.
+  EXPECT_EQ(trace_of(calm), trace_of(calm_other));
+}
+
+TEST(Seeds, JitteredStartStaysValid) {
+  Scene scene = registry::shipped("paper");
+  scene.formation.start_jitter = 5;  // followers start 5 units from the left wall
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    scene.time.seed = seed;
+    Simulation sim(scene);
+    for (const AgentFrame& a : sim.frame().agents) EXPECT_GT(a.p.x(), scene.formation.agent_radius);
+  }
 }
 
 }  // namespace

@@ -20,16 +20,23 @@ PlotRecorder::PlotRecorder(const Simulation& sim, double snapshot_interval)
     : interval_(snapshot_interval > 0 ? snapshot_interval : 1.0) {
   rec_.label = sim.planner_name();
   rec_.paths.assign(sim.scene().agents.size(), {});
-  add(sim.frame());
+  add(sim.frame(), sim.clearance_now());
 }
 
-void PlotRecorder::after_step(const Simulation&, const Frame& frame) { add(frame); }
+void PlotRecorder::after_step(const Simulation& sim, const Frame& frame) {
+  // The clearance query is the costly part: sample it at 20 Hz of sim time.
+  if (frame.time - last_clearance_t_ >= 0.05 - 1e-9) {
+    last_clearance_ = sim.clearance_now();
+    last_clearance_t_ = frame.time;
+  }
+  add(frame, last_clearance_);
+}
 
-void PlotRecorder::add(const Frame& frame) {
+void PlotRecorder::add(const Frame& frame, double clearance) {
   PlotSample s;
   s.t = frame.time;
   s.formation_error = frame.formation_error;
-  s.min_clearance = frame.min_clearance;
+  s.min_clearance = clearance;
   if (!frame.agents.empty()) {
     s.leader_speed = frame.agents[0].v;
     s.leader_turn_rate = frame.agents[0].w;
@@ -727,14 +734,14 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     with_eps.push_back(eps);
     with_eps.push_back(0);
     const Axes a(cells[1], tr, headroom(data_range(with_eps, true)));
-    a.draw_frame(img, st, "time (s)", "clearance (units)", "minimum clearance (running min)");
+    a.draw_frame(img, st, "time (s)", "clearance (units)", "minimum clearance");
     a.hline(img, eps, kRed, lw(st.px(1.6)), true);
     a.hline(img, 0, kInk, 1, false);
     a.line(img, t, clr, blue, lw(st.px(2)));
     contact_ticks(a);
     char buf[64];
     std::snprintf(buf, sizeof buf, "epsilon = %g", eps);
-    draw_legend(img, {{"min clearance so far", blue, LegendEntry::Kind::Line},
+    draw_legend(img, {{"min clearance", blue, LegendEntry::Kind::Line},
                       {buf, kRed, LegendEntry::Kind::Dashed}},
                 {a.area().x + a.area().width - P(300), a.area().y + P(8)}, P(292), st);
   }

@@ -266,6 +266,7 @@ void read_formation(YamlReader& r, MapReader& top, Scene& s) {
     gm.finish();
   }
   if (auto v = f.optional("settle_time")) fs.settle_time = r.number(*v);
+  if (auto v = f.optional("start_jitter")) fs.start_jitter = r.number(*v);
   f.finish();
 }
 
@@ -321,6 +322,7 @@ void read_leader(YamlReader& r, MapReader& top, Scene& s) {
     if (auto v = sm.optional("range")) ls.sensor.range = r.number(*v);
     if (auto v = sm.optional("rays")) ls.sensor.rays = r.int32(*v);
     if (auto v = sm.optional("rate_hz")) ls.sensor.rate_hz = r.number(*v);
+    if (auto v = sm.optional("noise")) ls.sensor.noise = r.number(*v);
     sm.finish();
   }
   if (auto v = l.optional("free_region_test")) ls.free_region_test = r.string(*v);
@@ -421,11 +423,11 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
       {"time", {"dt", "duration", "seed"}},
       {"formation",
        {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
-        "settle_time"}},
+        "settle_time", "start_jitter"}},
       {"formation.gains", {"k1", "k2"}},
       {"agents[]", {"id", "role", "leader"}},
       {"leader", {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape"}},
-      {"leader.sensor", {"range", "rays", "rate_hz"}},
+      {"leader.sensor", {"range", "rays", "rate_hz", "noise"}},
       {"obstacles[].circle", {"radius"}},
       {"obstacles[].box", {"angle_deg"}},
       {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
@@ -598,8 +600,23 @@ std::optional<Role> role_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+// Scene files are a few kB (the shipped ones are under 4 kB). yaml-cpp needs
+// about 15 s and 1.2 GB to parse a 10 MB scene, so larger files are refused
+// before parsing, with a message instead of a stall (issue 7).
+constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
+
+SceneError too_large(const std::string& name, const std::string& size) {
+  std::string msg = "the scene file is ";
+  msg.append(size).append(" bytes; scene files are limited to 4 MiB (")
+      .append(std::to_string(kMaxSceneBytes)).append(" bytes)");
+  return SceneError(name, 0, "", msg);
+}
+}  // namespace
+
 LoadedScene load_scene_string(const std::string& text, const std::string& name,
                               const std::vector<std::string>& overrides) {
+  if (text.size() > kMaxSceneBytes) throw too_large(name, std::to_string(text.size()));
   try {
     const auto nul = text.find('\0');
     if (nul != std::string::npos)
@@ -641,10 +658,22 @@ LoadedScene load_scene_file(const std::string& path, const std::vector<std::stri
     throw SceneError(path, 0, "", "cannot read: is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, 0, "", std::string("cannot read: ") + std::strerror(errno));
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxSceneBytes) throw too_large(path, std::to_string(size));
+  }
+  // Never more than one byte past the limit, also from pipes or /dev/zero.
+  std::string text;
+  char chunk[65536];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxSceneBytes) {
+      std::string more = "more than ";
+      throw too_large(path, more.append(std::to_string(kMaxSceneBytes)));
+    }
+  }
   if (in.bad()) throw SceneError(path, 0, "", std::string("cannot read: ") + std::strerror(errno));
-  return load_scene_string(buf.str(), path, overrides);
+  return load_scene_string(text, path, overrides);
 }
 
 }  // namespace formsim

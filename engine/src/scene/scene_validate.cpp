@@ -65,7 +65,11 @@ class Checker {
   const SourceLines& lines_;
 };
 
-std::string pt(double x, double y) { return "(" + num(x) + ", " + num(y) + ")"; }
+// Appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+std::string pt(double x, double y) {
+  std::string out = "(";
+  return out.append(num(x)).append(", ").append(num(y)).append(")");
+}
 
 }  // namespace
 
@@ -104,6 +108,11 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
   c.positive("formation.gains.k1", f.gains.k1);
   c.positive("formation.gains.k2", f.gains.k2);
   c.non_negative("formation.settle_time", f.settle_time);
+  c.non_negative("formation.start_jitter", f.start_jitter);
+  // Jitter is noise on the start, not a different formation.
+  if (f.start_jitter > 0.25 * f.spacing)
+    c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
+                                         num(0.25 * f.spacing) + ")");
 
   // Box2D moves a body at most b2_maxTranslation per step and turns it at most
   // b2_maxRotation; faster bodies are silently clamped.
@@ -183,6 +192,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
   if (L.sensor.rays <= 0) c.fail("leader.sensor.rays", "must be > 0, got " + std::to_string(L.sensor.rays));
   if (L.sensor.rays > 100000) c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
   c.positive("leader.sensor.rate_hz", L.sensor.rate_hz);
+  c.non_negative("leader.sensor.noise", L.sensor.noise);
   c.one_of("leader.free_region_test", L.free_region_test, {"exact", "paper"});
   c.one_of("leader.free_region_shape", L.free_region_shape, {"rectangle", "circle"});
 

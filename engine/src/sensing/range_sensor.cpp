@@ -11,7 +11,8 @@
 
 namespace formsim {
 
-RangeSensor::RangeSensor(const SensorSpec& spec, double dt) : spec_(spec) {
+RangeSensor::RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed)
+    : spec_(spec), rng_(seed) {
   const double steps = std::round(1.0 / (spec.rate_hz * dt));
   period_steps_ = static_cast<std::uint64_t>(std::max(1.0, steps));
   best_.resize(static_cast<std::size_t>(spec.rays));
@@ -88,6 +89,12 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
   }
   for (int ray = 0; ray < n; ++ray) {
     if (best_fixture_[ray] < 0) continue;
+    if (spec_.noise > 0) {
+      // Range noise moves the point along its ray; it never invents a hit.
+      const Vec2 dir = best_point_[ray] - pose.p;
+      const double d = dir.norm();
+      if (d > 0) best_point_[ray] = pose.p + dir * (std::max(0.0, d + spec_.noise * rng_.normal()) / d);
+    }
     const b2Fixture* f = candidates_[best_fixture_[ray]];
     const FixtureTag tag = fixture_tag(f);
     memory.record_hit(tag.kind == FixtureTag::Kind::Wall, tag.index, *f->GetShape(),

@@ -5,13 +5,44 @@
 #include "formsim/planning/planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/range_sensor.hpp"
+#include "formsim/scene/geometry.hpp"
+#include "formsim/sim/rng.hpp"
 #include "formsim/sim/metrics_accumulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 namespace formsim {
+
+namespace {
+
+// The followers' start poses moved by up to formation.start_jitter (seeded):
+// the desired shape still comes from the scene's own poses.
+Scene jittered_start(const Scene& scene) {
+  const double j = scene.formation.start_jitter;
+  if (j <= 0) return scene;
+  Scene s = scene;
+  Rng rng(stream_seed(scene.time.seed, 2));
+  const double r = s.formation.agent_radius;
+  for (std::size_t i = 1; i < s.agents.size(); ++i) {
+    const Vec2 p(s.agents[i].x + rng.uniform(-j, j), s.agents[i].y + rng.uniform(-j, j));
+    // A jittered start must stay valid: clear of obstacles, walls and the other agents.
+    bool ok = !s.bounds || (p.x() - r > s.bounds->xmin && p.x() + r < s.bounds->xmax &&
+                            p.y() - r > s.bounds->ymin && p.y() + r < s.bounds->ymax);
+    for (const Obstacle& o : s.obstacles) ok = ok && !geom::disk_overlaps_obstacle(p, r, o);
+    for (std::size_t k = 0; k < s.agents.size(); ++k)
+      ok = ok && (k == i || (p - Vec2(s.agents[k].x, s.agents[k].y)).norm() > 2 * r);
+    if (ok) {
+      s.agents[i].x = p.x();
+      s.agents[i].y = p.y();
+    }
+  }
+  return s;
+}
+
+}  // namespace
 
 struct Simulation::Impl {
   Scene scene;
@@ -32,11 +63,12 @@ struct Simulation::Impl {
       : scene(std::move(s)),
         planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
         formation(scene),
-        physics(scene),
+        physics(jittered_start(scene)),
         planner(make_planner(planner_name, scene, formation)),
         metrics(scene, formation, physics) {
     if (planner->uses_sensor()) {
-      sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt);
+      sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt,
+                                             stream_seed(scene.time.seed, 1));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
     }
@@ -148,6 +180,14 @@ const Scene& Simulation::scene() const { return impl_->scene; }
 const std::string& Simulation::planner_name() const { return impl_->planner_name; }
 const Frame& Simulation::frame() const { return impl_->frame; }
 void Simulation::add_observer(StepObserver* observer) { impl_->observers.push_back(observer); }
+
+double Simulation::clearance_now() const {
+  constexpr double kFar = 1e6;
+  double best = kFar;
+  for (int i = 0; i < impl_->physics.agent_count(); ++i)
+    best = std::min(best, impl_->physics.clearance(i, best));
+  return best;
+}
 
 Metrics Simulation::metrics() const {
   Metrics out = impl_->metrics.result();

@@ -37,6 +37,7 @@ struct FormationSpec {
   double max_turn_rate_deg = 300;
   Gains gains;
   double settle_time = 5;     // formation error is measured after this
+  double start_jitter = 0;    // followers start up to this far off their poses (seeded)
 };
 
 enum class Role { Leader, Sbc, Ssc };
@@ -53,6 +54,7 @@ struct SensorSpec {
   double range = 60;
   int rays = 90;
   double rate_hz = 10;
+  double noise = 0;  // standard deviation of each range reading, scene units (seeded)
 };
 
 struct LeaderSpec {

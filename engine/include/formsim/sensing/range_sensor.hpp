@@ -6,6 +6,7 @@
 
 #include "formsim/control/unicycle.hpp"
 #include "formsim/scene/scene.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <vector>
 
@@ -18,7 +19,8 @@ class ObstacleMemory;
 
 class RangeSensor {
  public:
-  RangeSensor(const SensorSpec& spec, double dt);
+  // `seed` drives the range noise (spec.noise, a standard deviation).
+  RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed = 1);
 
   // True when a scan is due at this step (the first step scans).
   bool due(std::uint64_t step) const { return step % period_steps_ == 0; }
@@ -29,6 +31,7 @@ class RangeSensor {
 
  private:
   SensorSpec spec_;
+  Rng rng_;
   std::uint64_t period_steps_;
   std::vector<const b2Fixture*> candidates_;
   std::vector<double> best_;

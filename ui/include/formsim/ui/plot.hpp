@@ -23,8 +23,7 @@ namespace formsim::ui {
 struct PlotSample {
   double t = 0;
   double formation_error = 0;  // max over pairs |l - l_d| / d, now
-  // Frame::min_clearance: the run's running minimum, not the instantaneous
-  // clearance (the frame does not carry that yet).
+  // Smallest agent-to-obstacle surface distance at this sample (Simulation::clearance_now)
   double min_clearance = 0;
   double leader_speed = 0;      // commanded v of the leader
   double leader_turn_rate = 0;  // commanded w of the leader, rad/s
@@ -62,7 +61,9 @@ class PlotRecorder : public StepObserver {
   const RunRecord& record() const { return rec_; }
 
  private:
-  void add(const Frame& frame);
+  void add(const Frame& frame, double clearance);
+  double last_clearance_ = 0;
+  double last_clearance_t_ = 0;
   RunRecord rec_;
   double interval_;
   double next_snapshot_ = 0;
