@@ -167,7 +167,7 @@ double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double 
   Pose end;
   const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end);
   if (len < look) return len;
-  // A path that ends at the goal needs no way out.
+  // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
   // The way out must reach as far as a full look-ahead would have, plus a turn.
   const double exit_len = std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
@@ -257,26 +257,26 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     double found_look = look;
     for (double scale : {1.0, 0.6, 0.35}) {
       const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
-      for (int k = 0; k <= n && !found; ++k) {
-        for (double sgn : {side, -side}) {
-          if (k == 0 && sgn != side) continue;
-          const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
-          const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
-          if (clear(psi, l, held)) {
+      auto try_heading = [&](double psi) {
+        const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
+        if (clear(psi, l, held)) {
+          best_psi = psi;
+          found = true;
+          found_look = l;
+          return;
+        }
+        if (scale == 1.0) {
+          const double len = verdict(in.leader, psi, look, look, memory);
+          if (len > best_len) {
+            best_len = len;
             best_psi = psi;
-            found = true;
-            found_look = l;
-            break;
-          }
-          if (scale == 1.0) {
-            const double len = verdict(in.leader, psi, look, look, memory);
-            if (len > best_len) {
-              best_len = len;
-              best_psi = psi;
-            }
           }
         }
-      }
+      };
+      for (int k = 0; k <= n && !found; ++k)
+        for (double sgn : {side, -side})
+          if (!found && !(k == 0 && sgn != side))
+            try_heading(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg));
       if (found) break;
     }
     avoiding_ = true;
