@@ -1,4 +1,6 @@
 // The formsim executable, run as a user would (DESIGN.md §5 contracts).
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,59 +16,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using formsim::test::quote;
+using formsim::test::Result;
+using formsim::test::slurp;
+using formsim::test::TempDir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("formsim-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-};
-
-// Runs `formsim ARGS` (ARGS already shell-quoted), capturing stdout and stderr.
-Result formsim(const std::string& args, const std::string& env = "") {
-  TempDir dir;
-  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
-  const std::string cmd = env + " " + quote(FORMSIM_BINARY) + " " + args + " >" +
-                          quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using formsim::test::run_formsim;
 
 std::vector<std::string> shipped_scenes() {
   std::vector<std::string> files;
@@ -83,17 +38,17 @@ std::string scene(const std::string& stem) {
 }  // namespace
 
 TEST(Cli, HelpAndVersion) {
-  const Result v = formsim("--version");
+  const Result v = run_formsim("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("formsim"), std::string::npos);
   for (const char* sub : {"run", "check", "edit"}) {
-    const Result h = formsim(std::string(sub) + " --help");
+    const Result h = run_formsim(std::string(sub) + " --help");
     EXPECT_EQ(h.code, 0) << sub;
     EXPECT_NE(h.out.find("SCENE"), std::string::npos) << sub << ": " << h.out;
   }
-  EXPECT_EQ(formsim("").code, 2);  // a subcommand is required
-  EXPECT_EQ(formsim("frobnicate").code, 2);
-  EXPECT_EQ(formsim("run --no-such-option x.yaml").code, 2);
+  EXPECT_EQ(run_formsim("").code, 2);  // a subcommand is required
+  EXPECT_EQ(run_formsim("frobnicate").code, 2);
+  EXPECT_EQ(run_formsim("run --no-such-option x.yaml").code, 2);
 }
 
 TEST(Cli, CheckShippedScenesPrintsOk) {
@@ -104,7 +59,7 @@ TEST(Cli, CheckShippedScenesPrintsOk) {
     args += ' ';
     args += quote(f);
   }
-  const Result r = formsim(args);
+  const Result r = run_formsim(args);
   EXPECT_EQ(r.code, 0) << r.err;
   for (const auto& f : files) {
     std::string line = "ok ";
@@ -119,7 +74,7 @@ TEST(Cli, CheckBadFileExits2WithFileLine) {
   TempDir dir;
   const fs::path bad = dir.path / "bad.yaml";
   std::ofstream(bad) << slurp(scene("open-field")) << "no_such_key: 1\n";
-  const Result r = formsim("check " + quote(scene("open-field")) + " " + quote(bad.string()));
+  const Result r = run_formsim("check " + quote(scene("open-field")) + " " + quote(bad.string()));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("ok " + scene("open-field")), std::string::npos);
   EXPECT_EQ(r.out.find("ok " + bad.string()), std::string::npos);
@@ -135,7 +90,7 @@ TEST(Cli, CheckBadFileExits2WithFileLine) {
 TEST(Cli, RunWritesMetricsJson) {
   TempDir dir;
   const fs::path metrics = dir.path / "m.json";
-  const Result r = formsim("run " + quote(scene("open-field")) + " --quiet --metrics " +
+  const Result r = run_formsim("run " + quote(scene("open-field")) + " --quiet --metrics " +
                            quote(metrics.string()));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err;
   const auto j = nlohmann::json::parse(slurp(metrics));
@@ -157,7 +112,7 @@ TEST(Cli, RunWritesMetricsJson) {
 TEST(Cli, RunAppliesSetAndPlannerOverrides) {
   TempDir dir;
   const fs::path metrics = dir.path / "m.json";
-  const Result r = formsim("run --set time.duration=1.5 --planner straight " +
+  const Result r = run_formsim("run --set time.duration=1.5 --planner straight " +
                            quote(scene("open-field")) + " -q --metrics " + quote(metrics.string()));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
   const auto j = nlohmann::json::parse(slurp(metrics));
@@ -166,20 +121,20 @@ TEST(Cli, RunAppliesSetAndPlannerOverrides) {
 }
 
 TEST(Cli, RunBadInputExits2) {
-  const Result planner = formsim("run " + quote(scene("open-field")) + " --planner warp_drive");
+  const Result planner = run_formsim("run " + quote(scene("open-field")) + " --planner warp_drive");
   EXPECT_EQ(planner.code, 2);
   EXPECT_NE(planner.err.find("planner"), std::string::npos) << planner.err;
   EXPECT_EQ(std::count(planner.err.begin(), planner.err.end(), '\n'), 1) << planner.err;
 
-  const Result size = formsim("run " + quote(scene("open-field")) + " --size 12by7");
+  const Result size = run_formsim("run " + quote(scene("open-field")) + " --size 12by7");
   EXPECT_EQ(size.code, 2);
   EXPECT_NE(size.err.find("--size"), std::string::npos) << size.err;
 
-  const Result missing = formsim("run /no/such/scene.yaml");
+  const Result missing = run_formsim("run /no/such/scene.yaml");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("/no/such/scene.yaml"), std::string::npos) << missing.err;
 
-  const Result set = formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
+  const Result set = run_formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
   EXPECT_EQ(set.code, 2);
   EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
 }
@@ -189,7 +144,7 @@ TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {
   const fs::path blocker = dir.path / "file";
   std::ofstream(blocker) << "x";
   const fs::path metrics = blocker / "m.json";  // under a regular file: unwritable even for root
-  const Result r = formsim("run " + quote(scene("open-field")) + " -q --metrics " +
+  const Result r = run_formsim("run " + quote(scene("open-field")) + " -q --metrics " +
                            quote(metrics.string()));
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err.rfind("formsim: ", 0), 0u) << r.err;
@@ -201,7 +156,7 @@ TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {
 TEST(Cli, RunWritesVideoAndTrace) {
   TempDir dir;
   const fs::path video = dir.path / "v.mp4", trace = dir.path / "t.csv";
-  const Result r = formsim("run " + quote(scene("open-field")) +
+  const Result r = run_formsim("run " + quote(scene("open-field")) +
                            " -q --set time.duration=1 --size 320x180 --video " +
                            quote(video.string()) + " --trace " + quote(trace.string()));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
@@ -211,7 +166,7 @@ TEST(Cli, RunWritesVideoAndTrace) {
 }
 
 TEST(Cli, EditWithoutDisplayExits1) {
-  const Result r = formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");
+  const Result r = run_formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, "formsim: no display\n");
 }

@@ -5,6 +5,8 @@
 #include "formsim/ui/editor.hpp"
 #include "formsim/ui/editor_model.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,20 +20,7 @@ using namespace formsim::ui;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("formsim-editor-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using formsim::test::TempDir;
 
 Scene edit_scene() {
   Scene s;

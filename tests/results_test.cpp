@@ -1,6 +1,8 @@
 // Results people can look at (issue 5): plots, compare, sweeps, sharding.
 #include "formsim/ui/sweep.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,55 +19,11 @@ using namespace formsim::ui;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  q += "'";
-  return q;
-}
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("formsim-results-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
-
-Result run_formsim(const std::string& args) {
-  TempDir dir;
-  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
-  std::string cmd = quote(FORMSIM_BINARY);
-  cmd += " ";
-  cmd += args;
-  cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using formsim::test::quote;
+using formsim::test::Result;
+using formsim::test::run_formsim;
+using formsim::test::slurp;
+using formsim::test::TempDir;
 
 std::string scene(const std::string& stem) {
   return quote((fs::path(FORMSIM_SCENES_DIR) / (stem + ".yaml")).string());

@@ -7,6 +7,8 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -22,26 +24,7 @@ using namespace formsim::ui;
 
 namespace {
 
-// A fresh empty folder under the system temp dir, removed afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() /
-           ("formsim-ui-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
-    return out;
-  }
-};
+using formsim::test::TempDir;
 
 Scene test_scene() {
   Scene s;
