@@ -104,7 +104,9 @@ std::string save_scene_string(const Scene& s) {
   key_num(out, "k2", f.gains.k2);
   out << YAML::EndMap;
   key_num(out, "settle_time", f.settle_time);
-  key_num(out, "start_jitter", f.start_jitter);
+  // Randomness keys are written only when used, so plain scenes keep the
+  // DESIGN.md layout.
+  if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
   out << YAML::EndMap;
 
   out << YAML::Key << "agents" << YAML::Value << YAML::BeginSeq;
@@ -136,7 +138,7 @@ std::string save_scene_string(const Scene& s) {
   key_num(out, "range", L.sensor.range);
   out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
   key_num(out, "rate_hz", L.sensor.rate_hz);
-  key_num(out, "noise", L.sensor.noise);
+  if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
   out << YAML::EndMap;
   out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
   out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
