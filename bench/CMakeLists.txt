@@ -1,1 +1,28 @@
-# Google Benchmark programs (issue 6).
+# Google Benchmark programs (issue 6). Scenes come from the one registry
+# (formsim_scenes). `bench/run` runs them and writes bench/results.csv.
+set(FORMSIM_BENCHES step scaling planner render)
+foreach(name IN LISTS FORMSIM_BENCHES)
+  add_executable(formsim_bench_${name} ${name}_bench.cpp)
+  target_include_directories(formsim_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(formsim_bench_${name} PRIVATE formsim_scenes formsim_engine benchmark::benchmark)
+endforeach()
+target_link_libraries(formsim_bench_render PRIVATE formsim_ui)
+add_custom_target(formsim_benches)
+foreach(name IN LISTS FORMSIM_BENCHES)
+  add_dependencies(formsim_benches formsim_bench_${name})
+endforeach()
+
+# CI smoke (label "bench"): every program once, small sizes only, never
+# asserting times. GB 1.7 takes --benchmark_min_time as seconds.
+if(FORMSIM_BUILD_TESTS)
+  set(_small_step "BM_Paper(Step|BareBox2DStep|Box2DStepWithCommands)$")
+  set(_small_scaling "BM_ScalingStep/agents:(3|30)/obstacles:(10|1000)$")
+  set(_small_planner ".")
+  set(_small_render "BM_(Draw|DrawEncode|Encode|EncodeOpenCvMp4v)/frames:30/")
+  foreach(name IN LISTS FORMSIM_BENCHES)
+    add_test(NAME bench_smoke_${name}
+             COMMAND formsim_bench_${name} --benchmark_min_time=0.01
+                     "--benchmark_filter=${_small_${name}}")
+    set_tests_properties(bench_smoke_${name} PROPERTIES LABELS bench TIMEOUT 60)
+  endforeach()
+endif()

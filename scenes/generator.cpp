@@ -3,10 +3,12 @@
 #include "formsim/registry.hpp"
 #include "formsim/sim/rng.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace formsim::registry {
 
@@ -44,8 +46,9 @@ Scene generated_scene(std::uint64_t seed) {
   s.leader.sensor.rays = 180;
 
   const FormationSpec& f = s.formation;
-  // Wider than the free region (d + 2 (r + eps)) by a margin for the turns.
-  const double gap = f.spacing + 2 * (f.agent_radius + f.epsilon) + 6;
+  // Wider than the free region (d + 2 (r + eps)) by room to turn in: the
+  // formation turns no tighter than 1.5 d, so a gap just its width is a puzzle.
+  const double gap = f.spacing + 2 * (f.agent_radius + f.epsilon) + 30;
   const int wanted = static_cast<int>(u(8, 26));
   std::vector<Placed> placed;
   for (int tries = 0; tries < 20000 && static_cast<int>(placed.size()) < wanted; ++tries) {
@@ -84,6 +87,103 @@ Scene generated_scene(std::uint64_t seed) {
   Expect e;
   e.contacts = 0;
   s.expect = e;
+  return s;
+}
+
+namespace {
+
+// SplitMix64: a tiny portable generator for the scaling scenes' scatter.
+class SplitMix {
+ public:
+  explicit SplitMix(std::uint64_t seed) : x_(seed) {}
+  double uniform(double lo, double hi) {
+    std::uint64_t z = (x_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
+  }
+
+ private:
+  std::uint64_t x_;
+};
+
+}  // namespace
+
+Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
+  agents = std::max(agents, 1);
+  obstacles = std::max(obstacles, 0);
+  Scene s = paper_triangle_base();
+  s.name = "scaling-";
+  s.name.append(std::to_string(agents)).append("x").append(std::to_string(obstacles));
+  s.time.seed = seed;
+  s.time.duration = 1000;
+  const double width = 3000, height = 1200;
+  s.bounds = Bounds{0, 0, width, height};
+  const FormationSpec& f = s.formation;
+  const double d = f.spacing;
+  const double rank = std::sqrt(3.0) / 2 * d;
+
+  // Followers in a grid behind the leader: `lanes` lanes d apart, filled
+  // rank by rank from the middle lane outwards.
+  const int followers = agents - 1;
+  const int lanes = followers > 0 ? std::max(2, static_cast<int>(std::ceil(std::sqrt(followers)))) : 0;
+  const int ranks = lanes > 0 ? (followers + lanes - 1) / lanes : 0;
+  std::vector<int> order(static_cast<std::size_t>(lanes));  // lane indices, middle first
+  for (int l = 0; l < lanes; ++l) order[static_cast<std::size_t>(l)] = l;
+  auto lane_y = [&](int l) { return (l - 0.5 * (lanes - 1)) * d; };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const double ya = lane_y(a), yb = lane_y(b);
+    if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
+    return ya > yb;
+  });
+
+  const double x0 = 20 + ranks * rank, y0 = height / 2;
+  s.agents.clear();
+  s.agents.push_back({"A1", Role::Leader, {}, x0, y0, 0, std::nullopt});
+  // id of the agent at (rank, lane); rank 0 is the leader's for every lane.
+  std::vector<std::vector<std::string>> id(static_cast<std::size_t>(ranks + 1),
+                                           std::vector<std::string>(static_cast<std::size_t>(lanes)));
+  int next = 2;
+  for (int c = 1; c <= ranks && next <= agents; ++c) {
+    for (int k = 0; k < lanes && next <= agents; ++k, ++next) {
+      const int l = order[static_cast<std::size_t>(k)];
+      std::string name = "A";
+      name.append(std::to_string(next));
+      id[static_cast<std::size_t>(c)][static_cast<std::size_t>(l)] = name;
+      const std::string front = c == 1 ? std::string("A1") : id[static_cast<std::size_t>(c - 1)][static_cast<std::size_t>(l)];
+      // The neighbour lane nearer the middle, when it is filled already.
+      const double y = lane_y(l);
+      const int side_lane = y > 0 ? l - 1 : y < 0 ? l + 1 : -1;
+      std::string side;
+      if (side_lane >= 0 && side_lane < lanes)
+        side = id[static_cast<std::size_t>(c)][static_cast<std::size_t>(side_lane)];
+      AgentSpec a{name, Role::Sbc, {front}, x0 - c * rank, y0 + y, 0, std::nullopt};
+      if (!side.empty()) {
+        a.role = Role::Ssc;
+        a.leaders = {front, side};
+      }
+      s.agents.push_back(a);
+    }
+  }
+  s.leader.goal = Vec2(width - 200, y0);
+
+  // A clear corridor along the route, the formation's width plus a margin;
+  // obstacles everywhere else.
+  const double half = (lanes > 0 ? 0.5 * (lanes - 1) * d : 0.0) + f.agent_radius + f.epsilon + 10;
+  SplitMix u(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(obstacles) * 7919u +
+             static_cast<std::uint64_t>(agents));
+  s.obstacles.reserve(static_cast<std::size_t>(obstacles));
+  while (static_cast<int>(s.obstacles.size()) < obstacles) {
+    const double r = round1(u.uniform(0.5, 1.5));
+    const Vec2 c(round1(u.uniform(r + 1, width - r - 1)), round1(u.uniform(r + 1, height - r - 1)));
+    if (std::abs(c.y() - y0) < half + r) continue;
+    Obstacle o;
+    o.kind = Obstacle::Kind::Circle;
+    o.center = c;
+    o.radius = r;
+    s.obstacles.push_back(o);
+  }
   return s;
 }
 

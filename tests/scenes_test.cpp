@@ -79,8 +79,8 @@ TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) {
 }
 
 // Random solvable scenes (issue 3): zero contacts in every one. Issue 3 asks
-// for the goal in >= 95%; the planner reaches about 43% today (it stalls in
-// tight spots rather than touch anything), so this floor guards against
+// for the goal in >= 95%; the planner reaches 49 of these 60 today (it stops
+// in tight spots rather than touch anything), so this floor guards against
 // regressions until that target is met.
 TEST(GeneratedScenes, ZeroContactsAndTheGoalOften) {
   constexpr int kScenes = 60;
@@ -92,7 +92,7 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalOften) {
     EXPECT_EQ(m.contacts, 0) << scene.name;
     reached += m.reached_goal ? 1 : 0;
   }
-  EXPECT_GE(reached, static_cast<int>(0.40 * kScenes));
+  EXPECT_GE(reached, static_cast<int>(0.75 * kScenes));
 }
 
 TEST(GeneratedScenes, SameSeedSameScene) {
@@ -134,6 +134,18 @@ TEST(Seeds, DriveStartJitterAndSensorNoise) {
   calm_other.time.seed = calm.time.seed + 1;
   // Without noise or jitter the seed changes nothing.
   EXPECT_EQ(trace_of(calm), trace_of(calm_other));
+}
+
+TEST(Seeds, RandomnessKeysRoundTrip) {
+  Scene scene = registry::shipped("paper");
+  EXPECT_EQ(save_scene_string(scene).find("noise"), std::string::npos);
+  scene.formation.start_jitter = 1.5;
+  scene.leader.sensor.noise = 0.25;
+  const std::string text = save_scene_string(scene);
+  const Scene back = load_scene_string(text).scene;
+  EXPECT_EQ(back.formation.start_jitter, 1.5);
+  EXPECT_EQ(back.leader.sensor.noise, 0.25);
+  EXPECT_EQ(save_scene_string(back), text);
 }
 
 TEST(Seeds, JitteredStartStaysValid) {

@@ -140,7 +140,14 @@ void Simulation::step() {
   if (m.sensor && m.sensor->due(m.frame.step)) {
     m.sensor->scan(m.physics, {m.states[0].p, m.states[0].theta}, *m.memory,
                    m.frame.planner.last_scan);
-    m.frame.planner.sensed_points = m.memory->points();
+    // The memory's points only ever grow (ObstacleMemory appends): copy the
+    // new ones instead of the whole list at every scan.
+    const std::vector<Vec2>& known = m.memory->points();
+    std::vector<Vec2>& shown = m.frame.planner.sensed_points;
+    if (shown.size() <= known.size())
+      shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
+    else
+      shown = known;
     in.scanned = true;
   }
   in.memory = m.memory.get();

@@ -13,4 +13,15 @@ namespace formsim::registry {
 
 Scene generated_scene(std::uint64_t seed);
 
+// For the scaling benchmarks (issue 6): a formation of `agents` (a leader in
+// front plus followers in a grid of slots behind it, lanes d apart and ranks
+// sqrt(3)/2 d apart; each follower is an sbc on the agent ahead of it, or an
+// ssc of the agent ahead and its neighbour nearer the middle lane; 3 agents
+// give the paper's triangle) heading +x along a clear corridor, with
+// `obstacles` small circles (radius 0.5..1.5) scattered over the rest of a
+// fixed 3000 x 1200 field, so the sensor sees them on either side. The
+// scene validates (validate_scene); the goal is 2800 units ahead, so the
+// formation runs for minutes of simulated time before it finishes.
+Scene scaling_scene(int agents, int obstacles, std::uint64_t seed = 1);
+
 }  // namespace formsim::registry

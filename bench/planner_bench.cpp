@@ -1,0 +1,117 @@
+// The planner's decision time (FreeRegionPlanner::plan on a scanned memory)
+// and the sensor's ray casts per update (RangeSensor::scan).
+#include "bench_common.hpp"
+
+#include "formsim/control/formation.hpp"
+#include "formsim/physics/world.hpp"
+#include "formsim/planning/free_region_planner.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/range_sensor.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace formsim::bench {
+namespace {
+
+// The paper's world with the memory the leader has built by the time it is
+// at x along y = 110 (scans every 5 units on the way there).
+struct PaperPlanning {
+  const Scene& scene = paper();
+  Formation formation{scene};
+  PhysicsWorld world{scene};
+  RangeSensor sensor{scene.leader.sensor, scene.time.dt};
+  ObstacleMemory memory{static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0};
+  std::vector<Vec2> scan;
+
+  explicit PaperPlanning(double upto_x) {
+    const double y = scene.agents.front().y;
+    for (double x = scene.agents.front().x; x <= upto_x + 1e-9; x += 5)
+      sensor.scan(world, {Vec2(x, y), 0.0}, memory, scan);
+  }
+};
+
+// Leader at x = 22.3 (the start: nothing in the way), 50 (gate 1 ahead,
+// avoidance) and 130 (gate 2 right ahead).
+void BM_PlannerDecide(benchmark::State& state) {
+  const double x = static_cast<double>(state.range(0)) + (state.range(0) == 22 ? 0.3 : 0.0);
+  PaperPlanning p(x);
+  FreeRegionPlanner planner(p.scene, p.formation, false);
+  PlannerInput in;
+  in.dt = p.scene.time.dt;
+  in.leader.p = Vec2(x, p.scene.agents.front().y);
+  in.leader.theta = 0;
+  in.leader.v = p.scene.leader.speed;
+  in.memory = &p.memory;
+  in.scanned = true;
+  PlannerView view;
+  double t = 0;
+  for (auto _ : state) {
+    in.time = t;
+    t += 0.1;
+    benchmark::DoNotOptimize(planner.plan(in, view));
+  }
+  state.counters["known_shapes"] = p.memory.known_shapes();
+  state.counters["decisions_per_s"] = rate(static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_PlannerDecide)->ArgName("leader_x")->Arg(22)->Arg(50)->Arg(130)->Unit(benchmark::kMicrosecond);
+
+// The planner between sensor updates (9 steps in 10): steering only.
+void BM_PlannerSteer(benchmark::State& state) {
+  PaperPlanning p(50);
+  FreeRegionPlanner planner(p.scene, p.formation, false);
+  PlannerInput in;
+  in.dt = p.scene.time.dt;
+  in.leader.p = Vec2(50, p.scene.agents.front().y);
+  in.memory = &p.memory;
+  in.scanned = true;
+  PlannerView view;
+  planner.plan(in, view);
+  in.scanned = false;
+  for (auto _ : state) benchmark::DoNotOptimize(planner.plan(in, view));
+}
+BENCHMARK(BM_PlannerSteer);
+
+// One sensor update in the paper's world, at the start and between gates.
+void BM_SensorScanPaper(benchmark::State& state) {
+  const Scene& scene = paper();
+  PhysicsWorld world(scene);
+  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0);
+  std::vector<Vec2> scan;
+  const Pose pose{Vec2(static_cast<double>(state.range(0)), scene.agents.front().y), 0.0};
+  for (auto _ : state) {
+    sensor.scan(world, pose, memory, scan);
+    benchmark::DoNotOptimize(scan.data());
+  }
+  state.counters["rays_per_scan"] = sensor.rays_cast_last();
+  state.counters["rays_configured"] = scene.leader.sensor.rays;
+  state.counters["hits"] = static_cast<double>(scan.size());
+  state.counters["scans_per_s"] = rate(static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_SensorScanPaper)->ArgName("leader_x")->Arg(22)->Arg(110);
+
+// One sensor update from the leader of the scaling scene (the corridor's
+// edges in range): the cost follows what can be hit, not the world's size.
+void BM_SensorScanScaling(benchmark::State& state) {
+  const Scene& scene = scaling(3, static_cast<int>(state.range(0)));
+  PhysicsWorld world(scene);
+  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0);
+  std::vector<Vec2> scan;
+  const AgentSpec& lead = scene.agents.front();
+  const Pose pose{Vec2(lead.x, lead.y), 0.0};
+  for (auto _ : state) {
+    sensor.scan(world, pose, memory, scan);
+    benchmark::DoNotOptimize(scan.data());
+  }
+  state.counters["rays_per_scan"] = sensor.rays_cast_last();
+  state.counters["hits"] = static_cast<double>(scan.size());
+  state.counters["obstacles"] = static_cast<double>(scene.obstacles.size());
+}
+BENCHMARK(BM_SensorScanScaling)->ArgName("obstacles")->Arg(10)->Arg(1000)->Arg(10000);
+
+}  // namespace
+}  // namespace formsim::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,182 @@
+// Rendering and encoding 1280x720 frames of the paper run (Renderer::draw +
+// VideoSink), against drawing alone and encoding the same pre-drawn frames
+// alone. The encoder runs threads of its own: these use wall-clock time.
+#include "bench_common.hpp"
+
+#include "formsim/sim/simulation.hpp"
+#include "formsim/ui/renderer.hpp"
+#include "formsim/ui/theme.hpp"
+#include "formsim/ui/video.hpp"
+
+#include <opencv2/videoio.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace formsim::bench {
+namespace {
+
+const cv::Size kSize(1280, 720);
+
+// 300 frames spread over the whole paper run (every 20th step).
+const std::vector<Frame>& paper_frames() {
+  static const std::vector<Frame> frames = [] {
+    std::vector<Frame> out;
+    Simulation sim(paper());
+    out.push_back(sim.frame());
+    while (!sim.finished() && out.size() < 300) {
+      for (int k = 0; k < 20 && !sim.finished(); ++k) sim.step();
+      out.push_back(sim.frame());
+    }
+    while (out.size() < 300) out.push_back(out.back());
+    return out;
+  }();
+  return frames;
+}
+
+const ui::Theme& theme() {
+  static const ui::Theme t = ui::load_default_theme();
+  return t;
+}
+
+// The first n frames drawn once, for the encode-only runs.
+const std::vector<cv::Mat>& drawn_frames(std::size_t n) {
+  static std::vector<cv::Mat> images;
+  if (images.size() < n) {
+    images.clear();
+    ui::Renderer r(paper(), kSize, theme());
+    for (std::size_t i = 0; i < n; ++i) {
+      cv::Mat img;
+      r.draw(paper_frames()[i], img);
+      images.push_back(img);
+    }
+  }
+  return images;
+}
+
+std::string temp_video(const char* tag) {
+  return (std::filesystem::temp_directory_path() /
+          ("formsim-bench-" + std::to_string(::getpid()) + "-" + tag + ".mp4"))
+      .string();
+}
+
+void BM_Draw(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& frames = paper_frames();
+  cv::Mat img;
+  for (auto _ : state) {
+    ui::Renderer r(paper(), kSize, theme());
+    for (std::size_t i = 0; i < n; ++i) r.draw(frames[i], img);
+    benchmark::DoNotOptimize(img.data);
+  }
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_Draw)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// End to end: draw and encode into an MP4 (VideoSink: avc1 when available).
+void BM_DrawEncode(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& frames = paper_frames();
+  const std::string path = temp_video("draw-encode");
+  cv::Mat img;
+  std::string fourcc;
+  for (auto _ : state) {
+    ui::Renderer r(paper(), kSize, theme());
+    ui::VideoSink sink(path, kSize, 30);
+    fourcc = sink.fourcc();
+    for (std::size_t i = 0; i < n; ++i) {
+      r.draw(frames[i], img);
+      sink.write(img);
+    }
+    sink.finish();
+  }
+  std::filesystem::remove(path);
+  state.SetLabel(fourcc);
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_DrawEncode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Encoding the same frames, drawn beforehand.
+void BM_Encode(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& images = drawn_frames(n);
+  const std::string path = temp_video("encode");
+  std::string fourcc;
+  for (auto _ : state) {
+    ui::VideoSink sink(path, kSize, 30);
+    fourcc = sink.fourcc();
+    for (std::size_t i = 0; i < n; ++i) sink.write(images[i]);
+    sink.finish();
+  }
+  std::filesystem::remove(path);
+  state.SetLabel(fourcc);
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_Encode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What OpenCV's other MP4 codec (mp4v, MPEG-4 part 2) costs on the same frames.
+void BM_EncodeOpenCvMp4v(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& images = drawn_frames(n);
+  const std::string path = temp_video("mp4v");
+  for (auto _ : state) {
+    cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 30, kSize);
+    if (!w.isOpened()) {
+      state.SkipWithError("mp4v writer unavailable");
+      break;
+    }
+    for (std::size_t i = 0; i < n; ++i) w.write(images[i]);
+    w.release();
+  }
+  std::filesystem::remove(path);
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_EncodeOpenCvMp4v)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Evidence for the encoder options OpenCV 4.6 cannot pass: the same frames
+// piped to the ffmpeg program's libx264 at preset medium (OpenCV's, which it
+// hard-codes with crf 23), veryfast and ultrafast. Skipped without ffmpeg.
+void BM_EncodeFfmpegX264(benchmark::State& state) {
+  static const char* presets[] = {"medium", "veryfast", "ultrafast"};
+  const char* preset = presets[state.range(1)];
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto& images = drawn_frames(n);
+  const std::string path = temp_video(preset);
+  const std::string cmd =
+      "ffmpeg -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s 1280x720 "
+      "-r 30 -i - -c:v libx264 -preset " + std::string(preset) +
+      " -crf 23 -pix_fmt yuv420p -movflags +faststart '" + path + "'";
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+    state.SkipWithError("ffmpeg program not found");
+    return;
+  }
+  for (auto _ : state) {
+    FILE* pipe = ::popen(cmd.c_str(), "w");
+    if (!pipe) {
+      state.SkipWithError("popen failed");
+      break;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      std::fwrite(images[i].data, 1, images[i].total() * images[i].elemSize(), pipe);
+    if (::pclose(pipe) != 0) {
+      state.SkipWithError("ffmpeg failed");
+      break;
+    }
+  }
+  std::filesystem::remove(path);
+  state.SetLabel(preset);
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_EncodeFfmpegX264)
+    ->ArgNames({"frames", "preset"})
+    ->ArgsProduct({{30, 300}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace formsim::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,131 @@
+// One full step of the paper scene (sense, plan, control, physics, metrics:
+// Simulation::step) against the bare Box2D step of the same world
+// (PhysicsWorld::step with fixed commands).
+#include "bench_common.hpp"
+
+#include "formsim/physics/world.hpp"
+#include "formsim/sim/simulation.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+// A counting allocator for this program: every operator new is counted, so
+// the step benchmarks can report the heap allocations per step.
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+// GCC 12 flags free() on memory from the replaced operator new (which is malloc).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { operator delete(p); }
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
+#pragma GCC diagnostic pop
+
+namespace formsim::bench {
+namespace {
+
+// The whole paper run, step by step; a finished run starts over (untimed),
+// so the figure is the mean over every phase of the run.
+void BM_PaperStep(benchmark::State& state) {
+  auto sim = std::make_unique<Simulation>(paper());
+  std::int64_t steps = 0;
+  std::uint64_t allocations = 0;
+  for (auto _ : state) {
+    if (sim->finished()) {
+      state.PauseTiming();
+      sim = std::make_unique<Simulation>(paper());
+      state.ResumeTiming();
+    }
+    const std::uint64_t before = g_allocations.load(std::memory_order_relaxed);
+    sim->step();
+    allocations += g_allocations.load(std::memory_order_relaxed) - before;
+    ++steps;
+  }
+  benchmark::DoNotOptimize(sim->frame().time);
+  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
+  state.counters["allocs_per_step"] =
+      benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_PaperStep);
+
+// b2World::Step of the same world: agents driven straight at the leader's
+// speed. The world restarts every 1000 steps (10 s), before the followers
+// reach the first gate, so there are no contacts, as in the paper's run.
+void BM_PaperBareBox2DStep(benchmark::State& state) {
+  const Scene& scene = paper();
+  const double dt = scene.time.dt;
+  auto world = std::make_unique<PhysicsWorld>(scene);
+  auto drive = [&] {
+    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+  };
+  drive();
+  std::uint64_t k = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    if (k == 1000) {
+      state.PauseTiming();
+      world = std::make_unique<PhysicsWorld>(scene);
+      drive();
+      k = 0;
+      state.ResumeTiming();
+    }
+    ++k;
+    world->step(dt, k, static_cast<double>(k) * dt);
+    ++steps;
+  }
+  benchmark::DoNotOptimize(world->agent_pose(0).p.x());
+  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
+}
+BENCHMARK(BM_PaperBareBox2DStep);
+
+// The same, with the commands set every step as Simulation::step does.
+void BM_PaperBox2DStepWithCommands(benchmark::State& state) {
+  const Scene& scene = paper();
+  const double dt = scene.time.dt;
+  auto world = std::make_unique<PhysicsWorld>(scene);
+  std::uint64_t k = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    if (k == 1000) {
+      state.PauseTiming();
+      world = std::make_unique<PhysicsWorld>(scene);
+      k = 0;
+      state.ResumeTiming();
+    }
+    ++k;
+    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    world->step(dt, k, static_cast<double>(k) * dt);
+    ++steps;
+  }
+  benchmark::DoNotOptimize(world->agent_pose(0).p.x());
+  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
+}
+BENCHMARK(BM_PaperBox2DStepWithCommands);
+
+// A whole headless paper run (construction included), as `formsim run` does it.
+void BM_PaperRun(benchmark::State& state) {
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    Simulation sim(paper());
+    sim.run();
+    steps += static_cast<std::int64_t>(sim.frame().step);
+  }
+  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
+}
+BENCHMARK(BM_PaperRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace formsim::bench
+
+BENCHMARK_MAIN();
