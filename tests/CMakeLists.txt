@@ -15,3 +15,8 @@ gtest_discover_tests(formsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_test(NAME editor_xvfb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor_xvfb_test.sh $<TARGET_FILE:formsim>)
 set_tests_properties(editor_xvfb PROPERTIES LABELS "xvfb;ui" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The soak run (issue 7): 10^6 steps, opt-in with `ctest -L soak`; scripts/test
+# leaves it out (-LE soak). Under the unit label Soak.* skips itself.
+add_test(NAME soak COMMAND formsim_tests --gtest_filter=Soak.*)
+set_tests_properties(soak PROPERTIES LABELS soak ENVIRONMENT FORMSIM_SOAK=1 TIMEOUT 3600)

@@ -224,7 +224,8 @@ TEST(PhysicsWorld, ClearanceToABox) {
   const Vec2 n = Vec2(-std::sin(kPi / 6), std::cos(kPi / 6));   // box y axis
   const Vec2 pts[3] = {b.center + 0.5 * a + 4.0 * n, b.center + 5.0 * a - 0.3 * n,
                        b.center - 4.0 * a - 3.5 * n};
-  for (int i = 0; i < 3; ++i) s.agents.push_back(agent("P" + std::to_string(i), pts[i].x(), pts[i].y(), 0));
+  for (int i = 0; i < 3; ++i)
+    s.agents.push_back(agent(std::string("P").append(std::to_string(i)), pts[i].x(), pts[i].y(), 0));
   PhysicsWorld w(s);
   const double expect[3] = {4.0 - 1.0 - 1.8, 5.0 - 2.0 - 1.8, std::hypot(2.0, 2.5) - 1.8};
   for (int i = 0; i < 3; ++i) {

@@ -29,7 +29,7 @@ std::vector<std::string> yaml_files(const fs::path& dir) {
 
 std::vector<std::string> shipped_scenes() { return yaml_files(FORMSIM_SCENES_DIR); }
 std::vector<std::string> bad_fixtures() {
-  return yaml_files(fs::path(FORMSIM_TEST_DIR) / "fixtures" / "bad");
+  return yaml_files(fs::path(FORMSIM_TEST_DIR) / "bad-scenes");
 }
 
 std::string read_text(const std::string& path) {

@@ -39,7 +39,7 @@ struct RunOptions {
 using Clock = std::chrono::steady_clock;
 
 volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_interrupt(int) { g_interrupted = 1; }
+extern "C" void on_interrupt(int sig) { g_interrupted = sig; }  // SIGINT or SIGTERM
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -67,6 +67,10 @@ void check_writable(const std::string& target) {
   std::error_code ec;
   if (fs::is_directory(target, ec))
     throw OutputError("cannot write " + target + ": is a directory");
+  // Outputs are written to a temporary file and renamed over the target,
+  // which would replace a device node or FIFO (e.g. /dev/full) with a file.
+  if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+    throw OutputError("cannot write " + target + ": not a regular file");
   fs::path dir = fs::path(target).parent_path();
   if (dir.empty()) dir = ".";
   if (!fs::is_directory(dir, ec))
@@ -169,6 +173,12 @@ int run(const RunOptions& o) {
   }
 
   try {
+    // Ctrl-C stops the run; unfinished outputs are discarded on the way out.
+    // Installed before any output (the video's temporary file) exists, so a
+    // signal during start-up cannot leave one behind either.
+    g_interrupted = 0;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
     for (const std::string* out : {&o.video, &o.metrics, &o.trace, &o.plot})
       if (!out->empty()) check_writable(*out);
 
@@ -191,10 +201,6 @@ int run(const RunOptions& o) {
     Progress progress(o.quiet, sim->scene().time.duration);
     const auto t0 = Clock::now();
     std::uint64_t steps = 0;
-    // Ctrl-C stops the run; unfinished outputs are discarded on the way out.
-    g_interrupted = 0;
-    std::signal(SIGINT, on_interrupt);
-    std::signal(SIGTERM, on_interrupt);
     while (!sim->finished() && !g_interrupted) {
       sim->step();
       if ((++steps & 15u) == 0) progress.update(sim->frame(), steps);
@@ -203,8 +209,9 @@ int run(const RunOptions& o) {
     std::signal(SIGTERM, SIG_DFL);
     if (g_interrupted) {
       progress.done();
-      print_error("interrupted; no outputs written");
-      return 130;
+      print_error(g_interrupted == SIGTERM ? "terminated; no outputs written"
+                                           : "interrupted; no outputs written");
+      return 128 + g_interrupted;  // 130 for SIGINT, 143 for SIGTERM
     }
     const double wall = seconds_since(t0);
     progress.done();
@@ -245,7 +252,7 @@ int run(const RunOptions& o) {
     }
     return m.contacts > 0 ? kExitContacts : kExitOk;
   } catch (const NumericalError& e) {
-    print_error(std::string("numerical failure: ") + e.what());
+    print_error(e.what());  // "agent A1 has a non-finite state at step N"
     return kExitFailure;
   }
 }
