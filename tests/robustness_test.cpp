@@ -225,11 +225,11 @@ TEST(Robustness, FullDiskMetricsExits1) {
 }
 
 namespace {
-void full_tmpfs(const char* opt, const char* name) {
+void full_tmpfs(const char* opt, const char* name, const char* size = "size=64k") {
   ScratchDir d;
   const fs::path mnt = d.path() / "tiny";
   fs::create_directories(mnt);
-  if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=64k") != 0)
+  if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, size) != 0)
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << std::strerror(errno);
   struct Unmount {
     fs::path p;
@@ -246,12 +246,12 @@ void full_tmpfs(const char* opt, const char* name) {
 // A 64 kB tmpfs (root only; skipped otherwise): the trace does not fit.
 TEST(Robustness, FullTmpfsTraceExits1AndLeavesNothing) { full_tmpfs("--trace", "t.csv"); }
 
-// DISABLED: known bug. cv::VideoWriter reports no write errors, so a video
-// that filled the disk is committed truncated (no moov atom) and the run
-// exits 0. Needs a check in ui/src/video.cpp VideoSink::finish() (e.g.
-// reopen the temporary with cv::VideoCapture and compare the frame count)
-// before commit_temp_file. Run with --gtest_also_run_disabled_tests.
-TEST(Robustness, DISABLED_FullTmpfsVideoExits1AndLeavesNothing) { full_tmpfs("--video", "v.mp4"); }
+// cv::VideoWriter reports no write errors, so VideoSink::finish() reads the
+// file back and refuses one that lost frames. The whole 5 s video is ~40 kB:
+// a 16 kB tmpfs cannot hold it.
+TEST(Robustness, FullTmpfsVideoExits1AndLeavesNothing) {
+  full_tmpfs("--video", "v.mp4", "size=16k");
+}
 
 // ---- numerical guards -------------------------------------------------------
 

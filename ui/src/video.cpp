@@ -5,6 +5,8 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <stdexcept>
 
 namespace formsim::ui {
@@ -66,10 +68,49 @@ void VideoSink::write(const cv::Mat& bgr) {
   ++frames_;
 }
 
+namespace {
+
+// An MP4 is a sequence of boxes (32-bit big-endian size, 4-character type).
+// A whole one has a 'moov' box and boxes that end exactly at the end of file;
+// a write cut short by a full disk has neither.
+bool complete_mp4(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
+  std::uint64_t at = 0;
+  bool moov = false;
+  while (at + 8 <= size) {
+    unsigned char h[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(reinterpret_cast<char*>(h), 8)) return false;
+    std::uint64_t box = (std::uint64_t{h[0]} << 24) | (std::uint64_t{h[1]} << 16) |
+                        (std::uint64_t{h[2]} << 8) | h[3];
+    if (box == 1) {  // 64-bit size follows the type
+      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return false;
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
+    }
+    if (box < 8) return false;  // 0 ("to end of file") is never written by a finished muxer
+    moov = moov || std::string(reinterpret_cast<char*>(h + 4), 4) == "moov";
+    at += box;
+  }
+  return moov && at == size;
+}
+
+}  // namespace
+
 void VideoSink::finish() {
   if (done_) return;
   done_ = true;
   writer_.release();
+  // cv::VideoWriter reports no write errors (a full disk included): check the
+  // finished file is a whole MP4 before the rename.
+  if (!complete_mp4(temp_)) {
+    discard_temp_file(temp_);
+    std::string msg = "cannot write ";
+    msg.append(target_).append(": the video came out incomplete (is the disk full?)");
+    throw OutputError(msg);
+  }
   commit_temp_file(temp_, target_);
 }
 
