@@ -170,3 +170,20 @@ TEST(Cli, EditWithoutDisplayExits1) {
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, "formsim: no display\n");
 }
+
+namespace {
+
+// A machine without a usable video codec (here: OpenCV told to use none of
+// its video backends) gets one clear line, exit 1, and no file.
+TEST(Cli, MissingCodecIsOneLineExit1) {
+  TempDir dir("codec");
+  const std::string video = dir / "v.mp4";
+  const Result r = run_formsim("run " + quote(std::string(FORMSIM_SCENES_DIR) + "/open-field.yaml") +
+                                   " -q --set time.duration=1 --video " + quote(video),
+                               "OPENCV_VIDEOIO_PRIORITY_FFMPEG=0 OPENCV_VIDEOIO_PRIORITY_GSTREAMER=0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video + " (tried avc1, mp4v)\n");
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+}  // namespace
