@@ -34,23 +34,18 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // formation is already closer to than epsilon (it may still move away from them).
   const double hard_grow = scene.formation.agent_radius + scene.formation.epsilon / 3;
   const double body_grow = scene.formation.agent_radius + kBodyMargin;
-  if (leader_only_) {
-    // The paper's Figure 5: only the leader's own disk plus epsilon must stay clear.
-    region_ = make_free_region({Vec2(0, 0)}, grow_, FreeRegion::Shape::Circle);
-    hard_region_ = make_free_region({Vec2(0, 0)}, hard_grow, FreeRegion::Shape::Circle);
-    body_region_ = make_free_region({Vec2(0, 0)}, body_grow, FreeRegion::Shape::Circle);
-    touch_region_ = make_free_region({Vec2(0, 0)}, grow_ + kTouch, FreeRegion::Shape::Circle);
-    switch_region_ =
-        make_free_region({Vec2(0, 0)}, grow_ + kSwitchMargin, FreeRegion::Shape::Circle);
-  } else {
-    const auto shape = scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
-                                                                  : FreeRegion::Shape::Rectangle;
-    region_ = make_free_region(formation.slots(), grow_, shape);
-    hard_region_ = make_free_region(formation.slots(), hard_grow, shape);
-    body_region_ = make_free_region(formation.slots(), body_grow, shape);
-    touch_region_ = make_free_region(formation.slots(), grow_ + kTouch, shape);
-    switch_region_ = make_free_region(formation.slots(), grow_ + kSwitchMargin, shape);
-  }
+  // leader_only is the paper's Figure 5: only the leader's own disk plus
+  // epsilon must stay clear.
+  const std::vector<Vec2> slots = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
+  const auto shape = leader_only_ || scene.leader.free_region_shape == "circle"
+                         ? FreeRegion::Shape::Circle
+                         : FreeRegion::Shape::Rectangle;
+  auto grown = [&](double grow) { return make_free_region(slots, grow, shape); };
+  region_ = grown(grow_);
+  hard_region_ = grown(hard_grow);
+  body_region_ = grown(body_grow);
+  touch_region_ = grown(grow_ + kTouch);
+  switch_region_ = grown(grow_ + kSwitchMargin);
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
   // Eq. (7)'s threshold d + 2 eps, with eps measured from the agents' surfaces,
   // and never below the region's own circumradius (so the test stays conservative).
