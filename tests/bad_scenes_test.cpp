@@ -4,6 +4,8 @@
 // for syntax errors), and nothing on stdout. Each file's first line,
 // `# expect: LINE key.path`, says which line and key path the first output
 // line must name (scene_io_test.cpp checks the same through the library).
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,38 +25,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using formsim::test::slurp;
+
 struct Outcome {
   int code = -1;  // exit code; -1 when killed by a signal
   std::string out, err;
   double seconds = 0;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("formsim-bad-scenes-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+// A scratch folder for one test.
+struct ScratchDir : formsim::test::TempDir {
+  ScratchDir() : TempDir("bad-scenes") {}
+  const fs::path& path() const { return dir(); }
 };
 
 // Runs FORMSIM_BINARY with `args` (no shell), stdin from /dev/null.

@@ -2,6 +2,8 @@
 // byte-identical traces (and metrics apart from wall_time_s). The sweep's
 // --jobs 1 vs --jobs 2 equality is covered by results_test.cpp
 // (Sweep.OneRowPerCombinationAndJobsDoNotChangeRows).
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -18,18 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using formsim::test::quote;
+using formsim::test::slurp;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
-  return q.append("'");
-}
+
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -29,38 +31,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using formsim::test::slurp;
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    static int n = 0;
-    path_ = fs::temp_directory_path() /
-            ("formsim-robustness-" + std::to_string(::getpid()) + "-" + std::to_string(n++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const fs::path& path() const { return path_; }
-  std::vector<std::string> entries(const fs::path& sub = {}) const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_ / sub)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
 
- private:
-  fs::path path_;
+// A scratch folder for one test.
+struct ScratchDir : formsim::test::TempDir {
+  ScratchDir() : TempDir("robustness") {}
+  const fs::path& path() const { return dir(); }
 };
 
 // A formsim child process, stdout and stderr to files in `dir`.

@@ -35,10 +35,12 @@ struct TempDir {
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   std::string operator/(const std::string& name) const { return (path / name).string(); }
-  // File names in the folder, sorted.
-  std::vector<std::string> entries() const {
+  const fs::path& dir() const { return path; }
+  // File names in the folder (or in its subfolder `sub`), sorted.
+  std::vector<std::string> entries(const fs::path& sub = {}) const {
     std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(path / sub))
+      out.push_back(e.path().filename().string());
     std::sort(out.begin(), out.end());
     return out;
   }
