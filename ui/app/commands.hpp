@@ -2,10 +2,14 @@
 // app and returns the function that runs it once parsing succeeded.
 #pragma once
 
+#include "formsim/scene/scene_io.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace formsim::app {
 
@@ -31,6 +35,12 @@ Command add_sweep_command(CLI::App& app);
 // ("paper" -> scenes/paper.yaml). Unknown names are returned unchanged so
 // that the loader reports them.
 std::string resolve_scene_path(const std::string& arg);
+
+// Loads the scene argument (a path or a shipped scene's name) with --set
+// overrides; on a SceneError prints its one line and returns nothing, for
+// the caller to exit with kExitBadInput.
+std::optional<LoadedScene> load_scene_arg(const std::string& arg,
+                                          const std::vector<std::string>& overrides);
 
 // "formsim: " + message on stderr.
 void print_error(const std::string& message);

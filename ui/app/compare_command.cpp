@@ -125,13 +125,9 @@ int compare(const CompareOptions& o) {
     return kExitBadInput;
   }
 
-  LoadedScene loaded;
-  try {
-    loaded = load_scene_file(resolve_scene_path(o.scene), o.sets);
-  } catch (const SceneError& e) {
-    std::cerr << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const std::optional<LoadedScene> parsed = load_scene_arg(o.scene, o.sets);
+  if (!parsed) return kExitBadInput;
+  const LoadedScene& loaded = *parsed;
   std::vector<std::unique_ptr<Simulation>> sims;
   for (const auto& p : planners) {
     try {

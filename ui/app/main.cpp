@@ -25,6 +25,16 @@ std::string resolve_scene_path(const std::string& arg) {
   return arg;
 }
 
+std::optional<LoadedScene> load_scene_arg(const std::string& arg,
+                                          const std::vector<std::string>& overrides) {
+  try {
+    return load_scene_file(resolve_scene_path(arg), overrides);
+  } catch (const SceneError& e) {
+    std::cerr << e.what() << '\n';
+    return std::nullopt;
+  }
+}
+
 void print_error(const std::string& message) { std::cerr << "formsim: " << message << '\n'; }
 
 }  // namespace formsim::app
