@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
 #include <functional>
 #include <optional>
 #include <string>
@@ -41,6 +42,24 @@ std::string resolve_scene_path(const std::string& arg);
 // the caller to exit with kExitBadInput.
 std::optional<LoadedScene> load_scene_arg(const std::string& arg,
                                           const std::vector<std::string>& overrides);
+
+// Writes every output even if one fails, and keeps the first failure's
+// message (an unwritable plot must not cost the user the video).
+class OutputWrites {
+ public:
+  template <class Write>
+  void attempt(Write&& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      if (!failure_) failure_ = e.what();
+    }
+  }
+  const std::optional<std::string>& failure() const { return failure_; }
+
+ private:
+  std::optional<std::string> failure_;
+};
 
 // "formsim: " + message on stderr.
 void print_error(const std::string& message);

@@ -222,14 +222,8 @@ int compare(const CompareOptions& o) {
       ms.push_back(sims[i]->metrics());
       ms.back().wall_time_s = wall[i];
     }
-    std::optional<std::string> failure;
-    auto attempt = [&failure](auto&& write) {
-      try {
-        write();
-      } catch (const std::exception& e) {
-        if (!failure) failure = e.what();
-      }
-    };
+    OutputWrites outputs;
+    auto attempt = [&outputs](auto&& write) { outputs.attempt(write); };
     if (sink) attempt([&] { sink->finish(); });
     if (!o.plot.empty())
       attempt([&] {
@@ -241,7 +235,7 @@ int compare(const CompareOptions& o) {
               << " planners, sim time " << cell("%.2f", now) << " s\n";
     print_table(ms, std::cout);
     std::cout << std::flush;
-    if (failure) {
+    if (const auto& failure = outputs.failure()) {
       print_error(*failure);
       return kExitFailure;
     }

@@ -216,14 +216,8 @@ int run(const RunOptions& o) {
     m.wall_time_s = wall;
 
     // Write every output even if one fails; report the first failure.
-    std::optional<std::string> failure;
-    auto attempt = [&failure](auto&& write) {
-      try {
-        write();
-      } catch (const std::exception& e) {
-        if (!failure) failure = e.what();
-      }
-    };
+    OutputWrites outputs;
+    auto attempt = [&outputs](auto&& write) { outputs.attempt(write); };
     if (video) attempt([&] { video->finish(); });
     if (trace) attempt([&] { write_file_atomic(o.trace, trace->csv()); });
     if (!o.metrics.empty()) attempt([&] { write_file_atomic(o.metrics, to_json(m)); });
@@ -242,7 +236,7 @@ int run(const RunOptions& o) {
                   wall > 0 ? static_cast<double>(m.steps) / wall : 0.0);
     std::cout << buf << '\n' << std::flush;
 
-    if (failure) {
+    if (const auto& failure = outputs.failure()) {
       print_error(*failure);
       return kExitFailure;
     }
