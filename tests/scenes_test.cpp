@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <iostream>
 
 namespace formsim {
 namespace {
@@ -78,11 +80,9 @@ TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) {
   EXPECT_GT(formation.path_length, 1.05 * straight);
 }
 
-// Random solvable scenes (issue 3): zero contacts in every one. Issue 3 asks
-// for the goal in >= 95%; the planner reaches 49 of these 60 today (it stops
-// in tight spots rather than touch anything), so this floor guards against
-// regressions until that target is met.
-TEST(GeneratedScenes, ZeroContactsAndTheGoalOften) {
+// Random solvable scenes (issue 3): zero contacts in every one, the goal
+// reached in >= 95%, the formation held (rms error <= 0.05 of d).
+TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
   constexpr int kScenes = 60;
   int reached = 0;
   for (int seed = 1; seed <= kScenes; ++seed) {
@@ -90,9 +90,11 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalOften) {
     ASSERT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
     const Metrics m = run(scene, "free_region");
     EXPECT_EQ(m.contacts, 0) << scene.name;
+    EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     reached += m.reached_goal ? 1 : 0;
+    if (!m.reached_goal) std::cout << scene.name << ": goal not reached\n";
   }
-  EXPECT_GE(reached, static_cast<int>(0.75 * kScenes));
+  EXPECT_GE(reached, static_cast<int>(std::ceil(0.95 * kScenes)));
 }
 
 TEST(GeneratedScenes, SameSeedSameScene) {

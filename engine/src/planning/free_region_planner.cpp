@@ -29,7 +29,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       goal_(scene.leader.goal),
       speed_(scene.leader.speed),
       tolerance_(scene.leader.goal_tolerance),
-      limits_(steering_limits(scene)) {
+      limits_(steering_limits(scene, formation)) {
   // The inner region keeps a third of epsilon: the hard limit for obstacles the
   // formation is already closer to than epsilon (it may still move away from them).
   const double hard_grow = scene.formation.agent_radius + scene.formation.epsilon / 3;
@@ -56,7 +56,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
                                                               : region_.xmax - region_.xmin;
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
-  command_speed_ = speed_;
+  command_speed_ = sweep_speed_ = speed_;
 }
 
 bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
@@ -96,7 +96,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   // The turn, integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
   while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
-    const Command u = steer_towards(s, psi, speed_, limits_);
+    const Command u = steer_towards(s, psi, sweep_speed_, limits_);
     const Pose next = integrate_unicycle(pose, u, dt);
     const double ds = u.v * dt;
     travelled += ds;
@@ -157,6 +157,33 @@ bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
   return false;
 }
 
+bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
+  // Steering at the goal with turn radius R, the leader passes within the goal
+  // tolerance unless the goal lies inside its turning circle.
+  const Vec2 to_goal = goal_ - from.p;
+  const double side = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - from.theta) >= 0 ? 1.0 : -1.0;
+  const double w = limits_.turn_rate_limit(v, side);
+  if (w <= 0) return false;
+  const double r = v / w;
+  const Vec2 centre = from.p + side * r * Vec2(-std::sin(from.theta), std::cos(from.theta));
+  return (goal_ - centre).norm() >= r - 0.5 * tolerance_;
+}
+
+bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
+                                       const ObstacleMemory& memory) const {
+  // Turning in place swings the region about the leader: test it in steps of
+  // at most 5 degrees, short enough that the hull of two placements covers the arc.
+  const double turn = wrap_angle(psi - from.theta);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / (5 * kDeg))));
+  Pose last = from;
+  for (int i = 1; i <= n; ++i) {
+    const Pose next{from.p, from.theta + turn * i / n};
+    if (!sweep_ok(last, next, memory)) return false;
+    last = next;
+  }
+  return true;
+}
+
 double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
                                   double full_look, const ObstacleMemory& memory) const {
   Pose end;
@@ -190,6 +217,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const double look = std::max(std::min(full, dist), params_.segment);
   const ObstacleMemory& memory = *in.memory;
   view.goal_heading = goal_dir;
+  rotating_ = false;
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   // Each such shape is held to the largest inner region it does not meet yet
   // (bodies plus eps/3, then bodies plus a hair); one the bodies nearly touch
@@ -238,6 +266,22 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     avoiding_ = false;
     chosen_ = goal_dir;
     command_speed_ = speed_;
+    if (!goal_reachable(in.leader, speed_)) {
+      // The goal lies inside the turning circle: at full speed the leader would
+      // orbit it. Slow down to turn tighter, or else turn in place to face it.
+      const double slow = params_.slow_factor * speed_;
+      sweep_speed_ = slow;
+      UnicycleState turned = in.leader;
+      turned.theta = goal_dir;
+      if (goal_reachable(in.leader, slow) && clear(goal_dir, look, true)) {
+        command_speed_ = slow;
+      } else if (verdict(turned, goal_dir, look, look, memory) >= look &&
+                 rotation_clear(here, goal_dir, memory)) {
+        rotating_ = true;
+        command_speed_ = 0;
+      }
+      sweep_speed_ = speed_;
+    }
   } else if (avoiding_ && goal_clear && clear(chosen_, look, true)) {
     // Hysteresis: the goal direction is clear, but not yet for long; hold the course.
     step_ = TableStep::Avoid;
@@ -252,6 +296,8 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     double found_look = look;
     for (double scale : {1.0, 0.6, 0.35}) {
       const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
+      // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
+      sweep_speed_ = scale == 1.0 ? speed_ : params_.slow_factor * speed_;
       auto try_heading = [&](double psi) {
         const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
         if (clear(psi, l, held)) {
@@ -261,7 +307,9 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
           return;
         }
         if (scale == 1.0) {
+          sweep_speed_ = params_.slow_factor * speed_;
           const double len = verdict(in.leader, psi, look, look, memory);
+          sweep_speed_ = speed_;
           if (len > best_len) {
             best_len = len;
             best_psi = psi;
@@ -274,9 +322,32 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
             try_heading(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg));
       if (found) break;
     }
+    // Still nothing: turn in place toward the clear heading nearest the goal
+    // direction, when the region can swing round there (the last resort before
+    // following the boundary; it gets the formation out of corners and pockets).
+    if (!found) {
+      sweep_speed_ = params_.slow_factor * speed_;
+      const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
+      for (int k = 1; k <= n && !rotating_; ++k)
+        for (double sgn : {side, -side}) {
+          const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
+          if (std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) continue;
+          UnicycleState turned = in.leader;
+          turned.theta = psi;
+          if (verdict(turned, psi, l, look, memory) >= l && rotation_clear(here, psi, memory)) {
+            rotating_ = true;
+            best_psi = psi;
+            break;
+          }
+        }
+      sweep_speed_ = speed_;
+    }
     avoiding_ = true;
     chosen_ = best_psi;
-    if (found) {
+    if (rotating_) {
+      step_ = TableStep::LookForFreeRegion;
+      command_speed_ = 0;
+    } else if (found) {
       step_ = TableStep::Avoid;
       command_speed_ = found_look >= look ? speed_ : params_.slow_factor * speed_;
     } else {
@@ -285,11 +356,13 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
       command_speed_ = best_len > 0.5 * region_length_ ? params_.slow_factor * speed_ : 0.0;
     }
   }
+  sweep_speed_ = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
   // Step 3: avoid, steering by the potential field around the chosen heading.
   steer_heading_ = desired_with_repulsion(in, chosen_);
 
   view.chosen_heading = chosen_;
   clear_length(in.leader, chosen_, look, memory, &view.swept_region);
+  sweep_speed_ = speed_;
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
@@ -297,6 +370,16 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   view.step = step_;
   region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
+  if (rotating_) {
+    const double err = wrap_angle(chosen_ - in.leader.theta);
+    if (std::abs(err) > 2 * kDeg) {
+      const double w = limits_.in_place_turn_rate();
+      return {0, std::clamp(limits_.heading_gain * err, -w, w)};
+    }
+    rotating_ = false;  // facing the free heading: drive on it slowly
+    command_speed_ = params_.slow_factor * speed_;
+    steer_heading_ = chosen_;
+  }
   return steer_towards(in.leader, steer_heading_, command_speed_, limits_);
 }
 

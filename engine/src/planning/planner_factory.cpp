@@ -13,7 +13,7 @@ const std::vector<std::string>& planner_names() {
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
                                       const Formation& formation) {
-  if (name == "straight") return std::make_unique<StraightPlanner>(scene);
+  if (name == "straight") return std::make_unique<StraightPlanner>(scene, formation);
   if (name == "free_region") return std::make_unique<FreeRegionPlanner>(scene, formation, false);
   if (name == "leader_only") return std::make_unique<FreeRegionPlanner>(scene, formation, true);
   throw std::invalid_argument("unknown planner '" + name +

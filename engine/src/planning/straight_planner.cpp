@@ -6,8 +6,8 @@
 
 namespace formsim {
 
-StraightPlanner::StraightPlanner(const Scene& scene)
-    : goal_(scene.leader.goal), speed_(scene.leader.speed), limits_(steering_limits(scene)) {}
+StraightPlanner::StraightPlanner(const Scene& scene, const Formation& formation)
+    : goal_(scene.leader.goal), speed_(scene.leader.speed), limits_(steering_limits(scene, formation)) {}
 
 Command StraightPlanner::plan(const PlannerInput& in, PlannerView& view) {
   const Vec2 to_goal = goal_ - in.leader.p;

@@ -50,6 +50,10 @@ class FreeRegionPlanner : public Planner {
   double sweep_path(const UnicycleState& from, double psi, double length,
                     const ObstacleMemory& memory, std::vector<Vec2>* left,
                     std::vector<Vec2>* right, Pose* end_pose) const;
+  // Does steering at the goal at speed v pass within its tolerance?
+  bool goal_reachable(const UnicycleState& from, double v) const;
+  // Can the region swing about the leader from `from` to heading psi?
+  bool rotation_clear(const Pose& from, double psi, const ObstacleMemory& memory) const;
   bool has_exit(const Pose& end, double exit_len, const ObstacleMemory& memory) const;
   // Clear length of a candidate over `look`, just under `look` when its end is a
   // trap: no way out reaching as far as `full_look` would, plus a turn.
@@ -66,6 +70,7 @@ class FreeRegionPlanner : public Planner {
   FreeRegion touch_region_;  // the free region plus a touching margin
   FreeRegion switch_region_; // what a heading not yet held must clear
   const FreeRegion* active_ = &region_;  // the outer region sweep_ok tests
+  double sweep_speed_ = 0;  // the speed sweeps are driven at (it sets the turn rate)
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
@@ -85,6 +90,7 @@ class FreeRegionPlanner : public Planner {
   double command_speed_ = 0;
   double goal_clear_since_ = -1;
   bool avoiding_ = false;
+  bool rotating_ = false;      // turning in place toward chosen_
   double steer_heading_ = 0;   // chosen_ with the repulsion applied
 };
 

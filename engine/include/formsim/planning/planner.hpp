@@ -41,15 +41,25 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scen
                                       const Formation& formation);
 
 // Leader steering shared by the planners: turn toward `desired` heading at
-// `speed`, with the turn rate limited so the turn radius stays above
-// min_turn_radius (DESIGN.md §3: about 1.5 d keeps the formation stable).
+// `speed`. The turn rate is limited so that no follower's slot has to move
+// faster than a share of max_speed (the outer slots sweep the widest arc), and
+// the turn radius never drops below min_turn_radius, where the followers'
+// internal dynamics (DESIGN.md §3) stay calm.
 struct SteeringLimits {
   double max_speed = 10;
   double max_turn_rate = 5;      // rad/s, the robot's limit
-  double min_turn_radius = 30;   // scene units
+  double min_turn_radius = 15;   // scene units
   double heading_gain = 2.0;     // 1/s
+  double slot_speed_share = 0.8; // of max_speed, for the fastest slot in a turn
+  // The slots' convex hull in the leader's frame: the fastest slot in a turn
+  // is one of its corners.
+  std::vector<Vec2> slot_hull;
+  // The largest turn rate at forward speed v, left (side > 0) or right.
+  double turn_rate_limit(double v, double side) const;
+  // Turning in place (v = 0): the outermost slot moves at half its speed share.
+  double in_place_turn_rate() const;
 };
-SteeringLimits steering_limits(const Scene& scene);
+SteeringLimits steering_limits(const Scene& scene, const Formation& formation);
 Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
                       const SteeringLimits& limits);
 

@@ -6,7 +6,7 @@ namespace formsim {
 
 class StraightPlanner : public Planner {
  public:
-  explicit StraightPlanner(const Scene& scene);
+  StraightPlanner(const Scene& scene, const Formation& formation);
   const char* name() const override { return "straight"; }
   Command plan(const PlannerInput& in, PlannerView& view) override;
 

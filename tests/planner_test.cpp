@@ -1,0 +1,136 @@
+// Tests of the leader's steering limits and of the free-region planner's
+// ways out of tight spots: slowing down when the goal lies inside the turning
+// circle, and turning in place when nothing else is free.
+#include "formsim/control/formation.hpp"
+#include "formsim/planning/planner.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// Every slot's speed in a steady turn at (v, w): |v e_x + w x r| in the leader's frame.
+double fastest_slot(const std::vector<Vec2>& slots, double v, double w) {
+  double fastest = 0;
+  for (const Vec2& r : slots)
+    fastest = std::max(fastest, Vec2(v - w * r.y(), w * r.x()).norm());
+  return fastest;
+}
+
+TEST(Steering, NoSlotOutrunsItsShareOfMaxSpeed) {
+  const Scene scene = registry::paper_triangle_base();
+  const Formation formation(scene);
+  const SteeringLimits lim = steering_limits(scene, formation);
+  for (double v = 0.5; v <= 9.5; v += 0.5)
+    for (double side : {1.0, -1.0}) {
+      // Above 0.8 max_speed / 1.25 the leader itself is that fast: the bound
+      // then grows with v, so that it can still turn.
+      const double share = std::max(lim.slot_speed_share * lim.max_speed, 1.25 * v);
+      const double w = lim.turn_rate_limit(v, side);
+      ASSERT_GT(w, 0) << "v " << v;
+      // The bound is tight for some slot (else the turn could be sharper) ...
+      const double fastest = fastest_slot(formation.slots(), v, side * w);
+      const bool radius_bound = v / w <= lim.min_turn_radius * (1 + 1e-9);
+      EXPECT_LE(fastest, share + 1e-9) << "v " << v << " side " << side;
+      if (!radius_bound) {
+        EXPECT_NEAR(fastest, share, 1e-6) << "v " << v;
+      }
+      // ... and the turn radius never drops below the floor.
+      EXPECT_GE(v / w, lim.min_turn_radius * (1 - 1e-9));
+    }
+}
+
+TEST(Steering, TurnRateMatchesTheSideOfTheTurn) {
+  // A formation wholly on the leader's right: turning left swings it outward,
+  // so the left turn must be the gentler one.
+  Scene scene = registry::paper_triangle_base();
+  scene.agents[1].y = scene.agents[0].y - 5;
+  scene.agents[2].y = scene.agents[0].y - 25;
+  const Formation formation(scene);
+  const SteeringLimits lim = steering_limits(scene, formation);
+  EXPECT_LT(lim.turn_rate_limit(5, 1), lim.turn_rate_limit(5, -1));
+  const Command left = steer_towards({{0, 0}, 0, 5, 0}, 90 * kDeg, 5, lim);
+  const Command right = steer_towards({{0, 0}, 0, 5, 0}, -90 * kDeg, 5, lim);
+  EXPECT_GT(left.w, 0);
+  EXPECT_LT(right.w, 0);
+  EXPECT_LT(left.w, -right.w);
+}
+
+TEST(Steering, InPlaceTurnKeepsTheOuterSlotSlow) {
+  const Scene scene = registry::paper_triangle_base();
+  const Formation formation(scene);
+  const SteeringLimits lim = steering_limits(scene, formation);
+  const double w = lim.in_place_turn_rate();
+  EXPECT_GT(w, 0);
+  EXPECT_LE(fastest_slot(formation.slots(), 0, w), 0.5 * lim.slot_speed_share * lim.max_speed + 1e-9);
+}
+
+// The paper's triangle in a walled field, no obstacles, free_region planner.
+Scene walled(double x, double theta_deg, Vec2 goal) {
+  Scene s = registry::paper_triangle_base();
+  s.time.duration = 120;
+  s.bounds = Bounds{0, 0, 240, 220};
+  const double c = std::cos(theta_deg * kDeg), sn = std::sin(theta_deg * kDeg);
+  const Vec2 lead(x, 110);
+  auto place = [&](AgentSpec& a, double bx, double by) {
+    a.x = lead.x() + c * bx - sn * by;
+    a.y = lead.y() + sn * bx + c * by;
+    a.theta_deg = theta_deg;
+  };
+  s.agents[0].x = lead.x();
+  s.agents[0].y = lead.y();
+  s.agents[0].theta_deg = theta_deg;
+  place(s.agents[1], -17.3, 10);
+  place(s.agents[2], -17.3, -10);
+  s.leader.goal = goal;
+  s.leader.planner = "free_region";
+  return s;
+}
+
+struct Outcome {
+  Metrics metrics;
+  int turning_in_place = 0;  // steps with v = 0 and w != 0
+};
+
+Outcome run(const Scene& scene) {
+  Simulation sim(scene);
+  Outcome out;
+  while (!sim.finished()) {
+    sim.step();
+    const AgentFrame& lead = sim.frame().agents.front();
+    if (lead.v == 0 && lead.w != 0) ++out.turning_in_place;
+  }
+  out.metrics = sim.metrics();
+  return out;
+}
+
+TEST(FreeRegionPlanner, TurnsInPlaceWhenCorneredByAWall) {
+  // Facing the right wall 30 units away with the goal behind: a U-turn even at
+  // the tightest radius would put the region into the wall, so the leader must
+  // stop and swing the formation round first.
+  const Outcome o = run(walled(210, 0, Vec2(40, 110)));
+  EXPECT_TRUE(o.metrics.reached_goal);
+  EXPECT_EQ(o.metrics.contacts, 0);
+  EXPECT_GT(o.turning_in_place, 0);
+  EXPECT_LT(o.metrics.formation_error_rms, 0.05);
+}
+
+TEST(FreeRegionPlanner, ReachesAGoalInsideItsTurningCircle) {
+  // The goal 15 units off the leader's left side: steering at it at full speed
+  // would orbit it for ever.
+  const Outcome o = run(walled(120, 0, Vec2(125, 125)));
+  EXPECT_TRUE(o.metrics.reached_goal);
+  EXPECT_EQ(o.metrics.contacts, 0);
+  ASSERT_TRUE(o.metrics.time_to_goal.has_value());
+  EXPECT_LT(*o.metrics.time_to_goal, 30);
+}
+
+}  // namespace
+}  // namespace formsim
