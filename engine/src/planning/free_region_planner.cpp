@@ -2,6 +2,8 @@
 
 #include "formsim/sensing/obstacle_memory.hpp"
 
+#include <box2d/box2d.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -46,6 +48,12 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   body_region_ = grown(body_grow);
   touch_region_ = grown(grow_ + kTouch);
   switch_region_ = grown(grow_ + kSwitchMargin);
+  // The farthest any tested region reaches from the leader (the switch region
+  // is the largest), plus the margin Box2D's fat AABBs already give.
+  std::vector<Vec2> corners;
+  switch_region_.outline({Vec2(0, 0), 0}, corners);
+  for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
+  reach_ += 0.5;
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
   // Eq. (7)'s threshold d + 2 eps, with eps measured from the agents' surfaces,
   // and never below the region's own circumradius (so the test stays conservative).
@@ -57,6 +65,26 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = sweep_speed_ = speed_;
+}
+
+bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
+                                     const ObstacleMemory& memory) const {
+  // Any path of `length` from c keeps the leader within that distance, and the
+  // region within `reach_` more: no known shape there, no test to run.
+  // Eq. (7) reads the sensed points instead, so it gets no shortcut.
+  if (test_ == RegionTest::Paper) return false;
+  const double r = length + reach_;
+  b2AABB box;
+  box.lowerBound.Set(static_cast<float>(c.x() - r), static_cast<float>(c.y() - r));
+  box.upperBound.Set(static_cast<float>(c.x() + r), static_cast<float>(c.y() + r));
+  bool any = false;
+  memory.for_each_shape_in(box, [&](const b2Fixture& f) {
+    const b2AABB& a = f.GetAABB(0);
+    const double dx = std::max({a.lowerBound.x - c.x(), 0.0, c.x() - a.upperBound.x});
+    const double dy = std::max({a.lowerBound.y - c.y(), 0.0, c.y() - a.upperBound.y});
+    any = any || dx * dx + dy * dy <= r * r;
+  });
+  return !any;
 }
 
 bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
@@ -83,6 +111,10 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
 double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
                                      const ObstacleMemory& memory, std::vector<Vec2>* left,
                                      std::vector<Vec2>* right, Pose* end_pose) const {
+  const bool open = !left && nothing_near(from.p, length, memory);
+  const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
+  const TurnRates rates = turn_rates(limits_, v);
+  auto ok = [&](const Pose& a, const Pose& b) { return open || sweep_ok(a, b, memory); };
   Pose pose{from.p, from.theta};
   Pose last = pose;
   UnicycleState s = from;
@@ -96,7 +128,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   // The turn, integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
   while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
-    const Command u = steer_towards(s, psi, sweep_speed_, limits_);
+    const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
     const Pose next = integrate_unicycle(pose, u, dt);
     const double ds = u.v * dt;
     travelled += ds;
@@ -105,7 +137,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
     s.p = pose.p;
     s.theta = pose.theta;
     if (since_test >= ds_max || travelled >= length) {
-      if (!sweep_ok(last, pose, memory))
+      if (!ok(last, pose))
         return std::max(0.0, travelled - since_test);
       record(pose);
       last = pose;
@@ -122,17 +154,17 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
       const int n = std::max(1, static_cast<int>(std::ceil(rest / ds_max)));
       for (int i = 1; i <= n; ++i) {
         const Pose p{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
-        if (!sweep_ok(last, p, memory))
+        if (!ok(last, p))
           return travelled + rest * (i - 1) / n;
         last = p;
       }
-    } else if (!sweep_ok(last, end, memory)) {
+    } else if (!ok(last, end)) {
       // Find how far it is clear, by halving.
       double lo = 0, hi = rest;
       for (int it = 0; it < 6; ++it) {
         const double mid = 0.5 * (lo + hi);
         const Pose p{pose.p + mid * heading(pose.theta), pose.theta};
-        (sweep_ok(last, p, memory) ? lo : hi) = mid;
+        (ok(last, p) ? lo : hi) = mid;
       }
       return travelled + lo;
     }
@@ -147,6 +179,7 @@ bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
                                  const ObstacleMemory& memory) const {
   // Not a trap: from the end of the look-ahead, some heading within 90 degrees
   // stays clear for `exit_len` (the dead-end pocket).
+  if (nothing_near(end.p, exit_len, memory)) return true;
   UnicycleState s;
   s.p = end.p;
   s.theta = end.theta;
@@ -173,6 +206,7 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
                                        const ObstacleMemory& memory) const {
   // Turning in place swings the region about the leader: test it in steps of
   // at most 5 degrees, short enough that the hull of two placements covers the arc.
+  if (nothing_near(from.p, 0, memory)) return true;
   const double turn = wrap_angle(psi - from.theta);
   const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / (5 * kDeg))));
   Pose last = from;

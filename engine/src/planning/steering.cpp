@@ -66,14 +66,23 @@ double SteeringLimits::in_place_turn_rate() const {
   return std::min(max_turn_rate, w);
 }
 
+TurnRates turn_rates(const SteeringLimits& lim, double speed) {
+  const double v = std::clamp(speed, 0.0, lim.max_speed);
+  return {lim.turn_rate_limit(v, 1), lim.turn_rate_limit(v, -1)};
+}
+
+Command steer_towards(const UnicycleState& leader, double desired, double speed,
+                      const TurnRates& rates, double heading_gain) {
+  Command u;
+  u.v = speed;
+  u.w = std::clamp(heading_gain * wrap_angle(desired - leader.theta), -rates.right, rates.left);
+  return u;
+}
+
 Command steer_towards(const UnicycleState& leader, double desired, double speed,
                       const SteeringLimits& lim) {
-  Command u;
-  u.v = std::clamp(speed, 0.0, lim.max_speed);
-  const double err = wrap_angle(desired - leader.theta);
-  const double w_max = lim.turn_rate_limit(u.v, err);
-  u.w = std::clamp(lim.heading_gain * err, -w_max, w_max);
-  return u;
+  const double v = std::clamp(speed, 0.0, lim.max_speed);
+  return steer_towards(leader, desired, v, turn_rates(lim, v), lim.heading_gain);
 }
 
 }  // namespace formsim

@@ -60,6 +60,8 @@ class FreeRegionPlanner : public Planner {
   double verdict(const UnicycleState& from, double psi, double look, double full_look,
                  const ObstacleMemory& memory) const;
   bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
+  // No known shape within reach of any path of `length` from c.
+  bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
 
   bool leader_only_;
@@ -78,6 +80,7 @@ class FreeRegionPlanner : public Planner {
   RegionTest test_;
   double paper_threshold_;
   double region_length_;
+  double reach_ = 0;  // farthest point of any tested region from the leader
   double grow_;
   double epsilon_;
   Vec2 goal_;

@@ -60,6 +60,13 @@ struct SteeringLimits {
   double in_place_turn_rate() const;
 };
 SteeringLimits steering_limits(const Scene& scene, const Formation& formation);
+// The turn-rate limits at one speed, for callers that steer many times at it.
+struct TurnRates {
+  double left = 0, right = 0;
+};
+TurnRates turn_rates(const SteeringLimits& limits, double speed);
+Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
+                      const TurnRates& rates, double heading_gain);
 Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
                       const SteeringLimits& limits);
 
