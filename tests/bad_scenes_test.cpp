@@ -43,32 +43,14 @@ struct ScratchDir : formsim::test::TempDir {
 // Runs FORMSIM_BINARY with `args` (no shell), stdin from /dev/null.
 Outcome run_formsim(const std::vector<std::string>& args) {
   ScratchDir dir;
-  const fs::path out = dir.path() / "stdout", err = dir.path() / "stderr";
-  std::vector<char*> argv;
-  std::string bin = FORMSIM_BINARY;
-  argv.push_back(bin.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in < 0 || o < 0 || e < 0) ::_exit(127);
-    ::dup2(in, 0);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
+  formsim::test::Child child(dir.path(), args);
   Outcome r;
-  int status = 0;
-  if (pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.code = WEXITSTATUS(status);
+  const int code = child.wait();
+  r.code = code >= 0 ? code : -1;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = child.out();
+  r.err = child.err();
   return r;
 }
 

@@ -40,49 +40,7 @@ struct ScratchDir : formsim::test::TempDir {
   const fs::path& path() const { return dir(); }
 };
 
-// A formsim child process, stdout and stderr to files in `dir`.
-class Child {
- public:
-  Child(const fs::path& dir, std::vector<std::string> args) : out_(dir / ".stdout"), err_(dir / ".stderr") {
-    std::string bin = FORMSIM_BINARY;
-    std::vector<char*> argv{bin.data()};
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const int in = ::open("/dev/null", O_RDONLY);
-      const int o = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (in < 0 || o < 0 || e < 0) ::_exit(127);
-      ::dup2(in, 0);
-      ::dup2(o, 1);
-      ::dup2(e, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  // Exit code, or -signal when killed by one.
-  int wait() {
-    int status = 0;
-    if (::waitpid(pid_, &status, 0) != pid_) return -1000;
-    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    err_text_ = slurp(err_);
-    out_text_ = slurp(out_);
-    std::error_code ec;
-    fs::remove(out_, ec);
-    fs::remove(err_, ec);
-    return code_;
-  }
-  const std::string& err() const { return err_text_; }
-  const std::string& out() const { return out_text_; }
-
- private:
-  fs::path out_, err_;
-  pid_t pid_ = -1;
-  int code_ = -1;
-  std::string err_text_, out_text_;
-};
+using formsim::test::Child;
 
 std::string scene(const std::string& stem) {
   return (fs::path(FORMSIM_SCENES_DIR) / (stem + ".yaml")).string();
