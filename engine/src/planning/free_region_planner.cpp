@@ -100,9 +100,9 @@ bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMem
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
-  if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr);
+  if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr, true);
   std::vector<Vec2> left, right;
-  const double len = sweep_path(from, psi, length, memory, &left, &right, nullptr);
+  const double len = sweep_path(from, psi, length, memory, &left, &right, nullptr, true);
   footprint->assign(left.begin(), left.end());
   footprint->insert(footprint->end(), right.rbegin(), right.rend());
   return len;
@@ -110,7 +110,8 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
 
 double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
                                      const ObstacleMemory& memory, std::vector<Vec2>* left,
-                                     std::vector<Vec2>* right, Pose* end_pose) const {
+                                     std::vector<Vec2>* right, Pose* end_pose,
+                                     bool measure) const {
   const bool open = !left && nothing_near(from.p, length, memory);
   const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
   const TurnRates rates = turn_rates(limits_, v);
@@ -159,6 +160,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
         last = p;
       }
     } else if (!ok(last, end)) {
+      if (!measure) return travelled;  // the caller only asks whether it is clear
       // Find how far it is clear, by halving.
       double lo = 0, hi = rest;
       for (int it = 0; it < 6; ++it) {
@@ -184,7 +186,7 @@ bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
   s.p = end.p;
   s.theta = end.theta;
   for (double dev : {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
-    if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr) >=
+    if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr, false) >=
         exit_len)
       return true;
   return false;
@@ -219,9 +221,9 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
 }
 
 double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
-                                  double full_look, const ObstacleMemory& memory) const {
+                                  double full_look, const ObstacleMemory& memory, bool measure) const {
   Pose end;
-  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end);
+  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end, measure);
   if (len < look) return len;
   // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
@@ -279,7 +281,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   // that the choice does not flicker at the edge of an obstacle.
   auto clear = [&](double psi, double length, bool held) {
     active_ = held ? &region_ : &switch_region_;
-    const bool ok = verdict(in.leader, psi, length, look, memory) >= length;
+    const bool ok = verdict(in.leader, psi, length, look, memory, false) >= length;
     active_ = &region_;
     return ok;
   };
@@ -309,7 +311,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
       turned.theta = goal_dir;
       if (goal_reachable(in.leader, slow) && clear(goal_dir, look, true)) {
         command_speed_ = slow;
-      } else if (verdict(turned, goal_dir, look, look, memory) >= look &&
+      } else if (verdict(turned, goal_dir, look, look, memory, false) >= look &&
                  rotation_clear(here, goal_dir, memory)) {
         rotating_ = true;
         command_speed_ = 0;
@@ -342,7 +344,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
         }
         if (scale == 1.0) {
           sweep_speed_ = params_.slow_factor * speed_;
-          const double len = verdict(in.leader, psi, look, look, memory);
+          const double len = verdict(in.leader, psi, look, look, memory, true);
           sweep_speed_ = speed_;
           if (len > best_len) {
             best_len = len;
@@ -368,7 +370,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
           if (std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) continue;
           UnicycleState turned = in.leader;
           turned.theta = psi;
-          if (verdict(turned, psi, l, look, memory) >= l && rotation_clear(here, psi, memory)) {
+          if (verdict(turned, psi, l, look, memory, false) >= l && rotation_clear(here, psi, memory)) {
             rotating_ = true;
             best_psi = psi;
             break;

@@ -49,16 +49,18 @@ class FreeRegionPlanner : public Planner {
   void decide(const PlannerInput& in, PlannerView& view);
   double sweep_path(const UnicycleState& from, double psi, double length,
                     const ObstacleMemory& memory, std::vector<Vec2>* left,
-                    std::vector<Vec2>* right, Pose* end_pose) const;
+                    std::vector<Vec2>* right, Pose* end_pose,
+                    bool measure) const;
   // Does steering at the goal at speed v pass within its tolerance?
   bool goal_reachable(const UnicycleState& from, double v) const;
   // Can the region swing about the leader from `from` to heading psi?
   bool rotation_clear(const Pose& from, double psi, const ObstacleMemory& memory) const;
   bool has_exit(const Pose& end, double exit_len, const ObstacleMemory& memory) const;
   // Clear length of a candidate over `look`, just under `look` when its end is a
-  // trap: no way out reaching as far as `full_look` would, plus a turn.
+  // trap: no way out reaching as far as `full_look` would, plus a turn. Without
+  // `measure` a blocked candidate gets some length under `look`, not the exact one.
   double verdict(const UnicycleState& from, double psi, double look, double full_look,
-                 const ObstacleMemory& memory) const;
+                 const ObstacleMemory& memory, bool measure) const;
   bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
