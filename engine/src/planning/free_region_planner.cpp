@@ -330,32 +330,27 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     double best_len = -1, best_psi = chosen_;
     bool found = false;
     double found_look = look;
+    // Candidates by growing deviation k steps from the goal direction, the side
+    // already taken first; f(psi, k) returns true to stop.
+    auto each_heading = [&](auto&& f) {
+      for (int k = 0; k <= n; ++k)
+        for (double sgn : {side, -side})
+          if (!(k == 0 && sgn != side) &&
+              f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k))
+            return;
+    };
     for (double scale : {1.0, 0.6, 0.35}) {
       const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
       // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
       sweep_speed_ = scale == 1.0 ? speed_ : params_.slow_factor * speed_;
-      auto try_heading = [&](double psi) {
+      each_heading([&](double psi, int) {
         const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
-        if (clear(psi, l, held)) {
-          best_psi = psi;
-          found = true;
-          found_look = l;
-          return;
-        }
-        if (scale == 1.0) {
-          sweep_speed_ = params_.slow_factor * speed_;
-          const double len = verdict(in.leader, psi, look, look, memory, true);
-          sweep_speed_ = speed_;
-          if (len > best_len) {
-            best_len = len;
-            best_psi = psi;
-          }
-        }
-      };
-      for (int k = 0; k <= n && !found; ++k)
-        for (double sgn : {side, -side})
-          if (!found && !(k == 0 && sgn != side))
-            try_heading(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg));
+        if (!clear(psi, l, held)) return false;
+        best_psi = psi;
+        found = true;
+        found_look = l;
+        return true;
+      });
       if (found) break;
     }
     // Still nothing: turn in place toward the clear heading nearest the goal
@@ -364,20 +359,28 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     if (!found) {
       sweep_speed_ = params_.slow_factor * speed_;
       const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
-      for (int k = 1; k <= n && !rotating_; ++k)
-        for (double sgn : {side, -side}) {
-          const double psi = wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg);
-          if (std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) continue;
-          UnicycleState turned = in.leader;
-          turned.theta = psi;
-          if (verdict(turned, psi, l, look, memory, false) >= l && rotation_clear(here, psi, memory)) {
-            rotating_ = true;
-            best_psi = psi;
-            break;
-          }
-        }
-      sweep_speed_ = speed_;
+      each_heading([&](double psi, int k) {
+        if (k == 0 || std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) return false;
+        UnicycleState turned = in.leader;
+        turned.theta = psi;
+        if (verdict(turned, psi, l, look, memory, false) < l || !rotation_clear(here, psi, memory))
+          return false;
+        rotating_ = true;
+        best_psi = psi;
+        return true;
+      });
     }
+    // Or else follow the boundary: the heading that stays clear the longest.
+    if (!found && !rotating_)
+      each_heading([&](double psi, int) {
+        const double len = verdict(in.leader, psi, look, look, memory, true);
+        if (len > best_len) {
+          best_len = len;
+          best_psi = psi;
+        }
+        return false;
+      });
+    sweep_speed_ = speed_;
     avoiding_ = true;
     chosen_ = best_psi;
     if (rotating_) {
