@@ -97,15 +97,19 @@ Scene walled(double x, double theta_deg, Vec2 goal) {
 struct Outcome {
   Metrics metrics;
   int turning_in_place = 0;  // steps with v = 0 and w != 0
+  int stops = 0;             // times the leader went from driving to standing
 };
 
 Outcome run(const Scene& scene) {
   Simulation sim(scene);
   Outcome out;
+  bool driving = false;
   while (!sim.finished()) {
     sim.step();
     const AgentFrame& lead = sim.frame().agents.front();
     if (lead.v == 0 && lead.w != 0) ++out.turning_in_place;
+    if (lead.v == 0 && driving) ++out.stops;
+    driving = lead.v > 0;
   }
   out.metrics = sim.metrics();
   return out;
@@ -130,6 +134,17 @@ TEST(FreeRegionPlanner, ReachesAGoalInsideItsTurningCircle) {
   EXPECT_EQ(o.metrics.contacts, 0);
   ASSERT_TRUE(o.metrics.time_to_goal.has_value());
   EXPECT_LT(*o.metrics.time_to_goal, 30);
+}
+
+TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
+  // Before a gap of the paper's scene the leader turns in place; deciding
+  // afresh at every scan once made it stop and go at 5 Hz for seconds
+  // (dozens of stops). A turn, once nearly done, is finished.
+  const Outcome o = run(registry::shipped("paper"));
+  EXPECT_EQ(o.metrics.contacts, 0);
+  EXPECT_TRUE(o.metrics.reached_goal);
+  EXPECT_GT(o.turning_in_place, 0);
+  EXPECT_LE(o.stops, 4);
 }
 
 }  // namespace

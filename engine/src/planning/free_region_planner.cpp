@@ -253,6 +253,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const double look = std::max(std::min(full, dist), params_.segment);
   const ObstacleMemory& memory = *in.memory;
   view.goal_heading = goal_dir;
+  const bool was_rotating = rotating_;  // plan() clears it once the turn is done
   rotating_ = false;
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   // Each such shape is held to the largest inner region it does not meet yet
@@ -294,7 +295,14 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     goal_clear_since_ = in.time;
   }
 
-  if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {
+  if (was_rotating && std::abs(wrap_angle(chosen_ - in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
+      rotation_clear(here, chosen_, memory)) {
+    // The last part of a turn in place is finished before anything else is
+    // chosen (hysteresis): re-deciding at every scan flickers between turning
+    // and driving a little. A long turn stays open to a better heading.
+    rotating_ = true;
+    command_speed_ = 0;
+  } else if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {
     // Step 4 (or plain Step 1 when nothing was ever in the way).
     step_ = avoiding_ || std::abs(wrap_angle(goal_dir - in.leader.theta)) > 5 * kDeg
                 ? TableStep::GoToDestination
