@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <map>
 
 namespace formsim::ui {
@@ -20,49 +22,108 @@ cv::Point fx(const cv::Point2d& p) {
 
 int thick(double w) { return std::max(1, static_cast<int>(std::lround(w))); }
 
-std::vector<cv::Point> to_fx(const Camera& cam, const std::vector<Vec2>& pts) {
-  std::vector<cv::Point> out;
-  out.reserve(pts.size());
+// World points to fixed-point pixels, into `out` (reused: no allocation per
+// frame once it has grown).
+void to_fx(const Camera& cam, const std::vector<Vec2>& pts, std::vector<cv::Point>& out) {
+  out.clear();
   for (const auto& p : pts) out.push_back(fx(cam.to_pixel(p)));
-  return out;
 }
 
-// Fills a polygon with `color` at its alpha, blending only its bounding box.
-void blend_fill(cv::Mat& img, const std::vector<cv::Point>& fxpts, const Color& color) {
-  if (fxpts.size() < 3 || color.a == 0) return;
-  cv::Rect box = cv::boundingRect(fxpts);
-  box = cv::Rect(box.x >> kShift, box.y >> kShift, (box.width >> kShift) + 2,
-                 (box.height >> kShift) + 2) &
-        cv::Rect(0, 0, img.cols, img.rows);
-  if (box.empty()) return;
-  if (color.a == 255) {
-    cv::fillPoly(img, std::vector<std::vector<cv::Point>>{fxpts}, color.bgr(), cv::LINE_AA,
-                 kShift);
-    return;
+void fill_poly(cv::Mat& img, const std::vector<cv::Point>& fxpts, const cv::Scalar& color) {
+  const cv::Point* pts = fxpts.data();
+  const int n = static_cast<int>(fxpts.size());
+  cv::fillPoly(img, &pts, &n, 1, color, cv::LINE_AA, kShift);
+}
+
+void poly_line(cv::Mat& img, const std::vector<cv::Point>& fxpts, bool closed,
+               const cv::Scalar& color, int thickness) {
+  const cv::Point* pts = fxpts.data();
+  const int n = static_cast<int>(fxpts.size());
+  cv::polylines(img, &pts, &n, 1, closed, color, thickness, cv::LINE_AA, kShift);
+}
+
+// The pixel box of fixed-point points, grown by `margin` pixels.
+cv::Rect pixel_box(const std::vector<cv::Point>& fxpts, int margin) {
+  const cv::Rect b = cv::boundingRect(fxpts);
+  return {(b.x >> kShift) - margin, (b.y >> kShift) - margin, (b.width >> kShift) + 2 * margin + 2,
+          (b.height >> kShift) + 2 * margin + 2};
+}
+
+// x / 255 rounded, exact for x <= 255 * 255: no division in the blend loop.
+inline unsigned div255(unsigned x) {
+  x += 128;
+  return (x + (x >> 8)) >> 8;
+}
+
+// Moves each pixel of `img` towards `color` by alpha times its coverage in
+// `mask` (0..255, same size). With the coverage drawn antialiased this is
+// what drawing on a copy and cv::addWeighted gave, without the copy or two
+// float passes over the whole box (a trail's box is most of the image, its
+// line a few pixels of it).
+void blend_coverage(cv::Mat img, const cv::Mat& mask, const cv::Scalar& color, double alpha) {
+  const unsigned a = static_cast<unsigned>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255));
+  const unsigned c[3] = {static_cast<unsigned>(color[0]), static_cast<unsigned>(color[1]),
+                         static_cast<unsigned>(color[2])};
+  for (int y = 0; y < img.rows; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    std::uint8_t* row = img.ptr<std::uint8_t>(y);
+    for (int x = 0; x < img.cols; ++x) {
+      if ((x & 7) == 0 && x + 8 <= img.cols) {  // skip empty runs 8 at a time
+        std::uint64_t word;
+        std::memcpy(&word, m + x, sizeof word);
+        if (word == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      if (m[x] == 0) continue;
+      const unsigned w = div255(a * m[x]);  // alpha x coverage, 0..255
+      std::uint8_t* px = row + 3 * x;
+      for (int k = 0; k < 3; ++k)
+        px[k] = static_cast<std::uint8_t>(div255(px[k] * (255 - w) + c[k] * w));
+    }
   }
-  cv::Mat roi = img(box);
-  cv::Mat layer = roi.clone();
-  std::vector<cv::Point> local = fxpts;
-  const cv::Point off(box.x * static_cast<int>(kOne), box.y * static_cast<int>(kOne));
-  for (auto& p : local) p -= off;
-  cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{local}, color.bgr(), cv::LINE_AA,
-               kShift);
-  cv::addWeighted(layer, color.alpha(), roi, 1.0 - color.alpha(), 0.0, roi);
 }
 
-// Draws with `draw` on a copy of the region and blends it in at `alpha`.
-template <class F>
-void blend_draw(cv::Mat& img, cv::Rect box, double alpha, F&& draw) {
+// Fills `box` with `color` at `alpha`.
+void blend_solid(cv::Mat& img, cv::Rect box, const cv::Scalar& color, double alpha) {
   box &= cv::Rect(0, 0, img.cols, img.rows);
   if (box.empty()) return;
+  const unsigned a = static_cast<unsigned>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255));
+  const unsigned keep = 255 - a;
+  const unsigned ca[3] = {static_cast<unsigned>(color[0]) * a, static_cast<unsigned>(color[1]) * a,
+                          static_cast<unsigned>(color[2]) * a};
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    std::uint8_t* px = img.ptr<std::uint8_t>(y) + 3 * box.x;
+    for (int x = 0; x < box.width; ++x, px += 3)
+      for (int k = 0; k < 3; ++k) px[k] = static_cast<std::uint8_t>(div255(px[k] * keep + ca[k]));
+  }
+}
+
+// Draws with draw(target, colour) at `alpha` inside `box`: straight onto the
+// image when opaque, else as coverage into `mask` (a reused image-sized
+// 8-bit buffer) that is then blended in.
+template <class F>
+void blend_draw(cv::Mat& img, cv::Mat& mask, cv::Rect box, const cv::Scalar& color, double alpha,
+                F&& draw) {
+  box &= cv::Rect(0, 0, img.cols, img.rows);
+  if (box.empty() || alpha <= 0) return;
   if (alpha >= 1.0) {
-    draw(img);
+    draw(img, color);
     return;
   }
-  cv::Mat roi = img(box);
-  cv::Mat saved = roi.clone();
-  draw(img);
-  cv::addWeighted(roi, alpha, saved, 1.0 - alpha, 0.0, roi);
+  if (mask.size() != img.size() || mask.type() != CV_8UC1) mask.create(img.size(), CV_8UC1);
+  mask(box).setTo(0);
+  draw(mask, cv::Scalar(255));
+  blend_coverage(img(box), mask(box), color, alpha);
+}
+
+// Fills a polygon with `color` at its alpha.
+void blend_fill(cv::Mat& img, cv::Mat& mask, const std::vector<cv::Point>& fxpts,
+                const Color& color) {
+  if (fxpts.size() < 3 || color.a == 0) return;
+  blend_draw(img, mask, pixel_box(fxpts, 0), color.bgr(), color.alpha(),
+             [&](cv::Mat& m, const cv::Scalar& c) { fill_poly(m, fxpts, c); });
 }
 
 std::vector<Vec2> obstacle_outline(const Obstacle& o) {
@@ -121,6 +182,7 @@ void Renderer::set_camera(const Camera& camera) {
 
 void Renderer::reset() {
   trails_.assign(scene_.agents.size(), {});
+  trail_tiles_.clear();
   contacts_.clear();
   last_step_.reset();
   last_time_ = -1;
@@ -151,7 +213,40 @@ void Renderer::ensure_background() {
   if (background_valid_ && background_.size() == size_) return;
   background_.create(size_, CV_8UC3);
   draw_background(background_);
+  trail_tiles_.clear();  // in pixels of the old camera
+  // The goal disk's outline in pixels: fixed while the camera is.
+  const cv::Point2d g = camera_.to_pixel(scene_.leader.goal);
+  const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
+  const double gr = std::max(r_px, camera_.to_pixels(scene_.leader.goal_tolerance));
+  goal_disk_.clear();
+  for (int k = 0; k < 48; ++k) {
+    const double a = 2 * M_PI * k / 48;
+    goal_disk_.push_back(fx({g.x + gr * std::cos(a), g.y + gr * std::sin(a)}));
+  }
+  // Sensed-point disks at each quarter-pixel offset, as cv::circle draws them.
+  const int r = std::max(1, static_cast<int>(std::lround(px(theme_.sensed_point_radius) * kOne)));
+  dot_half_ = (r >> kShift) + 2;
+  constexpr int kQuarter = 1 << (kShift - 2);
+  for (int k = 0; k < 16; ++k) {
+    cv::Mat& stamp = dot_stamps_[static_cast<std::size_t>(k)];
+    stamp.create(2 * dot_half_ + 1, 2 * dot_half_ + 1, CV_8UC1);
+    stamp.setTo(0);
+    const cv::Point c((dot_half_ << kShift) + (k % 4) * kQuarter,
+                      (dot_half_ << kShift) + (k / 4) * kQuarter);
+    cv::circle(stamp, c, r, cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
+  }
   background_valid_ = true;
+}
+
+void Renderer::stamp_dot(cv::Mat& img, cv::Point p, const cv::Scalar& color) const {
+  static_assert(kShift >= 2, "stamps are a quarter pixel apart");
+  const int qx = (p.x + (1 << (kShift - 3))) >> (kShift - 2);  // nearest quarter pixel
+  const int qy = (p.y + (1 << (kShift - 3))) >> (kShift - 2);
+  const cv::Mat& stamp = dot_stamps_[static_cast<std::size_t>((qy & 3) * 4 + (qx & 3))];
+  const cv::Rect at((qx >> 2) - dot_half_, (qy >> 2) - dot_half_, stamp.cols, stamp.rows);
+  const cv::Rect clip = at & cv::Rect(0, 0, img.cols, img.rows);
+  if (clip.empty()) return;
+  blend_coverage(img(clip), stamp(clip - at.tl()), color, 1.0);
 }
 
 void Renderer::draw_background(cv::Mat& img) const {
@@ -175,6 +270,7 @@ void Renderer::draw_background(cv::Mat& img) const {
                   thick(px(theme_.bounds_width)), cv::LINE_AA, kShift);
   }
   const int edge = thick(px(theme_.obstacle_edge_width));
+  std::vector<cv::Point> pts;
   for (const auto& o : scene_.obstacles) {
     if (o.kind == Obstacle::Kind::Circle) {
       const cv::Point c = fx(camera_.to_pixel(o.center));
@@ -182,32 +278,25 @@ void Renderer::draw_background(cv::Mat& img) const {
       cv::circle(img, c, r, theme_.obstacle.bgr(), cv::FILLED, cv::LINE_AA, kShift);
       cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
     } else {
-      const auto pts = to_fx(camera_, obstacle_outline(o));
+      to_fx(camera_, obstacle_outline(o), pts);
       if (pts.size() < 3) continue;
-      const std::vector<std::vector<cv::Point>> polys{pts};
-      cv::fillPoly(img, polys, theme_.obstacle.bgr(), cv::LINE_AA, kShift);
-      cv::polylines(img, polys, true, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
+      fill_poly(img, pts, theme_.obstacle.bgr());
+      poly_line(img, pts, true, theme_.obstacle_edge.bgr(), edge);
     }
   }
 }
 
-void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) const {
-  if (!view.free_region.empty()) blend_fill(img, to_fx(camera_, view.free_region), theme_.free_region);
+void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) {
+  // (The free region is drawn first, under everything else, by draw().)
   if (view.swept_region.size() >= 2) {
-    const auto pts = to_fx(camera_, view.swept_region);
-    const Color& c = theme_.swept_region;
-    cv::Rect box = cv::boundingRect(pts);
-    box = cv::Rect((box.x >> kShift) - 4, (box.y >> kShift) - 4, (box.width >> kShift) + 9,
-                   (box.height >> kShift) + 9);
-    blend_draw(img, box, c.alpha(), [&](cv::Mat& m) {
-      cv::polylines(m, std::vector<std::vector<cv::Point>>{pts}, true, c.bgr(),
-                    thick(px(theme_.overlay_width)), cv::LINE_AA, kShift);
-    });
+    to_fx(camera_, view.swept_region, pts_);
+    const int w = thick(px(theme_.overlay_width));
+    blend_draw(img, mask_, pixel_box(pts_, w + 2), theme_.swept_region.bgr(),
+               theme_.swept_region.alpha(),
+               [&](cv::Mat& m, const cv::Scalar& c) { poly_line(m, pts_, true, c, w); });
   }
-  const int r = std::max(1, static_cast<int>(std::lround(px(theme_.sensed_point_radius) * kOne)));
   for (const auto& p : view.sensed_points)
-    cv::circle(img, fx(camera_.to_pixel(p)), r, theme_.sensed_point.bgr(), cv::FILLED,
-               cv::LINE_AA, kShift);
+    stamp_dot(img, fx(camera_.to_pixel(p)), theme_.sensed_point.bgr());
   if (frame.agents.empty()) return;
   // Heading arrows from the leader.
   const Vec2 lp = frame.agents.front().p;
@@ -221,58 +310,145 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
   arrow(img, from, tip(view.chosen_heading), theme_.chosen_heading.bgr(), aw);
   // The Table 1 step beside the leader.
   const double fs = theme_.font_scale * px(1.0) * 0.9;
-  const std::string label = to_string(view.step);
+  const char* label = to_string(view.step);
   const cv::Point org(static_cast<int>(from.x + camera_.to_pixels(scene_.formation.agent_radius) + px(6)),
                       static_cast<int>(from.y - px(8)));
-  cv::putText(img, label, org, cv::FONT_HERSHEY_SIMPLEX, fs, theme_.background.bgr(),
-              thick(px(3)), cv::LINE_AA);
-  cv::putText(img, label, org, cv::FONT_HERSHEY_SIMPLEX, fs, theme_.hud_text.bgr(), thick(px(1)),
-              cv::LINE_AA);
+  stamp_text(img, text_stamp(5, label, fs, thick(px(3))), org, theme_.background.bgr());
+  stamp_text(img, text_stamp(6, label, fs, thick(px(1))), org, theme_.hud_text.bgr());
 }
 
-void Renderer::draw_hud(const Frame& frame, cv::Mat& img) const {
+const Renderer::TextStamp& Renderer::text_stamp(std::size_t slot, std::string_view text,
+                                                double scale, int thickness) {
+  TextStamp& t = text_stamps_[slot];
+  if (!t.coverage.empty() && t.text == text && t.scale == scale && t.thickness == thickness)
+    return t;
+  t.text.assign(text);
+  t.scale = scale;
+  t.thickness = thickness;
+  int base = 0;
+  t.size = cv::getTextSize(t.text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &base);
+  // Strokes reach past the text box by about half their thickness.
+  const int margin = thickness + 3;
+  t.coverage.create(t.size.height + base + 2 * margin, t.size.width + 2 * margin, CV_8UC1);
+  t.coverage.setTo(0);
+  t.offset = cv::Point(-margin, -(t.size.height + margin));
+  cv::putText(t.coverage, t.text, -t.offset, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255),
+              thickness, cv::LINE_AA);
+  return t;
+}
+
+void Renderer::stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org,
+                          const cv::Scalar& color) {
+  const cv::Rect at(org + t.offset, t.coverage.size());
+  const cv::Rect clip = at & cv::Rect(0, 0, img.cols, img.rows);
+  if (!clip.empty()) blend_coverage(img(clip), t.coverage(clip - at.tl()), color, 1.0);
+}
+
+void Renderer::draw_hud(const Frame& frame, cv::Mat& img) {
   const bool has_planner = !frame.planner.free_region.empty() ||
                            !frame.planner.swept_region.empty() ||
                            !frame.planner.sensed_points.empty();
+  // The lines are assigned, not rebuilt, so their buffers are reused.
   char buf[128];
-  std::vector<std::string> lines;
+  std::size_t n = 0;
   std::snprintf(buf, sizeof buf, "t = %.2f s", frame.time);
-  lines.emplace_back(buf);
+  hud_lines_[n++].assign(buf);
   std::snprintf(buf, sizeof buf, "contacts %d", frame.contacts_total);
-  lines.emplace_back(buf);
+  hud_lines_[n++].assign(buf);
   std::snprintf(buf, sizeof buf, "formation error %.3f", frame.formation_error);
-  lines.emplace_back(buf);
-  lines.push_back("planner " + (planner_name_.empty() ? std::string("-") : planner_name_));
+  hud_lines_[n++].assign(buf);
+  hud_lines_[n++].assign("planner ").append(planner_name_.empty() ? "-" : planner_name_);
   if (frame.finished && frame.reached_goal)
-    lines.emplace_back(to_string(TableStep::Arrived));
+    hud_lines_[n++].assign(to_string(TableStep::Arrived));
   else if (has_planner)
-    lines.emplace_back(to_string(frame.planner.step));
+    hud_lines_[n++].assign(to_string(frame.planner.step));
   const double fs = theme_.font_scale * px(1.0);
   const int th = thick(px(1));
   int base = 0;
   const cv::Size one = cv::getTextSize("Hg", cv::FONT_HERSHEY_SIMPLEX, fs, th, &base);
   int width = 0;
-  for (const auto& l : lines)
-    width = std::max(width, cv::getTextSize(l, cv::FONT_HERSHEY_SIMPLEX, fs, th, &base).width);
+  for (std::size_t i = 0; i < n; ++i)
+    width = std::max(width, text_stamp(i, hud_lines_[i], fs, th).size.width);
   const int pad = static_cast<int>(px(8));
   const int lh = one.height + static_cast<int>(px(7));
-  const cv::Rect box(pad, pad, width + 2 * pad, static_cast<int>(lines.size()) * lh + pad);
+  const cv::Rect box(pad, pad, width + 2 * pad, static_cast<int>(n) * lh + pad);
   const Color& bg = theme_.hud_background;
-  blend_draw(img, box, bg.alpha(),
-             [&](cv::Mat& m) { cv::rectangle(m, box, bg.bgr(), cv::FILLED, cv::LINE_AA); });
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    cv::putText(img, lines[i], cv::Point(2 * pad, pad + static_cast<int>(i + 1) * lh),
-                cv::FONT_HERSHEY_SIMPLEX, fs, theme_.hud_text.bgr(), th, cv::LINE_AA);
+  blend_solid(img, box, bg.bgr(), bg.alpha());
+  for (std::size_t i = 0; i < n; ++i)
+    stamp_text(img, text_stamps_[i], cv::Point(2 * pad, pad + static_cast<int>(i + 1) * lh),
+               theme_.hud_text.bgr());
+}
+
+void Renderer::extend_trail(std::size_t agent, int thickness) {
+  TrailTiles& t = trail_tiles_[agent];
+  const std::vector<Vec2>& trail = trails_[agent];
+  if (t.drawn > trail.size()) t = TrailTiles{};  // the trail was reset
+  if (trail.size() < 2 || t.drawn == trail.size()) return;
+  const cv::Rect image(cv::Point(0, 0), size_);
+  const int across = (size_.width + kTrailTile - 1) / kTrailTile;
+  const int down = (size_.height + kTrailTile - 1) / kTrailTile;
+  if (t.slot.empty()) t.slot.assign(static_cast<std::size_t>(across * down), -1);
+  // From the last point drawn: polylines draws segment by segment, so adding
+  // segments gives what drawing the whole trail again would (but for the
+  // antialiased rim of that one joint, whose round cap is drawn twice).
+  const std::size_t from = t.drawn == 0 ? 0 : t.drawn - 1;
+  pts_.clear();
+  for (std::size_t k = from; k < trail.size(); ++k) pts_.push_back(fx(camera_.to_pixel(trail[k])));
+  t.drawn = trail.size();
+  const cv::Rect box = pixel_box(pts_, thickness + 2) & image;
+  if (box.empty()) return;
+  const int tx0 = box.x / kTrailTile, tx1 = (box.x + box.width - 1) / kTrailTile;
+  const int ty0 = box.y / kTrailTile, ty1 = (box.y + box.height - 1) / kTrailTile;
+  auto tile_rect = [&](int tx, int ty) {
+    return cv::Rect(tx * kTrailTile, ty * kTrailTile, kTrailTile, kTrailTile) & image;
+  };
+  // The tiles' coverage into the scratch mask, the new segments on top, back.
+  if (mask_.size() != size_ || mask_.type() != CV_8UC1) mask_.create(size_, CV_8UC1);
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const cv::Rect r = tile_rect(tx, ty);
+      const int s = t.slot[static_cast<std::size_t>(ty * across + tx)];
+      if (s >= 0)
+        t.tiles[static_cast<std::size_t>(s)](cv::Rect(0, 0, r.width, r.height)).copyTo(mask_(r));
+      else
+        mask_(r).setTo(0);
+    }
+  poly_line(mask_, pts_, false, cv::Scalar(255), thickness);
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const cv::Rect r = tile_rect(tx, ty);
+      int& s = t.slot[static_cast<std::size_t>(ty * across + tx)];
+      if (s < 0) {
+        if (cv::countNonZero(mask_(r)) == 0) continue;
+        s = static_cast<int>(t.tiles.size());
+        t.tiles.emplace_back(kTrailTile, kTrailTile, CV_8UC1, cv::Scalar(0));
+        t.origins.push_back(r.tl());
+      }
+      mask_(r).copyTo(t.tiles[static_cast<std::size_t>(s)](cv::Rect(0, 0, r.width, r.height)));
+    }
+}
+
+void Renderer::blend_trail(std::size_t agent, const cv::Scalar& color, cv::Mat& img) const {
+  const TrailTiles& t = trail_tiles_[agent];
+  const cv::Rect image(cv::Point(0, 0), size_);
+  for (std::size_t s = 0; s < t.tiles.size(); ++s) {
+    const cv::Rect r = cv::Rect(t.origins[s], cv::Size(kTrailTile, kTrailTile)) & image;
+    blend_coverage(img(r), t.tiles[s](cv::Rect(0, 0, r.width, r.height)), color,
+                   theme_.trail_opacity);
+  }
 }
 
 void Renderer::draw(const Frame& frame, cv::Mat& out) {
   accumulate(frame);
   ensure_background();
+  // Static content (grid, bounds, obstacles) comes from the cached layer.
   background_.copyTo(out);
 
   // The free region goes under everything else.
-  if (options_.planner_overlays && !frame.planner.free_region.empty())
-    blend_fill(out, to_fx(camera_, frame.planner.free_region), theme_.free_region);
+  if (options_.planner_overlays && !frame.planner.free_region.empty()) {
+    to_fx(camera_, frame.planner.free_region, pts_);
+    blend_fill(out, mask_, pts_, theme_.free_region);
+  }
 
   const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
 
@@ -282,12 +458,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     const double gr = std::max(r_px, camera_.to_pixels(scene_.leader.goal_tolerance));
     Color fill = theme_.goal;
     fill.a = 50;
-    std::vector<cv::Point> disk;
-    for (int k = 0; k < 48; ++k) {
-      const double a = 2 * M_PI * k / 48;
-      disk.push_back(fx({g.x + gr * std::cos(a), g.y + gr * std::sin(a)}));
-    }
-    blend_fill(out, disk, fill);
+    blend_fill(out, mask_, goal_disk_, fill);
     const int w = thick(px(2));
     cv::circle(out, fx(g), static_cast<int>(std::lround(gr * kOne)), theme_.goal.bgr(), w,
                cv::LINE_AA, kShift);
@@ -300,45 +471,34 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
 
   if (options_.trails) {
     const int w = thick(px(theme_.trail_width));
+    if (trail_tiles_.size() != trails_.size()) trail_tiles_.assign(trails_.size(), {});
     for (std::size_t i = 0; i < trails_.size() && i < scene_.agents.size(); ++i) {
-      if (trails_[i].size() < 2) continue;
-      const auto pts = to_fx(camera_, trails_[i]);
+      extend_trail(i, w);
       const bool leader = scene_.agents[i].role == Role::Leader;
-      const Color& c = theme_.agent_color(i, leader);
-      cv::Rect box = cv::boundingRect(pts);
-      box = cv::Rect((box.x >> kShift) - w - 2, (box.y >> kShift) - w - 2,
-                     (box.width >> kShift) + 2 * w + 5, (box.height >> kShift) + 2 * w + 5);
-      blend_draw(out, box, theme_.trail_opacity, [&](cv::Mat& m) {
-        cv::polylines(m, std::vector<std::vector<cv::Point>>{pts}, false, c.bgr(), w, cv::LINE_AA,
-                      kShift);
-      });
+      blend_trail(i, theme_.agent_color(i, leader).bgr(), out);
     }
   }
 
   if (options_.planner_overlays) {
-    PlannerView rest = frame.planner;
-    rest.free_region.clear();  // already drawn
     const bool has_planner = !frame.planner.free_region.empty() ||
                              !frame.planner.swept_region.empty() ||
                              !frame.planner.sensed_points.empty();
-    if (has_planner) draw_planner(rest, frame, out);
+    if (has_planner) draw_planner(frame.planner, frame, out);
   }
 
   if (options_.formation_edges) {
     const Color& c = theme_.formation_edge;
     const int w = thick(px(theme_.formation_edge_width));
-    std::vector<cv::Point> corners;
+    pts_.clear();
     for (const auto& a : frame.agents)
-      if (a.p.allFinite()) corners.push_back(fx(camera_.to_pixel(a.p)));
-    cv::Rect box = corners.empty() ? cv::Rect() : cv::boundingRect(corners);
-    box = cv::Rect((box.x >> kShift) - w - 2, (box.y >> kShift) - w - 2,
-                   (box.width >> kShift) + 2 * w + 5, (box.height >> kShift) + 2 * w + 5);
-    blend_draw(out, box, c.alpha(), [&](cv::Mat& m) {
+      if (a.p.allFinite()) pts_.push_back(fx(camera_.to_pixel(a.p)));
+    const cv::Rect box = pts_.empty() ? cv::Rect() : pixel_box(pts_, w + 2);
+    blend_draw(out, mask_, box, c.bgr(), c.alpha(), [&](cv::Mat& m, const cv::Scalar& col) {
       for (std::size_t i = 0; i < leader_index_.size() && i < frame.agents.size(); ++i)
         for (int j : leader_index_[i])
           if (j >= 0 && static_cast<std::size_t>(j) < frame.agents.size())
             cv::line(m, fx(camera_.to_pixel(frame.agents[j].p)),
-                     fx(camera_.to_pixel(frame.agents[i].p)), c.bgr(), w, cv::LINE_AA, kShift);
+                     fx(camera_.to_pixel(frame.agents[i].p)), col, w, cv::LINE_AA, kShift);
     });
   }
 

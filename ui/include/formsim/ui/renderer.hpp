@@ -10,8 +10,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace formsim::ui {
@@ -51,8 +53,10 @@ class Renderer {
  private:
   void ensure_background();
   void draw_background(cv::Mat& img) const;
-  void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) const;
-  void draw_hud(const Frame& frame, cv::Mat& img) const;
+  void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img);
+  void draw_hud(const Frame& frame, cv::Mat& img);
+  void extend_trail(std::size_t agent, int thickness);
+  void blend_trail(std::size_t agent, const cv::Scalar& color, cv::Mat& img) const;
   double px(double width_at_720) const;  // theme width -> pixels at this size
 
   Scene scene_;
@@ -63,8 +67,48 @@ class Renderer {
   std::string planner_name_;
   std::vector<std::vector<int>> leader_index_;  // per agent: indices of its leaders
 
-  cv::Mat background_;
+  cv::Mat background_;  // grid, bounds and obstacles, drawn once per camera
   bool background_valid_ = false;
+  std::vector<cv::Point> goal_disk_;  // with the background: the camera fixes it
+  // Sensed points, hundreds a frame, are stamped from antialiased disks drawn
+  // with the background, one per quarter-pixel offset, not one cv::circle each.
+  std::array<cv::Mat, 16> dot_stamps_;
+  int dot_half_ = 0;  // stamp centre offset, pixels
+  void stamp_dot(cv::Mat& img, cv::Point fixed_point, const cv::Scalar& color) const;
+
+  // Each trail's antialiased coverage, kept between frames in square tiles
+  // that exist only where the trail has been: a frame draws only the
+  // segments added since the last one, then blends the tiles.
+  struct TrailTiles {
+    std::vector<int> slot;           // tile index (row-major) -> index in tiles, or -1
+    std::vector<cv::Mat> tiles;      // CV_8UC1, kTrailTile square
+    std::vector<cv::Point> origins;  // each tile's top-left pixel
+    std::size_t drawn = 0;           // trail points drawn into the tiles
+  };
+  static constexpr int kTrailTile = 32;
+  std::vector<TrailTiles> trail_tiles_;
+
+  // Reused per frame so drawing allocates nothing once warm: the coverage
+  // mask of translucent shapes, the points of the shape at hand, the HUD.
+  cv::Mat mask_;
+  std::vector<cv::Point> pts_;
+  std::array<std::string, 5> hud_lines_;
+
+  // Text as antialiased coverage, drawn again only when its string changes:
+  // most HUD lines and the step label stay the same for many frames, and the
+  // label's thick outline is hundreds of round-capped strokes.
+  struct TextStamp {
+    std::string text;
+    double scale = 0;
+    int thickness = 0;
+    cv::Size size;      // cv::getTextSize
+    cv::Mat coverage;   // CV_8UC1
+    cv::Point offset;   // coverage's top-left from the text origin
+  };
+  std::array<TextStamp, 7> text_stamps_;  // HUD lines 0-4, label outline 5, label 6
+  const TextStamp& text_stamp(std::size_t slot, std::string_view text, double scale,
+                              int thickness);
+  static void stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org, const cv::Scalar& color);
 
   std::vector<std::vector<Vec2>> trails_;  // world points per agent
   std::vector<Vec2> contacts_;             // world points
