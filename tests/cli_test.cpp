@@ -173,17 +173,20 @@ TEST(Cli, EditWithoutDisplayExits1) {
 
 namespace {
 
-// A machine without a usable video codec (here: OpenCV told to use none of
-// its video backends) gets one clear line, exit 1, and no file.
+// A machine without a usable video encoder (here: both hidden) gets one
+// clear line, exit 1, and no file.
 TEST(Cli, MissingCodecIsOneLineExit1) {
-  TempDir dir("codec");
-  const std::string video = dir / "v.mp4";
-  const Result r = run_formsim("run " + quote(std::string(FORMSIM_SCENES_DIR) + "/open-field.yaml") +
-                                   " -q --set time.duration=1 --video " + quote(video),
-                               "OPENCV_VIDEOIO_PRIORITY_FFMPEG=0 OPENCV_VIDEOIO_PRIORITY_GSTREAMER=0");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video + " (tried avc1, mp4v)\n");
-  EXPECT_TRUE(dir.entries().empty());
+  for (const char* command : {"run", "compare"}) {
+    SCOPED_TRACE(command);
+    TempDir dir("codec");
+    const std::string video = dir / "v.mp4";
+    const Result r = run_formsim(std::string(command) + " " + quote(scene("open-field")) +
+                                     " -q --set time.duration=1 --video " + quote(video),
+                                 "FORMSIM_VIDEO_HIDE_ENCODERS=libx264,mpeg4");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video + " (tried avc1, mp4v)\n");
+    EXPECT_TRUE(dir.entries().empty());
+  }
 }
 
 }  // namespace

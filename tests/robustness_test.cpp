@@ -181,9 +181,9 @@ void full_tmpfs(const char* opt, const char* name, const char* size = "size=64k"
 // A 64 kB tmpfs (root only; skipped otherwise): the trace does not fit.
 TEST(Robustness, FullTmpfsTraceExits1AndLeavesNothing) { full_tmpfs("--trace", "t.csv"); }
 
-// cv::VideoWriter reports no write errors, so VideoSink::finish() reads the
-// file back and refuses one that lost frames. The whole 5 s video is ~40 kB:
-// a 16 kB tmpfs cannot hold it.
+// The encoder's write error (or, failing that, VideoSink::finish() reading
+// the file back) refuses a video that lost frames. The whole 5 s video is
+// ~36 kB: a 16 kB tmpfs cannot hold it.
 TEST(Robustness, FullTmpfsVideoExits1AndLeavesNothing) {
   full_tmpfs("--video", "v.mp4", "size=16k");
 }

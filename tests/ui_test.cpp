@@ -14,8 +14,10 @@
 #include <opencv2/videoio.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -24,6 +26,7 @@ using namespace formsim::ui;
 
 namespace {
 
+using formsim::test::ScopedEnv;
 using formsim::test::TempDir;
 
 Scene test_scene() {
@@ -70,6 +73,38 @@ cv::Point pixel(const Camera& cam, const Vec2& w) {
 
 bool near_color(const cv::Vec3b& px, const Color& c, int tol = 12) {
   return std::abs(px[0] - c.b) <= tol && std::abs(px[1] - c.g) <= tol && std::abs(px[2] - c.r) <= tol;
+}
+
+// What a video file holds, as OpenCV's FFmpeg reader sees it.
+struct VideoFacts {
+  std::string fourcc;  // the codec: "h264" or "mpeg4" (named as FFmpeg does)
+  int width = 0, height = 0;
+  double fps = 0;
+  int frames = 0;  // decoded
+  bool operator==(const VideoFacts& o) const {
+    return fourcc == o.fourcc && width == o.width && height == o.height &&
+           std::abs(fps - o.fps) < 1e-6 && frames == o.frames;
+  }
+  friend std::ostream& operator<<(std::ostream& os, const VideoFacts& v) {
+    return os << v.fourcc << " " << v.width << "x" << v.height << " " << v.fps << " fps, "
+              << v.frames << " frames";
+  }
+};
+
+VideoFacts read_video(const std::string& path) {
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  VideoFacts v;
+  if (!cap.isOpened()) return v;
+  const int tag = static_cast<int>(cap.get(cv::CAP_PROP_FOURCC));
+  const std::string fourcc{static_cast<char>(tag & 255), static_cast<char>((tag >> 8) & 255),
+                           static_cast<char>((tag >> 16) & 255), static_cast<char>((tag >> 24) & 255)};
+  v.fourcc = fourcc == "avc1" ? "h264" : fourcc == "mp4v" ? "mpeg4" : fourcc;
+  v.width = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
+  v.height = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
+  v.fps = cap.get(cv::CAP_PROP_FPS);
+  cv::Mat f;
+  while (cap.read(f)) ++v.frames;
+  return v;
 }
 
 }  // namespace
@@ -237,18 +272,73 @@ TEST(VideoSink, WritesMp4WithFrameCountAndSizeAndNoTempFile) {
       sink.write(img);
     }
     EXPECT_EQ(sink.frames_written(), 45);
+    EXPECT_EQ(sink.fourcc(), "avc1");  // libx264 is in Debian's libavcodec
     EXPECT_FALSE(fs::exists(out));  // nothing at the target until finish()
     sink.finish();
   }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"});
-  cv::VideoCapture cap(out);
-  ASSERT_TRUE(cap.isOpened());
-  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
-  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT)), 240);
-  int frames = 0;
-  cv::Mat f;
-  while (cap.read(f)) ++frames;
-  EXPECT_EQ(frames, 45);
+  EXPECT_EQ(read_video(out), (VideoFacts{"h264", 320, 240, 30.0, 45}));
+}
+
+// Without libx264 the sink writes MPEG-4 part 2, and says so.
+TEST(VideoSink, WithoutX264FallsBackToMp4v) {
+  TempDir dir;
+  const std::string out = dir / "clip.mp4";
+  const ScopedEnv hide("FORMSIM_VIDEO_HIDE_ENCODERS", "libx264");
+  testing::internal::CaptureStderr();
+  {
+    VideoSink sink(out, cv::Size(160, 120), 25);
+    EXPECT_EQ(sink.fourcc(), "mp4v");
+    EXPECT_EQ(sink.encoder(), "mpeg4");
+    for (int k = 0; k < 10; ++k) sink.write(cv::Mat(cv::Size(160, 120), CV_8UC3, cv::Scalar(9 * k, 0, 0)));
+    sink.finish();
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "formsim: note: libx264 is hidden by FORMSIM_VIDEO_HIDE_ENCODERS; writing " + out +
+                     " as MPEG-4 part 2 (mp4v) instead of H.264\n");
+  EXPECT_EQ(read_video(out), (VideoFacts{"mpeg4", 160, 120, 25.0, 10}));
+}
+
+TEST(VideoSink, NoEncoderThrowsAndLeavesNothing) {
+  TempDir dir;
+  const std::string out = dir / "clip.mp4";
+  const ScopedEnv hide("FORMSIM_VIDEO_HIDE_ENCODERS", "mpeg4,libx264");
+  try {
+    VideoSink sink(out, cv::Size(160, 120), 30);
+    FAIL() << "expected OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot open video writer for " + out + " (tried avc1, mp4v)");
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// A write error in mid-video (here the file size limit: write() fails with
+// EFBIG) comes back from the encoder thread at finish(), and nothing is left
+// behind. In a child process, since the limit holds for the whole process.
+TEST(VideoSinkDeathTest, WriteErrorIsThrownByFinishAndLeavesNothing) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  auto child = [] {
+    TempDir dir;
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 * 1024, 64 * 1024};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    VideoSink sink(dir / "clip.mp4", cv::Size(320, 240), 30);
+    cv::Mat img(sink.size(), CV_8UC3);
+    cv::RNG rng(1);
+    for (int k = 0; k < 30; ++k) {  // noise: megabytes of H.264
+      rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+      sink.write(img);
+    }
+    try {
+      sink.finish();
+    } catch (const OutputError& e) {
+      std::cerr << e.what() << "\n";
+      return dir.entries().empty() ? 0 : 3;
+    }
+    return 2;
+  };
+  EXPECT_EXIT(std::_Exit(child()),
+      testing::ExitedWithCode(0), "cannot write .*/clip.mp4: write failed: File too large");
 }
 
 TEST(VideoSink, WithoutFinishLeavesNothing) {
@@ -288,11 +378,6 @@ TEST(VideoRecorder, SamplesThirtyFramesPerSimulatedSecond) {
   rec.finish();
   const double expected = sim.frame().time * 30;
   EXPECT_NEAR(rec.sink().frames_written(), expected, 1.0 + 1e-9);
-  cv::VideoCapture cap(out);
-  ASSERT_TRUE(cap.isOpened());
-  int frames = 0;
-  cv::Mat f;
-  while (cap.read(f)) ++frames;
-  EXPECT_EQ(frames, rec.sink().frames_written());
+  EXPECT_EQ(read_video(out), (VideoFacts{"h264", 320, 180, 30.0, rec.sink().frames_written()}));
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"run.mp4"});
 }

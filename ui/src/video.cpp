@@ -2,32 +2,16 @@
 
 #include "formsim/io/atomic_file.hpp"
 
-#include <opencv2/core/utils/logger.hpp>
+#include "encode_thread.hpp"
+#include "mp4_encoder.hpp"
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 namespace formsim::ui {
-
-namespace {
-
-// OpenCV logs every failed encoder probe; silence it while probing.
-class QuietOpenCv {
- public:
-  QuietOpenCv() : saved_(cv::utils::logging::getLogLevel()) {
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  }
-  ~QuietOpenCv() { cv::utils::logging::setLogLevel(saved_); }
-  QuietOpenCv(const QuietOpenCv&) = delete;
-  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
-
- private:
-  cv::utils::logging::LogLevel saved_;
-};
-
-}  // namespace
 
 VideoSink::VideoSink(std::string target, cv::Size size, double fps)
     : target_(std::move(target)), size_(size), fps_(fps) {
@@ -36,25 +20,41 @@ VideoSink::VideoSink(std::string target, cv::Size size, double fps)
                                 std::to_string(size.width) + "x" + std::to_string(size.height));
   if (!(fps > 0)) throw std::invalid_argument("video fps must be positive");
   temp_ = temp_path_for(target_);
-  QuietOpenCv quiet;
-  for (const char* code : {"avc1", "mp4v"}) {
-    const int fourcc = cv::VideoWriter::fourcc(code[0], code[1], code[2], code[3]);
+  std::unique_ptr<Mp4Encoder> encoder;
+  const Mp4Codec* used = nullptr;
+  std::string h264_missing;
+  for (const Mp4Codec* codec : {&kH264, &kMpeg4}) {
     try {
-      if (writer_.open(temp_, cv::CAP_FFMPEG, fourcc, fps_, size_, true) && writer_.isOpened()) {
-        fourcc_ = code;
-        return;
-      }
-    } catch (const cv::Exception&) {
+      encoder = std::make_unique<Mp4Encoder>(temp_, size_.width, size_.height, fps_, *codec);
+      used = codec;
+      break;
+    } catch (const Mp4Error& e) {
+      discard_temp_file(temp_);
+      if (codec == &kH264) h264_missing = e.what();
     }
-    writer_.release();
-    discard_temp_file(temp_);
   }
-  throw OutputError("cannot open video writer for " + target_ + " (tried avc1, mp4v)");
+  if (!encoder) {
+    std::string msg = "cannot open video writer for ";
+    msg.append(target_).append(" (tried avc1, mp4v)");
+    throw OutputError(msg);
+  }
+  fourcc_ = used->fourcc;
+  encoder_ = used->encoder;
+  if (used->preset) encoder_.append(" ").append(used->preset);
+  if (used != &kH264)
+    std::cerr << "formsim: note: " << h264_missing << "; writing " << target_
+              << " as MPEG-4 part 2 (mp4v) instead of H.264\n";
+  try {
+    pipe_ = std::make_unique<EncodeThread>(std::move(encoder), size_);
+  } catch (...) {
+    discard_temp_file(temp_);
+    throw;
+  }
 }
 
 VideoSink::~VideoSink() {
   if (!done_) {
-    writer_.release();
+    pipe_.reset();  // stops the encoder thread and closes the file
     discard_temp_file(temp_);
   }
 }
@@ -64,7 +64,7 @@ void VideoSink::write(const cv::Mat& bgr) {
   if (bgr.size() != size_ || bgr.type() != CV_8UC3)
     throw std::invalid_argument("VideoSink::write: frame must be " + std::to_string(size_.width) +
                                 "x" + std::to_string(size_.height) + " BGR");
-  writer_.write(bgr);
+  pipe_->push(bgr);
   ++frames_;
 }
 
@@ -102,9 +102,21 @@ bool complete_mp4(const std::string& path) {
 void VideoSink::finish() {
   if (done_) return;
   done_ = true;
-  writer_.release();
-  // cv::VideoWriter reports no write errors (a full disk included): check the
-  // finished file is a whole MP4 before the rename.
+  auto fail = [this](const std::string& why) {
+    pipe_.reset();
+    discard_temp_file(temp_);
+    std::string msg = "cannot write ";
+    msg.append(target_).append(": ").append(why);
+    return OutputError(msg);
+  };
+  try {
+    pipe_->finish();
+  } catch (const Mp4Error& e) {
+    throw fail(e.what());
+  }
+  pipe_.reset();
+  // libavformat reports write errors, but a short write it missed must not
+  // become the target either: check the file is a whole MP4 before the rename.
   if (!complete_mp4(temp_)) {
     discard_temp_file(temp_);
     std::string msg = "cannot write ";
