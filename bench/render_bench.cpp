@@ -1,6 +1,7 @@
-// Rendering and encoding 1280x720 frames of the paper run (Renderer::draw +
-// VideoSink), against drawing alone and encoding the same pre-drawn frames
-// alone. The encoder runs threads of its own: these use wall-clock time.
+// Simulating, rendering and encoding 1280x720 frames of the paper run
+// (Simulation + VideoRecorder), against drawing alone and encoding the same
+// pre-drawn frames alone (VideoSink). The encoder runs threads of its own:
+// these use wall-clock time.
 #include "bench_common.hpp"
 
 #include "formsim/sim/simulation.hpp"
@@ -10,6 +11,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -21,14 +23,16 @@ namespace {
 
 const cv::Size kSize(1280, 720);
 
-// 300 frames spread over the whole paper run (every 20th step).
+// 300 frames spread over the whole paper run (dt 0.01: every 20th step).
+constexpr double kFramesPerSimSecond = 5;
 const std::vector<Frame>& paper_frames() {
   static const std::vector<Frame> frames = [] {
     std::vector<Frame> out;
     Simulation sim(paper());
+    const int steps = static_cast<int>(std::lround(1 / (kFramesPerSimSecond * paper().time.dt)));
     out.push_back(sim.frame());
     while (!sim.finished() && out.size() < 300) {
-      for (int k = 0; k < 20 && !sim.finished(); ++k) sim.step();
+      for (int k = 0; k < steps && !sim.finished(); ++k) sim.step();
       out.push_back(sim.frame());
     }
     while (out.size() < 300) out.push_back(out.back());
@@ -76,43 +80,45 @@ void BM_Draw(benchmark::State& state) {
 }
 BENCHMARK(BM_Draw)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// End to end: draw and encode into an MP4 (VideoSink: avc1 when available).
-void BM_DrawEncode(benchmark::State& state) {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const auto& frames = paper_frames();
-  const std::string path = temp_video("draw-encode");
-  cv::Mat img;
-  std::string fourcc;
+// End to end, as `formsim run --video` does it: the paper scene simulated
+// with a VideoRecorder (every step accumulated, every video frame drawn and
+// encoded). At 5 frames per simulated second these are the frames above.
+void BM_SimDrawEncode(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const std::string path = temp_video("sim-draw-encode");
+  std::string encoder;
+  int written = 0;
   for (auto _ : state) {
-    ui::Renderer r(paper(), kSize, theme());
-    ui::VideoSink sink(path, kSize, 30);
-    fourcc = sink.fourcc();
-    for (std::size_t i = 0; i < n; ++i) {
-      r.draw(frames[i], img);
-      sink.write(img);
-    }
-    sink.finish();
+    Simulation sim(paper());
+    ui::VideoRecorder rec(sim, path, kSize, theme(), kFramesPerSimSecond);
+    sim.add_observer(&rec);
+    while (!sim.finished() && rec.sink().frames_written() < n) sim.step();
+    rec.finish();
+    encoder = rec.sink().encoder();
+    written += rec.sink().frames_written();
   }
   std::filesystem::remove(path);
-  state.SetLabel(fourcc);
-  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+  state.SetLabel(encoder);
+  // The run may end before n frames: the figures count the frames written.
+  state.counters["frames"] = static_cast<double>(written) / static_cast<double>(state.iterations());
+  state.counters["frames_per_s"] = rate(written);
 }
-BENCHMARK(BM_DrawEncode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimDrawEncode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Encoding the same frames, drawn beforehand.
 void BM_Encode(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto& images = drawn_frames(n);
   const std::string path = temp_video("encode");
-  std::string fourcc;
+  std::string encoder;
   for (auto _ : state) {
-    ui::VideoSink sink(path, kSize, 30);
-    fourcc = sink.fourcc();
+    ui::VideoSink sink(path, kSize, kFramesPerSimSecond);
+    encoder = sink.encoder();
     for (std::size_t i = 0; i < n; ++i) sink.write(images[i]);
     sink.finish();
   }
   std::filesystem::remove(path);
-  state.SetLabel(fourcc);
+  state.SetLabel(encoder);
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
 BENCHMARK(BM_Encode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
