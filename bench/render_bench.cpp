@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -61,6 +62,26 @@ const std::vector<cv::Mat>& drawn_frames(std::size_t n) {
   return images;
 }
 
+// CPU time of the whole process (every thread: the encoder's too), since
+// construction. Wall-clock figures follow what else the machine runs; this
+// one says what a frame costs (contention still inflates it somewhat), and
+// bounds an idle 2-core machine at about 2000 / (this) frames per second.
+class ProcessCpu {
+ public:
+  ProcessCpu() : start_(now()) {}
+  benchmark::Counter ms_per(double frames) const {
+    return benchmark::Counter(frames > 0 ? (now() - start_) * 1e3 / frames : 0);
+  }
+
+ private:
+  static double now() {
+    timespec t{};
+    ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  double start_;
+};
+
 std::string temp_video(const char* tag) {
   return (std::filesystem::temp_directory_path() /
           ("formsim-bench-" + std::to_string(::getpid()) + "-" + tag + ".mp4"))
@@ -71,11 +92,13 @@ void BM_Draw(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto& frames = paper_frames();
   cv::Mat img;
+  const ProcessCpu cpu;
   for (auto _ : state) {
     ui::Renderer r(paper(), kSize, theme());
     for (std::size_t i = 0; i < n; ++i) r.draw(frames[i], img);
     benchmark::DoNotOptimize(img.data);
   }
+  state.counters["cpu_ms_per_frame"] = cpu.ms_per(static_cast<double>(n * state.iterations()));
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
 BENCHMARK(BM_Draw)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -88,6 +111,7 @@ void BM_SimDrawEncode(benchmark::State& state) {
   const std::string path = temp_video("sim-draw-encode");
   std::string encoder;
   int written = 0;
+  const ProcessCpu cpu;
   for (auto _ : state) {
     Simulation sim(paper());
     ui::VideoRecorder rec(sim, path, kSize, theme(), kFramesPerSimSecond);
@@ -101,6 +125,7 @@ void BM_SimDrawEncode(benchmark::State& state) {
   state.SetLabel(encoder);
   // The run may end before n frames: the figures count the frames written.
   state.counters["frames"] = static_cast<double>(written) / static_cast<double>(state.iterations());
+  state.counters["cpu_ms_per_frame"] = cpu.ms_per(written);
   state.counters["frames_per_s"] = rate(written);
 }
 BENCHMARK(BM_SimDrawEncode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -111,6 +136,7 @@ void BM_Encode(benchmark::State& state) {
   const auto& images = drawn_frames(n);
   const std::string path = temp_video("encode");
   std::string encoder;
+  const ProcessCpu cpu;
   for (auto _ : state) {
     ui::VideoSink sink(path, kSize, kFramesPerSimSecond);
     encoder = sink.encoder();
@@ -119,6 +145,7 @@ void BM_Encode(benchmark::State& state) {
   }
   std::filesystem::remove(path);
   state.SetLabel(encoder);
+  state.counters["cpu_ms_per_frame"] = cpu.ms_per(static_cast<double>(n * state.iterations()));
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
 BENCHMARK(BM_Encode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
