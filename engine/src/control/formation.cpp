@@ -1,6 +1,6 @@
 #include "formsim/control/formation.hpp"
 
-#include <Eigen/Geometry>
+#include "formsim/scene/slots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,18 +32,7 @@ Formation::Formation(const Scene& scene)
   std::unordered_map<std::string, int> index;
   for (std::size_t i = 0; i < agents.size(); ++i) index[agents[i].id] = static_cast<int>(i);
 
-  const AgentSpec& lead = agents.front();
-  const double th = lead.theta_deg * std::numbers::pi / 180.0;
-  const Eigen::Rotation2Dd to_leader(-th);
-  slots_.reserve(agents.size());
-  for (const AgentSpec& a : agents) {
-    if (a.slot) {
-      slots_.push_back(*a.slot);
-    } else {
-      slots_.push_back(to_leader * (Vec2(a.x, a.y) - Vec2(lead.x, lead.y)));
-    }
-  }
-  slots_[0] = Vec2(0, 0);
+  slots_ = formation_slots(agents);
 
   laws_.resize(agents.size());
   for (std::size_t k = 0; k < agents.size(); ++k) {

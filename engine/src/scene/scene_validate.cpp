@@ -4,12 +4,14 @@
 // path was not in the file, e.g. a default value).
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/scene/slots.hpp"
 
 #include <box2d/b2_common.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 namespace formsim {
@@ -69,6 +71,43 @@ class Checker {
 std::string pt(double x, double y) {
   std::string out = "(";
   return out.append(num(x)).append(", ").append(num(y)).append(")");
+}
+
+// The desired shape must leave every follower law well defined: no two
+// agents' slots closer than their disks allow, and every SSC follower's two
+// leaders not collinear with it (eq. 3 is singular there; SSC would only ever
+// run its SBC fallback). `agents` passed the graph checks already.
+void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
+                         const FormationSpec& f, const std::string& prefix) {
+  const std::vector<Vec2> slots = formation_slots(agents);
+  auto index_of = [&](const std::string& id) {
+    for (std::size_t k = 0; k < agents.size(); ++k)
+      if (agents[k].id == id) return k;
+    return agents.size();
+  };
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    const AgentSpec& a = agents[i];
+    const std::string p = prefix + "agents[" + std::to_string(i) + "]";
+    for (std::size_t j = 0; j < i; ++j)
+      if ((slots[i] - slots[j]).norm() <= 2 * f.agent_radius)
+        c.fail(a.slot ? p + ".slot" : p + ".pose",
+               "the desired positions of '" + a.id + "' and '" + agents[j].id + "' are " +
+                   num((slots[i] - slots[j]).norm()) + " apart, closer than two agent radii (" +
+                   num(2 * f.agent_radius) + ")");
+    if (a.role != Role::Ssc) continue;
+    const std::size_t li = index_of(a.leaders[0]), lj = index_of(a.leaders[1]);
+    const double sin_g = ssc_conditioning(slots[li], slots[lj], slots[i], f.offset);
+    if (std::abs(sin_g) < kSscGuard) {
+      std::string msg = "ssc is singular at the desired shape: '";
+      msg.append(a.leaders[0]).append("', '").append(a.leaders[1]).append("' and '").append(a.id);
+      char sin_text[32];
+      std::snprintf(sin_text, sizeof sin_text, "%.3f", std::abs(sin_g));
+      msg.append("' are (nearly) collinear, |sin(g_jk - g_ik)| = ").append(sin_text);
+      msg.append(" < ").append(num(kSscGuard)).append("; make '").append(a.id);
+      msg.append("' an sbc follower of one of them (role: sbc, leader: ").append(a.leaders[0]).append(")");
+      c.fail(p + ".leaders", msg);
+    }
+  }
 }
 
 }  // namespace
@@ -245,6 +284,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
                       "' (radius " + num(r) + ")");
     }
   }
+  check_desired_shape(c, s.agents, f, "");
   if (s.bounds) {
     const Bounds& b = *s.bounds;
     const Vec2 g = L.goal;

@@ -4,6 +4,7 @@
 
 #include "formsim/control/unicycle.hpp"
 #include "formsim/scene/scene.hpp"
+#include "formsim/scene/slots.hpp"
 
 namespace formsim {
 
@@ -39,7 +40,7 @@ struct SscResult {
 SscResult ssc_command(const UnicycleState& leader_i, const UnicycleState& leader_j,
                       const UnicycleState& follower, double l_ik_d, double l_jk_d,
                       const SbcTarget& fallback_i, const SbcTarget& fallback_j, double delta,
-                      const Gains& gains, double guard = 0.2);
+                      const Gains& gains, double guard = kSscGuard);
 
 // Clips v to [-max_v, max_v] and w to [-max_w, max_w]; says whether it clipped.
 bool saturate(Command& u, double max_v, double max_w);
