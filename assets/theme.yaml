@@ -8,6 +8,9 @@ colors:
   bounds:         "#5A5E66"   # the walls
   obstacle:       "#3E424C"   # dark slate
   obstacle_edge:  "#26282E"
+  moving_obstacle: "#4A5C82"  # slate blue: obstacles that move
+  motion_path:    "#787C86C8"  # their waypoint paths
+  moving_sweep:   "#E88C1E3C"  # the leader's prediction of what moves
   leader:         "#D66026"   # orange
   followers:      ["#266EBE", "#2E966E", "#8C5AB4", "#C89628"]  # blue, green, purple, ochre
   agent_outline:  "#1E1E22"

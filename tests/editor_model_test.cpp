@@ -177,6 +177,29 @@ TEST(EditorModel, ARefusedDragMoveKeepsTheLastValidPosition) {
   EXPECT_DOUBLE_EQ(m.scene().obstacles[0].center.x(), 70);
 }
 
+TEST(EditorModel, DraggingAWaypointReshapesAMovingObstaclesPath) {
+  EditorModel m = make_model();
+  Scene s = m.scene();
+  ObstacleMotion motion;
+  motion.kind = ObstacleMotion::Kind::Waypoints;
+  motion.waypoints = {Vec2(140, 40)};
+  motion.speed = 3;
+  motion.loop = true;
+  s.obstacles[1].motion = motion;
+  ASSERT_TRUE(m.apply(s, "made the box move"));
+  EXPECT_EQ(m.hit_test({140.5, 40.5}), (Selection{Selection::Kind::Waypoint, 1, 0}));
+  ASSERT_TRUE(m.begin_drag({140, 40}));
+  EXPECT_TRUE(m.drag_to({150, 45}));
+  ASSERT_TRUE(m.scene().obstacles[1].motion);
+  EXPECT_EQ(m.scene().obstacles[1].motion->waypoints[0], Vec2(150, 45));
+  EXPECT_EQ(m.scene().obstacles[1].center, Vec2(140, 94));  // the box itself stays
+  // Onto the box's own position the path has zero length: refused.
+  EXPECT_FALSE(m.drag_to({140, 94}));
+  m.end_drag();
+  EXPECT_EQ(m.scene().obstacles[1].motion->waypoints[0], Vec2(150, 45));
+  EXPECT_TRUE(m.dirty());
+}
+
 TEST(EditorModel, AddDeleteResizeRotate) {
   EditorModel m = make_model();
   ASSERT_TRUE(m.add_circle({150, 180}, 5));

@@ -326,9 +326,9 @@ TEST(Save, AwkwardValuesRoundTripExactly) {
   s.agents[1].x = 1.0 / 3.0;
   s.leader.goal = Vec2(std::nextafter(90.0, 100.0), 50);
   s.time.seed = std::numeric_limits<std::uint64_t>::max();
-  s.obstacles.push_back({Obstacle::Kind::Box, Vec2(60, 20), 0, Vec2(3, 4), 33.3, {}});
+  s.obstacles.push_back({Obstacle::Kind::Box, Vec2(60, 20), 0, Vec2(3, 4), 33.3, {}, std::nullopt});
   s.obstacles.push_back({Obstacle::Kind::Polygon, Vec2::Zero(), 0, Vec2::Zero(), 0,
-                         {Vec2(70, 80), Vec2(80, 80), Vec2(75, 90.1)}});
+                         {Vec2(70, 80), Vec2(80, 80), Vec2(75, 90.1)}, std::nullopt});
   validate_scene(s);
   const std::string a = save_scene_string(s);
   const Scene t = load_scene_string(a, "a").scene;
@@ -457,7 +457,7 @@ TEST(Validate, CodeBuiltModel) {
     EXPECT_EQ(e.key_path(), "formation.spacing");
   }
   bad = s;
-  bad.obstacles.push_back({Obstacle::Kind::Circle, Vec2(30, 52), 1, Vec2::Zero(), 0, {}});
+  bad.obstacles.push_back({Obstacle::Kind::Circle, Vec2(30, 52), 1, Vec2::Zero(), 0, {}, std::nullopt});
   try {
     validate_scene(bad);
     FAIL();
@@ -568,14 +568,14 @@ TEST(Geometry, Polygon) {
 }
 
 TEST(Geometry, DiskVersusObstacle) {
-  const Obstacle circle{Obstacle::Kind::Circle, Vec2(10, 0), 2, Vec2::Zero(), 0, {}};
+  const Obstacle circle{Obstacle::Kind::Circle, Vec2(10, 0), 2, Vec2::Zero(), 0, {}, std::nullopt};
   EXPECT_TRUE(geom::disk_overlaps_obstacle({7, 0}, 1.5, circle));
   EXPECT_TRUE(geom::disk_overlaps_obstacle({7, 0}, 1.0, circle));  // touching counts
   EXPECT_FALSE(geom::disk_overlaps_obstacle({6, 0}, 1.5, circle));
-  const Obstacle box{Obstacle::Kind::Box, Vec2(0, 0), 0, Vec2(2, 2), 45, {}};
+  const Obstacle box{Obstacle::Kind::Box, Vec2(0, 0), 0, Vec2(2, 2), 45, {}, std::nullopt};
   EXPECT_TRUE(geom::disk_overlaps_obstacle({1.6, 0}, 0.3, box));   // corner at sqrt 2
   EXPECT_FALSE(geom::disk_overlaps_obstacle({1.6, 0}, 0.1, box));
-  const Obstacle poly{Obstacle::Kind::Polygon, Vec2::Zero(), 0, Vec2::Zero(), 0, {{0, 0}, {4, 0}, {0, 4}}};
+  const Obstacle poly{Obstacle::Kind::Polygon, Vec2::Zero(), 0, Vec2::Zero(), 0, {{0, 0}, {4, 0}, {0, 4}}, std::nullopt};
   EXPECT_TRUE(geom::point_in_obstacle({1, 1}, poly));
   EXPECT_FALSE(geom::disk_overlaps_obstacle({3, 3}, 1.0, poly));
   EXPECT_TRUE(geom::disk_overlaps_obstacle({3, 3}, 1.5, poly));

@@ -147,7 +147,7 @@ const std::vector<ControlHelp>& editor_controls() {
       {"space", "play / pause"},
       {"n", "single step (pauses)"},
       {"r", "reset to the scene's initial state"},
-      {"left-drag", "move an obstacle, an agent's start pose (the leader moves the formation) or the goal"},
+      {"left-drag", "move an obstacle, a path's waypoint, an agent's start pose (the leader moves the formation) or the goal"},
       {"right-click, Delete", "remove the obstacle under the cursor"},
       {"c / b", "add a circle / a box at the cursor"},
       {"+ / -", "enlarge / shrink the selected obstacle"},
@@ -608,6 +608,14 @@ class EditorWindow {
         const auto& a = scene.agents[static_cast<std::size_t>(s.index)];
         const double r = std::max(3.0, cam.to_pixels(scene.formation.agent_radius)) + px(4);
         cv::circle(image_, cam.to_pixel(Vec2(a.x, a.y)), static_cast<int>(r), c, th, cv::LINE_AA);
+        return;
+      }
+      case Selection::Kind::Waypoint: {
+        if (static_cast<std::size_t>(s.index) >= scene.obstacles.size()) return;
+        const auto& m = scene.obstacles[static_cast<std::size_t>(s.index)].motion;
+        if (!m || static_cast<std::size_t>(s.waypoint) >= m->waypoints.size()) return;
+        cv::circle(image_, cam.to_pixel(m->waypoints[static_cast<std::size_t>(s.waypoint)]),
+                   static_cast<int>(std::lround(px(7))), c, th, cv::LINE_AA);
         return;
       }
       case Selection::Kind::Obstacle: {

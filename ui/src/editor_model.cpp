@@ -96,6 +96,15 @@ Selection EditorModel::hit_test(const Vec2& p, double tolerance) const {
   if (best_agent >= 0) return {Selection::Kind::Agent, best_agent};
   const double goal_r = std::max(scene_.leader.goal_tolerance, r);
   if ((p - scene_.leader.goal).norm() <= goal_r + tolerance) return {Selection::Kind::Goal, -1};
+  // Waypoints before obstacles: a path often starts or ends on or near one.
+  constexpr double kWaypointRadius = 2.0;
+  for (std::size_t i = scene_.obstacles.size(); i-- > 0;) {
+    const auto& m = scene_.obstacles[i].motion;
+    if (!m) continue;
+    for (std::size_t k = 0; k < m->waypoints.size(); ++k)
+      if ((p - m->waypoints[k]).norm() <= kWaypointRadius + tolerance)
+        return {Selection::Kind::Waypoint, static_cast<int>(i), static_cast<int>(k)};
+  }
   if (const int o = obstacle_at(p, tolerance); o >= 0) return {Selection::Kind::Obstacle, o};
   return {};
 }
@@ -111,6 +120,10 @@ bool EditorModel::begin_drag(const Vec2& p, double tolerance) {
       status_ += scene_.agents[static_cast<std::size_t>(selection_.index)].id;
       if (scene_.agents[static_cast<std::size_t>(selection_.index)].role == Role::Leader)
         status_ += " (the leader: dragging moves the formation)";
+      break;
+    case Selection::Kind::Waypoint:
+      status_ = "selected waypoint " + std::to_string(selection_.waypoint) + " of obstacle " +
+                std::to_string(selection_.index);
       break;
     case Selection::Kind::Obstacle: {
       const auto& o = scene_.obstacles[static_cast<std::size_t>(selection_.index)];
@@ -167,6 +180,16 @@ bool EditorModel::move_selection_to(const Vec2& delta) {
       what = "moved obstacle " + std::to_string(i);
       break;
     }
+    case Selection::Kind::Waypoint: {
+      const auto i = static_cast<std::size_t>(selection_.index);
+      const auto k = static_cast<std::size_t>(selection_.waypoint);
+      if (i >= s.obstacles.size() || !s.obstacles[i].motion || k >= s.obstacles[i].motion->waypoints.size())
+        return false;
+      Vec2& w = s.obstacles[i].motion->waypoints[k];
+      w = snap(Vec2(w + delta));
+      what = "moved waypoint " + std::to_string(k) + " of obstacle " + std::to_string(i);
+      break;
+    }
   }
   if (save_scene_string(s) == save_scene_string(scene_)) return true;  // no change
   return apply(s, what);
@@ -207,7 +230,7 @@ bool EditorModel::delete_at(const Vec2& p, double tolerance) {
   s.obstacles.erase(s.obstacles.begin() + i);
   const Selection before = selection_;
   if (!apply(s, "deleted obstacle " + std::to_string(i))) return false;
-  if (before.kind == Selection::Kind::Obstacle) {
+  if (before.kind == Selection::Kind::Obstacle || before.kind == Selection::Kind::Waypoint) {
     if (before.index == i)
       selection_ = {};
     else if (before.index > i)

@@ -1,6 +1,7 @@
 #include "formsim/ui/plot.hpp"
 
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/ui/camera.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -57,6 +58,7 @@ void PlotRecorder::add(const Frame& frame, double clearance) {
   snap.t = frame.time;
   snap.agents = frame.agents;
   snap.free_region = frame.planner.free_region;
+  snap.obstacle_shifts = frame.obstacle_shifts;
   if (frame.time + 1e-9 >= next_snapshot_) {
     rec_.snapshots.push_back(snap);
     next_snapshot_ = (std::floor(frame.time / interval_ + 1e-9) + 1) * interval_;
@@ -492,6 +494,16 @@ std::pair<Range, Range> trajectory_ranges(const Scene& scene,
   return {{x0, x1}, {y0, y1}};
 }
 
+// The way a moving obstacle's reference point goes: its waypoint path, or
+// for a constant velocity the line it covers in `duration`.
+void draw_motion_path(cv::Mat& roi, const Axes& ax, const Obstacle& o, double duration,
+                      const Theme& th, const Style& st) {
+  std::vector<Vec2> path = motion_path(o);
+  if (path.empty()) path = {obstacle_reference(o), obstacle_reference(o) + motion_offset(o, duration)};
+  cv::polylines(roi, std::vector<std::vector<cv::Point>>{to_fx(ax, path)}, false,
+                th.motion_path.bgr(), lw(st.px(1.5)), cv::LINE_AA, kShift);
+}
+
 void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& th,
                 const Style& st) {
   cv::Mat roi = img(ax.area());
@@ -502,6 +514,13 @@ void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& t
     cv::rectangle(roi, fx(p0), fx(p1), th.bounds.bgr(), lw(st.px(2.5)), cv::LINE_AA, kShift);
   }
   for (const auto& o : scene.obstacles) {
+    if (o.motion) {
+      // A moving obstacle (issue 8): its path, and its start drawn faintly;
+      // the snapshots show where it was.
+      draw_motion_path(roi, ax, o, scene.time.duration, th, st);
+      fill_blend(roi, to_fx(ax, obstacle_outline(o)), th.moving_obstacle.bgr(), 0.3);
+      continue;
+    }
     const auto pts = to_fx(ax, obstacle_outline(o));
     cv::fillPoly(roi, std::vector<std::vector<cv::Point>>{pts}, th.obstacle.bgr(), cv::LINE_AA,
                  kShift);
@@ -536,6 +555,13 @@ void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, const PlotS
     fill_blend(roi, pts, th.free_region.bgr(), std::max(0.18, th.free_region.alpha()));
     cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true,
                   th.swept_region.bgr(), lw(st.px(1)), cv::LINE_AA, kShift);
+  }
+  for (const ObstacleShift& m : s.obstacle_shifts) {
+    if (m.obstacle < 0 || static_cast<std::size_t>(m.obstacle) >= scene.obstacles.size()) continue;
+    const auto pts = to_fx(ax, obstacle_outline(translated(scene.obstacles[static_cast<std::size_t>(m.obstacle)], m.offset)));
+    fill_blend(roi, pts, th.moving_obstacle.bgr(), 0.75);
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, th.obstacle_edge.bgr(),
+                  lw(st.px(1)), cv::LINE_AA, kShift);
   }
   const auto leaders = leader_indices(scene);
   for (std::size_t i = 0; i < s.agents.size() && i < leaders.size(); ++i)
@@ -674,6 +700,8 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   legend.push_back({"free region at snapshot", theme.free_region.bgr(), LegendEntry::Kind::Fill,
                     std::max(0.18, theme.free_region.alpha())});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
+  if (max_obstacle_speed(scene) > 0)
+    legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   legend.push_back({"goal", theme.goal.bgr(), LegendEntry::Kind::Line});
   {
     char buf[64];
@@ -810,6 +838,8 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
   ax.draw_frame(img, st, "x (scene units, 0.1 m)", "y (scene units)", "", {}, false);
   legend.push_back({"final formation", kMuted, LegendEntry::Kind::Disk});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
+  if (max_obstacle_speed(scene) > 0)
+    legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   {
     char buf[64];
     std::snprintf(buf, sizeof buf, "contact (%zu, any planner)", total_contacts);

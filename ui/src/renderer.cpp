@@ -1,5 +1,7 @@
 #include "formsim/ui/renderer.hpp"
 
+#include "formsim/scene/obstacle_motion.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -174,21 +176,56 @@ void Renderer::draw_background(cv::Mat& img) const {
                   fx(camera_.to_pixel({b.xmax, b.ymin})), theme_.bounds.bgr(),
                   thick(px(theme_.bounds_width)), cv::LINE_AA, kShift);
   }
+  // Static obstacles only: moving ones are drawn on every frame (draw_moving),
+  // over their paths drawn here.
+  for (const auto& o : scene_.obstacles)
+    if (o.motion) draw_motion_path(o, img);
+  for (const auto& o : scene_.obstacles)
+    if (!o.motion) draw_obstacle(o, theme_.obstacle, img);
+}
+
+void Renderer::draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const {
   const int edge = thick(px(theme_.obstacle_edge_width));
-  for (const auto& o : scene_.obstacles) {
-    if (o.kind == Obstacle::Kind::Circle) {
-      const cv::Point c = fx(camera_.to_pixel(o.center));
-      const int r = static_cast<int>(std::lround(camera_.to_pixels(o.radius) * kOne));
-      cv::circle(img, c, r, theme_.obstacle.bgr(), cv::FILLED, cv::LINE_AA, kShift);
-      cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
-    } else {
-      const auto pts = to_fx(camera_, obstacle_outline(o));
-      if (pts.size() < 3) continue;
-      const std::vector<std::vector<cv::Point>> polys{pts};
-      cv::fillPoly(img, polys, theme_.obstacle.bgr(), cv::LINE_AA, kShift);
-      cv::polylines(img, polys, true, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
-    }
+  if (o.kind == Obstacle::Kind::Circle) {
+    const cv::Point c = fx(camera_.to_pixel(o.center));
+    const int r = static_cast<int>(std::lround(camera_.to_pixels(o.radius) * kOne));
+    cv::circle(img, c, r, fill.bgr(), cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
+    return;
   }
+  const auto pts = to_fx(camera_, obstacle_outline(o));
+  if (pts.size() < 3) return;
+  const std::vector<std::vector<cv::Point>> polys{pts};
+  cv::fillPoly(img, polys, fill.bgr(), cv::LINE_AA, kShift);
+  cv::polylines(img, polys, true, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
+}
+
+void Renderer::draw_motion_path(const Obstacle& o, cv::Mat& img) const {
+  std::vector<Vec2> path = motion_path(o);
+  if (path.empty()) {
+    // A constant velocity: the line it travels over the scene's duration.
+    const Vec2 from = obstacle_reference(o);
+    path = {from, from + motion_offset(o, scene_.time.duration)};
+  }
+  const Color& c = theme_.motion_path;
+  const int w = thick(px(theme_.overlay_width));
+  const auto pts = to_fx(camera_, path);
+  cv::Rect box = cv::boundingRect(pts);
+  box = cv::Rect((box.x >> kShift) - 6, (box.y >> kShift) - 6, (box.width >> kShift) + 13,
+                 (box.height >> kShift) + 13);
+  blend_draw(img, box, c.alpha(), [&](cv::Mat& m) {
+    cv::polylines(m, std::vector<std::vector<cv::Point>>{pts}, false, c.bgr(), w, cv::LINE_AA, kShift);
+    // The waypoints as small rings: the handles the editor drags.
+    const int r = static_cast<int>(std::lround(px(3.5) * kOne));
+    for (std::size_t i = 1; i < pts.size(); ++i) cv::circle(m, pts[i], r, c.bgr(), w, cv::LINE_AA, kShift);
+  });
+}
+
+void Renderer::draw_moving(const Frame& frame, cv::Mat& img) const {
+  for (const ObstacleShift& s : frame.obstacle_shifts)
+    if (s.obstacle >= 0 && static_cast<std::size_t>(s.obstacle) < scene_.obstacles.size())
+      draw_obstacle(translated(scene_.obstacles[static_cast<std::size_t>(s.obstacle)], s.offset),
+                    theme_.moving_obstacle, img);
 }
 
 void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) const {
@@ -204,6 +241,7 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
                     thick(px(theme_.overlay_width)), cv::LINE_AA, kShift);
     });
   }
+  for (const auto& sweep : view.moving_sweeps) blend_fill(img, to_fx(camera_, sweep), theme_.moving_sweep);
   const int r = std::max(1, static_cast<int>(std::lround(px(theme_.sensed_point_radius) * kOne)));
   for (const auto& p : view.sensed_points)
     cv::circle(img, fx(camera_.to_pixel(p)), r, theme_.sensed_point.bgr(), cv::FILLED,
@@ -323,6 +361,8 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
                              !frame.planner.sensed_points.empty();
     if (has_planner) draw_planner(rest, frame, out);
   }
+
+  draw_moving(frame, out);
 
   if (options_.formation_edges) {
     const Color& c = theme_.formation_edge;

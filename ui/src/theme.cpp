@@ -88,6 +88,9 @@ Theme load_theme_file(const std::string& path) {
   color("bounds", t.bounds);
   color("obstacle", t.obstacle);
   color("obstacle_edge", t.obstacle_edge);
+  color("moving_obstacle", t.moving_obstacle);
+  color("motion_path", t.motion_path);
+  color("moving_sweep", t.moving_sweep);
   color("leader", t.leader);
   color("agent_outline", t.agent_outline);
   color("heading", t.heading);

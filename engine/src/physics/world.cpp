@@ -1,5 +1,8 @@
 #include "formsim/physics/world.hpp"
 
+#include "moving_obstacles.hpp"
+#include "obstacle_fixtures.hpp"
+
 #include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
 
@@ -17,6 +20,8 @@ constexpr float kWallThickness = 1.0f;
 uintptr_t encode(FixtureTag::Kind kind, int index) {
   return (static_cast<uintptr_t>(index) << 2) | static_cast<uintptr_t>(kind);
 }
+
+}  // namespace
 
 void add_fixture(b2Body* body, const b2Shape& shape, FixtureTag::Kind kind, int index) {
   b2FixtureDef def;
@@ -58,6 +63,8 @@ void add_obstacle(b2Body* body, const Obstacle& o, int index) {
     }
   }
 }
+
+namespace {
 
 void add_walls(b2Body* body, const Bounds& b) {
   // Four boxes just outside the bounds: bottom, right, top, left.
@@ -123,8 +130,10 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
   b2BodyDef sdef;
   sdef.type = b2_staticBody;
   static_body_ = world_->CreateBody(&sdef);
+  // Moving obstacles are kinematic bodies of their own (moving_obstacles.cpp).
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i)
-    add_obstacle(static_body_, scene.obstacles[i], static_cast<int>(i));
+    if (!scene.obstacles[i].motion) add_obstacle(static_body_, scene.obstacles[i], static_cast<int>(i));
+  moving_ = std::make_unique<MovingObstacles>(*world_, scene);
   if (scene.bounds) add_walls(static_body_, *scene.bounds);
 
   for (std::size_t i = 0; i < scene.agents.size(); ++i) {
@@ -161,8 +170,11 @@ void PhysicsWorld::step(double dt, std::uint64_t step_index, double time_after) 
   new_contacts_.clear();
   recorder_->step = step_index;
   recorder_->time = time_after;
+  moving_->drive(time_after, dt);
   world_->Step(static_cast<float>(dt), 8, 3);
 }
+
+void PhysicsWorld::obstacle_shifts(std::vector<ObstacleShift>& out) const { moving_->shifts(out); }
 
 double PhysicsWorld::clearance(int agent, double upto) const {
   const b2Body* body = agents_[agent];

@@ -330,15 +330,49 @@ void read_leader(YamlReader& r, MapReader& top, Scene& s) {
   l.finish();
 }
 
+// motion: {velocity: [vx, vy]} or {waypoints: [[x, y], ...], speed: s, loop: b} (issue 8).
+ObstacleMotion read_motion(YamlReader& r, const Val& v) {
+  MapReader m(r, v);
+  ObstacleMotion out;
+  const auto velocity = m.optional("velocity");
+  const auto waypoints = m.optional("waypoints");
+  if (velocity && waypoints)
+    r.fail(*waypoints, "a motion has either velocity or waypoints, not both");
+  if (velocity) {
+    out.kind = ObstacleMotion::Kind::Velocity;
+    out.velocity = r.vec2(*velocity, "[vx, vy]");
+    for (const char* key : {"speed", "loop"})
+      if (auto extra = m.optional(key))
+        r.fail(*extra, "belongs to a waypoints motion; a velocity motion is just velocity: [vx, vy]");
+  } else if (waypoints) {
+    out.kind = ObstacleMotion::Kind::Waypoints;
+    for (const Val& p : r.list(*waypoints, "a list of [x, y] waypoints"))
+      out.waypoints.push_back(r.vec2(p));
+    out.speed = r.number(m.required("speed"));
+    if (auto l = m.optional("loop")) out.loop = r.boolean(*l);
+  } else {
+    m.finish();  // a misspelt key is the likelier mistake: name it
+    r.fail(v, "a motion needs velocity: [vx, vy], or waypoints: [[x, y], ...] with speed: s");
+  }
+  m.finish();
+  return out;
+}
+
 void read_obstacles(YamlReader& r, MapReader& top, Scene& s) {
   const auto ov = top.optional("obstacles");
   if (!ov) return;
   if (ov->node.IsNull()) return;  // "obstacles:" with nothing: none
+  static const char* const kShapes[] = {"circle", "box", "polygon"};
   for (const Val& e : r.list(*ov, "a list of obstacles")) {
-    if (!e.node.IsMap() || e.node.size() != 1)
-      r.fail(e, "an obstacle is a single-key mapping: circle: {...}, box: {...} or polygon: {...}; got " +
-                    (e.node.IsMap() ? std::to_string(e.node.size()) + " keys" : detail::describe(e.node)));
+    if (!e.node.IsMap())
+      r.fail(e, "an obstacle is a mapping with one shape, circle: {...}, box: {...} or polygon: {...}, "
+                "and optionally motion: {...}; got " + detail::describe(e.node));
     MapReader one(r, e);
+    int shapes = 0;
+    for (const char* k : kShapes) shapes += one.has(k) ? 1 : 0;
+    if (shapes > 1 || (shapes == 0 && e.node.size() > 1 && !one.has("motion")))
+      r.fail(e, "an obstacle has exactly one shape (circle, box or polygon), and optionally motion; got " +
+                    std::to_string(e.node.size()) + " keys");
     Obstacle o;
     std::optional<Val> body;
     if ((body = one.optional("circle"))) {
@@ -361,9 +395,17 @@ void read_obstacles(YamlReader& r, MapReader& top, Scene& s) {
         o.points.push_back(r.vec2(p));
       b.finish();
     } else {
-      const std::string k = e.node.begin()->first.IsScalar() ? e.node.begin()->first.Scalar() : "?";
+      std::string k = "?";
+      for (auto it = e.node.begin(); it != e.node.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() != "motion") {
+          k = it->first.Scalar();
+          break;
+        }
+      if (k == "?")
+        r.fail(e, "a moving obstacle needs its shape too: circle: {...}, box: {...} or polygon: {...}");
       r.fail(e.path + "." + k, e.line, "unknown obstacle kind (expected circle, box or polygon)");
     }
+    if (auto mv = one.optional("motion")) o.motion = read_motion(r, *mv);
     one.finish();
     s.obstacles.push_back(std::move(o));
   }
@@ -430,6 +472,7 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
       {"leader.sensor", {"range", "rays", "rate_hz", "noise"}},
       {"obstacles[].circle", {"radius"}},
       {"obstacles[].box", {"angle_deg"}},
+      {"obstacles[].motion", {"speed", "loop"}},
       {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
   };
   return k;

@@ -68,6 +68,20 @@ void emit_obstacle(YAML::Emitter& out, const Obstacle& o) {
       out << YAML::EndMap;
       break;
   }
+  if (o.motion) {
+    const ObstacleMotion& m = *o.motion;
+    out << YAML::Key << "motion" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (m.kind == ObstacleMotion::Kind::Velocity) {
+      key_vec2(out, "velocity", m.velocity);
+    } else {
+      out << YAML::Key << "waypoints" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const Vec2& p : m.waypoints) flow_nums(out, {p.x(), p.y()});
+      out << YAML::EndSeq;
+      key_num(out, "speed", m.speed);
+      out << YAML::Key << "loop" << YAML::Value << m.loop;
+    }
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 

@@ -3,6 +3,7 @@
 // its line (walking up to the nearest recorded parent path when the exact
 // path was not in the file, e.g. a default value).
 #include "formsim/scene/geometry.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/scene/slots.hpp"
 
@@ -108,6 +109,35 @@ void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
       c.fail(p + ".leaders", msg);
     }
   }
+}
+
+// A moving obstacle's motion (issue 8). Box2D clamps a body's move per step
+// at b2_maxTranslation, so faster obstacles would silently lag their path.
+void check_motion(const Checker& c, const Obstacle& o, const std::string& p, double dt) {
+  const ObstacleMotion& m = *o.motion;
+  const double max_translation = static_cast<double>(b2_maxTranslation);
+  auto not_too_fast = [&](const std::string& path, double speed) {
+    if (speed * dt > max_translation)
+      c.fail(path, "is too fast for the step: " + num(speed) + " * dt = " + num(speed * dt) +
+                       " units per step exceeds Box2D's b2_maxTranslation (" + num(max_translation) + ")");
+  };
+  if (m.kind == ObstacleMotion::Kind::Velocity) {
+    if (!m.velocity.allFinite()) c.fail(p + ".velocity", "must be finite");
+    not_too_fast(p + ".velocity", m.velocity.norm());
+    return;
+  }
+  if (m.waypoints.empty()) c.fail(p + ".waypoints", "must list at least one waypoint [x, y]");
+  // Box2D positions are floats: a path far out would lose all precision.
+  constexpr double kFar = 1e6;
+  for (std::size_t k = 0; k < m.waypoints.size(); ++k)
+    if (!(m.waypoints[k].cwiseAbs().maxCoeff() <= kFar))
+      c.fail(p + ".waypoints[" + std::to_string(k) + "]", "must be finite and within " + num(kFar) + " of the origin");
+  c.positive(p + ".speed", m.speed);
+  not_too_fast(p + ".speed", m.speed);
+  if (!(motion_path_length(o) > 1e-9))
+    c.fail(p + ".waypoints", "the path from the obstacle's position " +
+                                 pt(obstacle_reference(o).x(), obstacle_reference(o).y()) +
+                                 " through its waypoints has zero length");
 }
 
 }  // namespace
@@ -255,6 +285,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
           c.fail(p + ".points", "polygon " + why);
         break;
     }
+    if (o.motion) check_motion(c, o, "obstacles[" + std::to_string(i) + "].motion", s.time.dt);
   }
 
   // agents' start disks vs walls, obstacles and each other

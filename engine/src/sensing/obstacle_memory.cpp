@@ -40,6 +40,20 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
   points_.push_back(point);
 }
 
+void ObstacleMemory::record_moving_hit(int key, const b2Shape& shape, const b2Transform& xf,
+                                       const Vec2& point) {
+  tracker_.observe(key, shape, xf, point);
+}
+
+void ObstacleMemory::update_motion(double time, const Vec2& leader, double leader_speed) {
+  if (tracker_.tracks().empty()) return;
+  tracker_.update(time, leader, leader_speed, *body_, moving_points_);
+  // The world never steps, but fixtures made and destroyed every scan leave
+  // their proxies in the broadphase's move buffer until it does: a zero step
+  // empties it (and solves nothing).
+  world_->Step(0.0f, 0, 0);
+}
+
 void ObstacleMemory::query(const b2AABB& box, std::vector<const b2Fixture*>& out) const {
   struct Cb : b2QueryCallback {
     std::vector<const b2Fixture*>* out;

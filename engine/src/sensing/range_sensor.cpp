@@ -11,6 +11,10 @@
 
 namespace formsim {
 
+int moving_key(const FixtureTag& tag) {
+  return tag.index * 4 + static_cast<int>(tag.kind);
+}
+
 RangeSensor::RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed)
     : spec_(spec), rng_(seed) {
   const double steps = std::round(1.0 / (spec.rate_hz * dt));
@@ -97,8 +101,12 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
     }
     const b2Fixture* f = candidates_[best_fixture_[ray]];
     const FixtureTag tag = fixture_tag(f);
-    memory.record_hit(tag.kind == FixtureTag::Kind::Wall, tag.index, *f->GetShape(),
-                      best_point_[ray]);
+    if (f->GetBody()->GetType() != b2_staticBody)
+      memory.record_moving_hit(moving_key(tag), *f->GetShape(), f->GetBody()->GetTransform(),
+                               best_point_[ray]);
+    else
+      memory.record_hit(tag.kind == FixtureTag::Kind::Wall, tag.index, *f->GetShape(),
+                        best_point_[ray]);
     scan.push_back(best_point_[ray]);
   }
 }

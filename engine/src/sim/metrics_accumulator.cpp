@@ -14,10 +14,17 @@ constexpr double kFar = 1e6;
 
 MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,
                                        const PhysicsWorld& physics)
-    : scene_(scene), formation_(formation), physics_(physics), dt_(scene.time.dt) {
+    : scene_(scene),
+      formation_(formation),
+      physics_(physics),
+      dt_(scene.time.dt),
+      // A margin over the nominal speed: the kinematic bodies' velocity
+      // corrections (moving_obstacles.cpp) may exceed it by float rounding.
+      obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01 : 0.0) {
   const int n = physics.agent_count();
   clearance_bound_.assign(n, -kInf);
   clearance_from_.assign(n, Vec2(0, 0));
+  clearance_time_.assign(n, 0.0);
   m_.min_clearance = kInf;
   std::vector<UnicycleState> start(n);
   for (int i = 0; i < n; ++i) {
@@ -28,17 +35,20 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
   last_leader_ = start[0].p;
   double sum_sq = 0;
   formation_.error(start, current_error_, sum_sq);
-  update_clearance(start);
+  update_clearance(0.0, start);
 }
 
-void MetricsAccumulator::update_clearance(const std::vector<UnicycleState>& states) {
+void MetricsAccumulator::update_clearance(double time, const std::vector<UnicycleState>& states) {
   for (std::size_t i = 0; i < states.size(); ++i) {
-    const double moved = (states[i].p - clearance_from_[i]).norm();
+    // Both the agent and (issue 8) the obstacles may have come closer.
+    const double moved = (states[i].p - clearance_from_[i]).norm() +
+                         obstacle_speed_ * (time - clearance_time_[i]);
     if (clearance_bound_[i] - moved > m_.min_clearance) continue;
     const double upto = std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar;
     const double c = physics_.clearance(static_cast<int>(i), upto);
     clearance_bound_[i] = c;
     clearance_from_[i] = states[i].p;
+    clearance_time_[i] = time;
     if (c < upto) m_.min_clearance = std::min(m_.min_clearance, c);
   }
 }
@@ -65,7 +75,7 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
     error_samples_ += formation_.pairs().size();
     m_.formation_error_max = std::max(m_.formation_error_max, current_error_);
   }
-  update_clearance(states);
+  update_clearance(time, states);
 
   if (!m_.reached_goal &&
       (states[0].p - scene_.leader.goal).norm() <= scene_.leader.goal_tolerance) {

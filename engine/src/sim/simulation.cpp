@@ -42,6 +42,13 @@ Scene jittered_start(const Scene& scene) {
   return s;
 }
 
+// The predicted sweeps of what moves (issue 8), for the overlays.
+void copy_sweeps(const ObstacleMemory& memory, std::vector<std::vector<Vec2>>& out) {
+  const auto& tracks = memory.motion().tracks();
+  out.resize(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) out[i] = tracks[i].outline;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -100,6 +107,7 @@ struct Simulation::Impl {
       a.saturated = saturated[i] != 0;
     }
     frame.new_contacts = physics.new_contacts();
+    physics.obstacle_shifts(frame.obstacle_shifts);
     frame.contacts_total = metrics.contacts();
     frame.formation_error = metrics.current_formation_error();
     frame.min_clearance = metrics.min_clearance();
@@ -140,6 +148,8 @@ void Simulation::step() {
   if (m.sensor && m.sensor->due(m.frame.step)) {
     m.sensor->scan(m.physics, {m.states[0].p, m.states[0].theta}, *m.memory,
                    m.frame.planner.last_scan);
+    m.memory->update_motion(m.frame.time, m.states[0].p, m.scene.leader.speed);
+    copy_sweeps(*m.memory, m.frame.planner.moving_sweeps);
     // The memory's points only ever grow (ObstacleMemory appends): copy the
     // new ones instead of the whole list at every scan.
     const std::vector<Vec2>& known = m.memory->points();

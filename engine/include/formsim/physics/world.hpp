@@ -1,10 +1,12 @@
-// The Box2D world: all obstacles (and the walls of `bounds`) as fixtures of
-// ONE static body, which keeps b2World::Step cheap with many obstacles;
-// agents as dynamic disks driven by velocity commands every step.
+// The Box2D world: all static obstacles (and the walls of `bounds`) as
+// fixtures of ONE static body, which keeps b2World::Step cheap with many
+// obstacles; each moving obstacle as a kinematic body driven along its
+// motion; agents as dynamic disks driven by velocity commands every step.
 #pragma once
 
 #include "formsim/control/unicycle.hpp"
 #include "formsim/physics/contact_log.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene.hpp"
 
 #include <memory>
@@ -15,6 +17,8 @@ class b2Body;
 class b2Fixture;
 
 namespace formsim {
+
+class MovingObstacles;
 
 class PhysicsWorld {
  public:
@@ -30,6 +34,8 @@ class PhysicsWorld {
   // One fixed step; contacts begun during it are appended to new_contacts().
   void step(double dt, std::uint64_t step_index, double time_after);
   const std::vector<ContactEvent>& new_contacts() const { return new_contacts_; }
+  // Where the moving obstacles are now, as displacements from their scene positions.
+  void obstacle_shifts(std::vector<ObstacleShift>& out) const;
 
   // Smallest distance from the agent's surface to any obstacle or wall surface,
   // looking only at fixtures within `upto` of the agent (Box2D broadphase);
@@ -44,6 +50,7 @@ class PhysicsWorld {
   class ContactRecorder;
   std::unique_ptr<b2World> world_;
   std::unique_ptr<ContactRecorder> recorder_;
+  std::unique_ptr<MovingObstacles> moving_;
   b2Body* static_body_ = nullptr;
   std::vector<b2Body*> agents_;
   std::vector<ContactEvent> new_contacts_;

@@ -67,6 +67,20 @@ struct LeaderSpec {
   std::string free_region_shape = "rectangle";  // rectangle | circle
 };
 
+// How an obstacle moves (issue 8); it translates and never turns. Either a
+// constant velocity, or a path at `speed` from the obstacle's own position
+// (its reference point: a circle's or box's centre, a polygon's vertex mean)
+// through `waypoints`, back to the start and round again when `loop`, else
+// stopping at the last waypoint.
+struct ObstacleMotion {
+  enum class Kind { Velocity, Waypoints };
+  Kind kind = Kind::Velocity;
+  Vec2 velocity{0, 0};          // velocity
+  std::vector<Vec2> waypoints;  // waypoints: positions of the reference point
+  double speed = 0;             // waypoints
+  bool loop = false;            // waypoints
+};
+
 struct Obstacle {
   enum class Kind { Circle, Box, Polygon };
   Kind kind = Kind::Circle;
@@ -75,6 +89,7 @@ struct Obstacle {
   Vec2 size{0, 0};              // box: full width, height
   double angle_deg = 0;         // box
   std::vector<Vec2> points;     // polygon, counter-clockwise or not
+  std::optional<ObstacleMotion> motion;  // none: static
 };
 
 // Expectations a scripted scene test asserts (issue 3); all optional.

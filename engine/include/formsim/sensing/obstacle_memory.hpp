@@ -6,6 +6,7 @@
 #pragma once
 
 #include "formsim/scene/scene.hpp"
+#include "formsim/sensing/motion_tracker.hpp"
 
 #include <memory>
 #include <vector>
@@ -15,6 +16,7 @@ class b2Body;
 class b2Shape;
 class b2Fixture;
 struct b2AABB;
+struct b2Transform;
 
 namespace formsim {
 
@@ -28,6 +30,17 @@ class ObstacleMemory {
 
   // A ray hit `point` on obstacle (or wall) `index`, whose shape is `shape`.
   void record_hit(bool wall, int index, const b2Shape& shape, const Vec2& point);
+  // A ray hit `point` on a body that moves (issue 8), identified by `key`,
+  // with `shape` in its frame and the body at `xf`. It is tracked, not
+  // remembered: see MotionTracker.
+  void record_moving_hit(int key, const b2Shape& shape, const b2Transform& xf, const Vec2& point);
+  // After each scan, at `time`, the leader at `leader` cruising at
+  // `leader_speed`: the moving bodies' predicted sweeps replace the previous
+  // ones among the shapes the planner sees.
+  void update_motion(double time, const Vec2& leader, double leader_speed);
+  // Sample points of those sweeps (the eq. (7) test reads points, not shapes).
+  const std::vector<Vec2>& moving_points() const { return moving_points_; }
+  const MotionTracker& motion() const { return tracker_; }
 
   // Points, de-duplicated on a grid of `point_cell`.
   const std::vector<Vec2>& points() const { return points_; }
@@ -46,6 +59,8 @@ class ObstacleMemory {
   double cell_;
   std::vector<Vec2> points_;
   std::vector<long long> point_keys_;  // sorted grid keys of points_
+  MotionTracker tracker_;
+  std::vector<Vec2> moving_points_;
 };
 
 template <class F>

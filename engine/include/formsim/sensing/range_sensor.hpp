@@ -16,6 +16,10 @@ namespace formsim {
 
 class PhysicsWorld;
 class ObstacleMemory;
+struct FixtureTag;
+
+// The tracker key of a moving body's fixture (a moving obstacle or an agent).
+int moving_key(const FixtureTag& tag);
 
 class RangeSensor {
  public:

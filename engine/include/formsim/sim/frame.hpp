@@ -3,6 +3,7 @@
 #pragma once
 
 #include "formsim/physics/contact_log.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene.hpp"
 
 #include <array>
@@ -32,6 +33,9 @@ struct PlannerView {
   double chosen_heading = 0;       // rad
   std::vector<Vec2> sensed_points; // the leader's obstacle memory
   std::vector<Vec2> last_scan;     // hits of the latest sensor update
+  // What moves, as the leader predicts it: each tracked body swept over the
+  // prediction horizon (world outlines), as the planner sees it (issue 8).
+  std::vector<std::vector<Vec2>> moving_sweeps;
 };
 
 struct Frame {
@@ -40,6 +44,7 @@ struct Frame {
   std::vector<AgentFrame> agents;        // same order as Scene::agents
   int contacts_total = 0;
   std::vector<ContactEvent> new_contacts;  // begun during the last step
+  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles are (issue 8)
   double formation_error = 0;            // max over pairs |l - l_d| / d, now
   double min_clearance = 0;              // smallest surface distance so far in the run
   PlannerView planner;

@@ -24,7 +24,7 @@ class MetricsAccumulator {
   Metrics result() const;
 
  private:
-  void update_clearance(const std::vector<UnicycleState>& states);
+  void update_clearance(double time, const std::vector<UnicycleState>& states);
 
   const Scene& scene_;
   const Formation& formation_;
@@ -35,10 +35,13 @@ class MetricsAccumulator {
   double current_error_ = 0;
   double error_sum_sq_ = 0;
   std::uint64_t error_samples_ = 0;
-  // Static obstacles: an agent's clearance falls by at most the distance it
-  // has moved, so it is recomputed only when it could set a new minimum.
+  // An agent's clearance falls by at most the distance it has moved plus the
+  // distance the fastest obstacle can have moved, so it is recomputed only
+  // when it could set a new minimum.
+  double obstacle_speed_;
   std::vector<double> clearance_bound_;
   std::vector<Vec2> clearance_from_;
+  std::vector<double> clearance_time_;
 };
 
 }  // namespace formsim

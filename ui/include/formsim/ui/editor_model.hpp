@@ -21,10 +21,14 @@
 namespace formsim::ui {
 
 struct Selection {
-  enum class Kind { None, Obstacle, Agent, Goal };
+  // Waypoint: one waypoint of a moving obstacle's path (issue 8).
+  enum class Kind { None, Obstacle, Agent, Goal, Waypoint };
   Kind kind = Kind::None;
-  int index = -1;  // obstacle or agent index; -1 otherwise
-  bool operator==(const Selection& o) const { return kind == o.kind && index == o.index; }
+  int index = -1;     // obstacle or agent index; -1 otherwise
+  int waypoint = -1;  // Waypoint: index into the obstacle's motion.waypoints
+  bool operator==(const Selection& o) const {
+    return kind == o.kind && index == o.index && waypoint == o.waypoint;
+  }
   bool operator!=(const Selection& o) const { return !(*this == o); }
 };
 
@@ -43,7 +47,8 @@ class EditorModel {
 
   // --- hit testing (world coordinates) ------------------------------------
   // What is under `p`, within `tolerance` scene units: agents first, then the
-  // goal, then obstacles (the nearest; the last drawn on ties).
+  // goal, then moving obstacles' waypoints, then obstacles (the nearest; the
+  // last drawn on ties).
   Selection hit_test(const Vec2& p, double tolerance = 0) const;
   int obstacle_at(const Vec2& p, double tolerance = 0) const;  // -1: none
 
@@ -53,7 +58,8 @@ class EditorModel {
   // --- editing ------------------------------------------------------------
   // Left-drag: begin selects what is under p (false if nothing); drag_to
   // moves it by (p - start) from where it was when the drag began; dragging
-  // the leader moves the whole formation. Refused moves keep the last valid
+  // the leader moves the whole formation; dragging a waypoint reshapes its
+  // obstacle's path. Refused moves keep the last valid
   // position. end_drag finishes.
   bool begin_drag(const Vec2& p, double tolerance = 0);
   bool drag_to(const Vec2& p);

@@ -35,6 +35,7 @@ struct PlotSnapshot {
   double t = 0;
   std::vector<AgentFrame> agents;
   std::vector<Vec2> free_region;  // world polygon; empty when the planner has none
+  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles were (issue 8)
 };
 
 struct PlotContact {

@@ -1,6 +1,8 @@
 // Off-screen renderer: Scene + Frame -> BGR image, OpenCV only. It never
-// touches Box2D. Obstacles live in a cached background layer; trails and
-// contact marks accumulate from the frames it is given.
+// touches Box2D. Static obstacles (and the moving ones' paths) live in a
+// cached background layer; moving obstacles are drawn on every frame where
+// the frame says they are; trails and contact marks accumulate from the
+// frames it is given.
 #pragma once
 
 #include "formsim/scene/scene.hpp"
@@ -51,6 +53,9 @@ class Renderer {
  private:
   void ensure_background();
   void draw_background(cv::Mat& img) const;
+  void draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const;
+  void draw_motion_path(const Obstacle& o, cv::Mat& img) const;
+  void draw_moving(const Frame& frame, cv::Mat& img) const;  // the moving obstacles, where they are now
   void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) const;
   void draw_hud(const Frame& frame, cv::Mat& img) const;
   double px(double width_at_720) const;  // theme width -> pixels at this size

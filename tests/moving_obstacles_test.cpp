@@ -1,0 +1,227 @@
+// Moving obstacles (issue 8): the motion's kinematics, the kinematic bodies
+// that follow it, the contacts they make, the loader and the saver, and the
+// leader's velocity estimate from its scans.
+#include "formsim/physics/world.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/range_sensor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace formsim {
+namespace {
+
+Obstacle moving_circle(Vec2 c, double r, ObstacleMotion m) {
+  return {Obstacle::Kind::Circle, c, r, Vec2::Zero(), 0, {}, m};
+}
+
+ObstacleMotion velocity(Vec2 v) {
+  ObstacleMotion m;
+  m.kind = ObstacleMotion::Kind::Velocity;
+  m.velocity = v;
+  return m;
+}
+
+ObstacleMotion waypoints(std::vector<Vec2> w, double speed, bool loop) {
+  ObstacleMotion m;
+  m.kind = ObstacleMotion::Kind::Waypoints;
+  m.waypoints = std::move(w);
+  m.speed = speed;
+  m.loop = loop;
+  return m;
+}
+
+void expect_near(const Vec2& a, const Vec2& b, double tol) {
+  EXPECT_NEAR(a.x(), b.x(), tol);
+  EXPECT_NEAR(a.y(), b.y(), tol);
+}
+
+TEST(ObstacleMotion, ConstantVelocity) {
+  const Obstacle o = moving_circle({10, 10}, 2, velocity({3, -1}));
+  expect_near(motion_offset(o, 0), {0, 0}, 0);
+  expect_near(motion_offset(o, 2.5), {7.5, -2.5}, 1e-12);
+  EXPECT_DOUBLE_EQ(motion_speed(o), std::sqrt(10.0));
+}
+
+TEST(ObstacleMotion, WaypointsLoopAndStop) {
+  // From (0, 0) to (10, 0) to (10, 10), and back to the start when looping.
+  Obstacle o = moving_circle({0, 0}, 1, waypoints({{10, 0}, {10, 10}}, 2, true));
+  EXPECT_NEAR(motion_path_length(o), 20 + std::sqrt(200.0), 1e-12);
+  expect_near(motion_offset(o, 2.5), {5, 0}, 1e-12);    // on the first leg
+  expect_near(motion_offset(o, 7.5), {10, 5}, 1e-12);   // on the second
+  const double lap = motion_path_length(o) / 2;
+  expect_near(motion_offset(o, lap + 2.5), {5, 0}, 1e-9);  // round again
+  o.motion->loop = false;
+  expect_near(motion_offset(o, 100), {10, 10}, 1e-12);  // stays at the last waypoint
+  // A polygon moves by its vertex mean.
+  Obstacle p;
+  p.kind = Obstacle::Kind::Polygon;
+  p.points = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  p.motion = waypoints({{2, 12}}, 1, false);
+  expect_near(obstacle_reference(p), {2, 2}, 0);
+  expect_near(motion_offset(p, 4), {0, 4}, 1e-12);
+}
+
+Scene one_agent_scene() {
+  Scene s;
+  s.agents = {{"A1", Role::Leader, {}, 0, 0, 0, std::nullopt}};
+  return s;
+}
+
+TEST(MovingObstacles, KinematicBodyFollowsItsPathWithoutDrift) {
+  Scene s = one_agent_scene();
+  s.obstacles.push_back(moving_circle({50, 50}, 3, waypoints({{80, 50}, {80, 80}}, 4, true)));
+  PhysicsWorld w(s);
+  std::vector<ObstacleShift> shifts;
+  const double dt = 0.01;
+  for (int k = 1; k <= 3000; ++k) {
+    w.set_command(0, {0, 0});
+    w.step(dt, static_cast<std::uint64_t>(k), k * dt);
+    if (k % 500 == 0) {
+      w.obstacle_shifts(shifts);
+      ASSERT_EQ(shifts.size(), 1u);
+      EXPECT_EQ(shifts[0].obstacle, 0);
+      expect_near(shifts[0].offset, motion_offset(s.obstacles[0], k * dt), 1e-3);
+    }
+  }
+}
+
+TEST(MovingObstacles, ContactsWithAgentsAreCounted) {
+  // A disk driven into a standing agent: Box2D reports kinematic-dynamic contacts.
+  Scene s = one_agent_scene();
+  s.obstacles.push_back(moving_circle({20, 0}, 3, velocity({-5, 0})));
+  // And one that crosses a static obstacle: no contact, it passes through.
+  Obstacle wall;
+  wall.kind = Obstacle::Kind::Box;
+  wall.center = Vec2(0, 40);
+  wall.size = Vec2(4, 4);
+  s.obstacles.push_back(wall);
+  s.obstacles.push_back(moving_circle({-20, 40}, 2, velocity({5, 0})));
+  PhysicsWorld w(s);
+  std::vector<ContactEvent> all;
+  for (int k = 1; k <= 600; ++k) {
+    w.set_command(0, {0, 0});
+    w.step(0.01, static_cast<std::uint64_t>(k), k * 0.01);
+    all.insert(all.end(), w.new_contacts().begin(), w.new_contacts().end());
+  }
+  // It pushes the agent along, which may touch, part and touch again.
+  ASSERT_GE(all.size(), 1u);
+  for (const ContactEvent& ev : all) {
+    EXPECT_EQ(ev.agent, 0);
+    EXPECT_EQ(ev.other_kind, ContactEvent::Other::Obstacle);
+    EXPECT_EQ(ev.other, 0);
+  }
+}
+
+TEST(MovingObstacles, LeaderEstimatesTheVelocityFromItsScans) {
+  Scene s = one_agent_scene();
+  s.obstacles.push_back(moving_circle({30, -10}, 3, velocity({0, 3})));
+  PhysicsWorld w(s);
+  SensorSpec spec;
+  spec.range = 60;
+  spec.rays = 180;
+  RangeSensor sensor(spec, 0.01, 1);
+  ObstacleMemory memory(static_cast<int>(s.obstacles.size()), 0);
+  std::vector<Vec2> scan;
+  for (int k = 0; k <= 100; ++k) {
+    if (k > 0) {
+      w.set_command(0, {0, 0});
+      w.step(0.01, static_cast<std::uint64_t>(k), k * 0.01);
+    }
+    if (k % 10 == 0) {
+      sensor.scan(w, {Vec2(0, 0), 0.0}, memory, scan);
+      memory.update_motion(k * 0.01, Vec2(0, 0), 5.0);
+    }
+  }
+  // A moving body is tracked, not remembered as a static shape.
+  EXPECT_TRUE(memory.points().empty());
+  ASSERT_EQ(memory.motion().tracks().size(), 1u);
+  const auto& t = memory.motion().tracks()[0];
+  ASSERT_TRUE(t.moving_known);
+  expect_near(t.velocity, {0, 3}, 0.05);
+  // The planner sees its predicted sweep: where the disk will be while the
+  // leader could reach it, `window` either side of its arrival.
+  ASSERT_FALSE(memory.moving_points().empty());
+  const Vec2 now(30, -10 + 3 * 1.0);
+  const double arrival = now.norm() / (5.0 + std::max(0.0, -Vec2(0, 3).dot(now) / now.norm()));
+  const double window = memory.motion().params().window;
+  double lowest = 1e9, highest = -1e9;
+  for (const Vec2& p : memory.moving_points()) {
+    lowest = std::min(lowest, p.y());
+    highest = std::max(highest, p.y());
+  }
+  // The hits are on the disk's near side, within its radius of its centre.
+  EXPECT_NEAR(lowest, now.y() + 3 * std::max(0.0, arrival - window), 4.0);
+  EXPECT_NEAR(highest, now.y() + 3 * (arrival + window), 4.0);
+  EXPECT_GT(highest - lowest, 3 * 2 * window - 1.0);
+}
+
+// A scene file up to its obstacles: the obstacle entries start on line 9.
+const std::string kHead = R"(version: 1
+name: motion
+time: {dt: 0.01, duration: 10}
+formation: {spacing: 20}
+agents:
+  - {id: A1, role: leader, pose: [0, 0, 0]}
+leader: {goal: [90, 0]}
+obstacles:
+)";
+
+TEST(MovingObstacles, SceneFileRoundTrips) {
+  const std::string text = kHead + R"(  - circle: {center: [40, 30], radius: 3}
+    motion: {velocity: [0, -2.5]}
+  - box: {center: [60, -30], size: [4, 6]}
+    motion: {waypoints: [[60, 30], [70, 30]], speed: 3, loop: true}
+  - polygon: {points: [[20, 20], [24, 20], [22, 24]]}
+)";
+  const Scene s = load_scene_string(text, "motion.yaml").scene;
+  ASSERT_EQ(s.obstacles.size(), 3u);
+  ASSERT_TRUE(s.obstacles[0].motion);
+  EXPECT_EQ(s.obstacles[0].motion->kind, ObstacleMotion::Kind::Velocity);
+  expect_near(s.obstacles[0].motion->velocity, {0, -2.5}, 0);
+  ASSERT_TRUE(s.obstacles[1].motion);
+  EXPECT_EQ(s.obstacles[1].motion->kind, ObstacleMotion::Kind::Waypoints);
+  EXPECT_EQ(s.obstacles[1].motion->waypoints.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].motion->speed, 3);
+  EXPECT_TRUE(s.obstacles[1].motion->loop);
+  EXPECT_FALSE(s.obstacles[2].motion);
+  const std::string saved = save_scene_string(s);
+  EXPECT_EQ(save_scene_string(load_scene_string(saved, "again.yaml").scene), saved);
+}
+
+TEST(MovingObstacles, LoaderNamesTheBadKey) {
+  auto key_of = [&](const std::string& entry) {
+    try {
+      load_scene_string(kHead + entry, "bad.yaml");
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.line(), 9) << e.what();
+      return e.key_path();
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {velocity: [1, 0], loop: true}}\n"),
+            "obstacles[0].motion.loop");
+  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2]], speed: 0}}\n"),
+            "obstacles[0].motion.speed");
+  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {drift: 2}}\n"),
+            "obstacles[0].motion.drift");
+  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2], [3]], speed: 1}}\n"),
+            "obstacles[0].motion.waypoints[1]");
+}
+
+TEST(MovingObstacles, ShippedScenesHaveMovers) {
+  for (const char* stem : {"moving-crossing", "moving-patrol"}) {
+    const Scene s = registry::shipped(stem);
+    EXPECT_GT(max_obstacle_speed(s), 0) << stem;
+    EXPECT_TRUE(s.expect.has_value()) << stem;
+  }
+}
+
+}  // namespace
+}  // namespace formsim
