@@ -1,5 +1,7 @@
 #include "formsim/ui/renderer.hpp"
 
+#include "formsim/scene/obstacle_motion.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -269,21 +271,55 @@ void Renderer::draw_background(cv::Mat& img) const {
                   fx(camera_.to_pixel({b.xmax, b.ymin})), theme_.bounds.bgr(),
                   thick(px(theme_.bounds_width)), cv::LINE_AA, kShift);
   }
+  // Static obstacles only: moving ones are drawn on every frame (draw_moving),
+  // over their paths drawn here.
+  for (const auto& o : scene_.obstacles)
+    if (o.motion) draw_motion_path(o, img);
+  for (const auto& o : scene_.obstacles)
+    if (!o.motion) draw_obstacle(o, theme_.obstacle, img);
+}
+
+void Renderer::draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const {
   const int edge = thick(px(theme_.obstacle_edge_width));
-  std::vector<cv::Point> pts;
-  for (const auto& o : scene_.obstacles) {
-    if (o.kind == Obstacle::Kind::Circle) {
-      const cv::Point c = fx(camera_.to_pixel(o.center));
-      const int r = static_cast<int>(std::lround(camera_.to_pixels(o.radius) * kOne));
-      cv::circle(img, c, r, theme_.obstacle.bgr(), cv::FILLED, cv::LINE_AA, kShift);
-      cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
-    } else {
-      to_fx(camera_, obstacle_outline(o), pts);
-      if (pts.size() < 3) continue;
-      fill_poly(img, pts, theme_.obstacle.bgr());
-      poly_line(img, pts, true, theme_.obstacle_edge.bgr(), edge);
-    }
+  if (o.kind == Obstacle::Kind::Circle) {
+    const cv::Point c = fx(camera_.to_pixel(o.center));
+    const int r = static_cast<int>(std::lround(camera_.to_pixels(o.radius) * kOne));
+    cv::circle(img, c, r, fill.bgr(), cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
+    return;
   }
+  std::vector<cv::Point> pts;
+  to_fx(camera_, obstacle_outline(o), pts);
+  if (pts.size() < 3) return;
+  fill_poly(img, pts, fill.bgr());
+  poly_line(img, pts, true, theme_.obstacle_edge.bgr(), edge);
+}
+
+void Renderer::draw_motion_path(const Obstacle& o, cv::Mat& img) const {
+  std::vector<Vec2> path = motion_path(o);
+  if (path.empty()) {
+    // A constant velocity: the line it travels over the scene's duration.
+    const Vec2 from = obstacle_reference(o);
+    path = {from, from + motion_offset(o, scene_.time.duration)};
+  }
+  const Color& c = theme_.motion_path;
+  const int w = thick(px(theme_.overlay_width));
+  std::vector<cv::Point> pts;
+  to_fx(camera_, path, pts);
+  cv::Mat mask;  // drawn once, into the cached background
+  blend_draw(img, mask, pixel_box(pts, 6), c.bgr(), c.alpha(), [&](cv::Mat& m, const cv::Scalar& col) {
+    poly_line(m, pts, false, col, w);
+    // The waypoints as small rings: the handles the editor drags.
+    const int r = static_cast<int>(std::lround(px(3.5) * kOne));
+    for (std::size_t i = 1; i < pts.size(); ++i) cv::circle(m, pts[i], r, col, w, cv::LINE_AA, kShift);
+  });
+}
+
+void Renderer::draw_moving(const Frame& frame, cv::Mat& img) const {
+  for (const ObstacleShift& s : frame.obstacle_shifts)
+    if (s.obstacle >= 0 && static_cast<std::size_t>(s.obstacle) < scene_.obstacles.size())
+      draw_obstacle(translated(scene_.obstacles[static_cast<std::size_t>(s.obstacle)], s.offset),
+                    theme_.moving_obstacle, img);
 }
 
 void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) {
@@ -294,6 +330,10 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
     blend_draw(img, mask_, pixel_box(pts_, w + 2), theme_.swept_region.bgr(),
                theme_.swept_region.alpha(),
                [&](cv::Mat& m, const cv::Scalar& c) { poly_line(m, pts_, true, c, w); });
+  }
+  for (const auto& sweep : view.moving_sweeps) {
+    to_fx(camera_, sweep, pts_);
+    blend_fill(img, mask_, pts_, theme_.moving_sweep);
   }
   for (const auto& p : view.sensed_points)
     stamp_dot(img, fx(camera_.to_pixel(p)), theme_.sensed_point.bgr());
@@ -485,6 +525,8 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
                              !frame.planner.sensed_points.empty();
     if (has_planner) draw_planner(frame.planner, frame, out);
   }
+
+  draw_moving(frame, out);
 
   if (options_.formation_edges) {
     const Color& c = theme_.formation_edge;

@@ -3,13 +3,16 @@
 // its line (walking up to the nearest recorded parent path when the exact
 // path was not in the file, e.g. a default value).
 #include "formsim/scene/geometry.hpp"
+#include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/scene/slots.hpp"
 
 #include <box2d/b2_common.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 namespace formsim {
@@ -69,6 +72,72 @@ class Checker {
 std::string pt(double x, double y) {
   std::string out = "(";
   return out.append(num(x)).append(", ").append(num(y)).append(")");
+}
+
+// The desired shape must leave every follower law well defined: no two
+// agents' slots closer than their disks allow, and every SSC follower's two
+// leaders not collinear with it (eq. 3 is singular there; SSC would only ever
+// run its SBC fallback). `agents` passed the graph checks already.
+void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
+                         const FormationSpec& f, const std::string& prefix) {
+  const std::vector<Vec2> slots = formation_slots(agents);
+  auto index_of = [&](const std::string& id) {
+    for (std::size_t k = 0; k < agents.size(); ++k)
+      if (agents[k].id == id) return k;
+    return agents.size();
+  };
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    const AgentSpec& a = agents[i];
+    const std::string p = prefix + "agents[" + std::to_string(i) + "]";
+    for (std::size_t j = 0; j < i; ++j)
+      if ((slots[i] - slots[j]).norm() <= 2 * f.agent_radius)
+        c.fail(a.slot ? p + ".slot" : p + ".pose",
+               "the desired positions of '" + a.id + "' and '" + agents[j].id + "' are " +
+                   num((slots[i] - slots[j]).norm()) + " apart, closer than two agent radii (" +
+                   num(2 * f.agent_radius) + ")");
+    if (a.role != Role::Ssc) continue;
+    const std::size_t li = index_of(a.leaders[0]), lj = index_of(a.leaders[1]);
+    const double sin_g = ssc_conditioning(slots[li], slots[lj], slots[i], f.offset);
+    if (std::abs(sin_g) < kSscGuard) {
+      std::string msg = "ssc is singular at the desired shape: '";
+      msg.append(a.leaders[0]).append("', '").append(a.leaders[1]).append("' and '").append(a.id);
+      char sin_text[32];
+      std::snprintf(sin_text, sizeof sin_text, "%.3f", std::abs(sin_g));
+      msg.append("' are (nearly) collinear, |sin(g_jk - g_ik)| = ").append(sin_text);
+      msg.append(" < ").append(num(kSscGuard)).append("; make '").append(a.id);
+      msg.append("' an sbc follower of one of them (role: sbc, leader: ").append(a.leaders[0]).append(")");
+      c.fail(p + ".leaders", msg);
+    }
+  }
+}
+
+// A moving obstacle's motion (issue 8). Box2D clamps a body's move per step
+// at b2_maxTranslation, so faster obstacles would silently lag their path.
+void check_motion(const Checker& c, const Obstacle& o, const std::string& p, double dt) {
+  const ObstacleMotion& m = *o.motion;
+  const double max_translation = static_cast<double>(b2_maxTranslation);
+  auto not_too_fast = [&](const std::string& path, double speed) {
+    if (speed * dt > max_translation)
+      c.fail(path, "is too fast for the step: " + num(speed) + " * dt = " + num(speed * dt) +
+                       " units per step exceeds Box2D's b2_maxTranslation (" + num(max_translation) + ")");
+  };
+  if (m.kind == ObstacleMotion::Kind::Velocity) {
+    if (!m.velocity.allFinite()) c.fail(p + ".velocity", "must be finite");
+    not_too_fast(p + ".velocity", m.velocity.norm());
+    return;
+  }
+  if (m.waypoints.empty()) c.fail(p + ".waypoints", "must list at least one waypoint [x, y]");
+  // Box2D positions are floats: a path far out would lose all precision.
+  constexpr double kFar = 1e6;
+  for (std::size_t k = 0; k < m.waypoints.size(); ++k)
+    if (!(m.waypoints[k].cwiseAbs().maxCoeff() <= kFar))
+      c.fail(p + ".waypoints[" + std::to_string(k) + "]", "must be finite and within " + num(kFar) + " of the origin");
+  c.positive(p + ".speed", m.speed);
+  not_too_fast(p + ".speed", m.speed);
+  if (!(motion_path_length(o) > 1e-9))
+    c.fail(p + ".waypoints", "the path from the obstacle's position " +
+                                 pt(obstacle_reference(o).x(), obstacle_reference(o).y()) +
+                                 " through its waypoints has zero length");
 }
 
 }  // namespace
@@ -216,6 +285,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
           c.fail(p + ".points", "polygon " + why);
         break;
     }
+    if (o.motion) check_motion(c, o, "obstacles[" + std::to_string(i) + "].motion", s.time.dt);
   }
 
   // agents' start disks vs walls, obstacles and each other
@@ -245,6 +315,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
                       "' (radius " + num(r) + ")");
     }
   }
+  check_desired_shape(c, s.agents, f, "");
   if (s.bounds) {
     const Bounds& b = *s.bounds;
     const Vec2 g = L.goal;
