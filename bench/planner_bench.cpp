@@ -9,6 +9,7 @@
 #include "formsim/sensing/range_sensor.hpp"
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace formsim::bench {
@@ -71,6 +72,37 @@ void BM_PlannerSteer(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(planner.plan(in, view));
 }
 BENCHMARK(BM_PlannerSteer);
+
+// The geometry the planner's decisions are made of: one sweep_clear of the
+// paper's free region between two poses a short move apart (up to a segment
+// of 6 and 0.2 rad), at 256 poses spread over the part of the world the
+// leader knows when at x = 130 (gates 1 and 2 in memory).
+void BM_SweepClear(benchmark::State& state) {
+  PaperPlanning p(130);
+  FreeRegionPlanner planner(p.scene, p.formation, false);
+  const FreeRegion& region = planner.region();
+  std::vector<std::pair<Pose, Pose>> moves;
+  std::uint64_t x = 12345;  // a fixed LCG, so the set is the same on every run
+  auto next = [&x] {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(x >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < 256; ++i) {
+    const Pose a{Vec2(40 + 120 * next(), 80 + 60 * next()), (next() - 0.5) * 3.0};
+    const double turn = (next() - 0.5) * 0.4, len = 6 * next();
+    const Pose b{a.p + len * heading(a.theta + turn / 2), a.theta + turn};
+    moves.push_back({a, b});
+  }
+  std::size_t i = 0, clear = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = moves[i++ & 255];
+    clear += sweep_clear(region, a, b, p.memory, RegionTest::Exact, 0) ? 1 : 0;
+  }
+  state.counters["clear_fraction"] =
+      static_cast<double>(clear) / static_cast<double>(state.iterations());
+  state.counters["known_shapes"] = p.memory.known_shapes();
+}
+BENCHMARK(BM_SweepClear);
 
 // One sensor update in the paper's world, at the start and between gates.
 void BM_SensorScanPaper(benchmark::State& state) {

@@ -7,6 +7,30 @@
 
 namespace formsim {
 
+namespace {
+
+Vec2 to_vec(const b2Vec2& v) { return Vec2(v.x, v.y); }
+
+convex::Shape exact_shape(const b2Shape& shape) {
+  convex::Shape out;
+  out.skin = shape.m_radius;
+  if (shape.GetType() == b2Shape::e_circle) {
+    out.kind = convex::Shape::Kind::Circle;
+    out.centre = out.lo = out.hi = to_vec(static_cast<const b2CircleShape&>(shape).m_p);
+  } else if (shape.GetType() == b2Shape::e_polygon) {
+    const auto& p = static_cast<const b2PolygonShape&>(shape);
+    out.kind = convex::Shape::Kind::Polygon;
+    out.poly.count = std::min<int>(p.m_count, convex::kMaxVertices);
+    for (int i = 0; i < out.poly.count; ++i) out.poly.v[i] = to_vec(p.m_vertices[i]);
+    convex::finish(out.poly);
+    out.lo = out.poly.lo;
+    out.hi = out.poly.hi;
+  }
+  return out;
+}
+
+}  // namespace
+
 ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
     : world_(std::make_unique<b2World>(b2Vec2(0, 0))),
       seen_obstacle_(static_cast<std::size_t>(obstacles), 0),
@@ -28,8 +52,10 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
     def.shape = &shape;
     def.isSensor = true;
     def.userData.pointer = static_cast<uintptr_t>(known_);
-    body_->CreateFixture(&def);
+    const b2Fixture* f = body_->CreateFixture(&def);
+    shapes_.push_back({f, exact_shape(*f->GetShape())});
     ++known_;
+    near_valid_ = false;
   }
   const long long kx = static_cast<long long>(std::floor(point.x() / cell_));
   const long long ky = static_cast<long long>(std::floor(point.y() / cell_));
@@ -50,6 +76,33 @@ void ObstacleMemory::query(const b2AABB& box, std::vector<const b2Fixture*>& out
   } cb;
   cb.out = &out;
   world_->QueryAABB(&cb, box);
+}
+
+const std::vector<int>& ObstacleMemory::shapes_near(const b2AABB& box, float slack) const {
+  const bool inside = near_valid_ && box.lowerBound.x >= near_box_[0] &&
+                      box.lowerBound.y >= near_box_[1] && box.upperBound.x <= near_box_[2] &&
+                      box.upperBound.y <= near_box_[3];
+  if (!inside) {
+    b2AABB grown = box;
+    grown.lowerBound -= b2Vec2(slack, slack);
+    grown.upperBound += b2Vec2(slack, slack);
+    struct Cb : b2QueryCallback {
+      std::vector<int>* out;
+      bool ReportFixture(b2Fixture* f) override {
+        out->push_back(static_cast<int>(f->GetUserData().pointer));
+        return true;
+      }
+    } cb;
+    cb.out = &near_;
+    near_.clear();
+    world_->QueryAABB(&cb, grown);
+    near_box_[0] = grown.lowerBound.x;
+    near_box_[1] = grown.lowerBound.y;
+    near_box_[2] = grown.upperBound.x;
+    near_box_[3] = grown.upperBound.y;
+    near_valid_ = true;
+  }
+  return near_;
 }
 
 }  // namespace formsim

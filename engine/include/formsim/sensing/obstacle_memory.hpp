@@ -5,6 +5,7 @@
 // queries use Box2D's broadphase and exact overlap tests.
 #pragma once
 
+#include "formsim/planning/convex.hpp"
 #include "formsim/scene/scene.hpp"
 
 #include <memory>
@@ -17,6 +18,13 @@ class b2Fixture;
 struct b2AABB;
 
 namespace formsim {
+
+// A recognised shape: its fixture in the memory's world, and the same shape
+// in double precision for the planners' exact tests.
+struct KnownShape {
+  const b2Fixture* fixture = nullptr;
+  convex::Shape exact;
+};
 
 class ObstacleMemory {
  public:
@@ -32,10 +40,17 @@ class ObstacleMemory {
   // Points, de-duplicated on a grid of `point_cell`.
   const std::vector<Vec2>& points() const { return points_; }
   int known_shapes() const { return known_; }
+  const KnownShape& shape(int index) const { return shapes_[static_cast<std::size_t>(index)]; }
   // Calls f(const b2Fixture&) for every known shape whose AABB meets `box`.
   template <class F>
   void for_each_shape_in(const b2AABB& box, F&& f) const;
   void query(const b2AABB& box, std::vector<const b2Fixture*>& out) const;
+  // Indices (for shape()) of the known shapes whose broadphase bounds meet
+  // `box`, in the broadphase's order, and maybe a few more nearby (callers
+  // test every shape exactly). A planner's decision asks for many boxes close
+  // together, so one query over `box` grown by `slack` answers every later
+  // box inside it, until a new shape is recorded. Valid until the next call.
+  const std::vector<int>& shapes_near(const b2AABB& box, float slack) const;
 
  private:
   std::unique_ptr<b2World> world_;
@@ -43,9 +58,14 @@ class ObstacleMemory {
   std::vector<char> seen_obstacle_;
   std::vector<char> seen_wall_;
   int known_ = 0;
+  std::vector<KnownShape> shapes_;  // by fixture user data
   double cell_;
   std::vector<Vec2> points_;
   std::vector<long long> point_keys_;  // sorted grid keys of points_
+  // shapes_near's last query: its box (lower x, y, upper x, y) and its answer.
+  mutable float near_box_[4] = {0, 0, 0, 0};
+  mutable bool near_valid_ = false;
+  mutable std::vector<int> near_;
 };
 
 template <class F>

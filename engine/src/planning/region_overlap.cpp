@@ -1,0 +1,232 @@
+#include "region_overlap.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace formsim::region_overlap {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Verdict verdict_of(double gap) {
+  return gap > kBand ? Verdict::Clear : gap < -kBand ? Verdict::Overlap : Verdict::Unsure;
+}
+
+}  // namespace
+
+Placement cached_placement(const Pose& pose) {
+  // Keyed by theta's exact bits, so a hit is the very same rotation.
+  struct Entry {
+    std::uint64_t key;
+    double c, s;
+    bool used;
+  };
+  thread_local Entry cache[4] = {};
+  thread_local int next = 0;
+  const std::uint64_t key = std::bit_cast<std::uint64_t>(pose.theta);
+  for (const Entry& e : cache)
+    if (e.used && e.key == key) return {pose.p, e.c, e.s};
+  const Placement at = placement(pose);
+  cache[next] = {key, at.c, at.s, true};
+  next = (next + 1) % 4;
+  return at;
+}
+
+// b2PolygonShape::Set's gift wrapping asserts on nearly collinear input (as a
+// zero-length sweep gives). This builds the convex hull itself (monotone
+// chain, collinear and near-duplicate points dropped) and fills the shape.
+void set_hull(b2PolygonShape& shape, const b2Vec2* in, int n) {
+  b2Vec2 pts[16];
+  n = std::min(n, 16);
+  std::copy(in, in + n, pts);
+  std::sort(pts, pts + n, [](const b2Vec2& a, const b2Vec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  auto cross = [](const b2Vec2& o, const b2Vec2& a, const b2Vec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  b2Vec2 hull[32];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {  // lower hull
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-6f) --k;
+    hull[k++] = pts[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {  // upper hull
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 1e-6f) --k;
+    hull[k++] = pts[i];
+  }
+  int m = std::max(k - 1, 0);  // the last point repeats the first
+  // Drop vertices closer than Box2D's linear slop to the previous one.
+  int w = 0;
+  for (int i = 0; i < m; ++i)
+    if (w == 0 || b2DistanceSquared(hull[i], hull[w - 1]) > 4 * b2_linearSlop * b2_linearSlop)
+      hull[w++] = hull[i];
+  if (w > 1 && b2DistanceSquared(hull[w - 1], hull[0]) <= 4 * b2_linearSlop * b2_linearSlop) --w;
+  if (w < 3 || w > b2_maxPolygonVertices) {
+    // Degenerate (or, impossibly for two rectangles, too many): use the bounding box.
+    b2Vec2 lo = pts[0], hi = pts[0];
+    for (int i = 1; i < n; ++i) {
+      lo = b2Min(lo, pts[i]);
+      hi = b2Max(hi, pts[i]);
+    }
+    const b2Vec2 half = 0.5f * (hi - lo) + b2Vec2(b2_linearSlop, b2_linearSlop);
+    shape.SetAsBox(half.x, half.y, 0.5f * (lo + hi), 0.0f);
+    return;
+  }
+  shape.m_count = w;
+  b2Vec2 c(0, 0);
+  for (int i = 0; i < w; ++i) {
+    shape.m_vertices[i] = hull[i];
+    b2Vec2 edge = hull[(i + 1) % w] - hull[i];
+    shape.m_normals[i] = b2Cross(edge, 1.0f);
+    shape.m_normals[i].Normalize();
+    c += hull[i];
+  }
+  shape.m_centroid = (1.0f / static_cast<float>(w)) * c;
+}
+
+bool boxes_apart(const Vec2& lo, const Vec2& hi, double skin, const convex::Shape& s) {
+  return s.kind != convex::Shape::Kind::Other &&
+         convex::box_gap(lo, hi, s.lo, s.hi) - skin - s.skin > kBand;
+}
+
+Verdict classify(const convex::Polygon& region, const convex::Shape& s) {
+  if (s.kind == convex::Shape::Kind::Other || region.count == 0) return Verdict::Unsure;
+  const double skins = kSkin + s.skin;
+  const double d = s.kind == convex::Shape::Kind::Circle
+                       ? convex::signed_distance(region, s.centre)
+                       : convex::signed_distance(region, s.poly, skins + kBand);
+  return verdict_of(d - skins);
+}
+
+Verdict classify(const Vec2& centre, double radius, const convex::Shape& s) {
+  if (s.kind == convex::Shape::Kind::Other) return Verdict::Unsure;
+  const double d = s.kind == convex::Shape::Kind::Circle ? (centre - s.centre).norm()
+                                                         : convex::signed_distance(s.poly, centre);
+  return verdict_of(d - radius - s.skin);
+}
+
+void hull_of(const b2Vec2* pts, int n, convex::Polygon& out) {
+  Vec2 d[convex::kMaxVertices];
+  n = std::min(n, convex::kMaxVertices);
+  for (int i = 0; i < n; ++i) d[i] = to_vec(pts[i]);
+  convex::make_hull(d, n, kWeld, out);
+}
+
+bool box2d_overlap(const b2Shape& region, const b2Fixture& f) {
+  // Memory shapes sit on a body at the origin: both in world coordinates.
+  const b2Transform id(b2Vec2(0, 0), b2Rot(0));
+  return b2TestOverlap(&region, 0, f.GetShape(), 0, id, id);
+}
+
+void RectSweep::prepare() {
+  prepared_ = true;
+  x0_ = region_.xmin;
+  x1_ = region_.xmax;
+  y0_ = region_.ymin;
+  y1_ = region_.ymax;
+  r_[0] = {a_.p, Vec2(a_.c, a_.s), Vec2(-a_.s, a_.c)};
+  r_[1] = {b_.p, Vec2(b_.c, b_.s), Vec2(-b_.s, b_.c)};
+  axis_[0] = r_[0].e1;
+  axis_[1] = r_[0].e2;
+  axis_[2] = r_[1].e1;
+  axis_[3] = r_[1].e2;
+  for (int i = 0; i < 8; ++i) d_[i] = to_vec(pts_[i]);
+  for (int k = 0; k < 4; ++k) {
+    lo_[k] = kInf;
+    hi_[k] = -kInf;
+    for (const Vec2& d : d_) {
+      const double t = axis_[k].dot(d);
+      lo_[k] = std::min(lo_[k], t);
+      hi_[k] = std::max(hi_[k], t);
+    }
+  }
+}
+
+double RectSweep::hull_low(const Vec2& axis) const {
+  double m = kInf;
+  for (const Vec2& d : d_) m = std::min(m, axis.dot(d));
+  return m;
+}
+
+double RectSweep::rect_gap(const Rect& r, const convex::Shape& s) const {
+  // The signed distance from the shape's core to one placed rectangle when
+  // they overlap (separating axes of both), a lower bound when apart.
+  if (s.kind == convex::Shape::Kind::Circle) {
+    const Vec2 q = s.centre - r.p;
+    const double x = q.dot(r.e1), y = q.dot(r.e2);
+    const double dx = std::max(x0_ - x, x - x1_), dy = std::max(y0_ - y, y - y1_);
+    if (dx <= 0 && dy <= 0) return std::max(dx, dy);
+    return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
+  }
+  const convex::Polygon& poly = s.poly;
+  double xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
+  double sep = -kInf;
+  for (int j = 0; j < poly.count; ++j) {
+    const Vec2 q = poly.v[j] - r.p;
+    const double x = q.dot(r.e1), y = q.dot(r.e2);
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+    // The shape's face j against the rectangle's nearest corner.
+    const Vec2& m = poly.n[j];
+    const double k1 = m.dot(r.e1), k2 = m.dot(r.e2);
+    sep = std::max(sep, -m.dot(q) + std::min(x0_ * k1, x1_ * k1) + std::min(y0_ * k2, y1_ * k2));
+  }
+  sep = std::max(sep, std::max(xmin - x1_, x0_ - xmax));
+  return std::max(sep, std::max(ymin - y1_, y0_ - ymax));
+}
+
+Verdict RectSweep::classify(const convex::Shape& s) {
+  if (s.kind == convex::Shape::Kind::Other) return Verdict::Unsure;
+  if (!prepared_) prepare();
+  const double skins = kSkin + s.skin;
+  const bool circle = s.kind == convex::Shape::Kind::Circle;
+  // Clear: apart along one of the rectangles' axes (the hull's extent along
+  // an axis is its corners').
+  double gap = -kInf;
+  for (int k = 0; k < 4; ++k) {
+    double smin, smax;
+    if (circle) {
+      smin = smax = axis_[k].dot(s.centre);
+    } else {
+      smin = kInf;
+      smax = -kInf;
+      for (int j = 0; j < s.poly.count; ++j) {
+        const double t = axis_[k].dot(s.poly.v[j]);
+        smin = std::min(smin, t);
+        smax = std::max(smax, t);
+      }
+    }
+    gap = std::max(gap, std::max(smin - hi_[k], lo_[k] - smax));
+  }
+  if (gap - skins > kBand) return Verdict::Clear;
+  // Blocked: overlapping either placement, which the hull contains.
+  for (const Rect& r : r_)
+    if (rect_gap(r, s) - skins < -kBand) return Verdict::Overlap;
+  // Clear: apart along one of the shape's faces, or, for a circle, along the
+  // direction to either rectangle's nearest point.
+  if (circle) {
+    for (const Rect& r : r_) {
+      const Vec2 q = s.centre - r.p;
+      const Vec2 near = r.p + std::clamp(q.dot(r.e1), x0_, x1_) * r.e1 +
+                        std::clamp(q.dot(r.e2), y0_, y1_) * r.e2;
+      const Vec2 dir = s.centre - near;
+      const double len = dir.norm();
+      if (len <= 0) continue;
+      const Vec2 u = dir / len;
+      gap = std::max(gap, u.dot(s.centre) + hull_low(-u));
+    }
+  } else {
+    for (int j = 0; j < s.poly.count; ++j)
+      gap = std::max(gap, hull_low(s.poly.n[j]) - s.poly.n[j].dot(s.poly.v[j]));
+  }
+  return gap - skins > kBand ? Verdict::Clear : Verdict::Unsure;
+}
+
+}  // namespace formsim::region_overlap

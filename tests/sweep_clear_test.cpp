@@ -1,0 +1,219 @@
+// The free region's tests against the leader's memory (planning/free_region.hpp)
+// decide with exact double-precision geometry and leave only near-touching
+// cases to Box2D. Here every verdict is checked against Box2D alone: the
+// sweep as b2PolygonShape::Set of the corners and b2TestOverlap, on random
+// circles, boxes and polygons.
+#include "formsim/planning/free_region.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <box2d/b2_distance.h>
+#include <box2d/box2d.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+namespace formsim {
+namespace {
+
+struct Lcg {
+  std::uint64_t x = 0x2545f4914f6cdd1dULL;
+  double next() {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(x >> 11) / 9007199254740992.0;
+  }
+  double in(double lo, double hi) { return lo + (hi - lo) * next(); }
+};
+
+const b2Transform kId(b2Vec2(0, 0), b2Rot(0));
+
+// Box2D's distance between two world-placed shapes, with their skins (0 when
+// they overlap) or between their cores.
+double distance(const b2Shape& a, const b2Shape& b, bool radii = true) {
+  b2DistanceInput in;
+  in.proxyA.Set(&a, 0);
+  in.proxyB.Set(&b, 0);
+  in.transformA = in.transformB = kId;
+  in.useRadii = radii;
+  b2SimplexCache cache;
+  cache.count = 0;
+  b2DistanceOutput out;
+  b2Distance(&out, &cache, &in);
+  return out.distance;
+}
+
+// A field of random obstacles in [0, kSide]^2, all recorded in a memory.
+constexpr double kSide = 200;
+struct Field {
+  std::vector<std::unique_ptr<b2Shape>> shapes;
+  std::unique_ptr<ObstacleMemory> memory;
+
+  explicit Field(Lcg& rng, int n) {
+    for (int i = 0; i < n; ++i) {
+      const b2Vec2 c(static_cast<float>(rng.in(0, kSide)), static_cast<float>(rng.in(0, kSide)));
+      const double kind = rng.next();
+      if (kind < 0.35) {
+        auto s = std::make_unique<b2CircleShape>();
+        s->m_p = c;
+        s->m_radius = static_cast<float>(rng.in(0.5, 4));
+        shapes.push_back(std::move(s));
+      } else if (kind < 0.7) {
+        auto s = std::make_unique<b2PolygonShape>();
+        s->SetAsBox(static_cast<float>(rng.in(0.3, 5)), static_cast<float>(rng.in(0.3, 5)), c,
+                    static_cast<float>(rng.in(0, std::numbers::pi)));
+        shapes.push_back(std::move(s));
+      } else {
+        b2Vec2 v[3];
+        for (b2Vec2& q : v)
+          q = c + b2Vec2(static_cast<float>(rng.in(-4, 4)), static_cast<float>(rng.in(-4, 4)));
+        // Box2D's Set needs a proper triangle (2.4.1 substitutes a box otherwise).
+        if (std::abs(b2Cross(v[1] - v[0], v[2] - v[0])) < 1.0f) continue;
+        auto s = std::make_unique<b2PolygonShape>();
+        s->Set(v, 3);
+        shapes.push_back(std::move(s));
+      }
+    }
+    memory = std::make_unique<ObstacleMemory>(static_cast<int>(shapes.size()), 0);
+    for (std::size_t i = 0; i < shapes.size(); ++i)
+      memory->record_hit(false, static_cast<int>(i), *shapes[i], Vec2(0, 0));
+  }
+};
+
+Vec2 to_world(const Pose& pose, const Vec2& l) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  return pose.p + Vec2(c * l.x() - s * l.y(), s * l.x() + c * l.y());
+}
+
+b2Vec2 to_b2(const Vec2& v) { return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+
+// The reference: the region's sweep as Box2D shapes, and its verdict against
+// every shape; `margin` is how near touching the nearest call was: the
+// smallest |core distance - skins| (shapes whose cores overlap are blocked
+// beyond doubt).
+struct Reference {
+  bool clear = true;
+  double margin = 1e9;
+  void test(const b2Shape& region, const std::vector<std::unique_ptr<b2Shape>>& shapes) {
+    for (const auto& s : shapes) {
+      const double core = distance(region, *s, false);
+      if (core > 0) margin = std::min(margin, std::abs(core - region.m_radius - s->m_radius));
+      if (b2TestOverlap(&region, 0, s.get(), 0, kId, kId)) clear = false;
+    }
+  }
+};
+
+Pose random_pose(Lcg& rng) {
+  return {Vec2(rng.in(-5, kSide + 5), rng.in(-5, kSide + 5)), rng.in(-3.2, 3.2)};
+}
+
+// A short move as the planner makes one: up to 6 along, up to 0.2 rad of turn.
+Pose moved(Lcg& rng, const Pose& a) {
+  const double turn = rng.in(-0.2, 0.2), len = rng.in(0, 6);
+  return {a.p + len * heading(a.theta + turn / 2), a.theta + turn};
+}
+
+// The paper triangle's slots for d = 20, as the planner builds its region.
+FreeRegion paper_region(FreeRegion::Shape shape, double grow) {
+  const double h = std::sqrt(3.0) / 2 * 20;
+  return make_free_region({Vec2(0, 0), Vec2(-h, 10), Vec2(-h, -10)}, grow, shape);
+}
+
+TEST(SweepClear, RectangleSweepAgreesWithBox2D) {
+  Lcg rng;
+  Field field(rng, 40);
+  for (double grow : {4.8, 1.9}) {
+    const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, grow);
+    int checked = 0, blocked = 0;
+    for (int t = 0; t < 2000; ++t) {
+      const Pose a = random_pose(rng), b = moved(rng, a);
+      b2Vec2 pts[8];
+      int k = 0;
+      for (const Pose& p : {a, b})
+        for (const Vec2& l : {Vec2(region.xmax, region.ymax), Vec2(region.xmin, region.ymax),
+                              Vec2(region.xmin, region.ymin), Vec2(region.xmax, region.ymin)})
+          pts[k++] = to_b2(to_world(p, l));
+      b2PolygonShape hull;  // the rectangles are never thin: a proper hull
+      hull.Set(pts, 8);
+      Reference ref;
+      ref.test(hull, field.shapes);
+      if (ref.margin < 0.05) continue;  // near touching: either verdict is Box2D's own
+      ++checked;
+      blocked += ref.clear ? 0 : 1;
+      EXPECT_EQ(sweep_clear(region, a, b, *field.memory, RegionTest::Exact, 0), ref.clear)
+          << "case " << t << " grow " << grow;
+    }
+    EXPECT_GT(checked, 1000);
+    EXPECT_GT(blocked, checked / 5);
+    EXPECT_LT(blocked, checked - checked / 5);
+  }
+}
+
+TEST(SweepClear, CircleSweepAgreesWithBox2D) {
+  Lcg rng;
+  Field field(rng, 40);
+  const FreeRegion region = paper_region(FreeRegion::Shape::Circle, 4.8);
+  int checked = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Pose a = random_pose(rng), b = moved(rng, a);
+    // A capsule: the two disks and the box between them.
+    const Vec2 ca = to_world(a, region.centre), cb = to_world(b, region.centre);
+    Reference ref;
+    for (const Vec2& c : {ca, cb}) {
+      b2CircleShape disk;
+      disk.m_p = to_b2(c);
+      disk.m_radius = static_cast<float>(region.radius);
+      ref.test(disk, field.shapes);
+    }
+    if ((cb - ca).norm() >= 0.05) {
+      const Vec2 n = Vec2(ca.y() - cb.y(), cb.x() - ca.x()).normalized() * region.radius;
+      const b2Vec2 pts[4] = {to_b2(ca + n), to_b2(cb + n), to_b2(cb - n), to_b2(ca - n)};
+      b2PolygonShape box;
+      box.Set(pts, 4);
+      ref.test(box, field.shapes);
+    }
+    if (ref.margin < 0.05) continue;
+    ++checked;
+    EXPECT_EQ(sweep_clear(region, a, b, *field.memory, RegionTest::Exact, 0), ref.clear)
+        << "case " << t;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(SweepClear, OverlappingShapesAndDistanceAgreeWithBox2D) {
+  Lcg rng;
+  Field field(rng, 40);
+  const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, 4.8);
+  std::vector<const b2Fixture*> found;
+  for (int t = 0; t < 1000; ++t) {
+    const Pose pose = random_pose(rng);
+    b2Vec2 pts[4];
+    int k = 0;
+    for (const Vec2& l : {Vec2(region.xmax, region.ymax), Vec2(region.xmin, region.ymax),
+                          Vec2(region.xmin, region.ymin), Vec2(region.xmax, region.ymin)})
+      pts[k++] = to_b2(to_world(pose, l));
+    b2PolygonShape placed;
+    placed.Set(pts, 4);
+    Reference ref;
+    ref.test(placed, field.shapes);
+    if (ref.margin < 0.05) continue;
+    // The same number of shapes met (the memory holds copies of them).
+    int meets = 0;
+    double nearest = 3.0;
+    for (const auto& s : field.shapes) {
+      meets += b2TestOverlap(&placed, 0, s.get(), 0, kId, kId) ? 1 : 0;
+      nearest = std::min(nearest, static_cast<double>(distance(placed, *s)));
+    }
+    overlapping_shapes(region, pose, *field.memory, found);
+    EXPECT_EQ(static_cast<int>(found.size()), meets) << "case " << t;
+    Vec2 away;
+    EXPECT_NEAR(region_distance(region, pose, *field.memory, 3.0, away), nearest, 1e-3)
+        << "case " << t;
+  }
+}
+
+}  // namespace
+}  // namespace formsim
