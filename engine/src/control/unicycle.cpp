@@ -5,6 +5,9 @@
 namespace formsim {
 
 double wrap_angle(double a) {
+  // Most angles are in range already: skip fmod (the planner's sweeps wrap
+  // at every integration step). fmod would return them unchanged.
+  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
   constexpr double two_pi = 2 * std::numbers::pi;
   a = std::fmod(a, two_pi);
   if (a <= -std::numbers::pi) a += two_pi;
