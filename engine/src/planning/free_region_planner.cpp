@@ -20,6 +20,9 @@ constexpr double kTouch = 0.5;
 constexpr double kSwitchMargin = 1.0;
 // The last inner region: the bodies plus this.
 constexpr double kBodyMargin = 0.1;
+// Flank points a drawn footprint is expected to hold at most (two per tested
+// pose); a longer one only grows the buffers once.
+constexpr std::size_t kFootprintReserve = 256;
 }
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -62,6 +65,9 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   paper_threshold_ = leader_only_ ? grow_ : std::max(scene.formation.spacing + 2 * grow_, circum);
   region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
                                                               : region_.xmax - region_.xmin;
+  // Room for a long footprint up front: no allocation in the steady state.
+  left_.reserve(kFootprintReserve);
+  right_.reserve(kFootprintReserve);
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = sweep_speed_ = speed_;
@@ -101,10 +107,11 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
   if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr, true);
-  std::vector<Vec2> left, right;
-  const double len = sweep_path(from, psi, length, memory, &left, &right, nullptr, true);
-  footprint->assign(left.begin(), left.end());
-  footprint->insert(footprint->end(), right.rbegin(), right.rend());
+  left_.clear();
+  right_.clear();
+  const double len = sweep_path(from, psi, length, memory, &left_, &right_, nullptr, true);
+  footprint->assign(left_.begin(), left_.end());
+  footprint->insert(footprint->end(), right_.rbegin(), right_.rend());
   return len;
 }
 

@@ -39,6 +39,13 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
   b2BodyDef def;
   def.type = b2_staticBody;
   body_ = world_->CreateBody(&def);
+  // Room up front, so that recording and querying do not allocate as the
+  // memory fills (points beyond kPointReserve only grow the buffers, rarely).
+  const std::size_t shapes = static_cast<std::size_t>(obstacles + walls);
+  shapes_.reserve(shapes);
+  near_.reserve(shapes);
+  points_.reserve(kPointReserve);
+  point_keys_.reserve(kPointReserve);
 }
 
 ObstacleMemory::~ObstacleMemory() = default;

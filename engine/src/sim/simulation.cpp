@@ -71,6 +71,9 @@ struct Simulation::Impl {
                                              stream_seed(scene.time.seed, 1));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
+      // The frame's copies of the scan and of the memory, sized once.
+      frame.planner.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
+      frame.planner.sensed_points.reserve(ObstacleMemory::kPointReserve);
     }
     const int n = physics.agent_count();
     states.resize(n);

@@ -79,6 +79,8 @@ class FreeRegionPlanner : public Planner {
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
   std::vector<const b2Fixture*> scratch_hard_, scratch_body_;
+  // clear_length's flanks of the drawn footprint, kept to reuse their storage.
+  mutable std::vector<Vec2> left_, right_;
   RegionTest test_;
   double paper_threshold_;
   double region_length_;

@@ -28,6 +28,9 @@ struct KnownShape {
 
 class ObstacleMemory {
  public:
+  // Points the memory makes room for at construction (a long run's worth).
+  static constexpr std::size_t kPointReserve = 4096;
+
   // `obstacles` and `walls`: how many of each the world has (ids only).
   ObstacleMemory(int obstacles, int walls, double point_cell = 0.5);
   ~ObstacleMemory();
