@@ -135,13 +135,28 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   record(pose);
   // The turn, integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
-  while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
+  // While the turn rate stays saturated the steps make one arc of eq. (1):
+  // only the headings and distances are stepped (as the steering law sees
+  // them), and the pose is placed once, in closed form, when a test is due
+  // or the rate changes.
+  auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
+  while (travelled < length && continues(s.theta)) {
     const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
-    const Pose next = integrate_unicycle(pose, u, dt);
     const double ds = u.v * dt;
+    double theta = pose.theta + u.w * dt;
+    int steps = 1;
     travelled += ds;
     since_test += ds;
-    pose = next;
+    while (u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
+      s.theta = theta;
+      if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
+      theta += u.w * dt;
+      travelled += ds;
+      since_test += ds;
+      ++steps;
+    }
+    pose.p = integrate_unicycle(pose, u, steps * dt).p;
+    pose.theta = theta;
     s.p = pose.p;
     s.theta = pose.theta;
     if (since_test >= ds_max || travelled >= length) {

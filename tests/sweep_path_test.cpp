@@ -1,0 +1,89 @@
+// The planner's swept look-ahead places its poses along a saturated turn in
+// closed form (one arc of eq. 1 per stretch of constant turn rate). Here the
+// drawn footprint is checked against the steering law integrated finely.
+#include "formsim/control/formation.hpp"
+#include "formsim/planning/free_region_planner.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace formsim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// Eq. (1) by the midpoint rule in steps of h: no closed form anywhere.
+Pose integrate_finely(Pose pose, const Command& u, double dt) {
+  const int n = 400;
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
+    const double mid = pose.theta + 0.5 * h * u.w;
+    pose.p += h * u.v * Vec2(std::cos(mid), std::sin(mid));
+    pose.theta += h * u.w;
+  }
+  return pose;
+}
+
+// The footprint the planner should draw with nothing in the way: the region's
+// flanks at the start, at every segment's end in the turn and at the end,
+// with the steering law applied every 0.2 s.
+std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& formation,
+                                      const FreeRegion& region, const UnicycleState& from,
+                                      double psi, double length) {
+  const SteeringLimits lim = steering_limits(scene, formation);
+  const double v = std::clamp(scene.leader.speed, 0.0, lim.max_speed);
+  const TurnRates rates = turn_rates(lim, v);
+  const double dt = 0.2, segment = FreeRegionParams{}.segment;
+  std::vector<Vec2> left, right;
+  Pose pose{from.p, from.theta};
+  region.append_flanks(pose, left, right);
+  UnicycleState s = from;
+  double travelled = 0, since = 0;
+  while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
+    const Command u = steer_towards(s, psi, v, rates, lim.heading_gain);
+    pose = integrate_finely(pose, u, dt);
+    s.theta = pose.theta;
+    travelled += u.v * dt;
+    since += u.v * dt;
+    if (since >= segment || travelled >= length) {
+      region.append_flanks(pose, left, right);
+      since = 0;
+    }
+  }
+  if (travelled < length)
+    region.append_flanks({pose.p + (length - travelled) * heading(pose.theta), pose.theta}, left,
+                         right);
+  left.insert(left.end(), right.rbegin(), right.rend());
+  return left;
+}
+
+TEST(SweepPath, TurnFootprintMatchesFineIntegration) {
+  const Scene scene = registry::paper_triangle_base();
+  const Formation formation(scene);
+  const FreeRegionPlanner planner(scene, formation, false);
+  const ObstacleMemory empty(0, 0);
+  const UnicycleState from{{50, 80}, 10 * kDeg, 0, 0};
+  for (double turn : {0.0, 4.0, 30.0, -75.0, 120.0, -175.0}) {
+    const double psi = from.theta + turn * kDeg;
+    std::vector<Vec2> drawn;
+    EXPECT_EQ(planner.clear_length(from, psi, 60, empty, &drawn), 60);
+    const std::vector<Vec2> ref =
+        reference_footprint(scene, formation, planner.region(), from, psi, 60);
+    ASSERT_EQ(drawn.size(), ref.size()) << "turn " << turn;
+    // A large turn takes several segments, so there is a saturated arc to check.
+    if (std::abs(turn) >= 30) {
+      EXPECT_GE(drawn.size(), 4 * 4u);
+    }
+    for (std::size_t i = 0; i < ref.size(); ++i)
+      EXPECT_LT((drawn[i] - ref[i]).norm(), 1e-6) << "turn " << turn << " point " << i;
+  }
+}
+
+}  // namespace
+}  // namespace formsim
