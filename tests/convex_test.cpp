@@ -1,6 +1,7 @@
 // The planner's double-precision convex tests (planning/convex.hpp) against
 // Box2D's own b2Distance and b2TestOverlap, on random convex polygons.
 #include "formsim/planning/convex.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
@@ -8,30 +9,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <numbers>
 
 namespace formsim {
 namespace {
 
-// A fixed LCG, so every run tests the same shapes.
-struct Lcg {
-  std::uint64_t x = 0x9e3779b97f4a7c15ULL;
-  double next() {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(x >> 11) / 9007199254740992.0;
-  }
-  double in(double lo, double hi) { return lo + (hi - lo) * next(); }
-};
-
 // A random convex polygon near `centre`: the hull of 3 to 8 points in a
 // disk (as floats, so Box2D sees the very same vertices).
-convex::Polygon random_polygon(Lcg& rng, const Vec2& centre, double size) {
+convex::Polygon random_polygon(Rng& rng, const Vec2& centre, double size) {
   Vec2 pts[convex::kMaxVertices];
-  const int n = 3 + static_cast<int>(rng.next() * 6);
+  const int n = 3 + static_cast<int>(rng.uniform() * 6);
   for (int i = 0; i < n; ++i) {
-    const double a = rng.in(0, 2 * std::numbers::pi), r = size * std::sqrt(rng.next());
+    const double a = rng.uniform(0, 2 * std::numbers::pi), r = size * std::sqrt(rng.uniform());
     pts[i] = Vec2(static_cast<float>(centre.x() + r * std::cos(a)),
                   static_cast<float>(centre.y() + r * std::sin(a)));
   }
@@ -73,10 +63,10 @@ bool usable(const convex::Polygon& p) {
 }
 
 TEST(Convex, HullContainsItsPointsCounterClockwise) {
-  Lcg rng;
+  Rng rng(1);  // seeded: every run tests the same shapes
   for (int t = 0; t < 500; ++t) {
     Vec2 pts[convex::kMaxVertices];
-    for (Vec2& q : pts) q = Vec2(rng.in(-5, 5), rng.in(-5, 5));
+    for (Vec2& q : pts) q = Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));
     convex::Polygon p;
     convex::make_hull(pts, convex::kMaxVertices, 1e-3, p);
     ASSERT_GE(p.count, 3);
@@ -102,12 +92,12 @@ TEST(Convex, DegenerateInputGivesAnEmptyPolygon) {
 }
 
 TEST(Convex, PolygonDistanceMatchesBox2D) {
-  Lcg rng;
+  Rng rng(1);  // seeded: every run tests the same shapes
   int apart = 0, overlapping = 0;
   for (int t = 0; t < 3000; ++t) {
-    const convex::Polygon a = random_polygon(rng, Vec2(100, 100), rng.in(0.5, 8));
+    const convex::Polygon a = random_polygon(rng, Vec2(100, 100), rng.uniform(0.5, 8));
     const convex::Polygon b =
-        random_polygon(rng, Vec2(100 + rng.in(-12, 12), 100 + rng.in(-12, 12)), rng.in(0.5, 8));
+        random_polygon(rng, Vec2(100 + rng.uniform(-12, 12), 100 + rng.uniform(-12, 12)), rng.uniform(0.5, 8));
     if (!usable(a) || !usable(b)) continue;
     const b2PolygonShape sa = to_box2d(a), sb = to_box2d(b);
     const double exact = convex::signed_distance(a, b, std::numeric_limits<double>::infinity());
@@ -141,11 +131,11 @@ TEST(Convex, PolygonDistanceMatchesBox2D) {
 }
 
 TEST(Convex, PointDistanceMatchesBox2D) {
-  Lcg rng;
+  Rng rng(1);  // seeded: every run tests the same shapes
   for (int t = 0; t < 3000; ++t) {
-    const convex::Polygon a = random_polygon(rng, Vec2(50, -20), rng.in(0.5, 8));
+    const convex::Polygon a = random_polygon(rng, Vec2(50, -20), rng.uniform(0.5, 8));
     if (!usable(a)) continue;
-    const Vec2 q(static_cast<float>(50 + rng.in(-10, 10)), static_cast<float>(-20 + rng.in(-10, 10)));
+    const Vec2 q(static_cast<float>(50 + rng.uniform(-10, 10)), static_cast<float>(-20 + rng.uniform(-10, 10)));
     b2CircleShape point;
     point.m_p.Set(static_cast<float>(q.x()), static_cast<float>(q.y()));
     point.m_radius = 0;
@@ -164,10 +154,10 @@ TEST(Convex, PointDistanceMatchesBox2D) {
 }
 
 TEST(Convex, BoxGapIsALowerBound) {
-  Lcg rng;
+  Rng rng(1);  // seeded: every run tests the same shapes
   for (int t = 0; t < 1000; ++t) {
-    const convex::Polygon a = random_polygon(rng, Vec2(0, 0), rng.in(0.5, 5));
-    const convex::Polygon b = random_polygon(rng, Vec2(rng.in(-10, 10), rng.in(-10, 10)), 3);
+    const convex::Polygon a = random_polygon(rng, Vec2(0, 0), rng.uniform(0.5, 5));
+    const convex::Polygon b = random_polygon(rng, Vec2(rng.uniform(-10, 10), rng.uniform(-10, 10)), 3);
     if (a.count == 0 || b.count == 0) continue;
     const double exact = convex::signed_distance(a, b, std::numeric_limits<double>::infinity());
     EXPECT_LE(convex::box_gap(a.lo, a.hi, b.lo, b.hi), std::max(exact, 0.0) + 1e-12);

@@ -5,6 +5,7 @@
 // circles, boxes and polygons.
 #include "formsim/planning/free_region.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
@@ -12,22 +13,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 #include <memory>
 #include <numbers>
 #include <vector>
 
 namespace formsim {
 namespace {
-
-struct Lcg {
-  std::uint64_t x = 0x2545f4914f6cdd1dULL;
-  double next() {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(x >> 11) / 9007199254740992.0;
-  }
-  double in(double lo, double hi) { return lo + (hi - lo) * next(); }
-};
 
 const b2Transform kId(b2Vec2(0, 0), b2Rot(0));
 
@@ -52,24 +43,24 @@ struct Field {
   std::vector<std::unique_ptr<b2Shape>> shapes;
   std::unique_ptr<ObstacleMemory> memory;
 
-  explicit Field(Lcg& rng, int n) {
+  explicit Field(Rng& rng, int n) {
     for (int i = 0; i < n; ++i) {
-      const b2Vec2 c(static_cast<float>(rng.in(0, kSide)), static_cast<float>(rng.in(0, kSide)));
-      const double kind = rng.next();
+      const b2Vec2 c(static_cast<float>(rng.uniform(0, kSide)), static_cast<float>(rng.uniform(0, kSide)));
+      const double kind = rng.uniform();
       if (kind < 0.35) {
         auto s = std::make_unique<b2CircleShape>();
         s->m_p = c;
-        s->m_radius = static_cast<float>(rng.in(0.5, 4));
+        s->m_radius = static_cast<float>(rng.uniform(0.5, 4));
         shapes.push_back(std::move(s));
       } else if (kind < 0.7) {
         auto s = std::make_unique<b2PolygonShape>();
-        s->SetAsBox(static_cast<float>(rng.in(0.3, 5)), static_cast<float>(rng.in(0.3, 5)), c,
-                    static_cast<float>(rng.in(0, std::numbers::pi)));
+        s->SetAsBox(static_cast<float>(rng.uniform(0.3, 5)), static_cast<float>(rng.uniform(0.3, 5)), c,
+                    static_cast<float>(rng.uniform(0, std::numbers::pi)));
         shapes.push_back(std::move(s));
       } else {
         b2Vec2 v[3];
         for (b2Vec2& q : v)
-          q = c + b2Vec2(static_cast<float>(rng.in(-4, 4)), static_cast<float>(rng.in(-4, 4)));
+          q = c + b2Vec2(static_cast<float>(rng.uniform(-4, 4)), static_cast<float>(rng.uniform(-4, 4)));
         // Box2D's Set needs a proper triangle (2.4.1 substitutes a box otherwise).
         if (std::abs(b2Cross(v[1] - v[0], v[2] - v[0])) < 1.0f) continue;
         auto s = std::make_unique<b2PolygonShape>();
@@ -106,13 +97,13 @@ struct Reference {
   }
 };
 
-Pose random_pose(Lcg& rng) {
-  return {Vec2(rng.in(-5, kSide + 5), rng.in(-5, kSide + 5)), rng.in(-3.2, 3.2)};
+Pose random_pose(Rng& rng) {
+  return {Vec2(rng.uniform(-5, kSide + 5), rng.uniform(-5, kSide + 5)), rng.uniform(-3.2, 3.2)};
 }
 
 // A short move as the planner makes one: up to 6 along, up to 0.2 rad of turn.
-Pose moved(Lcg& rng, const Pose& a) {
-  const double turn = rng.in(-0.2, 0.2), len = rng.in(0, 6);
+Pose moved(Rng& rng, const Pose& a) {
+  const double turn = rng.uniform(-0.2, 0.2), len = rng.uniform(0, 6);
   return {a.p + len * heading(a.theta + turn / 2), a.theta + turn};
 }
 
@@ -123,7 +114,7 @@ FreeRegion paper_region(FreeRegion::Shape shape, double grow) {
 }
 
 TEST(SweepClear, RectangleSweepAgreesWithBox2D) {
-  Lcg rng;
+  Rng rng(2);  // seeded: every run tests the same shapes
   Field field(rng, 40);
   for (double grow : {4.8, 1.9}) {
     const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, grow);
@@ -153,7 +144,7 @@ TEST(SweepClear, RectangleSweepAgreesWithBox2D) {
 }
 
 TEST(SweepClear, CircleSweepAgreesWithBox2D) {
-  Lcg rng;
+  Rng rng(2);  // seeded: every run tests the same shapes
   Field field(rng, 40);
   const FreeRegion region = paper_region(FreeRegion::Shape::Circle, 4.8);
   int checked = 0;
@@ -184,7 +175,7 @@ TEST(SweepClear, CircleSweepAgreesWithBox2D) {
 }
 
 TEST(SweepClear, OverlappingShapesAndDistanceAgreeWithBox2D) {
-  Lcg rng;
+  Rng rng(2);  // seeded: every run tests the same shapes
   Field field(rng, 40);
   const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, 4.8);
   std::vector<const b2Fixture*> found;
