@@ -2,8 +2,8 @@
 // Box2D's own b2Distance and b2TestOverlap, on random convex polygons.
 #include "formsim/planning/convex.hpp"
 #include "formsim/sim/rng.hpp"
+#include "box2d_reference.hpp"
 
-#include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
 
 #include <gtest/gtest.h>
@@ -37,20 +37,6 @@ b2PolygonShape to_box2d(const convex::Polygon& p) {
   b2PolygonShape s;
   s.Set(v, p.count);
   return s;
-}
-
-// Box2D's distance between the cores (no skins), 0 when they overlap.
-double box2d_distance(const b2Shape& a, const b2Shape& b) {
-  b2DistanceInput in;
-  in.proxyA.Set(&a, 0);
-  in.proxyB.Set(&b, 0);
-  in.transformA = in.transformB = b2Transform(b2Vec2(0, 0), b2Rot(0));
-  in.useRadii = false;
-  b2SimplexCache cache;
-  cache.count = 0;
-  b2DistanceOutput out;
-  b2Distance(&out, &cache, &in);
-  return out.distance;
 }
 
 bool usable(const convex::Polygon& p) {
@@ -101,7 +87,7 @@ TEST(Convex, PolygonDistanceMatchesBox2D) {
     if (!usable(a) || !usable(b)) continue;
     const b2PolygonShape sa = to_box2d(a), sb = to_box2d(b);
     const double exact = convex::signed_distance(a, b, std::numeric_limits<double>::infinity());
-    const double ref = box2d_distance(sa, sb);
+    const double ref = test::box2d_distance(sa, sb, false);
     // Box2D's GJK runs in float: a few ulps of coordinates near 100.
     if (exact > 0) {
       ++apart;
@@ -140,7 +126,7 @@ TEST(Convex, PointDistanceMatchesBox2D) {
     point.m_p.Set(static_cast<float>(q.x()), static_cast<float>(q.y()));
     point.m_radius = 0;
     const double exact = convex::signed_distance(a, q);
-    const double ref = box2d_distance(to_box2d(a), point);
+    const double ref = test::box2d_distance(to_box2d(a), point, false);
     if (exact > 0) {
       EXPECT_NEAR(exact, ref, 1e-3) << "case " << t;
     } else {

@@ -6,8 +6,8 @@
 #include "formsim/planning/free_region.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sim/rng.hpp"
+#include "box2d_reference.hpp"
 
-#include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
 
 #include <gtest/gtest.h>
@@ -21,21 +21,6 @@ namespace formsim {
 namespace {
 
 const b2Transform kId(b2Vec2(0, 0), b2Rot(0));
-
-// Box2D's distance between two world-placed shapes, with their skins (0 when
-// they overlap) or between their cores.
-double distance(const b2Shape& a, const b2Shape& b, bool radii = true) {
-  b2DistanceInput in;
-  in.proxyA.Set(&a, 0);
-  in.proxyB.Set(&b, 0);
-  in.transformA = in.transformB = kId;
-  in.useRadii = radii;
-  b2SimplexCache cache;
-  cache.count = 0;
-  b2DistanceOutput out;
-  b2Distance(&out, &cache, &in);
-  return out.distance;
-}
 
 // A field of random obstacles in [0, kSide]^2, all recorded in a memory.
 constexpr double kSide = 200;
@@ -90,7 +75,7 @@ struct Reference {
   double margin = 1e9;
   void test(const b2Shape& region, const std::vector<std::unique_ptr<b2Shape>>& shapes) {
     for (const auto& s : shapes) {
-      const double core = distance(region, *s, false);
+      const double core = test::box2d_distance(region, *s, false);
       if (core > 0) margin = std::min(margin, std::abs(core - region.m_radius - s->m_radius));
       if (b2TestOverlap(&region, 0, s.get(), 0, kId, kId)) clear = false;
     }
@@ -196,7 +181,7 @@ TEST(SweepClear, OverlappingShapesAndDistanceAgreeWithBox2D) {
     double nearest = 3.0;
     for (const auto& s : field.shapes) {
       meets += b2TestOverlap(&placed, 0, s.get(), 0, kId, kId) ? 1 : 0;
-      nearest = std::min(nearest, static_cast<double>(distance(placed, *s)));
+      nearest = std::min(nearest, test::box2d_distance(placed, *s, true));
     }
     overlapping_shapes(region, pose, *field.memory, found);
     EXPECT_EQ(static_cast<int>(found.size()), meets) << "case " << t;
