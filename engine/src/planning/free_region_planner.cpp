@@ -20,6 +20,9 @@ constexpr double kTouch = 0.5;
 constexpr double kSwitchMargin = 1.0;
 // The last inner region: the bodies plus this.
 constexpr double kBodyMargin = 0.1;
+// Flank points a drawn footprint is expected to hold at most (two per tested
+// pose); a longer one only grows the buffers once.
+constexpr std::size_t kFootprintReserve = 256;
 }
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -62,6 +65,9 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   paper_threshold_ = leader_only_ ? grow_ : std::max(scene.formation.spacing + 2 * grow_, circum);
   region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
                                                               : region_.xmax - region_.xmin;
+  // Room for a long footprint up front: no allocation in the steady state.
+  left_.reserve(kFootprintReserve);
+  right_.reserve(kFootprintReserve);
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = sweep_speed_ = speed_;
@@ -101,10 +107,11 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
   if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr, true);
-  std::vector<Vec2> left, right;
-  const double len = sweep_path(from, psi, length, memory, &left, &right, nullptr, true);
-  footprint->assign(left.begin(), left.end());
-  footprint->insert(footprint->end(), right.rbegin(), right.rend());
+  left_.clear();
+  right_.clear();
+  const double len = sweep_path(from, psi, length, memory, &left_, &right_, nullptr, true);
+  footprint->assign(left_.begin(), left_.end());
+  footprint->insert(footprint->end(), right_.rbegin(), right_.rend());
   return len;
 }
 
@@ -128,13 +135,28 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   record(pose);
   // The turn, integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
-  while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
+  // While the turn rate stays saturated the steps make one arc of eq. (1):
+  // only the headings and distances are stepped (as the steering law sees
+  // them), and the pose is placed once, in closed form, when a test is due
+  // or the rate changes.
+  auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
+  while (travelled < length && continues(s.theta)) {
     const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
-    const Pose next = integrate_unicycle(pose, u, dt);
     const double ds = u.v * dt;
+    double theta = pose.theta + u.w * dt;
+    int steps = 1;
     travelled += ds;
     since_test += ds;
-    pose = next;
+    while (u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
+      s.theta = theta;
+      if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
+      theta += u.w * dt;
+      travelled += ds;
+      since_test += ds;
+      ++steps;
+    }
+    pose.p = integrate_unicycle(pose, u, steps * dt).p;
+    pose.theta = theta;
     s.p = pose.p;
     s.theta = pose.theta;
     if (since_test >= ds_max || travelled >= length) {

@@ -5,6 +5,7 @@
 // queries use Box2D's broadphase and exact overlap tests.
 #pragma once
 
+#include "formsim/planning/convex.hpp"
 #include "formsim/scene/scene.hpp"
 #include "formsim/sensing/motion_tracker.hpp"
 
@@ -20,8 +21,18 @@ struct b2Transform;
 
 namespace formsim {
 
+// A recognised shape: its fixture in the memory's world, and the same shape
+// in double precision for the planners' exact tests.
+struct KnownShape {
+  const b2Fixture* fixture = nullptr;
+  convex::Shape exact;
+};
+
 class ObstacleMemory {
  public:
+  // Points the memory makes room for at construction (a long run's worth).
+  static constexpr std::size_t kPointReserve = 4096;
+
   // `obstacles` and `walls`: how many of each the world has (ids only).
   ObstacleMemory(int obstacles, int walls, double point_cell = 0.5);
   ~ObstacleMemory();
@@ -45,10 +56,20 @@ class ObstacleMemory {
   // Points, de-duplicated on a grid of `point_cell`.
   const std::vector<Vec2>& points() const { return points_; }
   int known_shapes() const { return known_; }
+  const KnownShape& shape(int index) const {
+    return index >= kSweepBase ? sweep_shapes_[static_cast<std::size_t>(index - kSweepBase)]
+                               : shapes_[static_cast<std::size_t>(index)];
+  }
   // Calls f(const b2Fixture&) for every known shape whose AABB meets `box`.
   template <class F>
   void for_each_shape_in(const b2AABB& box, F&& f) const;
   void query(const b2AABB& box, std::vector<const b2Fixture*>& out) const;
+  // Indices (for shape()) of the known shapes whose broadphase bounds meet
+  // `box`, in the broadphase's order, and maybe a few more nearby (callers
+  // test every shape exactly). A planner's decision asks for many boxes close
+  // together, so one query over `box` grown by `slack` answers every later
+  // box inside it, until a new shape is recorded. Valid until the next call.
+  const std::vector<int>& shapes_near(const b2AABB& box, float slack) const;
 
  private:
   std::unique_ptr<b2World> world_;
@@ -56,11 +77,19 @@ class ObstacleMemory {
   std::vector<char> seen_obstacle_;
   std::vector<char> seen_wall_;
   int known_ = 0;
+  std::vector<KnownShape> shapes_;  // by fixture user data
+  // The moving things' predicted sweeps (update_motion), from index kSweepBase.
+  static constexpr int kSweepBase = 1 << 30;
+  std::vector<KnownShape> sweep_shapes_;
   double cell_;
   std::vector<Vec2> points_;
   std::vector<long long> point_keys_;  // sorted grid keys of points_
   MotionTracker tracker_;
   std::vector<Vec2> moving_points_;
+  // shapes_near's last query: its box (lower x, y, upper x, y) and its answer.
+  mutable float near_box_[4] = {0, 0, 0, 0};
+  mutable bool near_valid_ = false;
+  mutable std::vector<int> near_;
 };
 
 template <class F>
