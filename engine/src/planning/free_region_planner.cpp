@@ -317,11 +317,13 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     goal_clear_since_ = in.time;
   }
 
-  if (was_rotating && std::abs(wrap_angle(chosen_ - in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
+  if (was_rotating && memory.motion().tracks().empty() &&
+      std::abs(wrap_angle(chosen_ - in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
       rotation_clear(here, chosen_, memory)) {
     // The last part of a turn in place is finished before anything else is
     // chosen (hysteresis): re-deciding at every scan flickers between turning
-    // and driving a little. A long turn stays open to a better heading.
+    // and driving a little. A long turn stays open to a better heading, and
+    // so does every turn while something moves: what was blocked may clear.
     rotating_ = true;
     command_speed_ = 0;
   } else if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {

@@ -27,7 +27,7 @@ struct FreeRegionParams {
   double hold_time = 1.0;          // s the goal direction must stay clear to return
   double segment = 6.0;            // path sampling for the swept region, scene units
   double slow_factor = 0.5;        // speed while following the boundary
-  double commit_turn_deg = 45;     // a turn in place this close to its end is finished
+  double commit_turn_deg = 30;     // a turn in place this close to its end is finished (25 flickers)
   double repulsion_gain = 2.0;     // potential field, measured to the free region
 };
 
