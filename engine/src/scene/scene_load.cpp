@@ -250,9 +250,8 @@ void read_time(YamlReader& r, MapReader& top, Scene& s) {
   t.finish();
 }
 
-void read_formation(YamlReader& r, MapReader& top, Scene& s) {
-  MapReader f(r, top.required("formation"));
-  FormationSpec& fs = s.formation;
+void read_formation(YamlReader& r, const Val& v, FormationSpec& fs) {
+  MapReader f(r, v);
   fs.spacing = r.number(f.required("spacing"));
   if (auto v = f.optional("epsilon")) fs.epsilon = r.number(*v);
   if (auto v = f.optional("offset")) fs.offset = r.number(*v);
@@ -270,7 +269,7 @@ void read_formation(YamlReader& r, MapReader& top, Scene& s) {
   f.finish();
 }
 
-void read_agents(YamlReader& r, MapReader& top, Scene& s) {
+void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) {
   const Val av = top.required("agents");
   for (const Val& e : r.list(av, "a list of agents")) {
     MapReader a(r, e);
@@ -306,13 +305,12 @@ void read_agents(YamlReader& r, MapReader& top, Scene& s) {
     ag.theta_deg = pose[2];
     if (auto v = a.optional("slot")) ag.slot = r.vec2(*v);
     a.finish();
-    s.agents.push_back(std::move(ag));
+    agents.push_back(std::move(ag));
   }
 }
 
-void read_leader(YamlReader& r, MapReader& top, Scene& s) {
+void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   MapReader l(r, top.required("leader"));
-  LeaderSpec& ls = s.leader;
   if (auto v = l.optional("speed")) ls.speed = r.number(*v);
   ls.goal = r.vec2(l.required("goal"));
   if (auto v = l.optional("goal_tolerance")) ls.goal_tolerance = r.number(*v);
@@ -328,6 +326,30 @@ void read_leader(YamlReader& r, MapReader& top, Scene& s) {
   if (auto v = l.optional("free_region_test")) ls.free_region_test = r.string(*v);
   if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.string(*v);
   l.finish();
+}
+
+// Several formations (issue 8): each entry has its own agents and leader and
+// may have its own formation block; the top level then has neither agents
+// nor leader, so that no agent can belong to two formations.
+void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
+  for (const char* key : {"agents", "leader"})
+    if (auto v = top.optional(key))
+      r.fail(*v, std::string("a scene with formations lists each formation's ") + key +
+                     " inside its entry; remove the top-level " + key);
+  const std::vector<Val> entries = r.list(fv, "a list of formations, each {agents: [...], leader: {...}}");
+  if (entries.empty()) r.fail(fv, "must list at least one formation");
+  for (const Val& e : entries) {
+    MapReader m(r, e);
+    FormationEntry fe;
+    if (auto f = m.optional("formation")) {
+      fe.formation = FormationSpec{};
+      read_formation(r, *f, *fe.formation);
+    }
+    read_agents(r, m, fe.agents);
+    read_leader(r, m, fe.leader);
+    m.finish();
+    s.formations.push_back(std::move(fe));
+  }
 }
 
 // motion: {velocity: [vx, vy]} or {waypoints: [[x, y], ...], speed: s, loop: b} (issue 8).
@@ -445,9 +467,13 @@ LoadedScene read_scene(const YAML::Node& root, const std::string& file,
     const auto xs = r.numbers(*b, 4, "[xmin, ymin, xmax, ymax]");
     s.bounds = Bounds{xs[0], xs[1], xs[2], xs[3]};
   }
-  read_formation(r, top, s);
-  read_agents(r, top, s);
-  read_leader(r, top, s);
+  read_formation(r, top.required("formation"), s.formation);
+  if (auto fv = top.optional("formations")) {
+    read_formations(r, top, *fv, s);
+  } else {
+    read_agents(r, top, s.agents);
+    read_leader(r, top, s.leader);
+  }
   read_obstacles(r, top, s);
   read_expect(r, top, s);
   top.finish();

@@ -85,6 +85,63 @@ void emit_obstacle(YAML::Emitter& out, const Obstacle& o) {
   out << YAML::EndMap;
 }
 
+void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
+  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap;
+  key_num(out, "spacing", f.spacing);
+  key_num(out, "epsilon", f.epsilon);
+  key_num(out, "offset", f.offset);
+  key_num(out, "agent_radius", f.agent_radius);
+  key_num(out, "max_speed", f.max_speed);
+  key_num(out, "max_turn_rate_deg", f.max_turn_rate_deg);
+  out << YAML::Key << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  key_num(out, "k1", f.gains.k1);
+  key_num(out, "k2", f.gains.k2);
+  out << YAML::EndMap;
+  key_num(out, "settle_time", f.settle_time);
+  // Randomness keys are written only when used, so plain scenes keep the
+  // DESIGN.md layout.
+  if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
+  out << YAML::EndMap;
+}
+
+void emit_agents(YAML::Emitter& out, const std::vector<AgentSpec>& agents) {
+  out << YAML::Key << "agents" << YAML::Value << YAML::BeginSeq;
+  for (const AgentSpec& a : agents) {
+    out << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "id" << YAML::Value << a.id;
+    out << YAML::Key << "role" << YAML::Value << to_string(a.role);
+    if (a.role == Role::Sbc && a.leaders.size() == 1) {
+      out << YAML::Key << "leader" << YAML::Value << a.leaders[0];
+    } else if (a.role != Role::Leader || !a.leaders.empty()) {
+      out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const std::string& l : a.leaders) out << l;
+      out << YAML::EndSeq;
+    }
+    out << YAML::Key << "pose" << YAML::Value;
+    flow_nums(out, {a.x, a.y, a.theta_deg});
+    if (a.slot) key_vec2(out, "slot", *a.slot);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
+  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
+  key_num(out, "speed", L.speed);
+  key_vec2(out, "goal", L.goal);
+  key_num(out, "goal_tolerance", L.goal_tolerance);
+  out << YAML::Key << "planner" << YAML::Value << L.planner;
+  out << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  key_num(out, "range", L.sensor.range);
+  out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
+  key_num(out, "rate_hz", L.sensor.rate_hz);
+  if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
+  out << YAML::EndMap;
+  out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
+  out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
+  out << YAML::EndMap;
+}
+
 }  // namespace
 
 std::string save_scene_string(const Scene& s) {
@@ -105,58 +162,21 @@ std::string save_scene_string(const Scene& s) {
     flow_nums(out, {s.bounds->xmin, s.bounds->ymin, s.bounds->xmax, s.bounds->ymax});
   }
 
-  const FormationSpec& f = s.formation;
-  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap;
-  key_num(out, "spacing", f.spacing);
-  key_num(out, "epsilon", f.epsilon);
-  key_num(out, "offset", f.offset);
-  key_num(out, "agent_radius", f.agent_radius);
-  key_num(out, "max_speed", f.max_speed);
-  key_num(out, "max_turn_rate_deg", f.max_turn_rate_deg);
-  out << YAML::Key << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(out, "k1", f.gains.k1);
-  key_num(out, "k2", f.gains.k2);
-  out << YAML::EndMap;
-  key_num(out, "settle_time", f.settle_time);
-  // Randomness keys are written only when used, so plain scenes keep the
-  // DESIGN.md layout.
-  if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
-  out << YAML::EndMap;
-
-  out << YAML::Key << "agents" << YAML::Value << YAML::BeginSeq;
-  for (const AgentSpec& a : s.agents) {
-    out << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "id" << YAML::Value << a.id;
-    out << YAML::Key << "role" << YAML::Value << to_string(a.role);
-    if (a.role == Role::Sbc && a.leaders.size() == 1) {
-      out << YAML::Key << "leader" << YAML::Value << a.leaders[0];
-    } else if (a.role != Role::Leader || !a.leaders.empty()) {
-      out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (const std::string& l : a.leaders) out << l;
-      out << YAML::EndSeq;
+  emit_formation(out, s.formation);
+  if (s.formations.empty()) {
+    emit_agents(out, s.agents);
+    emit_leader(out, s.leader);
+  } else {
+    out << YAML::Key << "formations" << YAML::Value << YAML::BeginSeq;
+    for (const FormationEntry& e : s.formations) {
+      out << YAML::BeginMap;
+      if (e.formation) emit_formation(out, *e.formation);
+      emit_agents(out, e.agents);
+      emit_leader(out, e.leader);
+      out << YAML::EndMap;
     }
-    out << YAML::Key << "pose" << YAML::Value;
-    flow_nums(out, {a.x, a.y, a.theta_deg});
-    if (a.slot) key_vec2(out, "slot", *a.slot);
-    out << YAML::EndMap;
+    out << YAML::EndSeq;
   }
-  out << YAML::EndSeq;
-
-  const LeaderSpec& L = s.leader;
-  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
-  key_num(out, "speed", L.speed);
-  key_vec2(out, "goal", L.goal);
-  key_num(out, "goal_tolerance", L.goal_tolerance);
-  out << YAML::Key << "planner" << YAML::Value << L.planner;
-  out << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(out, "range", L.sensor.range);
-  out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
-  key_num(out, "rate_hz", L.sensor.rate_hz);
-  if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
-  out << YAML::EndMap;
-  out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
-  out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
-  out << YAML::EndMap;
 
   out << YAML::Key << "obstacles" << YAML::Value;
   if (s.obstacles.empty()) {

@@ -142,7 +142,9 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
 
 }  // namespace
 
-void validate_scene(const Scene& s, const std::string& file, const SourceLines& lines) {
+namespace detail {
+
+void validate_one_formation(const Scene& s, const std::string& file, const SourceLines& lines) {
   const Checker c(file, lines);
 
   if (s.version != 1)
@@ -333,5 +335,7 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
   }
 }
+
+}  // namespace detail
 
 }  // namespace formsim

@@ -100,14 +100,25 @@ struct Expect {
   std::optional<double> max_time_to_goal;
 };
 
+// One formation of several in a scene (issue 8): its own agents and leader,
+// and its own formation parameters or (none) the scene's top-level ones.
+struct FormationEntry {
+  std::optional<FormationSpec> formation;
+  std::vector<AgentSpec> agents;
+  LeaderSpec leader;
+};
+
 struct Scene {
   int version = 1;
   std::string name;
   TimeSpec time;
   std::optional<Bounds> bounds;
   FormationSpec formation;
-  std::vector<AgentSpec> agents;
-  LeaderSpec leader;
+  std::vector<AgentSpec> agents;   // one formation: its agents; several: empty
+  LeaderSpec leader;               // one formation: its leader; several: unused
+  // Several formations (issue 8): non-empty instead of agents/leader.
+  // formsim/scene/formations.hpp gives each as a single-formation view.
+  std::vector<FormationEntry> formations;
   std::vector<Obstacle> obstacles;
   std::optional<Expect> expect;
 };
