@@ -34,13 +34,18 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
   // One broadphase query for everything the sensor's disk can reach.
   struct Query : b2QueryCallback {
     std::vector<const b2Fixture*>* out;
+    int own_first, own_end;
     bool ReportFixture(b2Fixture* f) override {
-      if (fixture_tag(f).kind != FixtureTag::Kind::Agent) out->push_back(f);
+      const FixtureTag t = fixture_tag(f);
+      if (t.kind != FixtureTag::Kind::Agent || t.index < own_first || t.index >= own_end)
+        out->push_back(f);
       return true;
     }
   } q;
   candidates_.clear();
   q.out = &candidates_;
+  q.own_first = own_first_;
+  q.own_end = own_end_;
   b2AABB box;
   box.lowerBound = origin - b2Vec2(range, range);
   box.upperBound = origin + b2Vec2(range, range);

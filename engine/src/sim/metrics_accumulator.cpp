@@ -13,22 +13,23 @@ constexpr double kFar = 1e6;
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,
-                                       const PhysicsWorld& physics)
+                                       const PhysicsWorld& physics, int first_agent)
     : scene_(scene),
       formation_(formation),
       physics_(physics),
+      first_(first_agent),
       dt_(scene.time.dt),
       // A margin over the nominal speed: the kinematic bodies' velocity
       // corrections (moving_obstacles.cpp) may exceed it by float rounding.
       obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01 : 0.0) {
-  const int n = physics.agent_count();
+  const int n = static_cast<int>(scene.agents.size());
   clearance_bound_.assign(n, -kInf);
   clearance_from_.assign(n, Vec2(0, 0));
   clearance_time_.assign(n, 0.0);
   m_.min_clearance = kInf;
   std::vector<UnicycleState> start(n);
   for (int i = 0; i < n; ++i) {
-    const Pose p = physics.agent_pose(i);
+    const Pose p = physics.agent_pose(first_ + i);
     start[i].p = p.p;
     start[i].theta = p.theta;
   }
@@ -45,7 +46,7 @@ void MetricsAccumulator::update_clearance(double time, const std::vector<Unicycl
                          obstacle_speed_ * (time - clearance_time_[i]);
     if (clearance_bound_[i] - moved > m_.min_clearance) continue;
     const double upto = std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar;
-    const double c = physics_.clearance(static_cast<int>(i), upto);
+    const double c = physics_.clearance(first_ + static_cast<int>(i), upto);
     clearance_bound_[i] = c;
     clearance_from_[i] = states[i].p;
     clearance_time_[i] = time;

@@ -25,6 +25,18 @@ std::string to_json(const Metrics& m) {
   j["formation_error_max"] = m.formation_error_max;
   j["saturated_time"] = m.saturated_time;
   j["wall_time_s"] = m.wall_time_s;
+  j["formations"] = nlohmann::ordered_json::array();
+  for (const FormationMetrics& f : m.formations) {
+    nlohmann::ordered_json e;
+    e["leader"] = f.leader;
+    e["reached_goal"] = f.reached_goal;
+    e["time_to_goal"] = f.time_to_goal ? nlohmann::ordered_json(*f.time_to_goal) : nullptr;
+    e["path_length"] = f.path_length;
+    e["formation_error_rms"] = f.formation_error_rms;
+    e["formation_error_max"] = f.formation_error_max;
+    e["contacts"] = f.contacts;
+    j["formations"].push_back(e);
+  }
   return j.dump(2) + "\n";
 }
 

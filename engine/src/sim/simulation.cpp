@@ -5,12 +5,14 @@
 #include "formsim/planning/planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/range_sensor.hpp"
+#include "formsim/scene/formations.hpp"
 #include "formsim/scene/geometry.hpp"
 #include "formsim/sim/rng.hpp"
 #include "formsim/sim/metrics_accumulator.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -19,12 +21,14 @@ namespace formsim {
 namespace {
 
 // The followers' start poses moved by up to formation.start_jitter (seeded):
-// the desired shape still comes from the scene's own poses.
-Scene jittered_start(const Scene& scene) {
-  const double j = scene.formation.start_jitter;
-  if (j <= 0) return scene;
-  Scene s = scene;
-  Rng rng(stream_seed(scene.time.seed, 2));
+// the desired shape still comes from the scene's own poses. `view` is one
+// formation's scene; formation k draws from a stream of its own (k = 0 keeps
+// the stream of single-formation scenes).
+Scene jittered_start(const Scene& view, std::size_t k) {
+  const double j = view.formation.start_jitter;
+  if (j <= 0) return view;
+  Scene s = view;
+  Rng rng(stream_seed(view.time.seed, k == 0 ? 2 : 100 + k));
   const double r = s.formation.agent_radius;
   for (std::size_t i = 1; i < s.agents.size(); ++i) {
     const Vec2 p(s.agents[i].x + rng.uniform(-j, j), s.agents[i].y + rng.uniform(-j, j));
@@ -32,14 +36,25 @@ Scene jittered_start(const Scene& scene) {
     bool ok = !s.bounds || (p.x() - r > s.bounds->xmin && p.x() + r < s.bounds->xmax &&
                             p.y() - r > s.bounds->ymin && p.y() + r < s.bounds->ymax);
     for (const Obstacle& o : s.obstacles) ok = ok && !geom::disk_overlaps_obstacle(p, r, o);
-    for (std::size_t k = 0; k < s.agents.size(); ++k)
-      ok = ok && (k == i || (p - Vec2(s.agents[k].x, s.agents[k].y)).norm() > 2 * r);
+    for (std::size_t k2 = 0; k2 < s.agents.size(); ++k2)
+      ok = ok && (k2 == i || (p - Vec2(s.agents[k2].x, s.agents[k2].y)).norm() > 2 * r);
     if (ok) {
       s.agents[i].x = p.x();
       s.agents[i].y = p.y();
     }
   }
   return s;
+}
+
+// The physics world's scene: every formation's (jittered) agents in one list.
+Scene world_scene(const Scene& scene) {
+  Scene w = combined_view(scene);
+  w.agents.clear();
+  for (std::size_t k = 0; k < formation_count(scene); ++k) {
+    const Scene v = jittered_start(formation_view(scene, k), k);
+    w.agents.insert(w.agents.end(), v.agents.begin(), v.agents.end());
+  }
+  return w;
 }
 
 // The predicted sweeps of what moves (issue 8), for the overlays.
@@ -51,86 +66,186 @@ void copy_sweeps(const ObstacleMemory& memory, std::vector<std::vector<Vec2>>& o
 
 }  // namespace
 
-struct Simulation::Impl {
+// One formation: its own controllers, planner, sensor, memory and metrics,
+// built from its single-formation view of the scene, driving the physics
+// world's agents [first, first + size).
+struct FormationRun {
   Scene scene;
-  std::string planner_name;
+  int first;
   Formation formation;
-  PhysicsWorld physics;
   std::unique_ptr<Planner> planner;
   std::unique_ptr<RangeSensor> sensor;   // the leader's, for sensing planners only
   std::unique_ptr<ObstacleMemory> memory;
   MetricsAccumulator metrics;
   std::vector<UnicycleState> states;
   std::vector<char> saturated;
-  std::vector<StepObserver*> observers;
-  Frame frame;
-  bool finished = false;
+  std::vector<ContactEvent> contacts;    // of the last step, those of its agents
+  const PhysicsWorld* physics_;
 
-  Impl(Scene s, const SimOptions& opt)
-      : scene(std::move(s)),
-        planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
+  FormationRun(Scene view, int first_agent, const std::string& planner_name, std::size_t k,
+               const PhysicsWorld& physics, PlannerView& view_out)
+      : scene(std::move(view)),
+        first(first_agent),
         formation(scene),
-        physics(jittered_start(scene)),
         planner(make_planner(planner_name, scene, formation)),
-        metrics(scene, formation, physics) {
+        metrics(scene, formation, physics, first_agent),
+        physics_(&physics) {
     if (planner->uses_sensor()) {
       sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt,
-                                             stream_seed(scene.time.seed, 1));
+                                             stream_seed(scene.time.seed, k == 0 ? 1 : 200 + k));
+      sensor->set_own_agents(first, static_cast<int>(scene.agents.size()));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
       // The frame's copies of the scan and of the memory, sized once.
-      frame.planner.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
-      frame.planner.sensed_points.reserve(ObstacleMemory::kPointReserve);
+      view_out.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
+      view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
     }
-    const int n = physics.agent_count();
-    states.resize(n);
-    saturated.assign(n, 0);
-    frame.agents.resize(n);
+    states.resize(scene.agents.size());
+    saturated.assign(scene.agents.size(), 0);
+  }
+
+  bool owns(int agent) const {
+    return agent >= first && agent < first + static_cast<int>(scene.agents.size());
+  }
+
+  // Sense and plan (leader), then the followers in graph order (DESIGN.md §3).
+  // An arrived formation stops where it is and waits for the others.
+  void command(std::uint64_t step, double time, double dt, PlannerView& view) {
+    if (metrics.reached_goal()) {
+      for (UnicycleState& s : states) s.v = s.w = 0;
+      std::fill(saturated.begin(), saturated.end(), 0);
+      return;
+    }
+    PlannerInput in;
+    in.time = time;
+    in.dt = dt;
+    in.leader = states[0];
+    if (sensor && sensor->due(step)) {
+      sensor->scan(*physics_, {states[0].p, states[0].theta}, *memory, view.last_scan);
+      memory->update_motion(time, states[0].p, scene.leader.speed);
+      copy_sweeps(*memory, view.moving_sweeps);
+      // The memory's points only ever grow (ObstacleMemory appends): copy the
+      // new ones instead of the whole list at every scan.
+      const std::vector<Vec2>& known = memory->points();
+      std::vector<Vec2>& shown = view.sensed_points;
+      if (shown.size() <= known.size())
+        shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
+      else
+        shown = known;
+      in.scanned = true;
+    }
+    in.memory = memory.get();
+    Command lead = planner->plan(in, view);
+    saturated[0] = saturate(lead, scene.formation.max_speed,
+                            scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
+                       ? 1
+                       : 0;
+    states[0].v = lead.v;
+    states[0].w = lead.w;
+    formation.command_followers(states, saturated);
+  }
+};
+
+struct Simulation::Impl {
+  Scene scene;   // combined_view: every formation's agents in one list
+  std::string planner_name;
+  PhysicsWorld physics;
+  std::vector<std::unique_ptr<FormationRun>> runs;
+  std::vector<StepObserver*> observers;
+  Frame frame;
+  bool finished = false;
+  int contacts = 0, contacts_agent_agent = 0, contacts_agent_obstacle = 0;
+  double saturated_time = 0;
+
+  Impl(const Scene& s, const SimOptions& opt)
+      : scene(combined_view(s)),
+        planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
+        physics(world_scene(s)) {
+    const std::size_t n_formations = formation_count(s);
+    frame.other_planners.resize(n_formations - 1);
+    for (std::size_t k = 0; k < n_formations; ++k) {
+      Scene view = formation_view(s, k);
+      const std::string name = opt.planner.empty() ? view.leader.planner : opt.planner;
+      runs.push_back(std::make_unique<FormationRun>(std::move(view), static_cast<int>(first_agent(s, k)),
+                                                    name, k, physics, view_of(k)));
+    }
+    frame.agents.resize(static_cast<std::size_t>(physics.agent_count()));
     read_poses();
     publish(0, 0.0);
   }
 
+  PlannerView& view_of(std::size_t k) { return k == 0 ? frame.planner : frame.other_planners[k - 1]; }
+
   void read_poses() {
-    for (int i = 0; i < physics.agent_count(); ++i) {
-      const Pose pose = physics.agent_pose(i);
-      states[i].p = pose.p;
-      states[i].theta = pose.theta;
-    }
+    for (auto& run : runs)
+      for (std::size_t i = 0; i < run->states.size(); ++i) {
+        const Pose pose = physics.agent_pose(run->first + static_cast<int>(i));
+        run->states[i].p = pose.p;
+        run->states[i].theta = pose.theta;
+      }
+  }
+
+  bool all_arrived() const {
+    return std::all_of(runs.begin(), runs.end(), [](const auto& r) { return r->metrics.reached_goal(); });
   }
 
   void publish(std::uint64_t step, double time) {
     frame.step = step;
     frame.time = time;
-    for (std::size_t i = 0; i < states.size(); ++i) {
-      AgentFrame& a = frame.agents[i];
-      a.p = states[i].p;
-      a.theta = states[i].theta;
-      a.v = states[i].v;
-      a.w = states[i].w;
-      a.saturated = saturated[i] != 0;
+    frame.formation_error = 0;
+    frame.min_clearance = std::numeric_limits<double>::infinity();
+    for (const auto& run : runs) {
+      for (std::size_t i = 0; i < run->states.size(); ++i) {
+        AgentFrame& a = frame.agents[static_cast<std::size_t>(run->first) + i];
+        const UnicycleState& st = run->states[i];
+        a.p = st.p;
+        a.theta = st.theta;
+        a.v = st.v;
+        a.w = st.w;
+        a.saturated = run->saturated[i] != 0;
+      }
+      frame.formation_error = std::max(frame.formation_error, run->metrics.current_formation_error());
+      frame.min_clearance = std::min(frame.min_clearance, run->metrics.min_clearance());
     }
     frame.new_contacts = physics.new_contacts();
     physics.obstacle_shifts(frame.obstacle_shifts);
-    frame.contacts_total = metrics.contacts();
-    frame.formation_error = metrics.current_formation_error();
-    frame.min_clearance = metrics.min_clearance();
-    frame.reached_goal = metrics.reached_goal();
+    frame.contacts_total = contacts;
+    frame.reached_goal = all_arrived();
     frame.finished = finished;
   }
 
   void check_finite(std::uint64_t step) const {
-    for (std::size_t i = 0; i < states.size(); ++i) {
-      const UnicycleState& s = states[i];
-      if (!std::isfinite(s.p.x()) || !std::isfinite(s.p.y()) || !std::isfinite(s.theta) ||
-          !std::isfinite(s.v) || !std::isfinite(s.w))
-        throw NumericalError("agent " + scene.agents[i].id + " has a non-finite state at step " +
-                             std::to_string(step));
+    for (const auto& run : runs)
+      for (std::size_t i = 0; i < run->states.size(); ++i) {
+        const UnicycleState& s = run->states[i];
+        if (!std::isfinite(s.p.x()) || !std::isfinite(s.p.y()) || !std::isfinite(s.theta) ||
+            !std::isfinite(s.v) || !std::isfinite(s.w))
+          throw NumericalError("agent " + run->scene.agents[i].id + " has a non-finite state at step " +
+                               std::to_string(step));
+      }
+  }
+
+  // Every contact counts once in the totals, and for each formation whose
+  // agent took part (an agent-agent contact between formations, for both).
+  void count_contacts() {
+    for (const ContactEvent& ev : physics.new_contacts()) {
+      ++contacts;
+      if (ev.other_kind == ContactEvent::Other::Agent)
+        ++contacts_agent_agent;
+      else
+        ++contacts_agent_obstacle;
+    }
+    for (auto& run : runs) {
+      run->contacts.clear();
+      for (const ContactEvent& ev : physics.new_contacts())
+        if (run->owns(ev.agent) || (ev.other_kind == ContactEvent::Other::Agent && run->owns(ev.other)))
+          run->contacts.push_back(ev);
     }
   }
 };
 
 Simulation::Simulation(Scene scene, SimOptions options)
-    : impl_(std::make_unique<Impl>(std::move(scene), options)) {}
+    : impl_(std::make_unique<Impl>(scene, options)) {}
 
 Simulation::~Simulation() = default;
 
@@ -143,46 +258,27 @@ void Simulation::step() {
   const std::uint64_t step_index = m.frame.step + 1;
   const double time_after = static_cast<double>(step_index) * dt;
 
-  // Sense and plan (leader), then the followers in graph order (DESIGN.md §3).
-  PlannerInput in;
-  in.time = m.frame.time;
-  in.dt = dt;
-  in.leader = m.states[0];
-  if (m.sensor && m.sensor->due(m.frame.step)) {
-    m.sensor->scan(m.physics, {m.states[0].p, m.states[0].theta}, *m.memory,
-                   m.frame.planner.last_scan);
-    m.memory->update_motion(m.frame.time, m.states[0].p, m.scene.leader.speed);
-    copy_sweeps(*m.memory, m.frame.planner.moving_sweeps);
-    // The memory's points only ever grow (ObstacleMemory appends): copy the
-    // new ones instead of the whole list at every scan.
-    const std::vector<Vec2>& known = m.memory->points();
-    std::vector<Vec2>& shown = m.frame.planner.sensed_points;
-    if (shown.size() <= known.size())
-      shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
-    else
-      shown = known;
-    in.scanned = true;
-  }
-  in.memory = m.memory.get();
-  Command lead = m.planner->plan(in, m.frame.planner);
-  m.saturated[0] = saturate(lead, m.scene.formation.max_speed,
-                            m.scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
-                       ? 1
-                       : 0;
-  m.states[0].v = lead.v;
-  m.states[0].w = lead.w;
-  m.formation.command_followers(m.states, m.saturated);
+  for (std::size_t k = 0; k < m.runs.size(); ++k) m.runs[k]->command(m.frame.step, m.frame.time, dt, m.view_of(k));
   m.check_finite(step_index);
 
-  for (int i = 0; i < m.physics.agent_count(); ++i)
-    m.physics.set_command(i, {m.states[i].v, m.states[i].w});
+  bool any_saturated = false;
+  for (const auto& run : m.runs)
+    for (std::size_t i = 0; i < run->states.size(); ++i) {
+      m.physics.set_command(run->first + static_cast<int>(i), {run->states[i].v, run->states[i].w});
+      any_saturated = any_saturated || run->saturated[i] != 0;
+    }
+  if (any_saturated) m.saturated_time += dt;
   m.physics.step(dt, step_index, time_after);
   m.read_poses();
   m.check_finite(step_index);
 
-  m.metrics.after_step(time_after, m.states, m.saturated, m.physics.new_contacts());
-  if (m.metrics.reached_goal()) m.frame.planner.step = TableStep::Arrived;
-  m.finished = m.metrics.reached_goal() || time_after >= m.scene.time.duration - 1e-9;
+  m.count_contacts();
+  for (std::size_t k = 0; k < m.runs.size(); ++k) {
+    FormationRun& run = *m.runs[k];
+    run.metrics.after_step(time_after, run.states, run.saturated, run.contacts);
+    if (run.metrics.reached_goal()) m.view_of(k).step = TableStep::Arrived;
+  }
+  m.finished = m.all_arrived() || time_after >= m.scene.time.duration - 1e-9;
   m.publish(step_index, time_after);
 
   for (StepObserver* o : m.observers) {
@@ -210,12 +306,45 @@ double Simulation::clearance_now() const {
 }
 
 Metrics Simulation::metrics() const {
-  Metrics out = impl_->metrics.result();
-  out.scene = impl_->scene.name;
-  out.planner = impl_->planner_name;
-  out.seed = impl_->scene.time.seed;
-  out.steps = impl_->frame.step;
-  out.sim_time = impl_->frame.time;
+  const Impl& m = *impl_;
+  // A single formation's figures are its accumulator's as they are.
+  Metrics out = m.runs[0]->metrics.result();
+  double sum_sq = 0;
+  std::uint64_t samples = 0;
+  for (std::size_t k = 0; k < m.runs.size(); ++k) {
+    const FormationRun& run = *m.runs[k];
+    const Metrics r = k == 0 ? out : run.metrics.result();
+    FormationMetrics f;
+    f.leader = run.scene.agents[0].id;
+    f.reached_goal = r.reached_goal;
+    f.time_to_goal = r.time_to_goal;
+    f.path_length = r.path_length;
+    f.formation_error_rms = r.formation_error_rms;
+    f.formation_error_max = r.formation_error_max;
+    f.contacts = r.contacts;
+    out.formations.push_back(f);
+    sum_sq += run.metrics.error_sum_sq();
+    samples += run.metrics.error_samples();
+    if (k == 0) continue;
+    out.path_length += r.path_length;
+    out.min_clearance = std::min(out.min_clearance, r.min_clearance);
+    out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
+    if (out.time_to_goal && r.time_to_goal) out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);
+  }
+  if (m.runs.size() > 1) {
+    out.reached_goal = m.all_arrived();
+    if (!out.reached_goal) out.time_to_goal.reset();
+    out.formation_error_rms = samples ? std::sqrt(sum_sq / static_cast<double>(samples)) : 0.0;
+    out.contacts = m.contacts;
+    out.contacts_agent_agent = m.contacts_agent_agent;
+    out.contacts_agent_obstacle = m.contacts_agent_obstacle;
+    out.saturated_time = m.saturated_time;
+  }
+  out.scene = m.scene.name;
+  out.planner = m.planner_name;
+  out.seed = m.scene.time.seed;
+  out.steps = m.frame.step;
+  out.sim_time = m.frame.time;
   return out;
 }
 

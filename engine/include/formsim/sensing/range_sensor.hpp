@@ -32,6 +32,14 @@ class RangeSensor {
   void scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
             std::vector<Vec2>& scan);
   int rays_cast_last() const { return rays_cast_; }
+  // The agents [first, first + count) of the physics world are the sensing
+  // leader's own formation, which its rays pass through; any other agent (of
+  // another formation, issue 8) is seen and tracked as a moving thing. By
+  // default every agent is its own.
+  void set_own_agents(int first, int count) {
+    own_first_ = first;
+    own_end_ = first + count;
+  }
 
  private:
   SensorSpec spec_;
@@ -42,6 +50,8 @@ class RangeSensor {
   std::vector<int> best_fixture_;
   std::vector<Vec2> best_point_;
   int rays_cast_ = 0;
+  int own_first_ = 0;
+  int own_end_ = 1 << 30;
 };
 
 }  // namespace formsim

@@ -4,8 +4,21 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace formsim {
+
+// One formation's share of a run (issue 8): the figures of Metrics that
+// belong to a formation, its contacts being those its agents took part in.
+struct FormationMetrics {
+  std::string leader;               // the leader's id, naming the formation
+  bool reached_goal = false;
+  std::optional<double> time_to_goal;
+  double path_length = 0;
+  double formation_error_rms = 0;
+  double formation_error_max = 0;
+  int contacts = 0;
+};
 
 struct Metrics {
   std::string scene;
@@ -24,6 +37,11 @@ struct Metrics {
   double formation_error_max = 0;
   double saturated_time = 0;        // s during which any agent's command was clipped
   double wall_time_s = 0;
+  // Per formation, in scene order; one entry for a single-formation scene.
+  // The figures above cover them all: reached_goal when every leader
+  // reached its goal, time_to_goal the last arrival, path_length the sum of
+  // the leaders' paths, formation errors over every formation's pairs.
+  std::vector<FormationMetrics> formations;
 };
 
 // JSON text with the keys of DESIGN.md §5 (and a few more).

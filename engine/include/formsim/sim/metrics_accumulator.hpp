@@ -12,7 +12,10 @@ namespace formsim {
 
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const Scene& scene, const Formation& formation, const PhysicsWorld& physics);
+  // `scene` is one formation's (formations.hpp), whose agents are the
+  // physics world's agents from `first_agent` on.
+  MetricsAccumulator(const Scene& scene, const Formation& formation, const PhysicsWorld& physics,
+                     int first_agent = 0);
 
   void after_step(double time, const std::vector<UnicycleState>& states,
                   const std::vector<char>& saturated, const std::vector<ContactEvent>& contacts);
@@ -21,6 +24,10 @@ class MetricsAccumulator {
   bool reached_goal() const { return m_.reached_goal; }
   double min_clearance() const { return m_.min_clearance; }
   double current_formation_error() const { return current_error_; }
+  // The formation error's sum of squares and sample count so far, so that
+  // several formations' errors combine into one rms.
+  double error_sum_sq() const { return error_sum_sq_; }
+  std::uint64_t error_samples() const { return error_samples_; }
   Metrics result() const;
 
  private:
@@ -29,6 +36,7 @@ class MetricsAccumulator {
   const Scene& scene_;
   const Formation& formation_;
   const PhysicsWorld& physics_;
+  int first_;
   Metrics m_;
   double dt_;
   Vec2 last_leader_;

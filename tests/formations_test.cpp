@@ -1,0 +1,163 @@
+// Several formations in one scene (issue 8, part 2): the loader and saver,
+// the single-formation views, each leader sensing only the other
+// formations' agents, the per-formation metrics, and that a
+// single-formation scene runs exactly as before.
+#include "formsim/physics/world.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/scene/formations.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/range_sensor.hpp"
+#include "formsim/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace formsim {
+namespace {
+
+Scene crossing() { return registry::shipped("multi-crossing"); }
+
+TEST(Formations, LoadsEachFormationWithTheTopLevelFormationByDefault) {
+  const Scene s = crossing();
+  ASSERT_EQ(s.formations.size(), 2u);
+  EXPECT_TRUE(s.agents.empty());
+  EXPECT_EQ(formation_count(s), 2u);
+  const Scene b = formation_view(s, 1);
+  ASSERT_EQ(b.agents.size(), 3u);
+  EXPECT_EQ(b.agents[0].id, "B1");
+  EXPECT_EQ(b.leader.goal, Vec2(140, 280));
+  EXPECT_EQ(b.formation.spacing, s.formation.spacing);
+  EXPECT_TRUE(b.formations.empty());
+  EXPECT_EQ(first_agent(s, 1), 3u);
+  EXPECT_EQ(all_agents(s).size(), 6u);
+  EXPECT_EQ(combined_view(s).agents.size(), 6u);
+}
+
+TEST(Formations, OwnFormationBlockRoundTrips) {
+  Scene s = crossing();
+  s.formations[1].formation = s.formation;
+  s.formations[1].formation->epsilon = 4;
+  s.formations[1].leader.speed = 4;
+  const std::string text = save_scene_string(s);
+  const Scene back = load_scene_string(text).scene;
+  EXPECT_EQ(save_scene_string(back), text);
+  ASSERT_TRUE(back.formations[1].formation.has_value());
+  EXPECT_EQ(back.formations[1].formation->epsilon, 4);
+  EXPECT_FALSE(back.formations[0].formation.has_value());
+  EXPECT_EQ(formation_view(back, 1).formation.epsilon, 4);
+  EXPECT_EQ(formation_view(back, 0).formation.epsilon, s.formation.epsilon);
+  EXPECT_EQ(formation_view(back, 1).leader.speed, 4);
+}
+
+TEST(Formations, SingleFormationSceneIsItsOwnView) {
+  const Scene p = registry::shipped("paper");
+  EXPECT_EQ(formation_count(p), 1u);
+  EXPECT_EQ(save_scene_string(formation_view(p, 0)), save_scene_string(p));
+  EXPECT_EQ(save_scene_string(combined_view(p)), save_scene_string(p));
+}
+
+// The loader's messages name the key path inside formations[k].
+std::string error_of(const std::string& text) {
+  try {
+    load_scene_string(text, "x.yaml");
+  } catch (const SceneError& e) {
+    return e.key_path() + ": " + e.message();
+  }
+  return "(loaded)";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Formations, LoaderRejectsCrossFormationMistakes) {
+  const std::string text = save_scene_string(crossing());
+  EXPECT_EQ(error_of(text), "(loaded)");
+  EXPECT_EQ(error_of(replaced(text, "id: B1", "id: A1")).rfind("formations[1].agents[0].id: ", 0), 0u);
+  EXPECT_EQ(error_of(replaced(text, "leader: B1", "leader: A1")).rfind("formations[1].agents[1].leader: ", 0), 0u)
+      << error_of(replaced(text, "leader: B1", "leader: A1"));
+  EXPECT_EQ(error_of(replaced(text, "pose: [140, 22.3, 90]", "pose: [24, 201, 90]"))
+                .rfind("formations[1].agents[0].pose: ", 0),
+            0u);
+  EXPECT_EQ(error_of(replaced(text, "goal: [140, 280]", "goal: [140, 400]")).rfind("formations[1].leader.goal: ", 0),
+            0u);
+  EXPECT_EQ(error_of(replaced(text, "formations:", "agents: []\nformations:")).rfind("agents: ", 0), 0u);
+}
+
+TEST(Formations, EachLeaderSensesOnlyTheOtherFormations) {
+  const Scene s = crossing();
+  const PhysicsWorld world(combined_view(s));
+  for (std::size_t k = 0; k < 2; ++k) {
+    SensorSpec spec = s.formations[k].leader.sensor;
+    spec.range = 400;  // everyone in reach,
+    spec.rays = 3600;  // and rays dense enough to hit every disk
+    RangeSensor sensor(spec, s.time.dt);
+    sensor.set_own_agents(static_cast<int>(first_agent(s, k)), 3);
+    ObstacleMemory memory(0, 4);
+    std::vector<Vec2> scan;
+    const AgentSpec& leader = s.formations[k].agents[0];
+    // From between the formations, where both are seen.
+    sensor.scan(world, {Vec2(90, 70), 0}, memory, scan);
+    memory.update_motion(0, Vec2(90, 70), 5);
+    ASSERT_FALSE(memory.motion().tracks().empty()) << leader.id;
+    for (const auto& t : memory.motion().tracks()) {
+      const int agent = t.key / 4;  // moving_key: index * 4 + kind
+      EXPECT_FALSE(agent >= static_cast<int>(first_agent(s, k)) &&
+                   agent < static_cast<int>(first_agent(s, k)) + 3)
+          << leader.id << " tracks its own agent " << agent;
+    }
+  }
+}
+
+TEST(Formations, RunReportsEveryFormation) {
+  Scene s = crossing();
+  s.time.duration = 5;  // not long enough for anyone to arrive
+  Simulation sim(s);
+  sim.run();
+  const Metrics m = sim.metrics();
+  ASSERT_EQ(m.formations.size(), 2u);
+  EXPECT_EQ(m.formations[0].leader, "A1");
+  EXPECT_EQ(m.formations[1].leader, "B1");
+  EXPECT_FALSE(m.reached_goal);
+  EXPECT_GT(m.formations[0].path_length, 20);
+  EXPECT_GT(m.formations[1].path_length, 20);
+  EXPECT_DOUBLE_EQ(m.path_length, m.formations[0].path_length + m.formations[1].path_length);
+  EXPECT_EQ(sim.frame().agents.size(), 6u);
+  EXPECT_EQ(sim.frame().other_planners.size(), 1u);
+  EXPECT_FALSE(planner_of(sim.frame(), 1).free_region.empty());
+  const std::string json = to_json(m);
+  EXPECT_NE(json.find("\"formations\""), std::string::npos);
+}
+
+TEST(Formations, ContactsBetweenFormationsCountForBoth) {
+  // Straight planners on the head-on line: the formations drive into each other.
+  Scene s = registry::shipped("multi-head-on");
+  Simulation sim(s, {"straight"});
+  sim.run();
+  const Metrics m = sim.metrics();
+  ASSERT_GT(m.contacts_agent_agent, 0);
+  EXPECT_GT(m.formations[0].contacts, 0);
+  EXPECT_GT(m.formations[1].contacts, 0);
+  EXPECT_LE(m.formations[0].contacts, m.contacts);
+  EXPECT_LE(m.formations[0].contacts + m.formations[1].contacts, 2 * m.contacts);
+}
+
+TEST(Formations, SingleFormationMetricsAreItsOwn) {
+  Simulation sim(registry::shipped("paper"));
+  sim.run();
+  const Metrics m = sim.metrics();
+  ASSERT_EQ(m.formations.size(), 1u);
+  EXPECT_EQ(m.formations[0].reached_goal, m.reached_goal);
+  EXPECT_EQ(m.formations[0].time_to_goal, m.time_to_goal);
+  EXPECT_EQ(m.formations[0].path_length, m.path_length);
+  EXPECT_EQ(m.formations[0].formation_error_rms, m.formation_error_rms);
+  EXPECT_EQ(m.formations[0].contacts, m.contacts);
+}
+
+}  // namespace
+}  // namespace formsim
