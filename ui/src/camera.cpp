@@ -1,5 +1,7 @@
 #include "formsim/ui/camera.hpp"
 
+#include "formsim/scene/formations.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,8 +21,9 @@ WorldRect scene_view_rect(const Scene& scene) {
     r.xmax = std::max(r.xmax, x + pad);
     r.ymax = std::max(r.ymax, y + pad);
   };
-  for (const auto& a : scene.agents) add(a.x, a.y, scene.formation.agent_radius);
+  for (const auto& a : all_agents(scene)) add(a.x, a.y, scene.formation.agent_radius);
   add(scene.leader.goal.x(), scene.leader.goal.y(), scene.leader.goal_tolerance);
+  for (const FormationEntry& e : scene.formations) add(e.leader.goal.x(), e.leader.goal.y(), e.leader.goal_tolerance);
   for (const auto& o : scene.obstacles) {
     switch (o.kind) {
       case Obstacle::Kind::Circle:

@@ -789,6 +789,12 @@ int run_editor(const EditorOptions& options) {
     std::cerr << e.what() << '\n';
     return 2;
   }
+  // The editor's model holds one formation (issue 8 left the editor as it was).
+  if (!loaded.scene.formations.empty()) {
+    std::cerr << options.scene_path << ": formations: the editor edits single-formation scenes; "
+                 "edit a scene with several formations in its file\n";
+    return 2;
+  }
   cv::Size size = options.size;
   size.width += size.width % 2;  // the video sink needs even sizes
   size.height += size.height % 2;

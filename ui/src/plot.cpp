@@ -1,6 +1,7 @@
 #include "formsim/ui/plot.hpp"
 
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/scene/formations.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/ui/camera.hpp"
 
@@ -58,6 +59,7 @@ void PlotRecorder::add(const Frame& frame, double clearance) {
   snap.t = frame.time;
   snap.agents = frame.agents;
   snap.free_region = frame.planner.free_region;
+  for (const PlannerView& v : frame.other_planners) snap.other_free_regions.push_back(v.free_region);
   snap.obstacle_shifts = frame.obstacle_shifts;
   if (frame.time + 1e-9 >= next_snapshot_) {
     rec_.snapshots.push_back(snap);
@@ -527,13 +529,16 @@ void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& t
     cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, th.obstacle_edge.bgr(),
                   lw(st.px(1)), cv::LINE_AA, kShift);
   }
-  // The goal: a ring of the goal tolerance and a filled centre.
-  const cv::Point2d g = ax.local(scene.leader.goal);
-  const double gr = std::max(st.px(5), ax.scale_x() * scene.leader.goal_tolerance);
-  cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(),
-             lw(st.px(2)), cv::LINE_AA, kShift);
-  cv::drawMarker(roi, cv::Point(static_cast<int>(g.x), static_cast<int>(g.y)), th.goal.bgr(),
-                 cv::MARKER_STAR, static_cast<int>(st.px(16)), lw(st.px(2)), cv::LINE_AA);
+  // The goals: a ring of the goal tolerance and a filled centre.
+  for (std::size_t k = 0; k < formation_count(scene); ++k) {
+    const LeaderSpec& L = scene.formations.empty() ? scene.leader : scene.formations[k].leader;
+    const cv::Point2d g = ax.local(L.goal);
+    const double gr = std::max(st.px(5), ax.scale_x() * L.goal_tolerance);
+    cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(),
+               lw(st.px(2)), cv::LINE_AA, kShift);
+    cv::drawMarker(roi, cv::Point(static_cast<int>(g.x), static_cast<int>(g.y)), th.goal.bgr(),
+                   cv::MARKER_STAR, static_cast<int>(st.px(16)), lw(st.px(2)), cv::LINE_AA);
+  }
 }
 
 std::vector<std::vector<int>> leader_indices(const Scene& scene) {
@@ -556,6 +561,14 @@ void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, const PlotS
     cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true,
                   th.swept_region.bgr(), lw(st.px(1)), cv::LINE_AA, kShift);
   }
+  // The other formations' free regions, in their leaders' colours.
+  for (std::size_t k = 0; k < s.other_free_regions.size() && k + 1 < scene.formations.size(); ++k) {
+    if (s.other_free_regions[k].size() < 3) continue;
+    const auto pts = to_fx(ax, s.other_free_regions[k]);
+    const cv::Scalar c = th.agent_color(scene, first_agent(scene, k + 1)).bgr();
+    fill_blend(roi, pts, c, std::max(0.18, th.free_region.alpha()));
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, c, lw(st.px(1)), cv::LINE_AA, kShift);
+  }
   for (const ObstacleShift& m : s.obstacle_shifts) {
     if (m.obstacle < 0 || static_cast<std::size_t>(m.obstacle) >= scene.obstacles.size()) continue;
     const auto pts = to_fx(ax, obstacle_outline(translated(scene.obstacles[static_cast<std::size_t>(m.obstacle)], m.offset)));
@@ -571,10 +584,9 @@ void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, const PlotS
                  th.formation_edge.bgr(), lw(st.px(1.2)), cv::LINE_AA, kShift);
   const double r = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    const bool leader = i < scene.agents.size() && scene.agents[i].role == Role::Leader;
     const cv::Point2d c = ax.local(s.agents[i].p);
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)),
-               th.agent_color(i, leader).bgr(), cv::FILLED, cv::LINE_AA, kShift);
+               th.agent_color(scene, i).bgr(), cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)), th.agent_outline.bgr(), 1,
                cv::LINE_AA, kShift);
     const cv::Point2d h = c + cv::Point2d(std::cos(s.agents[i].theta), -std::sin(s.agents[i].theta)) * r;
@@ -681,10 +693,8 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   draw_scene(img, ax, scene, theme, st);
   const auto snaps = pick_snapshots(run);
   for (const auto* s : snaps) draw_snapshot(img, ax, scene, *s, theme, st, false);
-  for (std::size_t i = 0; i < run.paths.size(); ++i) {
-    const bool leader = i < scene.agents.size() && scene.agents[i].role == Role::Leader;
-    draw_path(img, ax, run.paths[i], theme.agent_color(i, leader).bgr(), lw(st.px(2)));
-  }
+  for (std::size_t i = 0; i < run.paths.size(); ++i)
+    draw_path(img, ax, run.paths[i], theme.agent_color(scene, i).bgr(), lw(st.px(2)));
   for (const auto* s : snaps) draw_snapshot(img, ax, scene, *s, theme, st, true);
   draw_contacts(img, ax, run.contacts, st);
   ax.draw_frame(img, st, "x (scene units, 0.1 m)", "y (scene units)", "", {}, false);
@@ -694,7 +704,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     const bool leader = scene.agents[i].role == Role::Leader;
     std::string l = scene.agents[i].id;
     l += leader ? " path (leader)" : " path";
-    legend.push_back({l, theme.agent_color(i, leader).bgr(), LegendEntry::Kind::Line});
+    legend.push_back({l, theme.agent_color(scene, i).bgr(), LegendEntry::Kind::Line});
   }
   legend.push_back({"formation snapshot", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Disk});
   legend.push_back({"free region at snapshot", theme.free_region.bgr(), LegendEntry::Kind::Fill,

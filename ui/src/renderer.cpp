@@ -1,5 +1,7 @@
 #include "formsim/ui/renderer.hpp"
 
+#include "formsim/scene/formations.hpp"
+
 #include "formsim/scene/obstacle_motion.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -322,7 +324,8 @@ void Renderer::draw_moving(const Frame& frame, cv::Mat& img) const {
                     theme_.moving_obstacle, img);
 }
 
-void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img) {
+void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img,
+                            std::size_t leader) {
   // (The free region is drawn first, under everything else, by draw().)
   if (view.swept_region.size() >= 2) {
     to_fx(camera_, view.swept_region, pts_);
@@ -337,9 +340,9 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
   }
   for (const auto& p : view.sensed_points)
     stamp_dot(img, fx(camera_.to_pixel(p)), theme_.sensed_point.bgr());
-  if (frame.agents.empty()) return;
+  if (leader >= frame.agents.size()) return;
   // Heading arrows from the leader.
-  const Vec2 lp = frame.agents.front().p;
+  const Vec2 lp = frame.agents[leader].p;
   const cv::Point2d from = camera_.to_pixel(lp);
   const double len = std::max(px(40), camera_.to_pixels(scene_.formation.spacing));
   auto tip = [&](double heading) {
@@ -485,20 +488,36 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   background_.copyTo(out);
 
   // The free region goes under everything else.
-  if (options_.planner_overlays && !frame.planner.free_region.empty()) {
-    to_fx(camera_, frame.planner.free_region, pts_);
-    blend_fill(out, mask_, pts_, theme_.free_region);
-  }
+  // With several formations (issue 8) each one's is tinted in its leader's colour.
+  // (A frame from elsewhere may carry fewer planners than the scene has formations.)
+  const std::size_t planners = std::min(formation_count(scene_), 1 + frame.other_planners.size());
+  if (options_.planner_overlays)
+    for (std::size_t k = 0; k < planners; ++k) {
+      const PlannerView& view = planner_of(frame, k);
+      if (view.free_region.empty()) continue;
+      to_fx(camera_, view.free_region, pts_);
+      Color fill = k == 0 ? theme_.free_region : theme_.agent_color(scene_, first_agent(scene_, k));
+      fill.a = theme_.free_region.a;
+      blend_fill(out, mask_, pts_, fill);
+    }
 
   const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
 
-  // Goal: tolerance disk, ring and crosshair.
-  {
-    const cv::Point2d g = camera_.to_pixel(scene_.leader.goal);
-    const double gr = std::max(r_px, camera_.to_pixels(scene_.leader.goal_tolerance));
+  // Goals: tolerance disk, ring and crosshair (the first one's disk cached).
+  for (std::size_t k = 0; k < formation_count(scene_); ++k) {
+    const LeaderSpec& goal = scene_.formations.empty() ? scene_.leader : scene_.formations[k].leader;
+    const cv::Point2d g = camera_.to_pixel(goal.goal);
+    const double gr = std::max(r_px, camera_.to_pixels(goal.goal_tolerance));
     Color fill = theme_.goal;
     fill.a = 50;
-    blend_fill(out, mask_, goal_disk_, fill);
+    if (k == 0) {
+      blend_fill(out, mask_, goal_disk_, fill);
+    } else {
+      pts_.clear();
+      for (int j = 0; j < 48; ++j)
+        pts_.push_back(fx({g.x + gr * std::cos(2 * M_PI * j / 48), g.y + gr * std::sin(2 * M_PI * j / 48)}));
+      blend_fill(out, mask_, pts_, fill);
+    }
     const int w = thick(px(2));
     cv::circle(out, fx(g), static_cast<int>(std::lround(gr * kOne)), theme_.goal.bgr(), w,
                cv::LINE_AA, kShift);
@@ -514,16 +533,17 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     if (trail_tiles_.size() != trails_.size()) trail_tiles_.assign(trails_.size(), {});
     for (std::size_t i = 0; i < trails_.size() && i < scene_.agents.size(); ++i) {
       extend_trail(i, w);
-      const bool leader = scene_.agents[i].role == Role::Leader;
-      blend_trail(i, theme_.agent_color(i, leader).bgr(), out);
+      blend_trail(i, theme_.agent_color(scene_, i).bgr(), out);
     }
   }
 
   if (options_.planner_overlays) {
-    const bool has_planner = !frame.planner.free_region.empty() ||
-                             !frame.planner.swept_region.empty() ||
-                             !frame.planner.sensed_points.empty();
-    if (has_planner) draw_planner(frame.planner, frame, out);
+    for (std::size_t k = 0; k < planners; ++k) {
+      const PlannerView& view = planner_of(frame, k);
+      const bool has_planner = !view.free_region.empty() || !view.swept_region.empty() ||
+                               !view.sensed_points.empty();
+      if (has_planner) draw_planner(view, frame, out, first_agent(scene_, k));
+    }
   }
 
   draw_moving(frame, out);
@@ -548,10 +568,9 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   for (std::size_t i = 0; i < frame.agents.size(); ++i) {
     const auto& a = frame.agents[i];
     if (!a.p.allFinite()) continue;
-    const bool leader = i < scene_.agents.size() && scene_.agents[i].role == Role::Leader;
     const cv::Point2d c = camera_.to_pixel(a.p);
     const int r = static_cast<int>(std::lround(r_px * kOne));
-    cv::circle(out, fx(c), r, theme_.agent_color(i, leader).bgr(), cv::FILLED, cv::LINE_AA,
+    cv::circle(out, fx(c), r, theme_.agent_color(scene_, i).bgr(), cv::FILLED, cv::LINE_AA,
                kShift);
     cv::circle(out, fx(c), r, theme_.agent_outline.bgr(), thick(px(theme_.agent_outline_width)),
                cv::LINE_AA, kShift);

@@ -55,6 +55,18 @@ const Color& Theme::agent_color(std::size_t agent_index, bool is_leader) const {
   return followers[k % followers.size()];
 }
 
+const Color& Theme::agent_color(const Scene& scene, std::size_t agent) const {
+  const std::vector<AgentSpec>& agents = scene.agents;  // combined_view: every formation's
+  const bool is_leader = agent < agents.size() && agents[agent].role == Role::Leader;
+  std::size_t k = 0, first = 0;
+  for (; k + 1 < scene.formations.size() && agent >= first + scene.formations[k].agents.size(); ++k)
+    first += scene.formations[k].agents.size();
+  if (k == 0 || other_formations.empty()) return agent_color(agent - first, is_leader);
+  const std::vector<Color>& palette = other_formations[(k - 1) % other_formations.size()];
+  if (is_leader || palette.size() < 2) return palette.front();
+  return palette[1 + (agent - first - 1) % (palette.size() - 1)];
+}
+
 Theme builtin_theme() { return Theme{}; }
 
 Theme load_theme_file(const std::string& path) {
@@ -104,6 +116,17 @@ Theme load_theme_file(const std::string& path) {
   color("contact", t.contact);
   color("hud_text", t.hud_text);
   color("hud_background", t.hud_background);
+  colors["other_formations"] = [&t](const YAML::Node& n) {
+    if (!n.IsSequence() || n.size() == 0)
+      throw ThemeError("expected a non-empty list of palettes [leader, follower, ...]");
+    t.other_formations.clear();
+    for (const auto& palette : n) {
+      if (!palette.IsSequence() || palette.size() == 0)
+        throw ThemeError("each palette is a non-empty list of colours [leader, follower, ...]");
+      t.other_formations.emplace_back();
+      for (const auto& c : palette) t.other_formations.back().push_back(parse_color(c.as<std::string>()));
+    }
+  };
   colors["followers"] = [&t](const YAML::Node& n) {
     if (!n.IsSequence() || n.size() == 0) throw ThemeError("expected a non-empty list of colours");
     t.followers.clear();

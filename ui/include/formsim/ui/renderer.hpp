@@ -58,7 +58,8 @@ class Renderer {
   void draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const;
   void draw_motion_path(const Obstacle& o, cv::Mat& img) const;
   void draw_moving(const Frame& frame, cv::Mat& img) const;  // the moving obstacles, where they are now
-  void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img);
+  // `leader`: the index in frame.agents of the leader whose planner it is.
+  void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img, std::size_t leader);
   void draw_hud(const Frame& frame, cv::Mat& img);
   void extend_trail(std::size_t agent, int thickness);
   void blend_trail(std::size_t agent, const cv::Scalar& color, cv::Mat& img) const;

@@ -1,6 +1,8 @@
 // The renderer's palette and line widths, read from assets/theme.yaml.
 #pragma once
 
+#include "formsim/scene/scene.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -33,6 +35,10 @@ struct Theme {
   // Agents
   Color leader{214, 96, 38};
   std::vector<Color> followers{{38, 110, 190}, {46, 150, 110}, {140, 90, 180}, {200, 150, 40}};
+  // Formations after the first (issue 8) take these palettes in turn: a
+  // leader's colour, then its followers'.
+  std::vector<std::vector<Color>> other_formations{{{140, 40, 120}, {30, 140, 150}, {120, 140, 30}},
+                                                   {{90, 60, 170}, {170, 60, 90}, {60, 160, 90}}};
   Color agent_outline{30, 30, 34};
   Color heading{255, 255, 255};
   Color formation_edge{120, 124, 134, 200};
@@ -66,6 +72,9 @@ struct Theme {
   int margin_px = 16;           // camera margin around the scene
 
   const Color& agent_color(std::size_t agent_index, bool is_leader) const;
+  // Agent `agent` of the scene's combined agent list (formations.hpp), in
+  // the colours of its formation.
+  const Color& agent_color(const Scene& scene, std::size_t agent) const;
 };
 
 class ThemeError : public std::runtime_error {
