@@ -2,6 +2,8 @@
 // problem found throws SceneError naming the key path and, via SourceLines,
 // its line (walking up to the nearest recorded parent path when the exact
 // path was not in the file, e.g. a default value).
+#include "scene_validate_detail.hpp"
+
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene_io.hpp"
@@ -25,15 +27,7 @@ std::string num(double v) {
   return std::string(buf, r.ptr);
 }
 
-int line_for(const SourceLines& lines, std::string path) {
-  while (!path.empty()) {
-    if (auto it = lines.find(path); it != lines.end()) return it->second;
-    const auto cut = path.find_last_of(".[");
-    if (cut == std::string::npos) break;
-    path.erase(cut);
-  }
-  return 0;
-}
+using detail::line_for;
 
 class Checker {
  public:
@@ -143,6 +137,16 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
 }  // namespace
 
 namespace detail {
+
+int line_for(const SourceLines& lines, std::string path) {
+  while (!path.empty()) {
+    if (auto it = lines.find(path); it != lines.end()) return it->second;
+    const auto cut = path.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    path.erase(cut);
+  }
+  return 0;
+}
 
 void validate_one_formation(const Scene& s, const std::string& file, const SourceLines& lines) {
   const Checker c(file, lines);

@@ -3,16 +3,14 @@
 // lines mapped back to formations[k]; then what only the whole scene can get
 // wrong: agent ids shared between formations, a follower of another
 // formation's agent, start disks overlapping across formations.
+#include "scene_validate_detail.hpp"
+
 #include "formsim/scene/formations.hpp"
 #include "formsim/scene/scene_io.hpp"
 
 #include <map>
 
 namespace formsim {
-
-namespace detail {
-void validate_one_formation(const Scene& s, const std::string& file, const SourceLines& lines);
-}
 
 namespace {
 
@@ -31,22 +29,12 @@ SourceLines view_lines(const SourceLines& lines, const std::string& prefix) {
   return out;
 }
 
-int line_of(const SourceLines& lines, std::string path) {
-  while (!path.empty()) {
-    if (auto it = lines.find(path); it != lines.end()) return it->second;
-    const auto cut = path.find_last_of(".[");
-    if (cut == std::string::npos) break;
-    path.erase(cut);
-  }
-  return 0;
-}
-
 }  // namespace
 
 void validate_scene(const Scene& s, const std::string& file, const SourceLines& lines) {
   if (s.formations.empty()) return detail::validate_one_formation(s, file, lines);
   auto fail = [&](const std::string& path, const std::string& message) {
-    throw SceneError(file, line_of(lines, path), path, message);
+    throw SceneError(file, detail::line_for(lines, path), path, message);
   };
   if (!s.agents.empty())
     fail("agents", "a scene with formations lists each formation's agents inside its entry");
