@@ -21,7 +21,7 @@ formations:
       - {id: S3, role: ssc, leaders: [S1, S2], pose: [65, 100, 0]}
     leader:
       speed: 3
-      goal: [240, 110]
+      goal: [240, 120]
       goal_tolerance: 2
       planner: free_region
       sensor: {range: 60, rays: 90, rate_hz: 10}
