@@ -1,6 +1,7 @@
 #include "formsim/generator.hpp"
 
 #include "formsim/registry.hpp"
+#include "formsim/scene/slots.hpp"
 #include "formsim/sim/rng.hpp"
 
 #include <algorithm>
@@ -159,7 +160,14 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
       if (side_lane >= 0 && side_lane < lanes)
         side = id[static_cast<std::size_t>(c)][static_cast<std::size_t>(side_lane)];
       AgentSpec a{name, Role::Sbc, {front}, x0 - c * rank, y0 + y, 0, std::nullopt};
-      if (!side.empty()) {
+      // Slots in the leader's frame (every agent starts heading 0). Far out
+      // in rank 1 the leader and the side neighbour are nearly collinear
+      // with the follower, where eq. (3) is singular: SBC on the front then.
+      const Vec2 self_slot(-c * rank, y);
+      const Vec2 front_slot = c == 1 ? Vec2(0, 0) : Vec2(-(c - 1) * rank, y);
+      const Vec2 side_slot(-c * rank, side_lane >= 0 ? lane_y(side_lane) : 0.0);
+      if (!side.empty() &&
+          std::abs(ssc_conditioning(front_slot, side_slot, self_slot, f.offset)) >= 2 * kSscGuard) {
         a.role = Role::Ssc;
         a.leaders = {front, side};
       }

@@ -97,6 +97,19 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
   EXPECT_GE(reached, static_cast<int>(std::ceil(0.95 * kScenes)));
 }
 
+// The scaling benchmarks' formations (3, 30, 300 agents) must pass the
+// same validation as a user's scene, SSC conditioning included; a bench that
+// aborts on its own scene measures nothing.
+TEST(ScalingScenes, EveryBenchmarkSizeValidates) {
+  for (int agents : {3, 30, 300})
+    for (int obstacles : {10, 1000}) {
+      const Scene s = registry::scaling_scene(agents, obstacles);
+      EXPECT_EQ(static_cast<int>(s.agents.size()), agents);
+      EXPECT_EQ(static_cast<int>(s.obstacles.size()), obstacles);
+      EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
+    }
+}
+
 TEST(GeneratedScenes, SameSeedSameScene) {
   EXPECT_EQ(save_scene_string(registry::generated_scene(7)),
             save_scene_string(registry::generated_scene(7)));
