@@ -29,8 +29,9 @@ find_package(box2d 2.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc highgui videoio)  # videoio: bench only
 find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
 
 # Shipped scenes are found through this path by the CLI, tests and benchmarks.
 set(FORMSIM_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")

@@ -2,7 +2,7 @@ include(GoogleTest)
 file(GLOB FORMSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(formsim_tests ${FORMSIM_TEST_SOURCES})
 target_link_libraries(formsim_tests PRIVATE formsim_ui formsim_scenes formsim_engine GTest::gtest_main
-                                    nlohmann_json::nlohmann_json yaml-cpp)
+                                    nlohmann_json::nlohmann_json yaml-cpp PNG::PNG)
 target_compile_definitions(formsim_tests PRIVATE
   FORMSIM_SCENES_DIR="${FORMSIM_SCENES_DIR}"
   FORMSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

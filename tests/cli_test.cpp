@@ -184,9 +184,29 @@ TEST(Cli, MissingCodecIsOneLineExit1) {
                                      " -q --set time.duration=1 --video " + quote(video),
                                  "FORMSIM_VIDEO_HIDE_ENCODERS=libx264,mpeg4");
     EXPECT_EQ(r.code, 1);
-    EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video + " (tried avc1, mp4v)\n");
+    EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video +
+                         " (tried avc1, mp4v): mpeg4 is hidden by FORMSIM_VIDEO_HIDE_ENCODERS\n");
     EXPECT_TRUE(dir.entries().empty());
   }
+}
+
+// The encoder is a module loaded on the first video (ui/mp4): a missing one
+// is one line and exit 1, like a missing codec; headless runs never need it.
+TEST(Cli, MissingMp4ModuleIsOneLineExit1) {
+  TempDir dir("module");
+  const std::string video = dir / "v.mp4";
+  const std::string env = "FORMSIM_MP4_MODULE=" + quote(dir / "none.so");
+  const Result r = run_formsim("run " + quote(scene("open-field")) +
+                                   " -q --set time.duration=1 --video " + quote(video),
+                               env);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video +
+                       " (tried avc1, mp4v): the MP4 module libformsim_mp4.so is missing (looked for " +
+                       (dir / "none.so") + "; set FORMSIM_MP4_MODULE to its path)\n");
+  EXPECT_TRUE(dir.entries().empty());
+  const Result headless =
+      run_formsim("run " + quote(scene("open-field")) + " -q --set time.duration=1", env);
+  EXPECT_EQ(headless.code, 0) << headless.err;
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // Results people can look at (issue 5): plots, compare, sweeps, sharding.
 #include "formsim/ui/sweep.hpp"
 
+#include "media_support.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -133,7 +133,7 @@ TEST(Sweep, OneRowPerCombinationAndJobsDoNotChangeRows) {
     EXPECT_GE(t.column(col), 0) << col;
   EXPECT_EQ(rows_without_wall_time(csv1), rows_without_wall_time(slurp(d / "two/results.csv")));
 
-  const cv::Mat summary = cv::imread(d / "one/summary.png");
+  const cv::Mat summary = formsim::test::read_png(d / "one/summary.png");
   ASSERT_FALSE(summary.empty());
   EXPECT_GT(colour_stats(summary).first, 20u);
 }
@@ -187,7 +187,7 @@ TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("epsilon with the least mean time to goal"), std::string::npos) << r.out;
-  const cv::Mat img = cv::imread(d / "eps/epsilon.png");
+  const cv::Mat img = formsim::test::read_png(d / "eps/epsilon.png");
   ASSERT_FALSE(img.empty());
   EXPECT_GT(colour_stats(img).first, 20u);
 }
@@ -197,7 +197,7 @@ TEST(Plot, RunPlotHasTheFigureSizeAndIsNotBlank) {
   const Result r = run_formsim(std::string("run ") + scene("paper") + " --set time.duration=8 -q --plot " +
                            quote(d / "fig.png"));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
-  const cv::Mat img = cv::imread(d / "fig.png");
+  const cv::Mat img = formsim::test::read_png(d / "fig.png");
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 1400);
   EXPECT_EQ(img.rows, 1800);
@@ -222,7 +222,7 @@ TEST(Compare, TableVideoAndPlot) {
   EXPECT_NE(r.out.find("leader_only"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("contacts"), std::string::npos) << r.out;
   EXPECT_GT(fs::file_size(d / "cmp.mp4"), 1000u);
-  const cv::Mat img = cv::imread(d / "cmp.png");
+  const cv::Mat img = formsim::test::read_png(d / "cmp.png");
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 1400);
   EXPECT_EQ(img.rows, 1500);

@@ -7,11 +7,11 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
+#include "media_support.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <cmath>
 #include <csignal>
@@ -75,37 +75,8 @@ bool near_color(const cv::Vec3b& px, const Color& c, int tol = 12) {
   return std::abs(px[0] - c.b) <= tol && std::abs(px[1] - c.g) <= tol && std::abs(px[2] - c.r) <= tol;
 }
 
-// What a video file holds, as OpenCV's FFmpeg reader sees it.
-struct VideoFacts {
-  std::string fourcc;  // the codec: "h264" or "mpeg4" (named as FFmpeg does)
-  int width = 0, height = 0;
-  double fps = 0;
-  int frames = 0;  // decoded
-  bool operator==(const VideoFacts& o) const {
-    return fourcc == o.fourcc && width == o.width && height == o.height &&
-           std::abs(fps - o.fps) < 1e-6 && frames == o.frames;
-  }
-  friend std::ostream& operator<<(std::ostream& os, const VideoFacts& v) {
-    return os << v.fourcc << " " << v.width << "x" << v.height << " " << v.fps << " fps, "
-              << v.frames << " frames";
-  }
-};
-
-VideoFacts read_video(const std::string& path) {
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  VideoFacts v;
-  if (!cap.isOpened()) return v;
-  const int tag = static_cast<int>(cap.get(cv::CAP_PROP_FOURCC));
-  const std::string fourcc{static_cast<char>(tag & 255), static_cast<char>((tag >> 8) & 255),
-                           static_cast<char>((tag >> 16) & 255), static_cast<char>((tag >> 24) & 255)};
-  v.fourcc = fourcc == "avc1" ? "h264" : fourcc == "mp4v" ? "mpeg4" : fourcc;
-  v.width = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
-  v.height = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
-  v.fps = cap.get(cv::CAP_PROP_FPS);
-  cv::Mat f;
-  while (cap.read(f)) ++v.frames;
-  return v;
-}
+using test::read_video;
+using test::VideoFacts;
 
 }  // namespace
 
@@ -307,7 +278,9 @@ TEST(VideoSink, NoEncoderThrowsAndLeavesNothing) {
     VideoSink sink(out, cv::Size(160, 120), 30);
     FAIL() << "expected OutputError";
   } catch (const OutputError& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot open video writer for " + out + " (tried avc1, mp4v)");
+    EXPECT_EQ(std::string(e.what()), "cannot open video writer for " + out +
+                                         " (tried avc1, mp4v): mpeg4 is hidden by "
+                                         "FORMSIM_VIDEO_HIDE_ENCODERS");
   }
   EXPECT_TRUE(dir.entries().empty());
 }
@@ -360,8 +333,9 @@ TEST(VideoSink, UnopenableWriterThrowsAndLeavesNothing) {
     VideoSink sink(out, cv::Size(160, 120), 30);
     FAIL() << "expected OutputError";
   } catch (const OutputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "cannot open video writer for " + out + " (tried avc1, mp4v)");
+    EXPECT_EQ(std::string(e.what()), "cannot open video writer for " + out +
+                                         " (tried avc1, mp4v): cannot create " + out +
+                                         ": Not a directory");
   }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"not-a-dir"});
 }

@@ -10,11 +10,23 @@ file(GLOB_RECURSE FORMSIM_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(formsim_ui STATIC ${FORMSIM_UI_SOURCES})
 target_include_directories(formsim_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes ${OpenCV_LIBS}
-                                 PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::FFMPEG
-                                         Threads::Threads)
+target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes opencv_core opencv_imgproc
+                                        opencv_highgui
+                                 PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
+                                         Threads::Threads ${CMAKE_DL_LIBS})
 target_include_directories(formsim_ui SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(formsim_ui PRIVATE FORMSIM_ASSETS_DIR="${FORMSIM_ASSETS_DIR}")
+target_compile_definitions(formsim_ui PRIVATE FORMSIM_ASSETS_DIR="${FORMSIM_ASSETS_DIR}"
+                                              FORMSIM_MP4_MODULE_PATH="$<TARGET_FILE:formsim_mp4>")
+
+# The MP4 writer as a module that formsim_ui loads with dlopen on the first
+# video (src/mp4_module.cpp), next to the formsim program: libav's ~110
+# libraries cost every process ~0.08 s at startup otherwise.
+add_library(formsim_mp4 MODULE ${CMAKE_CURRENT_SOURCE_DIR}/mp4/libav_encoder.cpp)
+target_include_directories(formsim_mp4 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(formsim_mp4 PRIVATE PkgConfig::FFMPEG)
+set_target_properties(formsim_mp4 PROPERTIES PREFIX "lib" OUTPUT_NAME formsim_mp4
+                                             LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(formsim_ui formsim_mp4)
 
 file(GLOB FORMSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(formsim ${FORMSIM_APP_SOURCES})

@@ -5,7 +5,6 @@
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/ui/camera.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -983,27 +982,6 @@ cv::Mat plot_charts(const std::string& title, const std::vector<Chart>& charts, 
   for (std::size_t i = 0; i < charts.size(); ++i)
     draw_chart(img, cv::Rect(0, top + static_cast<int>(i) * h, size.width, h), charts[i]);
   return img;
-}
-
-void write_png(const std::string& path, const cv::Mat& img) {
-  std::vector<std::uint8_t> buf;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", img, buf);
-  } catch (const cv::Exception& e) {
-    std::string msg = "cannot encode ";
-    msg += path;
-    msg += ": ";
-    msg += e.what();
-    throw OutputError(msg);
-  }
-  if (!ok) {
-    std::string msg = "cannot encode ";
-    msg += path;
-    msg += " as PNG";
-    throw OutputError(msg);
-  }
-  write_file_atomic(path, std::string(buf.begin(), buf.end()));
 }
 
 }  // namespace formsim::ui

@@ -22,20 +22,24 @@ VideoSink::VideoSink(std::string target, cv::Size size, double fps)
   temp_ = temp_path_for(target_);
   std::unique_ptr<Mp4Encoder> encoder;
   const Mp4Codec* used = nullptr;
-  std::string h264_missing;
+  std::string h264_missing, last_error;
   for (const Mp4Codec* codec : {&kH264, &kMpeg4}) {
     try {
-      encoder = std::make_unique<Mp4Encoder>(temp_, size_.width, size_.height, fps_, *codec);
+      encoder = open_mp4(temp_, size_.width, size_.height, fps_, *codec);
       used = codec;
       break;
     } catch (const Mp4Error& e) {
       discard_temp_file(temp_);
       if (codec == &kH264) h264_missing = e.what();
+      last_error = e.what();
+      // The reason names the hidden temporary file; the user knows the target.
+      for (auto at = last_error.find(temp_); at != std::string::npos; at = last_error.find(temp_))
+        last_error.replace(at, temp_.size(), target_);
     }
   }
   if (!encoder) {
     std::string msg = "cannot open video writer for ";
-    msg.append(target_).append(" (tried avc1, mp4v)");
+    msg.append(target_).append(" (tried avc1, mp4v): ").append(last_error);
     throw OutputError(msg);
   }
   fourcc_ = used->fourcc;

@@ -1,3 +1,6 @@
+// The MP4 module (libformsim_mp4.so): Mp4Encoder through libavcodec,
+// libavformat and libswscale. formsim_ui loads it with dlopen on the first
+// video (mp4_module.cpp), so only video runs pay for libav's libraries.
 #include "mp4_encoder.hpp"
 
 extern "C" {
@@ -13,19 +16,6 @@ extern "C" {
 #include <string_view>
 
 namespace formsim::ui {
-
-// x264 preset, measured on the 300 paper frames at 1280x720, CRF 23 (the
-// ffmpeg program, one thread, on a loaded 2-core machine; SSIM against the
-// drawn frames in yuv420p):
-//   medium (OpenCV's)  334 kB  SSIM 0.9979
-//   veryfast           295 kB  SSIM 0.9965  22 ms CPU per frame
-//   superfast          847 kB  SSIM 0.9982  12 ms
-//   ultrafast         1586 kB  SSIM 0.9984   8 ms
-// Flat-shaded drawings look the same in all of them; ultrafast costs a
-// third of veryfast and its files stay small (the 60 s paper video at 30
-// frames/s: 5.9 MB, against 1.0 MB).
-const Mp4Codec kH264{"libx264", "avc1", "ultrafast"};
-const Mp4Codec kMpeg4{"mpeg4", "mp4v", nullptr};
 
 namespace {
 
@@ -48,8 +38,10 @@ void quiet_libav() {
   std::call_once(once, [] { av_log_set_level(AV_LOG_QUIET); });
 }
 
-}  // namespace
-
+// Whether the environment variable FORMSIM_VIDEO_HIDE_ENCODERS (a comma-
+// separated list of libavcodec encoder names) lists `encoder`. A hidden
+// encoder is reported missing, so tests can play a libavcodec built without
+// libx264 (or without any usable encoder).
 bool encoder_hidden(const char* encoder) {
   const char* env = std::getenv("FORMSIM_VIDEO_HIDE_ENCODERS");
   if (!env) return false;
@@ -64,7 +56,33 @@ bool encoder_hidden(const char* encoder) {
   return false;
 }
 
-Mp4Encoder::Mp4Encoder(const std::string& path, int width, int height, double fps,
+class LibavEncoder final : public Mp4Encoder {
+ public:
+  LibavEncoder(const std::string& path, int width, int height, double fps, const Mp4Codec& codec);
+  ~LibavEncoder() override;
+  LibavEncoder(const LibavEncoder&) = delete;
+  LibavEncoder& operator=(const LibavEncoder&) = delete;
+  void encode(const std::uint8_t* bgr, std::size_t stride) override;
+  void finish() override;
+
+ private:
+  void open(double fps);
+  void drain();
+  void release() noexcept;
+
+  std::string path_;
+  Mp4Codec codec_;
+  int width_, height_;
+  AVFormatContext* format_ = nullptr;
+  AVCodecContext* context_ = nullptr;
+  AVStream* stream_ = nullptr;
+  AVFrame* frame_ = nullptr;
+  AVPacket* packet_ = nullptr;
+  SwsContext* to_yuv_ = nullptr;
+  std::int64_t next_pts_ = 0;
+};
+
+LibavEncoder::LibavEncoder(const std::string& path, int width, int height, double fps,
                        const Mp4Codec& codec)
     : path_(path), codec_(codec), width_(width), height_(height) {
   quiet_libav();
@@ -76,9 +94,9 @@ Mp4Encoder::Mp4Encoder(const std::string& path, int width, int height, double fp
   }
 }
 
-Mp4Encoder::~Mp4Encoder() { release(); }
+LibavEncoder::~LibavEncoder() { release(); }
 
-void Mp4Encoder::open(double fps) {
+void LibavEncoder::open(double fps) {
   std::string name = codec_.encoder;
   if (encoder_hidden(codec_.encoder))
     throw Mp4Error(name.append(" is hidden by FORMSIM_VIDEO_HIDE_ENCODERS"));
@@ -144,7 +162,7 @@ void Mp4Encoder::open(double fps) {
   if (rc < 0) throw error("cannot write the MP4 header", rc);
 }
 
-void Mp4Encoder::encode(const std::uint8_t* bgr, std::size_t stride) {
+void LibavEncoder::encode(const std::uint8_t* bgr, std::size_t stride) {
   // The encoder may still hold the previous frame's buffer (x264 copies its
   // input, other encoders need not): get one it does not share.
   int rc = av_frame_make_writable(frame_);
@@ -158,7 +176,7 @@ void Mp4Encoder::encode(const std::uint8_t* bgr, std::size_t stride) {
   drain();
 }
 
-void Mp4Encoder::drain() {
+void LibavEncoder::drain() {
   for (;;) {
     int rc = avcodec_receive_packet(context_, packet_);
     if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
@@ -174,7 +192,7 @@ void Mp4Encoder::drain() {
   }
 }
 
-void Mp4Encoder::finish() {
+void LibavEncoder::finish() {
   int rc = avcodec_send_frame(context_, nullptr);  // end of stream: flush delayed frames
   if (rc < 0) throw error("encoding failed", rc);
   drain();
@@ -185,7 +203,7 @@ void Mp4Encoder::finish() {
   if (rc < 0) throw error("write failed", rc);
 }
 
-void Mp4Encoder::release() noexcept {
+void LibavEncoder::release() noexcept {
   if (format_ && format_->pb) avio_closep(&format_->pb);
   avformat_free_context(format_);  // frees stream_ too
   format_ = nullptr;
@@ -197,4 +215,11 @@ void Mp4Encoder::release() noexcept {
   to_yuv_ = nullptr;
 }
 
+}  // namespace
+
 }  // namespace formsim::ui
+
+extern "C" __attribute__((visibility("default"))) formsim::ui::Mp4Encoder* formsim_open_mp4(
+    const char* path, int width, int height, double fps, const formsim::ui::Mp4Codec* codec) {
+  return new formsim::ui::LibavEncoder(path, width, height, fps, *codec);
+}
