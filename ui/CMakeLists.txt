@@ -32,3 +32,8 @@ file(GLOB FORMSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/
 add_executable(formsim ${FORMSIM_APP_SOURCES})
 target_link_libraries(formsim PRIVATE formsim_ui CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(formsim PRIVATE FORMSIM_VERSION="${PROJECT_VERSION}")
+
+# CLI11 is header-only and every command file uses it: compiled separately,
+# each file spent ~17 s of GCC's time generating the same CLI11 code. One
+# translation unit for the program (CMake's unity build) does it once.
+set_target_properties(formsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

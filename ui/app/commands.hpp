@@ -43,6 +43,22 @@ std::string resolve_scene_path(const std::string& arg);
 std::optional<LoadedScene> load_scene_arg(const std::string& arg,
                                           const std::vector<std::string>& overrides);
 
+// Bad input on the command line: one line, exit 2.
+struct BadInput {
+  std::string message;
+};
+
+// --size WxH, 64x64 to 7680x4320. Throws BadInput.
+struct VideoSize {
+  int width = 0, height = 0;
+};
+VideoSize parse_video_size(const std::string& text);
+
+// Fails early, before a long run, when an output cannot be written: a
+// folder, a device node or FIFO (the rename of the finished temporary file
+// would replace it), a missing or read-only folder. Throws OutputError.
+void check_writable(const std::string& target);
+
 // Writes every output even if one fails, and keeps the first failure's
 // message (an unwritable plot must not cost the user the video).
 class OutputWrites {

@@ -36,41 +36,8 @@ struct CompareOptions {
   bool quiet = false;
 };
 
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_compare_interrupt(int) { g_stop = 1; }
-
-struct BadInput {
-  std::string message;
-};
-
-cv::Size parse_video_size(const std::string& text) {
-  static const std::regex re(R"((\d{1,5})[xX](\d{1,5}))");
-  std::smatch m;
-  std::string msg = "--size: expected WxH such as 1280x720, got '";
-  msg += text;
-  msg += "'";
-  if (!std::regex_match(text, m, re)) throw BadInput{msg};
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 64 || h < 64 || w > 7680 || h > 4320) {
-    std::string r = "--size: ";
-    r += text;
-    r += " is out of range (64x64 to 7680x4320)";
-    throw BadInput{r};
-  }
-  return {w, h};
-}
-
-void check_output(const std::string& target) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  std::string msg = "cannot write ";
-  msg += target;
-  if (fs::is_directory(target, ec)) throw OutputError(msg + ": is a directory");
-  fs::path dir = fs::path(target).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::is_directory(dir, ec)) throw OutputError(msg + ": " + dir.string() + " is not a directory");
-  if (::access(dir.c_str(), W_OK) != 0) throw OutputError(msg + ": " + std::strerror(errno));
-}
+volatile std::sig_atomic_t g_compare_stop = 0;
+extern "C" void on_compare_interrupt(int) { g_compare_stop = 1; }
 
 std::vector<std::string> split_planners(const std::string& text) {
   std::vector<std::string> out;
@@ -112,7 +79,8 @@ int compare(const CompareOptions& o) {
   cv::Size size;
   std::vector<std::string> planners = split_planners(o.planners);
   try {
-    size = parse_video_size(o.size);
+    const VideoSize v = parse_video_size(o.size);
+    size = cv::Size(v.width, v.height);
     if (!o.video.empty() && (size.width % 2 || size.height % 2))
       throw BadInput{std::string("--size: video needs an even width and height, got ") + o.size};
     if (planners.empty()) throw BadInput{"--planners: give at least one planner name"};
@@ -143,7 +111,7 @@ int compare(const CompareOptions& o) {
 
   try {
     for (const std::string* out : {&o.video, &o.plot})
-      if (!out->empty()) check_output(*out);
+      if (!out->empty()) check_writable(*out);
     const ui::Theme theme = ui::load_default_theme();
     const std::size_t n = sims.size();
 
@@ -169,7 +137,7 @@ int compare(const CompareOptions& o) {
     const bool tty = ::isatty(STDERR_FILENO) == 1 && !o.quiet;
     const auto t0 = Clock::now();
     double last_progress = 0;
-    g_stop = 0;
+    g_compare_stop = 0;
     std::signal(SIGINT, on_compare_interrupt);
     std::signal(SIGTERM, on_compare_interrupt);
     auto running = [&] {
@@ -178,7 +146,7 @@ int compare(const CompareOptions& o) {
       return false;
     };
     double now = 0;
-    while (running() && !g_stop) {
+    while (running() && !g_compare_stop) {
       for (std::size_t i = 0; i < n; ++i) {
         if (sims[i]->finished()) continue;
         const auto ts = Clock::now();
@@ -212,7 +180,7 @@ int compare(const CompareOptions& o) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (tty && last_progress > 0) std::fprintf(stderr, "\r\033[K");
-    if (g_stop) {
+    if (g_compare_stop) {
       print_error("interrupted; no outputs written");
       return 130;
     }

@@ -45,40 +45,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Bad input on the command line: one line, exit 2.
-struct BadInput {
-  std::string message;
-};
-
-cv::Size parse_size(const std::string& text) {
-  static const std::regex re(R"((\d{1,5})[xX](\d{1,5}))");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    throw BadInput{"--size: expected WxH such as 1280x720, got '" + text + "'"};
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-  if (w < 64 || h < 64 || w > 7680 || h > 4320)
-    throw BadInput{"--size: " + text + " is out of range (64x64 to 7680x4320)"};
-  return {w, h};
-}
-
-// Fails early, before a long run, when an output cannot be written.
-void check_writable(const std::string& target) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(target, ec))
-    throw OutputError("cannot write " + target + ": is a directory");
-  // Outputs are written to a temporary file and renamed over the target,
-  // which would replace a device node or FIFO (e.g. /dev/full) with a file.
-  if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
-    throw OutputError("cannot write " + target + ": not a regular file");
-  fs::path dir = fs::path(target).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!fs::is_directory(dir, ec))
-    throw OutputError("cannot write " + target + ": " + dir.string() + " is not a directory");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw OutputError("cannot write " + target + ": " + std::strerror(errno));
-}
-
 // Progress on stderr: a live line on a terminal, occasional plain lines otherwise.
 class Progress {
  public:
@@ -120,7 +86,8 @@ class Progress {
 int run(const RunOptions& o) {
   cv::Size size;
   try {
-    size = parse_size(o.size);
+    const VideoSize v = parse_video_size(o.size);
+    size = cv::Size(v.width, v.height);
     if (!o.video.empty() && (size.width % 2 || size.height % 2))
       throw BadInput{"--size: video needs an even width and height, got " + o.size};
     for (const auto& s : o.sets)

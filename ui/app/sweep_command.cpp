@@ -41,8 +41,8 @@ struct SweepCliOptions {
   bool quiet = false;
 };
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_sweep_interrupt(int) { g_stop.store(true); }
+std::atomic<bool> g_sweep_stop{false};
+extern "C" void on_sweep_interrupt(int) { g_sweep_stop.store(true); }
 
 using Clock = std::chrono::steady_clock;
 
@@ -240,8 +240,8 @@ int sweep(const SweepCliOptions& o) {
   so.shard = shard;
   ProgressBar bar(o.quiet);
   so.progress = [&bar](std::size_t d, std::size_t t) { bar(d, t); };
-  g_stop = false;
-  so.stop = &g_stop;
+  g_sweep_stop = false;
+  so.stop = &g_sweep_stop;
 
   std::vector<ui::RunResult> results;
   const auto t0 = Clock::now();
@@ -257,7 +257,7 @@ int sweep(const SweepCliOptions& o) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (g_stop) {
+  if (g_sweep_stop) {
     print_error("interrupted; no outputs written");
     return 130;
   }

@@ -1,0 +1,40 @@
+// Checks on command-line values shared by the subcommands (commands.hpp).
+#include "commands.hpp"
+
+#include "formsim/io/atomic_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <regex>
+#include <unistd.h>
+
+namespace formsim::app {
+
+VideoSize parse_video_size(const std::string& text) {
+  static const std::regex re(R"((\d{1,5})[xX](\d{1,5}))");
+  std::smatch m;
+  if (!std::regex_match(text, m, re))
+    throw BadInput{"--size: expected WxH such as 1280x720, got '" + text + "'"};
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 64 || h < 64 || w > 7680 || h > 4320)
+    throw BadInput{"--size: " + text + " is out of range (64x64 to 7680x4320)"};
+  return {w, h};
+}
+
+void check_writable(const std::string& target) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw OutputError("cannot write " + target + ": is a directory");
+  if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+    throw OutputError("cannot write " + target + ": not a regular file");
+  fs::path dir = fs::path(target).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec))
+    throw OutputError("cannot write " + target + ": " + dir.string() + " is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw OutputError("cannot write " + target + ": " + std::strerror(errno));
+}
+
+}  // namespace formsim::app
