@@ -210,6 +210,42 @@ TEST(Formation, ErrorIsCentreDistanceOverSpacing) {
   EXPECT_NEAR(sq, e02 * e02 + e12 * e12, 1e-12);
 }
 
+// The error runs row by row over every pair in vector form (300 agents are
+// 44,850 pairs a step): it must agree with the plain definition, every pair
+// |actual - desired| / d, on a formation large enough for every row length.
+TEST(Formation, ErrorOverManyAgentsMatchesThePairwiseDefinition) {
+  Scene s = triangle_scene(2, 0.15);
+  s.agents.resize(1);
+  for (int k = 1; k < 23; ++k) {
+    AgentSpec a = s.agents[0];
+    a.id = "F" + std::to_string(k);
+    a.role = Role::Sbc;
+    a.leaders = {s.agents[0].id};
+    a.x = -3.0 * (k / 5 + 1);
+    a.y = 3.0 * (k % 5) - 6;
+    s.agents.push_back(a);
+  }
+  const Formation f(s);
+  ASSERT_EQ(f.pairs().size(), 23u * 22 / 2);
+  std::vector<UnicycleState> st(s.agents.size());
+  for (std::size_t i = 0; i < st.size(); ++i)  // off the desired shape, differently per agent
+    st[i].p = Vec2(s.agents[i].x + 0.01 * static_cast<double>(i * i % 7),
+                   s.agents[i].y - 0.02 * static_cast<double>(i % 3));
+  double mx = -1, sq = -1;
+  f.error(st, mx, sq);
+  double want_max = 0, want_sq = 0;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::size_t j = i + 1; j < st.size(); ++j) {
+      const Vec2 di(s.agents[i].x, s.agents[i].y), dj(s.agents[j].x, s.agents[j].y);
+      const double e = std::abs((st[i].p - st[j].p).norm() - (di - dj).norm()) / 2;
+      want_max = std::max(want_max, e);
+      want_sq += e * e;
+    }
+  EXPECT_GT(want_max, 0.005);
+  EXPECT_NEAR(mx, want_max, 1e-12);
+  EXPECT_NEAR(sq, want_sq, 1e-12);
+}
+
 TEST(Formation, CommandsFollowersInGraphOrder) {
   // SSC needs A2's command of this tick: command_followers must compute A2
   // first and hand A3 the new v of A2.

@@ -49,16 +49,33 @@ Formation::Formation(const Scene& scene)
 
   for (int i = 0; i < size(); ++i)
     for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, (slots_[i] - slots_[j]).norm()});
+  desired_.resize(static_cast<Eigen::Index>(pairs_.size()));
+  for (std::size_t k = 0; k < pairs_.size(); ++k) desired_[static_cast<Eigen::Index>(k)] = pairs_[k].desired;
+  xs_.resize(size());
+  ys_.resize(size());
+  row_.resize(size());
 }
 
 void Formation::error(const std::vector<UnicycleState>& states, double& max_err,
                       double& sum_sq) const {
   max_err = 0;
   sum_sq = 0;
-  for (const Pair& pr : pairs_) {
-    const double e = std::abs((states[pr.i].p - states[pr.j].p).norm() - pr.desired) / spacing_;
-    max_err = std::max(max_err, e);
-    sum_sq += e * e;
+  const Eigen::Index n = size();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    xs_[k] = states[static_cast<std::size_t>(k)].p.x();
+    ys_[k] = states[static_cast<std::size_t>(k)].p.y();
+  }
+  // Row i holds the pairs (i, j > i), contiguous in desired_.
+  Eigen::Index first = 0;
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    const Eigen::Index m = n - 1 - i;
+    auto e = row_.head(m);
+    e = ((xs_.segment(i + 1, m) - xs_[i]).square() + (ys_.segment(i + 1, m) - ys_[i]).square())
+            .sqrt();
+    e = (e - desired_.segment(first, m)).abs() / spacing_;
+    max_err = std::max(max_err, e.maxCoeff());
+    sum_sq += e.square().sum();
+    first += m;
   }
 }
 

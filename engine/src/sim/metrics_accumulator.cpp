@@ -19,6 +19,7 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
       physics_(physics),
       first_(first_agent),
       dt_(scene.time.dt),
+      slack_(0.25 * scene.formation.spacing),
       // A margin over the nominal speed: the kinematic bodies' velocity
       // corrections (moving_obstacles.cpp) may exceed it by float rounding.
       obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01 : 0.0) {
@@ -45,7 +46,11 @@ void MetricsAccumulator::update_clearance(double time, const std::vector<Unicycl
     const double moved = (states[i].p - clearance_from_[i]).norm() +
                          obstacle_speed_ * (time - clearance_time_[i]);
     if (clearance_bound_[i] - moved > m_.min_clearance) continue;
-    const double upto = std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar;
+    // Looking `slack` beyond the minimum so far keeps the bound above it for
+    // a while: an agent with nothing that close is not asked again every step
+    // (with 300 agents, the outer ranks were). Exact below the minimum, so
+    // the result is the same.
+    const double upto = (std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar) + slack_;
     const double c = physics_.clearance(first_ + static_cast<int>(i), upto);
     clearance_bound_[i] = c;
     clearance_from_[i] = states[i].p;

@@ -6,6 +6,8 @@
 #include "formsim/control/formation_control.hpp"
 #include "formsim/scene/scene.hpp"
 
+#include <Eigen/Core>
+
 #include <vector>
 
 namespace formsim {
@@ -37,6 +39,9 @@ class Formation {
   };
   const std::vector<Pair>& pairs() const { return pairs_; }
   // max over pairs |actual - desired| / d, and the sum of squares for the RMS.
+  // All n(n-1)/2 pairs (DESIGN.md's metric), row by row in SIMD-sized runs:
+  // 300 agents are 44,850 square roots per step. Not for concurrent calls on
+  // one Formation (it keeps its scratch rows).
   void error(const std::vector<UnicycleState>& states, double& max_err, double& sum_sq) const;
 
   // Commands every follower in graph order: followers see their leaders'
@@ -49,6 +54,8 @@ class Formation {
   std::vector<Vec2> slots_;
   std::vector<FollowerLaw> laws_;
   std::vector<Pair> pairs_;
+  Eigen::ArrayXd desired_;            // pairs_[k].desired, in the same order
+  mutable Eigen::ArrayXd xs_, ys_, row_;  // error()'s scratch
   double spacing_;
   double delta_;
   Gains gains_;

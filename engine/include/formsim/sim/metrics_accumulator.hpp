@@ -39,6 +39,7 @@ class MetricsAccumulator {
   int first_;
   Metrics m_;
   double dt_;
+  double slack_;  // clearance is looked for this far past the minimum so far
   Vec2 last_leader_;
   double current_error_ = 0;
   double error_sum_sq_ = 0;
