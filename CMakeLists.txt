@@ -22,7 +22,10 @@ option(FORMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FORMSIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(FORMSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # GCC's sanitizer link turns Debian's default --as-needed off: every
+  # library OpenCV's CMake targets name (GDAL, GStreamer, ...: 260 in all)
+  # was loaded, and each ASan process spent 0.6 s resolving symbols in them.
+  add_link_options(-fsanitize=address,undefined -Wl,--as-needed)
 endif()
 
 find_package(box2d 2.4 REQUIRED)

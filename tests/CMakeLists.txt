@@ -8,9 +8,10 @@ target_compile_definitions(formsim_tests PRIVATE
   FORMSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   FORMSIM_BINARY="$<TARGET_FILE:formsim>")
 add_dependencies(formsim_tests formsim)
-# The suite's own code only drives the engine (built -O3 in Release); at -O1
-# it compiles in about half the time, and CI builds it twice.
-target_compile_options(formsim_tests PRIVATE $<$<CONFIG:Release>:-O1>)
+# The suite's own code only drives the engine; it compiles much faster
+# unoptimised, and CI builds it twice: -O1 in Release (the engine is -O3),
+# -O0 in the sanitizer build (the engine is -O1 there).
+target_compile_options(formsim_tests PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0>)
 gtest_discover_tests(formsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The interactive editor driven with xdotool in a virtual X server (issue 4);

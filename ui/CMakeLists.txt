@@ -37,3 +37,5 @@ target_compile_definitions(formsim PRIVATE FORMSIM_VERSION="${PROJECT_VERSION}")
 # each file spent ~17 s of GCC's time generating the same CLI11 code. One
 # translation unit for the program (CMake's unity build) does it once.
 set_target_properties(formsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+# In the sanitizer build (Debug) the glue compiles unoptimised, as the tests do.
+target_compile_options(formsim PRIVATE $<$<CONFIG:Debug>:-O0>)
