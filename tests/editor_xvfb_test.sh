@@ -92,7 +92,10 @@ px() {  # world x y -> "px py" in window pixels
 }
 
 # --- the X server: -displayfd picks a free display number.
-Xvfb -displayfd 3 -screen 0 1600x1000x24 -nolisten tcp 3>"$WORK/display" \
+# -noreset: an X server resets when its last client leaves, and refuses
+# connections meanwhile; the editor probes the display (opens, closes) just
+# before its window connects.
+Xvfb -displayfd 3 -screen 0 1600x1000x24 -nolisten tcp -noreset 3>"$WORK/display" \
   >"$WORK/xvfb.log" 2>&1 &
 XVFB_PID=$!
 wait_for 10 test -s "$WORK/display" || skip "Xvfb did not start: $(cat "$WORK/xvfb.log")"

@@ -132,9 +132,11 @@ bool display_available() {
   const char* x = std::getenv("DISPLAY");
   if (x && *x) {
     // Ask the X server itself: Qt aborts the process when it cannot connect,
-    // so a stale $DISPLAY must be caught here.
-    const XLib xlib;
-    return !xlib.loaded() || xlib.connected();  // cannot probe: let the backend try
+    // so a stale $DISPLAY must be caught here. The probe stays connected: an
+    // X server with no other client (Xvfb, xvfb-run) resets when its last
+    // client leaves and refuses the window's connection meanwhile.
+    static const XLib probe;
+    return !probe.loaded() || probe.connected();  // cannot probe: let the backend try
   }
   const char* w = std::getenv("WAYLAND_DISPLAY");
   return w && *w;
