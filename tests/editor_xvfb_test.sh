@@ -104,11 +104,6 @@ export QT_X11_NO_MITSHM=1
 export XDG_RUNTIME_DIR="$WORK"
 unset WAYLAND_DISPLAY
 echo "Xvfb on $DISPLAY"
-# The display number is written before the server may take clients on a
-# loaded machine; the editor refuses a display it cannot open ("no display").
-if command -v xdpyinfo >/dev/null 2>&1; then
-  wait_for 20 xdpyinfo || fail "Xvfb on $DISPLAY takes no clients: $(cat "$WORK/xvfb.log")"
-fi
 
 timeout 60 "$FORMSIM" edit "$SCENE" >"$WORK/editor.out" 2>"$WORK/editor.err" &
 EDITOR_PID=$!

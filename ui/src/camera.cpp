@@ -22,8 +22,10 @@ WorldRect scene_view_rect(const Scene& scene) {
     r.ymax = std::max(r.ymax, y + pad);
   };
   for (const auto& a : all_agents(scene)) add(a.x, a.y, scene.formation.agent_radius);
-  add(scene.leader.goal.x(), scene.leader.goal.y(), scene.leader.goal_tolerance);
-  for (const FormationEntry& e : scene.formations) add(e.leader.goal.x(), e.leader.goal.y(), e.leader.goal_tolerance);
+  for (std::size_t k = 0; k < formation_count(scene); ++k) {
+    const LeaderSpec& l = leader_of(scene, k);
+    add(l.goal.x(), l.goal.y(), l.goal_tolerance);
+  }
   for (const auto& o : scene.obstacles) {
     switch (o.kind) {
       case Obstacle::Kind::Circle:

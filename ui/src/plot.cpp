@@ -54,17 +54,20 @@ void PlotRecorder::add(const Frame& frame, double clearance) {
   }
   for (const auto& c : frame.new_contacts) rec_.contacts.push_back({c.time, c.point});
 
-  PlotSnapshot snap;
+  // The latest frame, in place: assigning into last_ reuses its buffers, so
+  // recording allocates only when a snapshot is kept.
+  PlotSnapshot& snap = last_;
   snap.t = frame.time;
   snap.agents = frame.agents;
   snap.free_region = frame.planner.free_region;
-  for (const PlannerView& v : frame.other_planners) snap.other_free_regions.push_back(v.free_region);
+  snap.other_free_regions.resize(frame.other_planners.size());
+  for (std::size_t k = 0; k < frame.other_planners.size(); ++k)
+    snap.other_free_regions[k] = frame.other_planners[k].free_region;
   snap.obstacle_shifts = frame.obstacle_shifts;
   if (frame.time + 1e-9 >= next_snapshot_) {
     rec_.snapshots.push_back(snap);
     next_snapshot_ = (std::floor(frame.time / interval_ + 1e-9) + 1) * interval_;
   }
-  last_ = std::move(snap);
   rec_.end_time = frame.time;
   rec_.reached_goal = frame.reached_goal;
   if (frame.finished && (rec_.snapshots.empty() || rec_.snapshots.back().t != frame.time))
@@ -530,7 +533,7 @@ void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& t
   }
   // The goals: a ring of the goal tolerance and a filled centre.
   for (std::size_t k = 0; k < formation_count(scene); ++k) {
-    const LeaderSpec& L = scene.formations.empty() ? scene.leader : scene.formations[k].leader;
+    const LeaderSpec& L = leader_of(scene, k);
     const cv::Point2d g = ax.local(L.goal);
     const double gr = std::max(st.px(5), ax.scale_x() * L.goal_tolerance);
     cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(),

@@ -218,14 +218,17 @@ void Renderer::ensure_background() {
   background_.create(size_, CV_8UC3);
   draw_background(background_);
   trail_tiles_.clear();  // in pixels of the old camera
-  // The goal disk's outline in pixels: fixed while the camera is.
-  const cv::Point2d g = camera_.to_pixel(scene_.leader.goal);
+  // Every formation's goal disk outline in pixels: fixed while the camera is.
   const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
-  const double gr = std::max(r_px, camera_.to_pixels(scene_.leader.goal_tolerance));
-  goal_disk_.clear();
-  for (int k = 0; k < 48; ++k) {
-    const double a = 2 * M_PI * k / 48;
-    goal_disk_.push_back(fx({g.x + gr * std::cos(a), g.y + gr * std::sin(a)}));
+  goal_disks_.assign(formation_count(scene_), {});
+  for (std::size_t f = 0; f < goal_disks_.size(); ++f) {
+    const LeaderSpec& leader = leader_of(scene_, f);
+    const cv::Point2d g = camera_.to_pixel(leader.goal);
+    const double gr = std::max(r_px, camera_.to_pixels(leader.goal_tolerance));
+    for (int k = 0; k < 48; ++k) {
+      const double a = 2 * M_PI * k / 48;
+      goal_disks_[f].push_back(fx({g.x + gr * std::cos(a), g.y + gr * std::sin(a)}));
+    }
   }
   // Sensed-point disks at each quarter-pixel offset, as cv::circle draws them.
   const int r = std::max(1, static_cast<int>(std::lround(px(theme_.sensed_point_radius) * kOne)));
@@ -503,21 +506,14 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
 
   const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
 
-  // Goals: tolerance disk, ring and crosshair (the first one's disk cached).
-  for (std::size_t k = 0; k < formation_count(scene_); ++k) {
-    const LeaderSpec& goal = scene_.formations.empty() ? scene_.leader : scene_.formations[k].leader;
+  // Goals: tolerance disk (cached with the background), ring and crosshair.
+  for (std::size_t k = 0; k < goal_disks_.size(); ++k) {
+    const LeaderSpec& goal = leader_of(scene_, k);
     const cv::Point2d g = camera_.to_pixel(goal.goal);
     const double gr = std::max(r_px, camera_.to_pixels(goal.goal_tolerance));
     Color fill = theme_.goal;
     fill.a = 50;
-    if (k == 0) {
-      blend_fill(out, mask_, goal_disk_, fill);
-    } else {
-      pts_.clear();
-      for (int j = 0; j < 48; ++j)
-        pts_.push_back(fx({g.x + gr * std::cos(2 * M_PI * j / 48), g.y + gr * std::sin(2 * M_PI * j / 48)}));
-      blend_fill(out, mask_, pts_, fill);
-    }
+    blend_fill(out, mask_, goal_disks_[k], fill);
     const int w = thick(px(2));
     cv::circle(out, fx(g), static_cast<int>(std::lround(gr * kOne)), theme_.goal.bgr(), w,
                cv::LINE_AA, kShift);

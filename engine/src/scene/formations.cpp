@@ -24,6 +24,10 @@ std::vector<AgentSpec> all_agents(const Scene& scene) {
   return out;
 }
 
+const LeaderSpec& leader_of(const Scene& scene, std::size_t k) {
+  return scene.formations.empty() ? scene.leader : scene.formations[k].leader;
+}
+
 std::size_t first_agent(const Scene& scene, std::size_t k) {
   std::size_t n = 0;
   for (std::size_t j = 0; j < k && j < scene.formations.size(); ++j) n += scene.formations[j].agents.size();

@@ -23,6 +23,10 @@ Scene formation_view(const Scene& scene, std::size_t k);
 // the physics world's agents and of Frame::agents.
 std::vector<AgentSpec> all_agents(const Scene& scene);
 
+// Formation k's leader block (goal, speed, planner, sensor): the scene's own
+// for a single-formation scene.
+const LeaderSpec& leader_of(const Scene& scene, std::size_t k);
+
 // The index in all_agents of formation k's first agent.
 std::size_t first_agent(const Scene& scene, std::size_t k);
 

@@ -75,7 +75,7 @@ class Renderer {
 
   cv::Mat background_;  // grid, bounds and obstacles, drawn once per camera
   bool background_valid_ = false;
-  std::vector<cv::Point> goal_disk_;  // with the background: the camera fixes it
+  std::vector<std::vector<cv::Point>> goal_disks_;  // one per formation, with the background
   // Sensed points, hundreds a frame, are stamped from antialiased disks drawn
   // with the background, one per quarter-pixel offset, not one cv::circle each.
   std::array<cv::Mat, 16> dot_stamps_;
