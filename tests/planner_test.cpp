@@ -137,14 +137,29 @@ TEST(FreeRegionPlanner, ReachesAGoalInsideItsTurningCircle) {
 }
 
 TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
-  // Before a gap of the paper's scene the leader turns in place; deciding
-  // afresh at every scan once made it stop and go at 5 Hz for seconds
-  // (dozens of stops). A turn, once nearly done, is finished.
-  const Outcome o = run(registry::shipped("paper"));
+  // Among the cluttered scene's posts the leader turns in place; deciding
+  // afresh at every scan made it stop and go at 5 Hz (161 stops without the
+  // turn commitment, 10 with it). A turn, once nearly done, is finished.
+  const Outcome o = run(registry::shipped("cluttered"));
   EXPECT_EQ(o.metrics.contacts, 0);
   EXPECT_TRUE(o.metrics.reached_goal);
   EXPECT_GT(o.turning_in_place, 0);
-  EXPECT_LE(o.stops, 4);
+  EXPECT_LE(o.stops, 25);
+}
+
+TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
+  // The paper's followers start 3.2 from the left wall, inside the switch
+  // margin of the region's rear corners as soon as the formation turns: that
+  // wall once blocked every new heading and held the leader at half speed
+  // for its first second. A shape the margin already meets is held only to
+  // the touch margin, so the start runs at full speed.
+  const Scene scene = registry::shipped("paper");
+  Simulation sim(scene);
+  while (sim.frame().time < 3.0) {
+    sim.step();
+    ASSERT_EQ(sim.frame().agents.front().v, scene.leader.speed) << "at t = " << sim.frame().time;
+    ASSERT_NE(sim.frame().planner.step, TableStep::LookForFreeRegion) << "at t = " << sim.frame().time;
+  }
 }
 
 }  // namespace

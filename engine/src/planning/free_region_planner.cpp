@@ -94,7 +94,14 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
 }
 
 bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
-  if (!sweep_clear(*active_, a, b, memory, test_, paper_threshold_, {&near_, false}))
+  const bool switching = active_ == &switch_region_;
+  if (!sweep_clear(*active_, a, b, memory, test_, paper_threshold_,
+                   {switching ? &near_switch_ : &near_, false}))
+    return false;
+  // A shape the switch margin already meets here cannot be blamed on the new
+  // heading; it is held to the touch region, so a switch never brings it nearer.
+  if (switching && test_ == RegionTest::Exact && !switch_band_.empty() &&
+      !sweep_clear(touch_region_, a, b, memory, test_, 0, {&switch_band_, true}))
     return false;
   // Shapes already inside the epsilon band only have to stay clear of the bodies.
   return (hold_hard_.empty() ||
@@ -283,6 +290,10 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   // already is not held at all, so the formation can always move away.
   const Pose here{in.leader.p, in.leader.theta};
   overlapping_shapes(touch_region_, here, memory, near_);
+  overlapping_shapes(switch_region_, here, memory, near_switch_);
+  switch_band_.clear();
+  for (const b2Fixture* f : near_switch_)
+    if (std::find(near_.begin(), near_.end(), f) == near_.end()) switch_band_.push_back(f);
   hold_hard_.clear();
   hold_body_.clear();
   scratch_body_.clear();

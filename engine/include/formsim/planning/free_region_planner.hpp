@@ -80,6 +80,9 @@ class FreeRegionPlanner : public Planner {
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
   std::vector<const b2Fixture*> scratch_hard_, scratch_body_;
+  // Shapes the switch region meets here, and those of them the touch region
+  // does not (held to the touch region when switching heading).
+  std::vector<const b2Fixture*> near_switch_, switch_band_;
   // clear_length's flanks of the drawn footprint, kept to reuse their storage.
   mutable std::vector<Vec2> left_, right_;
   RegionTest test_;
