@@ -303,7 +303,30 @@ struct Errors {
 Errors sbc_errors(const UnicycleState& lead, const UnicycleState& f, const SbcTarget& t,
                   double delta) {
   const Relative r = relative(lead, f, delta);
-  return {t.l_d - r.l, wrap_angle(t.psi_d - r.psi)};
+  return {t.l_d - r.l, wrap_angle(t.psi_d - r.psi())};
+}
+
+TEST(Relative, DirectionCosinesMatchTheAngleDefinitions) {
+  // relative() gets cos and sin of psi and gamma by rotating the offset vector
+  // into the leader's and the follower's frames; they must be the angles the
+  // laws are written in: psi = atan2(r) - theta_i, gamma = theta_i + psi - theta_f.
+  const double delta = 0.7;
+  for (int k = 0; k < 64; ++k) {
+    UnicycleState lead, f;
+    lead.p = Vec2(3.0 * std::cos(1.3 * k), -2.0 + 0.1 * k);
+    lead.theta = -3.1 + 0.097 * k;
+    f.p = lead.p + Vec2(-8.0 + 0.25 * k, 6.0 * std::sin(0.7 * k));
+    f.theta = 2.9 - 0.091 * k;
+    const Vec2 r = f.p + delta * heading(f.theta) - lead.p;
+    const double psi = wrap_angle(std::atan2(r.y(), r.x()) - lead.theta);
+    const double gamma = wrap_angle(lead.theta + psi - f.theta);
+    const Relative rel = relative(lead, f, delta);
+    EXPECT_NEAR(rel.l, r.norm(), 1e-12);
+    EXPECT_NEAR(wrap_angle(rel.psi() - psi), 0.0, 1e-12) << k;
+    EXPECT_NEAR(wrap_angle(rel.gamma() - gamma), 0.0, 1e-12) << k;
+    EXPECT_NEAR(rel.cos_psi * rel.cos_psi + rel.sin_psi * rel.sin_psi, 1.0, 1e-12);
+    EXPECT_NEAR(rel.cos_gamma * rel.cos_gamma + rel.sin_gamma * rel.sin_gamma, 1.0, 1e-12);
+  }
 }
 
 void step(UnicycleState& s, double dt) {

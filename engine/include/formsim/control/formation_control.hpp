@@ -6,14 +6,20 @@
 #include "formsim/scene/scene.hpp"
 #include "formsim/scene/slots.hpp"
 
+#include <cmath>
+
 namespace formsim {
 
 // Separation l and bearing psi of follower f's offset point seen from leader i
-// (psi in i's frame), and gamma = theta_i + psi - theta_f.
+// (psi in i's frame), and gamma = theta_i + psi - theta_f. The laws only need
+// their cosines and sines, which come from the offset vector itself (rotated
+// into each frame), not from trigonometry; the angles are there on demand.
 struct Relative {
   double l = 0;
-  double psi = 0;
-  double gamma = 0;
+  double cos_psi = 1, sin_psi = 0;
+  double cos_gamma = 1, sin_gamma = 0;
+  double psi() const { return std::atan2(sin_psi, cos_psi); }
+  double gamma() const { return std::atan2(sin_gamma, cos_gamma); }
 };
 Relative relative(const UnicycleState& leader, const UnicycleState& follower, double delta);
 
