@@ -128,7 +128,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
                                      bool measure) const {
   const bool open = !left && nothing_near(from.p, length, memory);
   const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
-  const TurnRates rates = turn_rates(limits_, v);
+  const TurnRates rates = rates_at(v);
   auto ok = [&](const Pose& a, const Pose& b) { return open || sweep_ok(a, b, memory); };
   Pose pose{from.p, from.theta};
   Pose last = pose;
@@ -462,7 +462,17 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
     command_speed_ = params_.slow_factor * speed_;
     steer_heading_ = chosen_;
   }
-  return steer_towards(in.leader, steer_heading_, command_speed_, limits_);
+  const double v = std::clamp(command_speed_, 0.0, limits_.max_speed);
+  return steer_towards(in.leader, steer_heading_, v, rates_at(v), limits_.heading_gain);
+}
+
+TurnRates FreeRegionPlanner::rates_at(double v) const {
+  for (const RatesAt& r : rates_cache_)
+    if (r.v == v) return r.rates;
+  RatesAt& slot = rates_cache_[rates_next_];
+  rates_next_ = (rates_next_ + 1) % rates_cache_.size();
+  slot = {v, turn_rates(limits_, v)};
+  return slot.rates;
 }
 
 }  // namespace formsim

@@ -22,6 +22,9 @@ RangeSensor::RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed)
   best_.resize(static_cast<std::size_t>(spec.rays));
   best_fixture_.resize(static_cast<std::size_t>(spec.rays));
   best_point_.resize(static_cast<std::size_t>(spec.rays));
+  // Ray k's direction relative to the heading; a scan only rotates these.
+  const double step = 2 * std::numbers::pi / spec.rays;
+  for (int k = 0; k < spec.rays; ++k) ray_dirs_.push_back(heading(k * step));
 }
 
 void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
@@ -56,6 +59,7 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
   std::fill(best_.begin(), best_.end(), 2.0);
   std::fill(best_fixture_.begin(), best_fixture_.end(), -1);
   const double step = 2 * std::numbers::pi / n;
+  const double c_th = std::cos(pose.theta), s_th = std::sin(pose.theta);
   for (int c = 0; c < static_cast<int>(candidates_.size()); ++c) {
     const b2Fixture* f = candidates_[c];
     const b2AABB& fb = f->GetAABB(0);
@@ -80,11 +84,11 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
     const b2Transform& xf = f->GetBody()->GetTransform();
     for (int k = first; k <= last; ++k) {
       const int ray = ((k % n) + n) % n;
-      const double a = pose.theta + ray * step;
+      const Vec2& u = ray_dirs_[static_cast<std::size_t>(ray)];  // at theta + ray * step
       b2RayCastInput in;
       in.p1 = origin;
-      in.p2 = origin + b2Vec2(range * static_cast<float>(std::cos(a)),
-                              range * static_cast<float>(std::sin(a)));
+      in.p2 = origin + b2Vec2(range * static_cast<float>(c_th * u.x() - s_th * u.y()),
+                              range * static_cast<float>(s_th * u.x() + c_th * u.y()));
       in.maxFraction = 1.0f;
       b2RayCastOutput out;
       ++rays_cast_;

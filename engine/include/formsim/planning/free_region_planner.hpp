@@ -18,6 +18,8 @@
 #include "formsim/planning/free_region.hpp"
 #include "formsim/planning/planner.hpp"
 
+#include <array>
+
 namespace formsim {
 
 struct FreeRegionParams {
@@ -66,6 +68,9 @@ class FreeRegionPlanner : public Planner {
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
+  // turn_rates(limits_, v), remembered: the planner steers and sweeps at a few
+  // speeds, and each costs a square root per hull corner and side.
+  TurnRates rates_at(double v) const;
 
   bool leader_only_;
   FreeRegionParams params_;
@@ -95,6 +100,12 @@ class FreeRegionPlanner : public Planner {
   double speed_;
   double tolerance_;
   SteeringLimits limits_;
+  struct RatesAt {
+    double v = -1;
+    TurnRates rates;
+  };
+  mutable std::array<RatesAt, 3> rates_cache_{};
+  mutable std::size_t rates_next_ = 0;
 
   TableStep step_ = TableStep::Detect;
   double chosen_ = 0;          // heading being followed, world frame

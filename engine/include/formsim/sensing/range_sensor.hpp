@@ -49,6 +49,7 @@ class RangeSensor {
   std::vector<double> best_;
   std::vector<int> best_fixture_;
   std::vector<Vec2> best_point_;
+  std::vector<Vec2> ray_dirs_;  // unit, ray k at k * 2 pi / rays from the heading
   int rays_cast_ = 0;
   int own_first_ = 0;
   int own_end_ = 1 << 30;
