@@ -15,7 +15,7 @@ endforeach()
 # CI smoke (label "bench"): every program once, small sizes only, never
 # asserting times. GB 1.7 takes --benchmark_min_time as seconds.
 if(FORMSIM_BUILD_TESTS)
-  set(_small_step "BM_Paper(Step|BareBox2DStep|Box2DStepWithCommands)$")
+  set(_small_step "BM_Paper(Step/overlays:[01]|BareBox2DStep|Box2DStepWithCommands)$")
   set(_small_scaling "BM_ScalingStep/agents:(3|30)/obstacles:(10|1000)$")
   set(_small_planner ".")
   set(_small_render "BM_(Draw|SimDrawEncode|Encode|EncodeOpenCvMp4v)/frames:30/")

@@ -13,12 +13,14 @@ void BM_ScalingStep(benchmark::State& state) {
   const int agents = static_cast<int>(state.range(0));
   const int obstacles = static_cast<int>(state.range(1));
   const Scene& scene = scaling(agents, obstacles);
-  auto sim = std::make_unique<Simulation>(scene);
+  // Headless: no drawing aids (SimOptions::overlays), as a sweep runs it.
+  const SimOptions headless{"", false};
+  auto sim = std::make_unique<Simulation>(scene, headless);
   std::int64_t steps = 0;
   for (auto _ : state) {
     if (sim->finished()) {
       state.PauseTiming();
-      sim = std::make_unique<Simulation>(scene);
+      sim = std::make_unique<Simulation>(scene, headless);
       state.ResumeTiming();
     }
     sim->step();

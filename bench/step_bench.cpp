@@ -36,15 +36,18 @@ namespace formsim::bench {
 namespace {
 
 // The whole paper run, step by step; a finished run starts over (untimed),
-// so the figure is the mean over every phase of the run.
+// so the figure is the mean over every phase of the run. Headless, as
+// `formsim run --metrics` steps it: without the drawing aids (arg 0), and with
+// them as a video run computes them (arg 1).
 void BM_PaperStep(benchmark::State& state) {
-  auto sim = std::make_unique<Simulation>(paper());
+  const SimOptions options{"", state.range(0) != 0};
+  auto sim = std::make_unique<Simulation>(paper(), options);
   std::int64_t steps = 0;
   std::uint64_t allocations = 0;
   for (auto _ : state) {
     if (sim->finished()) {
       state.PauseTiming();
-      sim = std::make_unique<Simulation>(paper());
+      sim = std::make_unique<Simulation>(paper(), options);
       state.ResumeTiming();
     }
     const std::uint64_t before = g_allocations.load(std::memory_order_relaxed);
@@ -57,7 +60,7 @@ void BM_PaperStep(benchmark::State& state) {
   state.counters["allocs_per_step"] =
       benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_PaperStep);
+BENCHMARK(BM_PaperStep)->ArgName("overlays")->Arg(0)->Arg(1);
 
 // b2World::Step of the same world: agents driven straight at the leader's
 // speed. The world restarts every 1000 steps (10 s), before the followers
@@ -117,7 +120,7 @@ BENCHMARK(BM_PaperBox2DStepWithCommands);
 void BM_PaperRun(benchmark::State& state) {
   std::int64_t steps = 0;
   for (auto _ : state) {
-    Simulation sim(paper());
+    Simulation sim(paper(), SimOptions{"", false});
     sim.run();
     steps += static_cast<std::int64_t>(sim.frame().step);
   }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace formsim {
 namespace {
@@ -163,4 +164,37 @@ TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
 }
 
 }  // namespace
+TEST(FreeRegionPlanner, DrawingAidsOffChangeNothingButTheView) {
+  // A headless run skips the overlays (SimOptions::overlays): the planner's
+  // decisions, and so every pose, must be the same bit for bit, and the view
+  // must hold none of the regions, points or sweeps.
+  for (const char* name : {"paper", "moving-crossing"}) {
+    const Scene scene = registry::shipped(name);
+    Simulation drawn(scene), headless(scene, SimOptions{"", false});
+    bool any_drawn = false, any_sweep = false;
+    while (!drawn.finished()) {
+      drawn.step();
+      headless.step();
+      const Frame &a = drawn.frame(), &b = headless.frame();
+      ASSERT_EQ(a.agents.size(), b.agents.size());
+      for (std::size_t i = 0; i < a.agents.size(); ++i) {
+        ASSERT_EQ(a.agents[i].p.x(), b.agents[i].p.x()) << name << " step " << a.step;
+        ASSERT_EQ(a.agents[i].p.y(), b.agents[i].p.y()) << name << " step " << a.step;
+        ASSERT_EQ(a.agents[i].theta, b.agents[i].theta) << name << " step " << a.step;
+      }
+      ASSERT_EQ(a.planner.step, b.planner.step);
+      EXPECT_TRUE(b.planner.free_region.empty() && b.planner.swept_region.empty() &&
+                  b.planner.sensed_points.empty() && b.planner.moving_sweeps.empty());
+      any_drawn = any_drawn || (!a.planner.free_region.empty() && !a.planner.swept_region.empty() &&
+                                !a.planner.sensed_points.empty());
+      any_sweep = any_sweep || !a.planner.moving_sweeps.empty();
+    }
+    EXPECT_TRUE(headless.finished());
+    EXPECT_TRUE(any_drawn) << name;
+    if (std::string(name) == "moving-crossing") {
+      EXPECT_TRUE(any_sweep);
+    }
+  }
+}
+
 }  // namespace formsim

@@ -99,7 +99,8 @@ int compare(const CompareOptions& o) {
   std::vector<std::unique_ptr<Simulation>> sims;
   for (const auto& p : planners) {
     try {
-      sims.push_back(std::make_unique<Simulation>(loaded.scene, SimOptions{p}));
+      sims.push_back(std::make_unique<Simulation>(loaded.scene,
+                                                  SimOptions{p, !o.video.empty() || !o.plot.empty()}));
     } catch (const std::invalid_argument&) {
       std::string msg = "--planners: unknown planner '";
       msg += p;

@@ -124,7 +124,9 @@ int run(const RunOptions& o) {
 
   std::unique_ptr<Simulation> sim;
   try {
-    sim = std::make_unique<Simulation>(loaded.scene, SimOptions{o.planner});
+    // Only a video or a plot draws the planner's regions.
+    sim = std::make_unique<Simulation>(loaded.scene,
+                                       SimOptions{o.planner, !o.video.empty() || !o.plot.empty()});
   } catch (const std::invalid_argument& e) {
     if (o.planner.empty()) {
       print_error(o.scene + ": " + e.what());

@@ -216,7 +216,7 @@ std::vector<RunResult> run_sweep(const SweepSpec& spec, const SweepOptions& opti
       RunResult& r = results[k];
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        Simulation sim(std::move(scenes[k]));
+        Simulation sim(std::move(scenes[k]), SimOptions{"", false});  // metrics only
         while (!sim.finished()) {
           sim.step();
           if (options.stop && (sim.frame().step & 255u) == 0 && options.stop->load()) return;

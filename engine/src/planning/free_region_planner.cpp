@@ -443,14 +443,15 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   steer_heading_ = desired_with_repulsion(in, chosen_);
 
   view.chosen_heading = chosen_;
-  clear_length(in.leader, chosen_, look, memory, &view.swept_region);
+  if (in.overlays)
+    clear_length(in.leader, chosen_, look, memory, &view.swept_region);
   sweep_speed_ = speed_;
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   if (in.scanned && in.memory) decide(in, view);
   view.step = step_;
-  region_.outline({in.leader.p, in.leader.theta}, view.free_region);
+  if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
   if (rotating_) {
     const double err = wrap_angle(chosen_ - in.leader.theta);

@@ -110,7 +110,7 @@ struct FormationRun {
 
   // Sense and plan (leader), then the followers in graph order (DESIGN.md §3).
   // An arrived formation stops where it is and waits for the others.
-  void command(std::uint64_t step, double time, double dt, PlannerView& view) {
+  void command(std::uint64_t step, double time, double dt, bool overlays, PlannerView& view) {
     if (metrics.reached_goal()) {
       for (UnicycleState& s : states) s.v = s.w = 0;
       std::fill(saturated.begin(), saturated.end(), 0);
@@ -123,18 +123,21 @@ struct FormationRun {
     if (sensor && sensor->due(step)) {
       sensor->scan(*physics_, {states[0].p, states[0].theta}, *memory, view.last_scan);
       memory->update_motion(time, states[0].p, scene.leader.speed);
-      copy_sweeps(*memory, view.moving_sweeps);
-      // The memory's points only ever grow (ObstacleMemory appends): copy the
-      // new ones instead of the whole list at every scan.
-      const std::vector<Vec2>& known = memory->points();
-      std::vector<Vec2>& shown = view.sensed_points;
-      if (shown.size() <= known.size())
-        shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
-      else
-        shown = known;
+      if (overlays) {
+        copy_sweeps(*memory, view.moving_sweeps);
+        // The memory's points only ever grow (ObstacleMemory appends): copy the
+        // new ones instead of the whole list at every scan.
+        const std::vector<Vec2>& known = memory->points();
+        std::vector<Vec2>& shown = view.sensed_points;
+        if (shown.size() <= known.size())
+          shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
+        else
+          shown = known;
+      }
       in.scanned = true;
     }
     in.memory = memory.get();
+    in.overlays = overlays;
     Command lead = planner->plan(in, view);
     saturated[0] = saturate(lead, scene.formation.max_speed,
                             scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
@@ -149,6 +152,7 @@ struct FormationRun {
 struct Simulation::Impl {
   Scene scene;   // combined_view: every formation's agents in one list
   std::string planner_name;
+  bool overlays;
   PhysicsWorld physics;
   std::vector<std::unique_ptr<FormationRun>> runs;
   std::vector<StepObserver*> observers;
@@ -160,6 +164,7 @@ struct Simulation::Impl {
   Impl(const Scene& s, const SimOptions& opt)
       : scene(combined_view(s)),
         planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
+        overlays(opt.overlays),
         physics(world_scene(s)) {
     const std::size_t n_formations = formation_count(s);
     frame.other_planners.resize(n_formations - 1);
@@ -258,7 +263,8 @@ void Simulation::step() {
   const std::uint64_t step_index = m.frame.step + 1;
   const double time_after = static_cast<double>(step_index) * dt;
 
-  for (std::size_t k = 0; k < m.runs.size(); ++k) m.runs[k]->command(m.frame.step, m.frame.time, dt, m.view_of(k));
+  for (std::size_t k = 0; k < m.runs.size(); ++k)
+    m.runs[k]->command(m.frame.step, m.frame.time, dt, m.overlays, m.view_of(k));
   m.check_finite(step_index);
 
   bool any_saturated = false;

@@ -22,6 +22,7 @@ struct PlannerInput {
   UnicycleState leader;                   // pose and last command
   const ObstacleMemory* memory = nullptr;  // what the leader has sensed (sensing planners)
   bool scanned = false;                   // the memory was updated by a scan this tick
+  bool overlays = true;                   // fill the view's regions for drawing
 };
 
 class Planner {

@@ -25,6 +25,10 @@ class StepObserver {
 
 struct SimOptions {
   std::string planner;  // empty: the scene's leader.planner
+  // Fill the frame's drawing aids: the planners' free and swept regions, the
+  // sensed points and the predicted sweeps of what moves. A run that draws
+  // nothing (metrics, trace, sweeps) turns them off and skips their cost.
+  bool overlays = true;
 };
 
 class Simulation {
