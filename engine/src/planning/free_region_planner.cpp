@@ -68,6 +68,9 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // Room for a long footprint up front: no allocation in the steady state.
   left_.reserve(kFootprintReserve);
   right_.reserve(kFootprintReserve);
+  segments_.reserve(kFootprintReserve / 2);
+  const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
+  hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = sweep_speed_ = speed_;
@@ -124,85 +127,118 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
 
 double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
                                      const ObstacleMemory& memory, std::vector<Vec2>* left,
-                                     std::vector<Vec2>* right, Pose* end_pose,
-                                     bool measure) const {
+                                     std::vector<Vec2>* right, Pose* end_pose, bool measure,
+                                     int* hint) const {
   const bool open = !left && nothing_near(from.p, length, memory);
   const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
   const TurnRates rates = rates_at(v);
-  auto ok = [&](const Pose& a, const Pose& b) { return open || sweep_ok(a, b, memory); };
   Pose pose{from.p, from.theta};
-  Pose last = pose;
   UnicycleState s = from;
   double travelled = 0, since_test = 0;
   const double dt = 0.2;
   const double ds_max = params_.segment;
-  auto record = [&](const Pose& p) {
-    if (left) region_.append_flanks(p, *left, *right);
-  };
-  record(pose);
-  // The turn, integrated with the leader's own steering law: the formation
+  bool turning = true, complete = false;
+  segments_.clear();
+  auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
+  // Appends the path's next tested segments; false once the path is complete.
+  // The turn is integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
   // While the turn rate stays saturated the steps make one arc of eq. (1):
   // only the headings and distances are stepped (as the steering law sees
   // them), and the pose is placed once, in closed form, when a test is due
   // or the rate changes.
-  auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
-  while (travelled < length && continues(s.theta)) {
-    const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
-    const double ds = u.v * dt;
-    double theta = pose.theta + u.w * dt;
-    int steps = 1;
-    travelled += ds;
-    since_test += ds;
-    while (u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
-      s.theta = theta;
-      if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
-      theta += u.w * dt;
+  auto extend = [&]() -> bool {
+    if (complete) return false;
+    while (turning && travelled < length && continues(s.theta)) {
+      const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
+      const double ds = u.v * dt;
+      double theta = pose.theta + u.w * dt;
+      int steps = 1;
       travelled += ds;
       since_test += ds;
-      ++steps;
+      while (u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
+        s.theta = theta;
+        if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
+        theta += u.w * dt;
+        travelled += ds;
+        since_test += ds;
+        ++steps;
+      }
+      pose.p = integrate_unicycle(pose, u, steps * dt).p;
+      pose.theta = theta;
+      s.p = pose.p;
+      s.theta = pose.theta;
+      if (u.v <= 0) turning = false;
+      if (since_test >= ds_max || travelled >= length) {
+        segments_.push_back({pose, pose, std::max(0.0, travelled - since_test), 0, true, false});
+        since_test = 0;
+        return true;
+      }
     }
-    pose.p = integrate_unicycle(pose, u, steps * dt).p;
-    pose.theta = theta;
-    s.p = pose.p;
-    s.theta = pose.theta;
-    if (since_test >= ds_max || travelled >= length) {
-      if (!ok(last, pose))
-        return std::max(0.0, travelled - since_test);
-      record(pose);
-      last = pose;
-      since_test = 0;
-    }
-    if (u.v <= 0) break;
-  }
-  if (travelled < length) {
+    turning = false;
+    complete = true;
+    if (travelled >= length) return false;
     // Straight on: one sweep covers the rest exactly (a pure translation).
     const double rest = length - travelled;
-    Pose end{pose.p + rest * heading(pose.theta), pose.theta};
+    const Pose end{pose.p + rest * heading(pose.theta), pose.theta};
     if (test_ == RegionTest::Paper) {
       // Eq. (7) looks at the region's centre: sample it along the way.
       const int n = std::max(1, static_cast<int>(std::ceil(rest / ds_max)));
       for (int i = 1; i <= n; ++i) {
-        const Pose p{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
-        if (!ok(last, p))
-          return travelled + rest * (i - 1) / n;
-        last = p;
+        const Pose p = i == n ? end : Pose{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
+        segments_.push_back({p, pose, travelled + rest * (i - 1) / n, 0, i == n, false});
       }
-    } else if (!ok(last, end)) {
-      if (!measure) return travelled;  // the caller only asks whether it is clear
-      // Find how far it is clear, by halving.
-      double lo = 0, hi = rest;
-      for (int it = 0; it < 6; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        const Pose p{pose.p + mid * heading(pose.theta), pose.theta};
-        (ok(last, p) ? lo : hi) = mid;
-      }
-      return travelled + lo;
+    } else {
+      segments_.push_back({end, pose, travelled, rest, true, true});
     }
-    record(end);
-    pose = end;
+    return true;
+  };
+
+  auto record = [&](const Pose& p) {
+    if (left) region_.append_flanks(p, *left, *right);
+  };
+  const Pose start{from.p, from.theta};
+  auto clear = [&](std::size_t i) {
+    return open || sweep_ok(i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
+  };
+  // A blocked segment's length, or for the straight run when measuring, how
+  // far it is clear, by halving.
+  auto blocked_at = [&](std::size_t i) {
+    const Segment& g = segments_[i];
+    if (!g.straight || !measure) return g.clear_before;
+    const Pose& a = i == 0 ? start : segments_[i - 1].end;
+    double lo = 0, hi = g.rest;
+    for (int it = 0; it < 6; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const Pose p{g.base.p + mid * heading(g.base.theta), g.base.theta};
+      (open || sweep_ok(a, p, memory) ? lo : hi) = mid;
+    }
+    return g.clear_before + lo;
+  };
+
+  // Witness first: a yes-or-no verdict holds whichever segment blocks, so the
+  // segment that blocked this candidate last time is tested before the rest.
+  std::size_t tested = segments_.max_size();
+  if (hint && *hint >= 0 && !open && !measure) {
+    const auto h = static_cast<std::size_t>(*hint);
+    while (segments_.size() <= h && extend()) {
+    }
+    if (h < segments_.size()) {
+      if (!clear(h)) return segments_[h].clear_before;
+      tested = h;
+    }
   }
-  if (end_pose) *end_pose = pose;
+  record(start);
+  for (std::size_t i = 0;; ++i) {
+    if (i >= segments_.size() && !extend()) break;
+    if (i != tested && !clear(i)) {
+      if (hint) *hint = static_cast<int>(i);
+      return blocked_at(i);
+    }
+    if (segments_[i].record) record(segments_[i].end);
+  }
+  if (hint) *hint = -1;
+  if (end_pose) *end_pose = segments_.empty() ? start : segments_.back().end;
   return length;
 }
 
@@ -249,10 +285,17 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
   return true;
 }
 
+int* FreeRegionPlanner::hint_for(int phase, int k, double sgn) const {
+  const int n = static_cast<int>(hints_.size()) / (2 * kPhases) - 1;
+  const int i = (phase * (n + 1) + std::clamp(k, 0, n)) * 2 + (sgn > 0 ? 1 : 0);
+  return &hints_[static_cast<std::size_t>(i)];
+}
+
 double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
-                                  double full_look, const ObstacleMemory& memory, bool measure) const {
+                                  double full_look, const ObstacleMemory& memory, bool measure,
+                                  int* hint) const {
   Pose end;
-  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end, measure);
+  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
   if (len < look) return len;
   // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
@@ -313,15 +356,15 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
 
   // A new heading must be clear a little further than the one being held, so
   // that the choice does not flicker at the edge of an obstacle.
-  auto clear = [&](double psi, double length, bool held) {
+  auto clear = [&](double psi, double length, bool held, int* hint = nullptr) {
     active_ = held ? &region_ : &switch_region_;
-    const bool ok = verdict(in.leader, psi, length, look, memory, false) >= length;
+    const bool ok = verdict(in.leader, psi, length, look, memory, false, hint) >= length;
     active_ = &region_;
     return ok;
   };
 
   // Step 1: detect. Is the goal direction's swept region clear?
-  const bool goal_clear = clear(goal_dir, look, !avoiding_);
+  const bool goal_clear = clear(goal_dir, look, !avoiding_, hint_for(0, 0, 1));
   if (!goal_clear) {
     goal_clear_since_ = -1;
   } else if (goal_clear_since_ < 0) {
@@ -374,27 +417,29 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     bool found = false;
     double found_look = look;
     // Candidates by growing deviation k steps from the goal direction, the side
-    // already taken first; f(psi, k) returns true to stop.
+    // already taken first; f(psi, k, sgn) returns true to stop.
     auto each_heading = [&](auto&& f) {
       for (int k = 0; k <= n; ++k)
         for (double sgn : {side, -side})
           if (!(k == 0 && sgn != side) &&
-              f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k))
+              f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k, sgn))
             return;
     };
+    int phase = 0;
     for (double scale : {1.0, 0.6, 0.35}) {
       const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
       // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
       sweep_speed_ = scale == 1.0 ? speed_ : params_.slow_factor * speed_;
-      each_heading([&](double psi, int) {
+      each_heading([&](double psi, int k, double sgn) {
         const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
-        if (!clear(psi, l, held)) return false;
+        if (!clear(psi, l, held, hint_for(phase, k, sgn))) return false;
         best_psi = psi;
         found = true;
         found_look = l;
         return true;
       });
       if (found) break;
+      ++phase;
     }
     // Still nothing: turn in place toward the clear heading nearest the goal
     // direction, when the region can swing round there (the last resort before
@@ -402,11 +447,12 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     if (!found) {
       sweep_speed_ = params_.slow_factor * speed_;
       const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
-      each_heading([&](double psi, int k) {
+      each_heading([&](double psi, int k, double sgn) {
         if (k == 0 || std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) return false;
         UnicycleState turned = in.leader;
         turned.theta = psi;
-        if (verdict(turned, psi, l, look, memory, false) < l || !rotation_clear(here, psi, memory))
+        if (verdict(turned, psi, l, look, memory, false, hint_for(3, k, sgn)) < l ||
+            !rotation_clear(here, psi, memory))
           return false;
         rotating_ = true;
         best_psi = psi;
@@ -415,7 +461,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     }
     // Or else follow the boundary: the heading that stays clear the longest.
     if (!found && !rotating_)
-      each_heading([&](double psi, int) {
+      each_heading([&](double psi, int, double) {
         const double len = verdict(in.leader, psi, look, look, memory, true);
         if (len > best_len) {
           best_len = len;

@@ -50,10 +50,13 @@ class FreeRegionPlanner : public Planner {
 
  private:
   void decide(const PlannerInput& in, PlannerView& view);
+  // `hint`, when given, is the index of the segment that blocked this
+  // candidate last time (-1: none), tested first when only a yes-or-no
+  // verdict is wanted (not `measure`); it is updated on return.
   double sweep_path(const UnicycleState& from, double psi, double length,
                     const ObstacleMemory& memory, std::vector<Vec2>* left,
                     std::vector<Vec2>* right, Pose* end_pose,
-                    bool measure) const;
+                    bool measure, int* hint = nullptr) const;
   // Does steering at the goal at speed v pass within its tolerance?
   bool goal_reachable(const UnicycleState& from, double v) const;
   // Can the region swing about the leader from `from` to heading psi?
@@ -63,7 +66,9 @@ class FreeRegionPlanner : public Planner {
   // trap: no way out reaching as far as `full_look` would, plus a turn. Without
   // `measure` a blocked candidate gets some length under `look`, not the exact one.
   double verdict(const UnicycleState& from, double psi, double look, double full_look,
-                 const ObstacleMemory& memory, bool measure) const;
+                 const ObstacleMemory& memory, bool measure, int* hint = nullptr) const;
+  // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
+  int* hint_for(int phase, int k, double sgn) const;
   bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
@@ -90,6 +95,19 @@ class FreeRegionPlanner : public Planner {
   std::vector<const b2Fixture*> near_switch_, switch_band_;
   // clear_length's flanks of the drawn footprint, kept to reuse their storage.
   mutable std::vector<Vec2> left_, right_;
+  // One swept path's tested segments: each from the previous one's end (or
+  // the start) to `end`. A straight run (`straight`) starts at `base` and
+  // goes `rest` further; `clear_before` is the length known clear before it.
+  struct Segment {
+    Pose end, base;
+    double clear_before = 0, rest = 0;
+    bool record = true, straight = false;
+  };
+  mutable std::vector<Segment> segments_;
+  // Per candidate (search phase, deviation k, side): the segment that blocked
+  // it at the last decision (sweep_path's hint).
+  static constexpr int kPhases = 4;
+  mutable std::vector<int> hints_;
   RegionTest test_;
   double paper_threshold_;
   double region_length_;
