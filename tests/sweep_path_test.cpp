@@ -3,7 +3,9 @@
 // drawn footprint is checked against the steering law integrated finely.
 #include "formsim/control/formation.hpp"
 #include "formsim/planning/free_region_planner.hpp"
+#include "formsim/physics/world.hpp"
 #include "formsim/registry.hpp"
+#include "formsim/sensing/range_sensor.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 
 #include <gtest/gtest.h>
@@ -83,6 +85,24 @@ TEST(SweepPath, TurnFootprintMatchesFineIntegration) {
     for (std::size_t i = 0; i < ref.size(); ++i)
       EXPECT_LT((drawn[i] - ref[i]).norm(), 1e-6) << "turn " << turn << " point " << i;
   }
+}
+
+TEST(SweepPath, AnOpenWayIsAskedAgainOnceTheMemoryLearnsAShape) {
+  // The planner keeps its answers to "is anything within reach?" for the
+  // decision's many paths; a shape the sensor recognises must void them.
+  const Scene scene = registry::shipped("paper");
+  const Formation formation(scene);
+  const FreeRegionPlanner planner(scene, formation, false);
+  const PhysicsWorld world(scene);
+  ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), 4);
+  const UnicycleState from{{50, 110}, 0, 0, 0};
+  // Nothing known yet: the way to gate 1 (x = 80) is open.
+  EXPECT_EQ(planner.clear_length(from, 0, 60, memory, nullptr), 60);
+  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  std::vector<Vec2> scan;
+  sensor.scan(world, {from.p, from.theta}, memory, scan);
+  ASSERT_GT(memory.known_shapes(), 0);
+  EXPECT_LT(planner.clear_length(from, 0, 60, memory, nullptr), 40);
 }
 
 }  // namespace

@@ -82,6 +82,12 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
   // region within `reach_` more: no known shape there, no test to run.
   // Eq. (7) reads the sensed points instead, so it gets no shortcut.
   if (test_ == RegionTest::Paper) return false;
+  // A decision asks again and again about the same few discs (every candidate
+  // from the leader, every way out from one end): the answers are kept until
+  // the known shapes change.
+  for (const NearAnswer& a : near_answers_)
+    if (a.memory == &memory && a.version == memory.shapes_version() && a.c == c && a.length == length)
+      return a.nothing;
   const double r = length + reach_;
   b2AABB box;
   box.lowerBound.Set(static_cast<float>(c.x() - r), static_cast<float>(c.y() - r));
@@ -93,6 +99,8 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
     const double dy = std::max({a.lowerBound.y - c.y(), 0.0, c.y() - a.upperBound.y});
     any = any || dx * dx + dy * dy <= r * r;
   });
+  near_answers_[near_next_] = {&memory, memory.shapes_version(), c, length, !any};
+  near_next_ = (near_next_ + 1) % near_answers_.size();
   return !any;
 }
 
@@ -156,7 +164,10 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
       int steps = 1;
       travelled += ds;
       since_test += ds;
-      while (u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
+      // Only a saturated rate can hold for the next step: a proportional one
+      // changes with the heading error at every step.
+      const bool saturated = u.w == rates.left || u.w == -rates.right;
+      while (saturated && u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
         s.theta = theta;
         if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
         theta += u.w * dt;

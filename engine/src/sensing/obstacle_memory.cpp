@@ -3,6 +3,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace formsim {
@@ -63,6 +64,7 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
     shapes_.push_back({f, exact_shape(*f->GetShape())});
     ++known_;
     near_valid_ = false;
+    shapes_version_ = new_version();
   }
   const long long kx = static_cast<long long>(std::floor(point.x() / cell_));
   const long long ky = static_cast<long long>(std::floor(point.y() / cell_));
@@ -78,6 +80,11 @@ void ObstacleMemory::record_moving_hit(int key, const b2Shape& shape, const b2Tr
   tracker_.observe(key, shape, xf, point);
 }
 
+std::uint64_t ObstacleMemory::new_version() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
 void ObstacleMemory::update_motion(double time, const Vec2& leader, double leader_speed) {
   if (tracker_.tracks().empty()) return;
   tracker_.update(time, leader, leader_speed, *body_, moving_points_);
@@ -90,6 +97,7 @@ void ObstacleMemory::update_motion(double time, const Vec2& leader, double leade
       sweep_shapes_.push_back({f, exact_shape(*f->GetShape())});
     }
   near_valid_ = false;
+  shapes_version_ = new_version();
   // The world never steps, but fixtures made and destroyed every scan leave
   // their proxies in the broadphase's move buffer until it does: a zero step
   // empties it (and solves nothing).

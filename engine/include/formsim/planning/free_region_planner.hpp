@@ -19,6 +19,7 @@
 #include "formsim/planning/planner.hpp"
 
 #include <array>
+#include <cstdint>
 
 namespace formsim {
 
@@ -124,6 +125,16 @@ class FreeRegionPlanner : public Planner {
   };
   mutable std::array<RatesAt, 3> rates_cache_{};
   mutable std::size_t rates_next_ = 0;
+  // nothing_near's last answers, with the memory state they hold for.
+  struct NearAnswer {
+    const ObstacleMemory* memory = nullptr;
+    std::uint64_t version = 0;
+    Vec2 c{0, 0};
+    double length = -1;
+    bool nothing = false;
+  };
+  mutable std::array<NearAnswer, 2> near_answers_{};
+  mutable std::size_t near_next_ = 0;
 
   TableStep step_ = TableStep::Detect;
   double chosen_ = 0;          // heading being followed, world frame

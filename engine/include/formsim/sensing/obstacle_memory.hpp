@@ -9,6 +9,7 @@
 #include "formsim/scene/scene.hpp"
 #include "formsim/sensing/motion_tracker.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,10 @@ class ObstacleMemory {
   // together, so one query over `box` grown by `slack` answers every later
   // box inside it, until a new shape is recorded. Valid until the next call.
   const std::vector<int>& shapes_near(const b2AABB& box, float slack) const;
+  // Changes whenever the set of known shapes (or of predicted sweeps) does:
+  // an answer about the shapes computed at one version holds until the next.
+  // Versions are unique across memories, so no two memories ever share one.
+  std::uint64_t shapes_version() const { return shapes_version_; }
 
  private:
   std::unique_ptr<b2World> world_;
@@ -90,6 +95,8 @@ class ObstacleMemory {
   mutable float near_box_[4] = {0, 0, 0, 0};
   mutable bool near_valid_ = false;
   mutable std::vector<int> near_;
+  std::uint64_t shapes_version_ = new_version();
+  static std::uint64_t new_version();
 };
 
 template <class F>
