@@ -9,3 +9,7 @@ target_link_libraries(formsim_engine
   PUBLIC box2d::box2d Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 set_target_properties(formsim_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Every engine file includes Eigen through scene.hpp, about 2.5 s of parsing
+# per file: the common headers are precompiled once per build instead.
+target_precompile_headers(formsim_engine PRIVATE <Eigen/Core> <box2d/box2d.h> <algorithm> <cmath>
+                                                 <memory> <string> <vector>)

@@ -12,6 +12,9 @@ add_dependencies(formsim_tests formsim)
 # unoptimised, and CI builds it twice: -O1 in Release (the engine is -O3),
 # -O0 in the sanitizer build (the engine is -O1 there).
 target_compile_options(formsim_tests PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0>)
+# GoogleTest's and Eigen's headers cost about 5 s of parsing in each of the
+# suite's files: precompiled once.
+target_precompile_headers(formsim_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <string> <vector>)
 gtest_discover_tests(formsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The interactive editor driven with xdotool in a virtual X server (issue 4);

@@ -17,6 +17,9 @@ target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes opencv_cor
 target_include_directories(formsim_ui SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(formsim_ui PRIVATE FORMSIM_ASSETS_DIR="${FORMSIM_ASSETS_DIR}"
                                               FORMSIM_MP4_MODULE_PATH="$<TARGET_FILE:formsim_mp4>")
+# OpenCV's and Eigen's headers cost about 4.5 s of parsing per file: precompiled once.
+target_precompile_headers(formsim_ui PRIVATE <opencv2/core.hpp> <opencv2/imgproc.hpp> <Eigen/Core>
+                                             <string> <vector>)
 
 # The MP4 writer as a module that formsim_ui loads with dlopen on the first
 # video (src/mp4_module.cpp), next to the formsim program: libav's ~110
@@ -37,5 +40,8 @@ target_compile_definitions(formsim PRIVATE FORMSIM_VERSION="${PROJECT_VERSION}")
 # each file spent ~17 s of GCC's time generating the same CLI11 code. One
 # translation unit for the program (CMake's unity build) does it once.
 set_target_properties(formsim PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-# In the sanitizer build (Debug) the glue compiles unoptimised, as the tests do.
-target_compile_options(formsim PRIVATE $<$<CONFIG:Debug>:-O0>)
+# The program is glue (options, files, progress) around the libraries, which
+# keep -O3: at -O1 its one translation unit compiles in half the time (85 s
+# -> 40 s), the longest single step of the build. In the sanitizer build
+# (Debug) it compiles unoptimised, as the tests do.
+target_compile_options(formsim PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0>)
