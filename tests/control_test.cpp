@@ -53,6 +53,12 @@ TEST(Unicycle, ArcMatchesClosedForm) {
   EXPECT_NEAR(half.p.y(), 4.0, 1e-12);
 }
 
+TEST(Unicycle, SincIsSinOverHOnBothSidesOfItsSeries) {
+  EXPECT_EQ(sinc(0.0), 1.0);
+  for (double h : {1e-9, -1e-4, 0.005, -0.0199, 0.02, 0.05, -0.7, 2.0})
+    EXPECT_NEAR(sinc(h), std::sin(h) / h, 2e-14) << h;
+}
+
 TEST(Unicycle, StraightLine) {
   const Pose start{Vec2(-3, 4), 2.0};
   const Pose end = integrate_unicycle(start, {1.5, 0.0}, 4.0);

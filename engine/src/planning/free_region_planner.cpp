@@ -23,6 +23,18 @@ constexpr double kBodyMargin = 0.1;
 // Flank points a drawn footprint is expected to hold at most (two per tested
 // pose); a longer one only grows the buffers once.
 constexpr std::size_t kFootprintReserve = 256;
+
+// One unsaturated step of eq. (1) in the proportional tail of a turn toward
+// psi: the pose moves `len` along its mid-step heading psi - x. There x is
+// small, and cos x and sin x by their series (within 3e-15 below 0.1) spare
+// the step a call to sincos; psi's own cosine and sine come once per path.
+Vec2 tail_step(double cos_psi, double sin_psi, double x, double len) {
+  if (std::abs(x) >= 0.1) return len * heading(std::atan2(sin_psi, cos_psi) - x);
+  const double x2 = x * x;
+  const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
+  const double s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
+  return len * Vec2(cos_psi * c + sin_psi * s, sin_psi * c - cos_psi * s);
+}
 }
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -148,6 +160,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   bool turning = true, complete = false;
   segments_.clear();
   auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
+  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
   // Appends the path's next tested segments; false once the path is complete.
   // The turn is integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
@@ -175,7 +188,13 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
         since_test += ds;
         ++steps;
       }
-      pose.p = integrate_unicycle(pose, u, steps * dt).p;
+      if (saturated) {
+        pose.p = integrate_unicycle(pose, u, steps * dt).p;
+      } else {
+        // integrate_unicycle's chord, its mid-step heading written from psi.
+        const double half = 0.5 * u.w * dt;
+        pose.p += tail_step(cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
+      }
       pose.theta = theta;
       s.p = pose.p;
       s.theta = pose.theta;

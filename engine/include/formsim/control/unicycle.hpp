@@ -30,6 +30,10 @@ inline Vec2 heading(double theta) { return {std::cos(theta), std::sin(theta)}; }
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 
+// sin(h) / h; below |h| = 0.02 by its series to h^4 (within 1.3e-14), which
+// spares a sine at every step of the planner's sweeps.
+double sinc(double h);
+
 // Exact integral of eq. (1) over dt with constant (v, w): arcs, or a line for w = 0.
 Pose integrate_unicycle(const Pose& pose, const Command& u, double dt);
 
