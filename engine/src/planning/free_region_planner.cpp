@@ -28,8 +28,8 @@ constexpr std::size_t kFootprintReserve = 256;
 // psi: the pose moves `len` along its mid-step heading psi - x. There x is
 // small, and cos x and sin x by their series (within 3e-15 below 0.1) spare
 // the step a call to sincos; psi's own cosine and sine come once per path.
-Vec2 tail_step(double cos_psi, double sin_psi, double x, double len) {
-  if (std::abs(x) >= 0.1) return len * heading(std::atan2(sin_psi, cos_psi) - x);
+Vec2 tail_step(double psi, double cos_psi, double sin_psi, double x, double len) {
+  if (std::abs(x) >= 0.1) return len * heading(psi - x);
   const double x2 = x * x;
   const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
   const double s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
@@ -193,7 +193,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
       } else {
         // integrate_unicycle's chord, its mid-step heading written from psi.
         const double half = 0.5 * u.w * dt;
-        pose.p += tail_step(cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
+        pose.p += tail_step(psi, cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
       }
       pose.theta = theta;
       s.p = pose.p;
