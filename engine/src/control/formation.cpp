@@ -54,6 +54,7 @@ Formation::Formation(const Scene& scene)
   xs_.resize(size());
   ys_.resize(size());
   row_.resize(size());
+  headings_.resize(agents.size());
 }
 
 void Formation::error(const std::vector<UnicycleState>& states, double& max_err,
@@ -82,15 +83,19 @@ void Formation::error(const std::vector<UnicycleState>& states, double& max_err,
 int Formation::command_followers(std::vector<UnicycleState>& states,
                                  std::vector<char>& saturated) const {
   int guarded = 0;
+  // Every heading vector once: a leader's is read by each of its followers.
+  for (int k = 0; k < size(); ++k) headings_[k] = heading(states[k].theta);
   for (int k = 1; k < size(); ++k) {
     const FollowerLaw& law = laws_[k];
+    const int i = law.leader_i, j = law.leader_j;
     Command u;
     if (law.role == Role::Sbc) {
-      u = sbc_command(states[law.leader_i], states[k], law.target_i, delta_, gains_);
+      u = sbc_command(states[i], headings_[i], states[k], headings_[k], law.target_i, delta_,
+                      gains_);
     } else {
-      const SscResult r =
-          ssc_command(states[law.leader_i], states[law.leader_j], states[k], law.target_i.l_d,
-                      law.target_j.l_d, law.target_i, law.target_j, delta_, gains_);
+      const SscResult r = ssc_command(states[i], headings_[i], states[j], headings_[j], states[k],
+                                      headings_[k], law.target_i.l_d, law.target_j.l_d,
+                                      law.target_i, law.target_j, delta_, gains_);
       u = r.command;
       guarded += r.guarded ? 1 : 0;
     }

@@ -42,16 +42,31 @@ Relative relative(const UnicycleState& leader, const UnicycleState& follower, do
 
 Command sbc_command(const UnicycleState& leader, const UnicycleState& follower,
                     const SbcTarget& t, double delta, const Gains& gains) {
-  return sbc_with(leader, relative(leader, follower, delta), t, delta, gains);
+  return sbc_command(leader, heading(leader.theta), follower, heading(follower.theta), t, delta,
+                     gains);
+}
+
+Command sbc_command(const UnicycleState& leader, const Vec2& e_leader,
+                    const UnicycleState& follower, const Vec2& e_follower, const SbcTarget& t,
+                    double delta, const Gains& gains) {
+  return sbc_with(leader, relative_to(leader, e_leader, follower, e_follower, delta), t, delta,
+                  gains);
 }
 
 SscResult ssc_command(const UnicycleState& li, const UnicycleState& lj,
                       const UnicycleState& f, double l_ik_d, double l_jk_d,
                       const SbcTarget& fallback_i, const SbcTarget& fallback_j, double delta,
                       const Gains& gains, double guard) {
-  const Vec2 ef = heading(f.theta);
-  const Relative ri = relative_to(li, heading(li.theta), f, ef, delta);
-  const Relative rj = relative_to(lj, heading(lj.theta), f, ef, delta);
+  return ssc_command(li, heading(li.theta), lj, heading(lj.theta), f, heading(f.theta), l_ik_d,
+                     l_jk_d, fallback_i, fallback_j, delta, gains, guard);
+}
+
+SscResult ssc_command(const UnicycleState& li, const Vec2& e_i, const UnicycleState& lj,
+                      const Vec2& e_j, const UnicycleState& f, const Vec2& ef, double l_ik_d,
+                      double l_jk_d, const SbcTarget& fallback_i, const SbcTarget& fallback_j,
+                      double delta, const Gains& gains, double guard) {
+  const Relative ri = relative_to(li, e_i, f, ef, delta);
+  const Relative rj = relative_to(lj, e_j, f, ef, delta);
   // sin(g_jk - g_ik), by the difference formula.
   const double det = rj.sin_gamma * ri.cos_gamma - rj.cos_gamma * ri.sin_gamma;
   if (std::abs(det) < guard) {

@@ -36,7 +36,8 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
     : world_(std::make_unique<b2World>(b2Vec2(0, 0))),
       seen_obstacle_(static_cast<std::size_t>(obstacles), 0),
       seen_wall_(static_cast<std::size_t>(walls), 0),
-      cell_(point_cell) {
+      cell_(point_cell),
+      point_cells_(kPointReserve) {
   b2BodyDef def;
   def.type = b2_staticBody;
   body_ = world_->CreateBody(&def);
@@ -46,7 +47,6 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
   shapes_.reserve(shapes);
   near_.reserve(shapes);
   points_.reserve(kPointReserve);
-  point_keys_.reserve(kPointReserve);
 }
 
 ObstacleMemory::~ObstacleMemory() = default;
@@ -69,10 +69,7 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
   const long long kx = static_cast<long long>(std::floor(point.x() / cell_));
   const long long ky = static_cast<long long>(std::floor(point.y() / cell_));
   const long long key = (kx << 32) ^ (ky & 0xffffffffLL);
-  const auto it = std::lower_bound(point_keys_.begin(), point_keys_.end(), key);
-  if (it != point_keys_.end() && *it == key) return;
-  point_keys_.insert(it, key);
-  points_.push_back(point);
+  if (point_cells_.insert(key)) points_.push_back(point);
 }
 
 void ObstacleMemory::record_moving_hit(int key, const b2Shape& shape, const b2Transform& xf,

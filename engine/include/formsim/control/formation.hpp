@@ -56,6 +56,7 @@ class Formation {
   std::vector<Pair> pairs_;
   Eigen::ArrayXd desired_;            // pairs_[k].desired, in the same order
   mutable Eigen::ArrayXd xs_, ys_, row_;  // error()'s scratch
+  mutable std::vector<Vec2> headings_;    // command_followers()'s: heading(theta) per agent
   double spacing_;
   double delta_;
   Gains gains_;

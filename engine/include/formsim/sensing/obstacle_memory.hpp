@@ -7,6 +7,7 @@
 
 #include "formsim/planning/convex.hpp"
 #include "formsim/scene/scene.hpp"
+#include "formsim/sensing/cell_set.hpp"
 #include "formsim/sensing/motion_tracker.hpp"
 
 #include <cstdint>
@@ -88,7 +89,7 @@ class ObstacleMemory {
   std::vector<KnownShape> sweep_shapes_;
   double cell_;
   std::vector<Vec2> points_;
-  std::vector<long long> point_keys_;  // sorted grid keys of points_
+  CellSet point_cells_;  // the grid keys of points_
   MotionTracker tracker_;
   std::vector<Vec2> moving_points_;
   // shapes_near's last query: its box (lower x, y, upper x, y) and its answer.
