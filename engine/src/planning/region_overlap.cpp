@@ -135,19 +135,25 @@ void RectSweep::prepare() {
   axis_[1] = r_[0].e2;
   axis_[2] = r_[1].e1;
   axis_[3] = r_[1].e2;
-  for (int i = 0; i < 8; ++i) d_[i] = to_vec(pts_[i]);
+  // The corners' extent along each axis, from the placements: a corner is
+  // p + x e1 + y e2 with x in {x0, x1}, y in {y0, y1}. This reads the exact
+  // corners, not their float roundings in pts_; kBand covers the difference.
   for (int k = 0; k < 4; ++k) {
     lo_[k] = kInf;
     hi_[k] = -kInf;
-    for (const Vec2& d : d_) {
-      const double t = axis_[k].dot(d);
-      lo_[k] = std::min(lo_[k], t);
-      hi_[k] = std::max(hi_[k], t);
+    for (const Rect& r : r_) {
+      const double t = axis_[k].dot(r.p), k1 = axis_[k].dot(r.e1), k2 = axis_[k].dot(r.e2);
+      lo_[k] = std::min(lo_[k], t + std::min(x0_ * k1, x1_ * k1) + std::min(y0_ * k2, y1_ * k2));
+      hi_[k] = std::max(hi_[k], t + std::max(x0_ * k1, x1_ * k1) + std::max(y0_ * k2, y1_ * k2));
     }
   }
 }
 
-double RectSweep::hull_low(const Vec2& axis) const {
+double RectSweep::hull_low(const Vec2& axis) {
+  if (!corners_made_) {
+    for (int i = 0; i < 8; ++i) d_[i] = to_vec(pts_[i]);
+    corners_made_ = true;
+  }
   double m = kInf;
   for (const Vec2& d : d_) m = std::min(m, axis.dot(d));
   return m;

@@ -90,11 +90,12 @@ class RectSweep {
   };
   void prepare();  // on the first shape the boxes do not separate
   double rect_gap(const Rect& r, const convex::Shape& s) const;
-  double hull_low(const Vec2& axis) const;  // min over the corners of axis . corner
+  double hull_low(const Vec2& axis);  // min over the corners (pts) of axis . corner
   const FreeRegion& region_;
   const Placement &a_, &b_;
   const b2Vec2* pts_;
   bool prepared_ = false;
+  bool corners_made_ = false;  // d_, for hull_low
   Vec2 d_[8];
   Rect r_[2];
   Vec2 axis_[4];
