@@ -4,21 +4,12 @@
 
 namespace formsim {
 
-double wrap_angle(double a) {
-  // Most angles are in range already: skip fmod (the planner's sweeps wrap
-  // at every integration step). fmod would return them unchanged.
-  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
+double wrap_angle_by_fmod(double a) {
   constexpr double two_pi = 2 * std::numbers::pi;
   a = std::fmod(a, two_pi);
   if (a <= -std::numbers::pi) a += two_pi;
   if (a > std::numbers::pi) a -= two_pi;
   return a;
-}
-
-double sinc(double h) {
-  // The next term of the series is h^6 / 5040.
-  const double h2 = h * h;
-  return std::abs(h) < 0.02 ? 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0) : std::sin(h) / h;
 }
 
 Pose integrate_unicycle(const Pose& pose, const Command& u, double dt) {

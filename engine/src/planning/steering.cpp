@@ -72,14 +72,6 @@ TurnRates turn_rates(const SteeringLimits& lim, double speed) {
 }
 
 Command steer_towards(const UnicycleState& leader, double desired, double speed,
-                      const TurnRates& rates, double heading_gain) {
-  Command u;
-  u.v = speed;
-  u.w = std::clamp(heading_gain * wrap_angle(desired - leader.theta), -rates.right, rates.left);
-  return u;
-}
-
-Command steer_towards(const UnicycleState& leader, double desired, double speed,
                       const SteeringLimits& lim) {
   const double v = std::clamp(speed, 0.0, lim.max_speed);
   return steer_towards(leader, desired, v, turn_rates(lim, v), lim.heading_gain);

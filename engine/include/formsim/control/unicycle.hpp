@@ -4,6 +4,7 @@
 #include "formsim/scene/scene.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace formsim {
 
@@ -27,12 +28,21 @@ struct Command {
 
 inline Vec2 heading(double theta) { return {std::cos(theta), std::sin(theta)}; }
 
-// Wraps an angle to (-pi, pi].
-double wrap_angle(double a);
+// Wraps an angle to (-pi, pi]. Inline: the planner's sweeps wrap at every
+// integration step, and most angles are in range already (fmod would return
+// them unchanged); a call would spill every live register around it.
+double wrap_angle_by_fmod(double a);
+inline double wrap_angle(double a) {
+  return a > -std::numbers::pi && a <= std::numbers::pi ? a : wrap_angle_by_fmod(a);
+}
 
 // sin(h) / h; below |h| = 0.02 by its series to h^4 (within 1.3e-14), which
 // spares a sine at every step of the planner's sweeps.
-double sinc(double h);
+inline double sinc(double h) {
+  // The next term of the series is h^6 / 5040.
+  const double h2 = h * h;
+  return std::abs(h) < 0.02 ? 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0) : std::sin(h) / h;
+}
 
 // Exact integral of eq. (1) over dt with constant (v, w): arcs, or a line for w = 0.
 Pose integrate_unicycle(const Pose& pose, const Command& u, double dt);

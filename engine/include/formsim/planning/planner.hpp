@@ -8,6 +8,7 @@
 #include "formsim/scene/scene.hpp"
 #include "formsim/sim/frame.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,8 +67,12 @@ struct TurnRates {
   double left = 0, right = 0;
 };
 TurnRates turn_rates(const SteeringLimits& limits, double speed);
-Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
-                      const TurnRates& rates, double heading_gain);
+// Inline: the planner's sweeps steer at every integration step.
+inline Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
+                             const TurnRates& rates, double heading_gain) {
+  return {speed, std::clamp(heading_gain * wrap_angle(desired_heading - leader.theta),
+                            -rates.right, rates.left)};
+}
 Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
                       const SteeringLimits& limits);
 
