@@ -30,9 +30,10 @@ constexpr std::size_t kFootprintReserve = 256;
 // the step a call to sincos; psi's own cosine and sine come once per path.
 Vec2 tail_step(double psi, double cos_psi, double sin_psi, double x, double len) {
   if (std::abs(x) >= 0.1) return len * heading(psi - x);
+  // Multiplied by the reciprocals (exact enough; a division costs several multiplications).
   const double x2 = x * x;
-  const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
-  const double s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
+  const double c = 1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56))));
+  const double s = x * (1 - x2 * (1.0 / 6) * (1 - x2 * (1.0 / 20) * (1 - x2 * (1.0 / 42))));
   return len * Vec2(cos_psi * c + sin_psi * s, sin_psi * c - cos_psi * s);
 }
 }
