@@ -160,9 +160,11 @@ Pose PhysicsWorld::agent_pose(int agent) const {
 
 void PhysicsWorld::set_command(int agent, const Command& u) {
   b2Body* b = agents_[agent];
-  const float th = b->GetAngle();
+  // The body's rotation holds cosf and sinf of its angle already (Box2D sets
+  // it from the angle whenever either changes): no trigonometry per command.
+  const b2Rot& q = b->GetTransform().q;
   const float v = static_cast<float>(u.v);
-  b->SetLinearVelocity(b2Vec2(v * std::cos(th), v * std::sin(th)));
+  b->SetLinearVelocity(b2Vec2(v * q.c, v * q.s));
   b->SetAngularVelocity(static_cast<float>(u.w));
 }
 
