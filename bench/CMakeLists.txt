@@ -18,7 +18,7 @@ if(FORMSIM_BUILD_TESTS)
   set(_small_step "BM_Paper(Step/overlays:[01]|BareBox2DStep|Box2DStepWithCommands)$")
   set(_small_scaling "BM_ScalingStep/agents:(3|30)/obstacles:(10|1000)$")
   set(_small_planner ".")
-  set(_small_render "BM_(Draw|SimDrawEncode|Encode|EncodeOpenCvMp4v)/frames:30/")
+  set(_small_render "BM_(Draw|SimDrawEncode|Encode|EncodeOpenCvMp4v|EncodeOpenCvH264Trivial)/frames:30/")
   foreach(name IN LISTS FORMSIM_BENCHES)
     add_test(NAME bench_smoke_${name}
              COMMAND formsim_bench_${name} --benchmark_min_time=0.01

@@ -9,6 +9,7 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <cmath>
@@ -168,6 +169,32 @@ void BM_EncodeOpenCvMp4v(benchmark::State& state) {
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
 BENCHMARK(BM_EncodeOpenCvMp4v)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The peer figure, measured here: OpenCV's own H.264 writer (avc1:
+// libx264 at OpenCV's preset) at 1280x720 with trivial drawing, one disk
+// moving over a blank frame. It puts the end-to-end figure in proportion to
+// this machine: the reference machine gave about 225 frames/s.
+void BM_EncodeOpenCvH264Trivial(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const std::string path = temp_video("opencv-h264");
+  cv::Mat img(kSize, CV_8UC3);
+  for (auto _ : state) {
+    cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 30, kSize);
+    if (!w.isOpened()) {
+      state.SkipWithError("OpenCV's avc1 writer unavailable");
+      break;
+    }
+    for (int i = 0; i < n; ++i) {
+      img.setTo(cv::Scalar(255, 255, 255));
+      cv::circle(img, cv::Point(100 + 3 * i, 360), 20, cv::Scalar(0, 0, 255), cv::FILLED);
+      w.write(img);
+    }
+    w.release();
+  }
+  std::filesystem::remove(path);
+  state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
+}
+BENCHMARK(BM_EncodeOpenCvH264Trivial)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Evidence for the encoder options OpenCV 4.6 cannot pass: the same frames
 // piped to the ffmpeg program's libx264 at preset medium (OpenCV's, which it
