@@ -1,3 +1,6 @@
+// FreeRegionPlanner: Table 1's decisions (detect, look for a free region,
+// avoid, go to the destination) at each sensor update, and the steering
+// between them. The swept paths they test are in swept_paths.cpp.
 #include "formsim/planning/free_region_planner.hpp"
 
 #include "formsim/sensing/obstacle_memory.hpp"
@@ -23,20 +26,7 @@ constexpr double kBodyMargin = 0.1;
 // Flank points a drawn footprint is expected to hold at most (two per tested
 // pose); a longer one only grows the buffers once.
 constexpr std::size_t kFootprintReserve = 256;
-
-// One unsaturated step of eq. (1) in the proportional tail of a turn toward
-// psi: the pose moves `len` along its mid-step heading psi - x. There x is
-// small, and cos x and sin x by their series (within 3e-15 below 0.1) spare
-// the step a call to sincos; psi's own cosine and sine come once per path.
-Vec2 tail_step(double psi, double cos_psi, double sin_psi, double x, double len) {
-  if (std::abs(x) >= 0.1) return len * heading(psi - x);
-  // Multiplied by the reciprocals (exact enough; a division costs several multiplications).
-  const double x2 = x * x;
-  const double c = 1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56))));
-  const double s = x * (1 - x2 * (1.0 / 6) * (1 - x2 * (1.0 / 20) * (1 - x2 * (1.0 / 42))));
-  return len * Vec2(cos_psi * c + sin_psi * s, sin_psi * c - cos_psi * s);
-}
-}
+}  // namespace
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
                                      bool leader_only, FreeRegionParams params)
@@ -89,205 +79,6 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   command_speed_ = sweep_speed_ = speed_;
 }
 
-bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
-                                     const ObstacleMemory& memory) const {
-  // Any path of `length` from c keeps the leader within that distance, and the
-  // region within `reach_` more: no known shape there, no test to run.
-  // Eq. (7) reads the sensed points instead, so it gets no shortcut.
-  if (test_ == RegionTest::Paper) return false;
-  // A decision asks again and again about the same few discs (every candidate
-  // from the leader, every way out from one end): the answers are kept until
-  // the known shapes change.
-  for (const NearAnswer& a : near_answers_)
-    if (a.memory == &memory && a.version == memory.shapes_version() && a.c == c && a.length == length)
-      return a.nothing;
-  const double r = length + reach_;
-  b2AABB box;
-  box.lowerBound.Set(static_cast<float>(c.x() - r), static_cast<float>(c.y() - r));
-  box.upperBound.Set(static_cast<float>(c.x() + r), static_cast<float>(c.y() + r));
-  bool any = false;
-  memory.for_each_shape_in(box, [&](const b2Fixture& f) {
-    const b2AABB& a = f.GetAABB(0);
-    const double dx = std::max({a.lowerBound.x - c.x(), 0.0, c.x() - a.upperBound.x});
-    const double dy = std::max({a.lowerBound.y - c.y(), 0.0, c.y() - a.upperBound.y});
-    any = any || dx * dx + dy * dy <= r * r;
-  });
-  near_answers_[near_next_] = {&memory, memory.shapes_version(), c, length, !any};
-  near_next_ = (near_next_ + 1) % near_answers_.size();
-  return !any;
-}
-
-bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
-  const bool switching = active_ == &switch_region_;
-  if (!sweep_clear(*active_, a, b, memory, test_, paper_threshold_,
-                   {switching ? &near_switch_ : &near_, false}))
-    return false;
-  // A shape the switch margin already meets here cannot be blamed on the new
-  // heading; it is held to the touch region, so a switch never brings it nearer.
-  if (switching && test_ == RegionTest::Exact && !switch_band_.empty() &&
-      !sweep_clear(touch_region_, a, b, memory, test_, 0, {&switch_band_, true}))
-    return false;
-  // Shapes already inside the epsilon band only have to stay clear of the bodies.
-  return (hold_hard_.empty() ||
-          sweep_clear(hard_region_, a, b, memory, RegionTest::Exact, 0, {&hold_hard_, true})) &&
-         (hold_body_.empty() ||
-          sweep_clear(body_region_, a, b, memory, RegionTest::Exact, 0, {&hold_body_, true}));
-}
-
-double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
-                                       const ObstacleMemory& memory,
-                                       std::vector<Vec2>* footprint) const {
-  if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr, true);
-  left_.clear();
-  right_.clear();
-  const double len = sweep_path(from, psi, length, memory, &left_, &right_, nullptr, true);
-  footprint->assign(left_.begin(), left_.end());
-  footprint->insert(footprint->end(), right_.rbegin(), right_.rend());
-  return len;
-}
-
-double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
-                                     const ObstacleMemory& memory, std::vector<Vec2>* left,
-                                     std::vector<Vec2>* right, Pose* end_pose, bool measure,
-                                     int* hint) const {
-  const bool open = !left && nothing_near(from.p, length, memory);
-  const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
-  const TurnRates rates = rates_at(v);
-  Pose pose{from.p, from.theta};
-  UnicycleState s = from;
-  double travelled = 0, since_test = 0;
-  const double dt = 0.2;
-  const double ds_max = params_.segment;
-  bool turning = true, complete = false;
-  segments_.clear();
-  auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
-  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
-  // Appends the path's next tested segments; false once the path is complete.
-  // The turn is integrated with the leader's own steering law: the formation
-  // rotates about the leader, so the region's placements carry its swing.
-  // While the turn rate stays saturated the steps make one arc of eq. (1):
-  // only the headings and distances are stepped (as the steering law sees
-  // them), and the pose is placed once, in closed form, when a test is due
-  // or the rate changes.
-  auto extend = [&]() -> bool {
-    if (complete) return false;
-    while (turning && travelled < length && continues(s.theta)) {
-      const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
-      const double ds = u.v * dt;
-      double theta = pose.theta + u.w * dt;
-      int steps = 1;
-      travelled += ds;
-      since_test += ds;
-      // Only a saturated rate can hold for the next step: a proportional one
-      // changes with the heading error at every step.
-      const bool saturated = u.w == rates.left || u.w == -rates.right;
-      while (saturated && u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
-        s.theta = theta;
-        if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
-        theta += u.w * dt;
-        travelled += ds;
-        since_test += ds;
-        ++steps;
-      }
-      if (saturated) {
-        pose.p = integrate_unicycle(pose, u, steps * dt).p;
-      } else {
-        // integrate_unicycle's chord, its mid-step heading written from psi.
-        const double half = 0.5 * u.w * dt;
-        pose.p += tail_step(psi, cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
-      }
-      pose.theta = theta;
-      s.p = pose.p;
-      s.theta = pose.theta;
-      if (u.v <= 0) turning = false;
-      if (since_test >= ds_max || travelled >= length) {
-        segments_.push_back({pose, pose, std::max(0.0, travelled - since_test), 0, true, false});
-        since_test = 0;
-        return true;
-      }
-    }
-    turning = false;
-    complete = true;
-    if (travelled >= length) return false;
-    // Straight on: one sweep covers the rest exactly (a pure translation).
-    const double rest = length - travelled;
-    const Pose end{pose.p + rest * heading(pose.theta), pose.theta};
-    if (test_ == RegionTest::Paper) {
-      // Eq. (7) looks at the region's centre: sample it along the way.
-      const int n = std::max(1, static_cast<int>(std::ceil(rest / ds_max)));
-      for (int i = 1; i <= n; ++i) {
-        const Pose p = i == n ? end : Pose{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
-        segments_.push_back({p, pose, travelled + rest * (i - 1) / n, 0, i == n, false});
-      }
-    } else {
-      segments_.push_back({end, pose, travelled, rest, true, true});
-    }
-    return true;
-  };
-
-  auto record = [&](const Pose& p) {
-    if (left) region_.append_flanks(p, *left, *right);
-  };
-  const Pose start{from.p, from.theta};
-  auto clear = [&](std::size_t i) {
-    return open || sweep_ok(i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
-  };
-  // A blocked segment's length, or for the straight run when measuring, how
-  // far it is clear, by halving.
-  auto blocked_at = [&](std::size_t i) {
-    const Segment& g = segments_[i];
-    if (!g.straight || !measure) return g.clear_before;
-    const Pose& a = i == 0 ? start : segments_[i - 1].end;
-    double lo = 0, hi = g.rest;
-    for (int it = 0; it < 6; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const Pose p{g.base.p + mid * heading(g.base.theta), g.base.theta};
-      (open || sweep_ok(a, p, memory) ? lo : hi) = mid;
-    }
-    return g.clear_before + lo;
-  };
-
-  // Witness first: a yes-or-no verdict holds whichever segment blocks, so the
-  // segment that blocked this candidate last time is tested before the rest.
-  std::size_t tested = segments_.max_size();
-  if (hint && *hint >= 0 && !open && !measure) {
-    const auto h = static_cast<std::size_t>(*hint);
-    while (segments_.size() <= h && extend()) {
-    }
-    if (h < segments_.size()) {
-      if (!clear(h)) return segments_[h].clear_before;
-      tested = h;
-    }
-  }
-  record(start);
-  for (std::size_t i = 0;; ++i) {
-    if (i >= segments_.size() && !extend()) break;
-    if (i != tested && !clear(i)) {
-      if (hint) *hint = static_cast<int>(i);
-      return blocked_at(i);
-    }
-    if (segments_[i].record) record(segments_[i].end);
-  }
-  if (hint) *hint = -1;
-  if (end_pose) *end_pose = segments_.empty() ? start : segments_.back().end;
-  return length;
-}
-
-bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
-                                 const ObstacleMemory& memory) const {
-  // Not a trap: from the end of the look-ahead, some heading within 90 degrees
-  // stays clear for `exit_len` (the dead-end pocket).
-  if (nothing_near(end.p, exit_len, memory)) return true;
-  UnicycleState s;
-  s.p = end.p;
-  s.theta = end.theta;
-  for (double dev : {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
-    if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr, false) >=
-        exit_len)
-      return true;
-  return false;
-}
-
 bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
   // Steering at the goal with turn radius R, the leader passes within the goal
   // tolerance unless the goal lies inside its turning circle.
@@ -300,39 +91,10 @@ bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) cons
   return (goal_ - centre).norm() >= r - 0.5 * tolerance_;
 }
 
-bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
-                                       const ObstacleMemory& memory) const {
-  // Turning in place swings the region about the leader: test it in steps of
-  // at most 5 degrees, short enough that the hull of two placements covers the arc.
-  if (nothing_near(from.p, 0, memory)) return true;
-  const double turn = wrap_angle(psi - from.theta);
-  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / (5 * kDeg))));
-  Pose last = from;
-  for (int i = 1; i <= n; ++i) {
-    const Pose next{from.p, from.theta + turn * i / n};
-    if (!sweep_ok(last, next, memory)) return false;
-    last = next;
-  }
-  return true;
-}
-
 int* FreeRegionPlanner::hint_for(int phase, int k, double sgn) const {
   const int n = static_cast<int>(hints_.size()) / (2 * kPhases) - 1;
   const int i = (phase * (n + 1) + std::clamp(k, 0, n)) * 2 + (sgn > 0 ? 1 : 0);
   return &hints_[static_cast<std::size_t>(i)];
-}
-
-double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
-                                  double full_look, const ObstacleMemory& memory, bool measure,
-                                  int* hint) const {
-  Pose end;
-  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
-  if (len < look) return len;
-  // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
-  if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
-  // The way out must reach as far as a full look-ahead would have, plus a turn.
-  const double exit_len = std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
-  return has_exit(end, exit_len, memory) ? look : 0.99 * look;
 }
 
 double FreeRegionPlanner::desired_with_repulsion(const PlannerInput& in, double psi) const {
