@@ -47,6 +47,19 @@ class Checker {
     finite(path, v);
     if (!(v >= 0)) fail(path, "must be >= 0, got " + num(v));
   }
+  // Names and ids are written back by the saver and printed in traces, tables
+  // and messages: a control character in one (a stray carriage return) would
+  // not survive a save and load (found by fuzz/scene_fuzz.cpp).
+  void printable(const std::string& path, const std::string& v) const {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto u = static_cast<unsigned char>(v[i]);
+      if (u < 0x20 || u == 0x7f) {
+        static const char* hex = "0123456789abcdef";
+        fail(path, std::string("must be printable text; it holds the control character 0x") +
+                       hex[u >> 4] + hex[u & 15] + " at position " + std::to_string(i));
+      }
+    }
+  }
   void one_of(const std::string& path, const std::string& v,
               std::initializer_list<const char*> allowed) const {
     std::string list;
@@ -154,6 +167,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   if (s.version != 1)
     c.fail("version", "unsupported version " + std::to_string(s.version) + "; this formsim reads version 1");
   if (s.name.empty()) c.fail("name", "must not be empty");
+  c.printable("name", s.name);
 
   // time
   c.positive("time.dt", s.time.dt);
@@ -210,6 +224,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     const AgentSpec& a = s.agents[i];
     const std::string p = "agents[" + std::to_string(i) + "]";
     if (a.id.empty()) c.fail(p + ".id", "must not be empty");
+    c.printable(p + ".id", a.id);
     if (ids.count(a.id)) c.fail(p + ".id", "duplicate agent id '" + a.id + "'");
     c.finite(p + ".pose", a.x);
     c.finite(p + ".pose", a.y);
