@@ -18,16 +18,16 @@ namespace formsim {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-
 // One unsaturated step of eq. (1) in the proportional tail of a turn toward
 // psi: the pose moves `len` along its mid-step heading psi - x. There x is
 // small, and cos x and sin x by their series (within 3e-15 below 0.1) spare
 // the step a call to sincos; psi's own cosine and sine come once per path.
 Vec2 tail_step(double psi, double cos_psi, double sin_psi, double x, double len) {
   if (std::abs(x) >= 0.1) return len * heading(psi - x);
-  // Multiplied by the reciprocals (exact enough; a division costs several multiplications).
+  // Multiplied by the reciprocals: a division costs several multiplications.
   const double x2 = x * x;
-  const double c = 1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56))));
+  const double c =
+      1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56))));
   const double s = x * (1 - x2 * (1.0 / 6) * (1 - x2 * (1.0 / 20) * (1 - x2 * (1.0 / 42))));
   return len * Vec2(cos_psi * c + sin_psi * s, sin_psi * c - cos_psi * s);
 }
