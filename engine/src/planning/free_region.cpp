@@ -20,19 +20,21 @@ bool points_clear(const Vec2& leader, const Vec2& centre, const ObstacleMemory& 
                   double threshold) {
   const Vec2 ls_vec = centre - leader;
   const double l_s = ls_vec.norm();
-  auto clear_of = [&](const std::vector<Vec2>& points) {
-    for (const Vec2& pt : points) {
-      const Vec2 lo_vec = pt - leader;
-      const double l_o = lo_vec.norm();
-      if (l_o - l_s > threshold) continue;  // cannot be within the threshold of the centre
-      const double angle =
-          l_o > 0 && l_s > 0 ? std::acos(std::clamp(lo_vec.dot(ls_vec) / (l_o * l_s), -1.0, 1.0)) : 0;
-      if (eq7_distance(l_o, l_s, angle) < threshold) return false;
-    }
-    return true;
+  bool clear = true;
+  auto test = [&](const Vec2& pt) {
+    if (!clear) return;
+    const Vec2 lo_vec = pt - leader;
+    const double l_o = lo_vec.norm();
+    if (l_o - l_s > threshold) return;  // cannot be within the threshold of the centre
+    const double angle =
+        l_o > 0 && l_s > 0 ? std::acos(std::clamp(lo_vec.dot(ls_vec) / (l_o * l_s), -1.0, 1.0)) : 0;
+    if (eq7_distance(l_o, l_s, angle) < threshold) clear = false;
   };
-  // The remembered points, and (issue 8) points along the moving bodies' predicted sweeps.
-  return clear_of(memory.points()) && clear_of(memory.moving_points());
+  // The remembered points near the centre, and points along the moving
+  // things' predicted sweeps.
+  memory.grid().for_each_near(centre, threshold, test);
+  for (const Vec2& pt : memory.moving_points()) test(pt);
+  return clear;
 }
 
 }  // namespace

@@ -321,6 +321,9 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
     if (auto v = sm.optional("rays")) ls.sensor.rays = r.int32(*v);
     if (auto v = sm.optional("rate_hz")) ls.sensor.rate_hz = r.number(*v);
     if (auto v = sm.optional("noise")) ls.sensor.noise = r.number(*v);
+    if (auto v = sm.optional("bearing_noise_deg")) ls.sensor.bearing_noise_deg = r.number(*v);
+    if (auto v = sm.optional("dropout")) ls.sensor.dropout = r.number(*v);
+    if (auto v = sm.optional("model")) ls.sensor.model = r.string(*v);
     sm.finish();
   }
   if (auto v = l.optional("free_region_test")) ls.free_region_test = r.string(*v);
@@ -486,26 +489,40 @@ LoadedScene read_scene(const YAML::Node& root, const std::string& file,
 // their map (list indices written as []), and the optional maps that may be
 // created on the way.
 const std::map<std::string, std::set<std::string>>& known_scalars() {
-  static const std::map<std::string, std::set<std::string>> k = {
-      {"", {"version", "name"}},
-      {"time", {"dt", "duration", "seed"}},
-      {"formation",
-       {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
-        "settle_time", "start_jitter"}},
-      {"formation.gains", {"k1", "k2"}},
-      {"agents[]", {"id", "role", "leader"}},
-      {"leader", {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape"}},
-      {"leader.sensor", {"range", "rays", "rate_hz", "noise"}},
-      {"obstacles[].circle", {"radius"}},
-      {"obstacles[].box", {"angle_deg"}},
-      {"obstacles[].motion", {"speed", "loop"}},
-      {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
-  };
+  static const std::map<std::string, std::set<std::string>> k = [] {
+    std::map<std::string, std::set<std::string>> m = {
+        {"", {"version", "name"}},
+        {"time", {"dt", "duration", "seed"}},
+        {"formation",
+         {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
+          "settle_time", "start_jitter"}},
+        {"formation.gains", {"k1", "k2"}},
+        {"agents[]", {"id", "role", "leader"}},
+        {"leader", {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape"}},
+        {"leader.sensor",
+         {"range", "rays", "rate_hz", "noise", "bearing_noise_deg", "dropout", "model"}},
+        {"obstacles[].circle", {"radius"}},
+        {"obstacles[].box", {"angle_deg"}},
+        {"obstacles[].motion", {"speed", "loop"}},
+        {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
+    };
+    // Each entry of `formations` has the same blocks as a single-formation scene.
+    for (const char* block : {"formation", "formation.gains", "agents[]", "leader", "leader.sensor"})
+      m["formations[]." + std::string(block)] = m.at(block);
+    return m;
+  }();
   return k;
 }
 const std::set<std::string>& known_maps() {
-  static const std::set<std::string> k = {"time",   "formation",     "formation.gains",
-                                          "leader", "leader.sensor", "expect"};
+  static const std::set<std::string> k = {"time",
+                                          "formation",
+                                          "formation.gains",
+                                          "leader",
+                                          "leader.sensor",
+                                          "expect",
+                                          "formations[].formation",
+                                          "formations[].formation.gains",
+                                          "formations[].leader.sensor"};
   return k;
 }
 

@@ -136,6 +136,9 @@ void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
   key_num(out, "rate_hz", L.sensor.rate_hz);
   if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
+  if (L.sensor.bearing_noise_deg != 0) key_num(out, "bearing_noise_deg", L.sensor.bearing_noise_deg);
+  if (L.sensor.dropout != 0) key_num(out, "dropout", L.sensor.dropout);
+  if (L.sensor.model != SensorSpec{}.model) out << YAML::Key << "model" << YAML::Value << L.sensor.model;
   out << YAML::EndMap;
   out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
   out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;

@@ -283,6 +283,13 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   if (L.sensor.rays > 100000) c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
   c.positive("leader.sensor.rate_hz", L.sensor.rate_hz);
   c.non_negative("leader.sensor.noise", L.sensor.noise);
+  c.non_negative("leader.sensor.bearing_noise_deg", L.sensor.bearing_noise_deg);
+  if (L.sensor.bearing_noise_deg > 30)
+    c.fail("leader.sensor.bearing_noise_deg", "at most 30, got " + num(L.sensor.bearing_noise_deg));
+  c.non_negative("leader.sensor.dropout", L.sensor.dropout);
+  if (L.sensor.dropout >= 1)
+    c.fail("leader.sensor.dropout", "a probability below 1, got " + num(L.sensor.dropout));
+  c.one_of("leader.sensor.model", L.sensor.model, {"points", "oracle"});
   c.one_of("leader.free_region_test", L.free_region_test, {"exact", "paper"});
   c.one_of("leader.free_region_shape", L.free_region_shape, {"rectangle", "circle"});
 

@@ -1,5 +1,7 @@
 #include "formsim/sensing/motion_tracker.hpp"
 
+#include "formsim/scene/geometry.hpp"
+
 #include <box2d/box2d.h>
 
 #include <algorithm>
@@ -38,27 +40,6 @@ void set_convex(b2PolygonShape& shape, const b2Vec2* v, int n) {
   shape.m_centroid = (1.0f / static_cast<float>(n)) * c;
 }
 
-// Convex hull (monotone chain), counter-clockwise, for the drawn outline.
-std::vector<Vec2> hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Vec2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k > 1 ? k - 1 : k);
-  return h;
-}
-
 }  // namespace
 
 MotionParams default_motion_params() {
@@ -67,6 +48,7 @@ MotionParams default_motion_params() {
   // cruising speed, with a margin for the estimate's error.
   p.window = 3.5;
   p.forget_after = 2.0;
+  p.max_growth = 5.0;
   return p;
 }
 
@@ -93,9 +75,37 @@ void MotionTracker::observe(int key, const b2Shape& shape, const b2Transform& xf
   it->hits.push_back(point);
 }
 
+void MotionTracker::estimate(int key, double radius, const Vec2& position, const Vec2& velocity,
+                             double sigma_pos, double sigma_vel, double time,
+                             const std::vector<Vec2>& hits) {
+  auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
+  if (it == tracks_.end()) {
+    tracks_.emplace_back();
+    it = tracks_.end() - 1;
+    it->key = key;
+  }
+  it->circle = true;
+  it->estimated = true;
+  it->disk.m_p.SetZero();
+  it->disk.m_radius = static_cast<float>(radius);
+  it->seen = b2Transform(to_b2(position), b2Rot(0));
+  it->seen_time = time;
+  it->moving_known = true;
+  it->velocity = velocity;
+  it->sigma_pos = sigma_pos;
+  it->sigma_vel = sigma_vel;
+  it->hits = hits;
+}
+
+void MotionTracker::forget(int key, b2Body& body) {
+  auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
+  if (it == tracks_.end()) return;
+  for (b2Fixture* f : it->fixtures) body.DestroyFixture(f);
+  tracks_.erase(it);
+}
+
 void MotionTracker::update(double time, const Vec2& leader, double leader_speed, b2Body& body,
                            std::vector<Vec2>& points) {
-  points.clear();
   for (Track& t : tracks_) {
     if (!t.seen_this_scan) continue;
     t.seen_this_scan = false;
@@ -108,6 +118,12 @@ void MotionTracker::update(double time, const Vec2& leader, double leader_speed,
     t.seen = t.pending;
     t.seen_time = time;
   }
+  publish(time, leader, leader_speed, body, points);
+}
+
+void MotionTracker::publish(double time, const Vec2& leader, double leader_speed, b2Body& body,
+                            std::vector<Vec2>& points) {
+  points.clear();
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     if (time - it->seen_time > params_.forget_after) {
       for (b2Fixture* f : it->fixtures) body.DestroyFixture(f);
@@ -148,8 +164,15 @@ void MotionTracker::rebuild(Track& t, double time, const Vec2& leader, double le
   if (t.circle) {
     b2CircleShape a = t.disk;
     a.m_p = b2Mul(xf, t.disk.m_p);
+    if (t.estimated) {
+      // The estimate's uncertainty at the end of the stretch widens the
+      // sweep: two standard deviations of the predicted position, capped so
+      // that a track just begun does not wall off the whole view.
+      const double sigma = std::sqrt(t.sigma_pos * t.sigma_pos + t.sigma_vel * t.sigma_vel * to * to);
+      a.m_radius += static_cast<float>(std::min(2 * sigma, params_.max_growth));
+    }
     add_sensor(body, a, t.fixtures);
-    const float r = t.disk.m_radius;
+    const float r = a.m_radius;
     for (int k = 0; k < 16; ++k) {
       const double ang = 2 * std::numbers::pi * k / 16;
       const Vec2 rim = from_b2(a.m_p) + r * Vec2(std::cos(ang), std::sin(ang));
@@ -202,7 +225,7 @@ void MotionTracker::rebuild(Track& t, double time, const Vec2& leader, double le
       }
     }
   }
-  t.outline = hull(ends);
+  t.outline = geom::convex_hull(std::move(ends));
 
   // Points along the sweep for eq. (7): the last sighting's hits, moved.
   const int steps = swept ? std::min(16, static_cast<int>(std::ceil(sweep.norm() / 2.0))) : 0;

@@ -36,8 +36,7 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
     : world_(std::make_unique<b2World>(b2Vec2(0, 0))),
       seen_obstacle_(static_cast<std::size_t>(obstacles), 0),
       seen_wall_(static_cast<std::size_t>(walls), 0),
-      cell_(point_cell),
-      point_cells_(kPointReserve) {
+      grid_(point_cell, kTile) {
   b2BodyDef def;
   def.type = b2_staticBody;
   body_ = world_->CreateBody(&def);
@@ -46,7 +45,6 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
   const std::size_t shapes = static_cast<std::size_t>(obstacles + walls);
   shapes_.reserve(shapes);
   near_.reserve(shapes);
-  points_.reserve(kPointReserve);
 }
 
 ObstacleMemory::~ObstacleMemory() = default;
@@ -66,10 +64,42 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
     near_valid_ = false;
     shapes_version_ = new_version();
   }
-  const long long kx = static_cast<long long>(std::floor(point.x() / cell_));
-  const long long ky = static_cast<long long>(std::floor(point.y() / cell_));
-  const long long key = (kx << 32) ^ (ky & 0xffffffffLL);
-  if (point_cells_.insert(key)) points_.push_back(point);
+  grid_.add(point, 1);
+}
+
+int ObstacleMemory::put_shape(int slot, const b2Shape& shape) {
+  if (slot < 0) {
+    if (!free_slots_.empty()) {
+      slot = free_slots_.back();
+      free_slots_.pop_back();
+    } else {
+      slot = static_cast<int>(shapes_.size());
+      shapes_.emplace_back();
+    }
+    ++known_;
+  } else if (shapes_[static_cast<std::size_t>(slot)].fixture) {
+    body_->DestroyFixture(const_cast<b2Fixture*>(shapes_[static_cast<std::size_t>(slot)].fixture));
+  }
+  b2FixtureDef def;
+  def.shape = &shape;
+  def.isSensor = true;
+  def.userData.pointer = static_cast<uintptr_t>(slot);
+  const b2Fixture* f = body_->CreateFixture(&def);
+  shapes_[static_cast<std::size_t>(slot)] = {f, exact_shape(*f->GetShape())};
+  near_valid_ = false;
+  shapes_version_ = new_version();
+  return slot;
+}
+
+void ObstacleMemory::remove_shape(int slot) {
+  KnownShape& k = shapes_[static_cast<std::size_t>(slot)];
+  if (!k.fixture) return;
+  body_->DestroyFixture(const_cast<b2Fixture*>(k.fixture));
+  k = KnownShape{};
+  free_slots_.push_back(slot);
+  --known_;
+  near_valid_ = false;
+  shapes_version_ = new_version();
 }
 
 void ObstacleMemory::record_moving_hit(int key, const b2Shape& shape, const b2Transform& xf,
@@ -85,6 +115,16 @@ std::uint64_t ObstacleMemory::new_version() {
 void ObstacleMemory::update_motion(double time, const Vec2& leader, double leader_speed) {
   if (tracker_.tracks().empty()) return;
   tracker_.update(time, leader, leader_speed, *body_, moving_points_);
+  refresh_sweeps();
+}
+
+void ObstacleMemory::publish_motion(double time, const Vec2& leader, double leader_speed) {
+  if (tracker_.tracks().empty() && sweep_shapes_.empty()) return;
+  tracker_.publish(time, leader, leader_speed, *body_, moving_points_);
+  refresh_sweeps();
+}
+
+void ObstacleMemory::refresh_sweeps() {
   // The sweeps are shapes like the recognised ones, for the planner's exact
   // tests, but indexed apart (kSweepBase + i): they are rebuilt every scan.
   sweep_shapes_.clear();

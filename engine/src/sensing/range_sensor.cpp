@@ -27,10 +27,20 @@ RangeSensor::RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed)
   for (int k = 0; k < spec.rays; ++k) ray_dirs_.push_back(heading(k * step));
 }
 
-void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
-                       std::vector<Vec2>& scan) {
+void RangeSensor::cast(const PhysicsWorld& world, const Pose& pose, double time, Scan& scan) {
+  const int n = spec_.rays;
+  const double step = 2 * std::numbers::pi / n;
   scan.clear();
+  scan.time = time;
+  scan.origin = pose.p;
+  scan.max_range = spec_.range;
+  scan.heading = pose.theta;
+  scan.bearings.resize(static_cast<std::size_t>(n));
+  scan.ranges.assign(static_cast<std::size_t>(n), spec_.range);
+  scan.hit.assign(static_cast<std::size_t>(n), 0);
+  for (int ray = 0; ray < n; ++ray) scan.bearings[ray] = pose.theta + ray * step;
   rays_cast_ = 0;
+  std::fill(best_fixture_.begin(), best_fixture_.end(), -1);
   const float range = static_cast<float>(spec_.range);
   const b2Vec2 origin(static_cast<float>(pose.p.x()), static_cast<float>(pose.p.y()));
 
@@ -55,10 +65,7 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
   world.world().QueryAABB(&q, box);
   if (candidates_.empty()) return;
 
-  const int n = spec_.rays;
   std::fill(best_.begin(), best_.end(), 2.0);
-  std::fill(best_fixture_.begin(), best_fixture_.end(), -1);
-  const double step = 2 * std::numbers::pi / n;
   const double c_th = std::cos(pose.theta), s_th = std::sin(pose.theta);
   for (int c = 0; c < static_cast<int>(candidates_.size()); ++c) {
     const b2Fixture* f = candidates_[c];
@@ -100,14 +107,36 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
       }
     }
   }
+  // The returns as the sensor reports them. The draws come in a fixed order
+  // per returned ray (dropout, range, bearing), each only when its key is set.
   for (int ray = 0; ray < n; ++ray) {
     if (best_fixture_[ray] < 0) continue;
-    if (spec_.noise > 0) {
-      // Range noise moves the point along its ray; it never invents a hit.
-      const Vec2 dir = best_point_[ray] - pose.p;
-      const double d = dir.norm();
-      if (d > 0) best_point_[ray] = pose.p + dir * (std::max(0.0, d + spec_.noise * rng_.normal()) / d);
+    if (spec_.dropout > 0 && rng_.uniform() < spec_.dropout) {
+      best_fixture_[ray] = -1;  // no return: the ray says nothing at all
+      continue;
     }
+    Vec2 dir = best_point_[ray] - pose.p;
+    double d = dir.norm();
+    if (spec_.noise > 0 && d > 0) {
+      // Range noise moves the point along its ray; it never invents a hit.
+      const double noisy = std::max(0.0, d + spec_.noise * rng_.normal());
+      best_point_[ray] = pose.p + dir * (noisy / d);
+      d = noisy;
+    }
+    if (spec_.bearing_noise_deg > 0) {
+      // The ray is reported at a bearing a little off the one it was cast at.
+      scan.bearings[ray] += spec_.bearing_noise_deg * (std::numbers::pi / 180) * rng_.normal();
+      best_point_[ray] = pose.p + d * heading(scan.bearings[ray]);
+    }
+    scan.ranges[ray] = d;
+    scan.hit[ray] = 1;
+  }
+}
+
+void RangeSensor::reveal(ObstacleMemory& memory, std::vector<Vec2>& points) const {
+  points.clear();
+  for (int ray = 0; ray < spec_.rays; ++ray) {
+    if (best_fixture_[ray] < 0) continue;
     const b2Fixture* f = candidates_[best_fixture_[ray]];
     const FixtureTag tag = fixture_tag(f);
     if (f->GetBody()->GetType() != b2_staticBody)
@@ -116,8 +145,14 @@ void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemo
     else
       memory.record_hit(tag.kind == FixtureTag::Kind::Wall, tag.index, *f->GetShape(),
                         best_point_[ray]);
-    scan.push_back(best_point_[ray]);
+    points.push_back(best_point_[ray]);
   }
+}
+
+void RangeSensor::scan(const PhysicsWorld& world, const Pose& pose, ObstacleMemory& memory,
+                       std::vector<Vec2>& points) {
+  cast(world, pose, 0, scan_);
+  reveal(memory, points);
 }
 
 }  // namespace formsim

@@ -4,6 +4,7 @@
 #include "formsim/physics/world.hpp"
 #include "formsim/planning/planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/point_map.hpp"
 #include "formsim/sensing/range_sensor.hpp"
 #include "formsim/scene/formations.hpp"
 #include "formsim/scene/geometry.hpp"
@@ -76,6 +77,9 @@ struct FormationRun {
   std::unique_ptr<Planner> planner;
   std::unique_ptr<RangeSensor> sensor;   // the leader's, for sensing planners only
   std::unique_ptr<ObstacleMemory> memory;
+  std::unique_ptr<PointMap> point_map;   // the points sensor model's mapping
+  Scan scan;
+  std::uint64_t shown_points = ~0ull;    // the memory's point version the view holds
   MetricsAccumulator metrics;
   std::vector<UnicycleState> states;
   std::vector<char> saturated;
@@ -96,6 +100,8 @@ struct FormationRun {
       sensor->set_own_agents(first, static_cast<int>(scene.agents.size()));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
+      if (scene.leader.sensor.model == "points")
+        point_map = std::make_unique<PointMap>(*memory, scene.leader.sensor.noise);
       // The frame's copies of the scan and of the memory, sized once.
       view_out.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
       view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
@@ -121,18 +127,22 @@ struct FormationRun {
     in.dt = dt;
     in.leader = states[0];
     if (sensor && sensor->due(step)) {
-      sensor->scan(*physics_, {states[0].p, states[0].theta}, *memory, view.last_scan);
-      memory->update_motion(time, states[0].p, scene.leader.speed);
+      sensor->cast(*physics_, {states[0].p, states[0].theta}, time, scan);
+      if (point_map) {
+        point_map->integrate(scan, scene.leader.speed);
+        view.last_scan.clear();
+        for (std::size_t k = 0; k < scan.size(); ++k)
+          if (scan.hit[k]) view.last_scan.push_back(scan.point(k));
+      } else {
+        sensor->reveal(*memory, view.last_scan);
+        memory->update_motion(time, states[0].p, scene.leader.speed);
+      }
       if (overlays) {
         copy_sweeps(*memory, view.moving_sweeps);
-        // The memory's points only ever grow (ObstacleMemory appends): copy the
-        // new ones instead of the whole list at every scan.
-        const std::vector<Vec2>& known = memory->points();
-        std::vector<Vec2>& shown = view.sensed_points;
-        if (shown.size() <= known.size())
-          shown.insert(shown.end(), known.begin() + static_cast<std::ptrdiff_t>(shown.size()), known.end());
-        else
-          shown = known;
+        if (memory->grid().version() != shown_points) {
+          view.sensed_points = memory->points();
+          shown_points = memory->grid().version();
+        }
       }
       in.scanned = true;
     }

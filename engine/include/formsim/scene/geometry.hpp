@@ -43,6 +43,9 @@ bool polygon_is_convex(const std::vector<Vec2>& pts);
 // degenerate (near-zero) area, non-convexity.
 std::string polygon_defect(const std::vector<Vec2>& pts);
 
+// Convex hull (monotone chain), counter-clockwise, collinear points dropped.
+std::vector<Vec2> convex_hull(std::vector<Vec2> pts);
+
 // Circle.
 bool point_in_circle(const Vec2& p, const Vec2& center, double radius);
 double signed_distance_to_circle(const Vec2& p, const Vec2& center, double radius);

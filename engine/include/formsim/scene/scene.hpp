@@ -54,7 +54,13 @@ struct SensorSpec {
   double range = 60;
   int rays = 90;
   double rate_hz = 10;
-  double noise = 0;  // standard deviation of each range reading, scene units (seeded)
+  double noise = 0;              // standard deviation of each range reading, scene units (seeded)
+  double bearing_noise_deg = 0;  // standard deviation of each ray's reported bearing (seeded)
+  double dropout = 0;            // probability that a ray returns nothing (seeded)
+  // points: the leader maps the world from its rays' returns alone;
+  // oracle: a ray's hit reveals the whole obstacle and its true motion
+  // (the idealised comparison, docs/design.md).
+  std::string model = "points";  // points | oracle
 };
 
 struct LeaderSpec {

@@ -29,6 +29,7 @@ namespace formsim {
 struct MotionParams {
   double window = 0;        // s either side of the leader's arrival
   double forget_after = 0;  // s unseen before a track is dropped
+  double max_growth = 0;    // most an estimate's uncertainty widens a sweep, units
 };
 // What the leader uses (motion_tracker.cpp says why).
 MotionParams default_motion_params();
@@ -47,6 +48,16 @@ class MotionTracker {
   // test, which looks at points rather than shapes.
   void update(double time, const Vec2& leader, double leader_speed, b2Body& body,
               std::vector<Vec2>& points);
+  // The points sensor model's estimate of body `key` at `time` (point_tracker.hpp):
+  // a disk of `radius` at `position` moving at `velocity`, with the standard
+  // deviations of both, and the returns it was estimated from.
+  void estimate(int key, double radius, const Vec2& position, const Vec2& velocity,
+                double sigma_pos, double sigma_vel, double time, const std::vector<Vec2>& hits);
+  void forget(int key, b2Body& body);
+  // Drops tracks unseen for forget_after and rebuilds every other one's sweep
+  // (update() ends with it).
+  void publish(double time, const Vec2& leader, double leader_speed, b2Body& body,
+               std::vector<Vec2>& points);
 
   struct Track {
     int key = 0;
@@ -62,6 +73,8 @@ class MotionTracker {
     bool seen_this_scan = false;
     std::vector<b2Fixture*> fixtures;  // the sweep, in the memory's world
     std::vector<Vec2> outline;         // the sweep's outline, for drawing
+    bool estimated = false;            // from estimate(): the disk grows with the uncertainty
+    double sigma_pos = 0, sigma_vel = 0;
   };
   const std::vector<Track>& tracks() const { return tracks_; }
   const MotionParams& params() const { return params_; }

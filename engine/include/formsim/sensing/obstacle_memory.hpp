@@ -1,13 +1,16 @@
-// What the leader knows of the world: the obstacle points its rays have hit
-// and the shapes of the obstacles those rays recognised. The planners see
-// only this memory, never the scene's obstacle list (the world is partially
-// unknown). The shapes live in a private Box2D world so the planner's
-// queries use Box2D's broadphase and exact overlap tests.
+// What the leader knows of the world, its obstacle map: the obstacle points
+// its rays have hit, the shapes it holds obstacles to be, and the moving
+// things it tracks. The planners see only this memory, never the scene's
+// obstacle list (the world is partially unknown). Under the points sensor
+// model the shapes are made from the points alone (point_map.hpp); under the
+// oracle model a ray's hit recognises its obstacle's whole shape. The shapes
+// live in a private Box2D world so the planner's queries use Box2D's
+// broadphase and exact overlap tests.
 #pragma once
 
 #include "formsim/planning/convex.hpp"
 #include "formsim/scene/scene.hpp"
-#include "formsim/sensing/cell_set.hpp"
+#include "formsim/sensing/point_grid.hpp"
 #include "formsim/sensing/motion_tracker.hpp"
 
 #include <cstdint>
@@ -41,8 +44,18 @@ class ObstacleMemory {
   ObstacleMemory(const ObstacleMemory&) = delete;
   ObstacleMemory& operator=(const ObstacleMemory&) = delete;
 
-  // A ray hit `point` on obstacle (or wall) `index`, whose shape is `shape`.
+  // The oracle model: a ray hit `point` on obstacle (or wall) `index`, whose
+  // shape is `shape`.
   void record_hit(bool wall, int index, const b2Shape& shape, const Vec2& point);
+  // The points model's shapes: `shape` (world coordinates) in slot `slot`,
+  // replacing what was there, or in a new slot when `slot` < 0. Returns the slot.
+  int put_shape(int slot, const b2Shape& shape);
+  void remove_shape(int slot);
+  // The points model's tracks (point_tracker.hpp) write to the tracker, then
+  // publish their sweeps as update_motion() does.
+  MotionTracker& tracker() { return tracker_; }
+  void publish_motion(double time, const Vec2& leader, double leader_speed);
+  b2Body& tracker_body() { return *body_; }
   // A ray hit `point` on a body that moves (issue 8), identified by `key`,
   // with `shape` in its frame and the body at `xf`. It is tracked, not
   // remembered: see MotionTracker.
@@ -56,8 +69,12 @@ class ObstacleMemory {
   const MotionTracker& motion() const { return tracker_; }
 
   // Points, de-duplicated on a grid of `point_cell`.
-  const std::vector<Vec2>& points() const { return points_; }
+  const std::vector<Vec2>& points() const { return grid_.all(); }
+  PointGrid& grid() { return grid_; }
+  const PointGrid& grid() const { return grid_; }
   int known_shapes() const { return known_; }
+  // The tile size of the points' grid.
+  static constexpr double kTile = 4.0;
   const KnownShape& shape(int index) const {
     return index >= kSweepBase ? sweep_shapes_[static_cast<std::size_t>(index - kSweepBase)]
                                : shapes_[static_cast<std::size_t>(index)];
@@ -87,9 +104,8 @@ class ObstacleMemory {
   // The moving things' predicted sweeps (update_motion), from index kSweepBase.
   static constexpr int kSweepBase = 1 << 30;
   std::vector<KnownShape> sweep_shapes_;
-  double cell_;
-  std::vector<Vec2> points_;
-  CellSet point_cells_;  // the grid keys of points_
+  std::vector<int> free_slots_;  // put_shape's slots whose shape was removed
+  PointGrid grid_;
   MotionTracker tracker_;
   std::vector<Vec2> moving_points_;
   // shapes_near's last query: its box (lower x, y, upper x, y) and its answer.
@@ -98,6 +114,7 @@ class ObstacleMemory {
   mutable std::vector<int> near_;
   std::uint64_t shapes_version_ = new_version();
   static std::uint64_t new_version();
+  void refresh_sweeps();
 };
 
 template <class F>

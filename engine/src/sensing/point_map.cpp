@@ -1,0 +1,215 @@
+#include "formsim/sensing/point_map.hpp"
+
+#include "formsim/scene/geometry.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// The smallest rectangle around `pts` over the directions of their hull's
+// edges (which holds the smallest of all): centre, axis, half extents.
+void enclosing_box(const std::vector<Vec2>& pts, Vec2& c, Vec2& u, double& hx, double& hy) {
+  const std::vector<Vec2> hull = geom::convex_hull(pts);
+  u = Vec2(1, 0);
+  if (hull.size() == 1) {
+    c = hull[0];
+    hx = hy = 0;
+    return;
+  }
+  double best = -1;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 e = hull[(i + 1) % hull.size()] - hull[i];
+    if (e.norm() < 1e-9) continue;
+    const Vec2 a = e.normalized(), b(-a.y(), a.x());
+    double lo_a = 1e300, hi_a = -1e300, lo_b = 1e300, hi_b = -1e300;
+    for (const Vec2& q : hull) {
+      lo_a = std::min(lo_a, q.dot(a));
+      hi_a = std::max(hi_a, q.dot(a));
+      lo_b = std::min(lo_b, q.dot(b));
+      hi_b = std::max(hi_b, q.dot(b));
+    }
+    const double area = (hi_a - lo_a) * (hi_b - lo_b);
+    if (best < 0 || area < best - 1e-12) {
+      best = area;
+      u = a;
+      hx = 0.5 * (hi_a - lo_a);
+      hy = 0.5 * (hi_b - lo_b);
+      c = 0.5 * (lo_a + hi_a) * a + 0.5 * (lo_b + hi_b) * b;
+    }
+  }
+}
+
+}  // namespace
+
+PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams params)
+    : memory_(memory), params_(params), margin_(1.0 + 3 * range_sigma) {}
+
+bool PointMap::passed(const Scan& s, const Vec2& p) const {
+  const std::size_t n = s.size();
+  const Vec2 d = p - s.origin;
+  const double rho = d.norm();
+  const double step = kTwoPi / static_cast<double>(n);
+  if (rho < 1.0 || rho + margin_ >= s.max_range || rho * step > params_.max_hidden) return false;
+  double rel = std::fmod(std::atan2(d.y(), d.x()) - s.heading, kTwoPi);
+  if (rel < 0) rel += kTwoPi;
+  const std::size_t k0 = static_cast<std::size_t>(rel / step) % n, k1 = (k0 + 1) % n;
+  // Both rays either side of p went on past it. (One alone may graze the
+  // edge of what is there.)
+  return s.ranges[k0] > rho + margin_ && s.ranges[k1] > rho + margin_;
+}
+
+bool PointMap::was_free(const Vec2& p) const { return !past_.empty() && passed(past_.front(), p); }
+
+void PointMap::add_static(const Vec2& p) {
+  PointGrid& grid = memory_.grid();
+  const int t = grid.add(p, 3);
+  if (t < 0) return;
+  if (boxes_.size() < grid.tiles().size()) boxes_.resize(grid.tiles().size());
+  const Box& b = boxes_[static_cast<std::size_t>(t)];
+  const Vec2 r = p - b.c;
+  const bool inside = b.valid && std::abs(r.dot(b.u)) <= b.hx + params_.skin &&
+                      std::abs(r.x() * -b.u.y() + r.y() * b.u.x()) <= b.hy + params_.skin;
+  if (!inside) grid.tiles()[static_cast<std::size_t>(t)].dirty = true;
+}
+
+void PointMap::see_through(const Scan& scan) {
+  const double reach = scan.max_range - margin_;
+  for (PointGrid::Tile& tile : memory_.grid().tiles()) {
+    if (tile.pts.empty()) continue;
+    const Vec2 nearest = scan.origin.cwiseMax(tile.lo).cwiseMin(tile.hi);
+    if ((nearest - scan.origin).norm() > reach) continue;
+    for (std::size_t i = tile.pts.size(); i-- > 0;)
+      if (passed(scan, tile.pts[i])) memory_.grid().weaken(tile, i);
+  }
+}
+
+void PointMap::rebuild_shapes() {
+  PointGrid& grid = memory_.grid();
+  boxes_.resize(grid.tiles().size());
+  for (std::size_t t = 0; t < grid.tiles().size(); ++t) {
+    PointGrid::Tile& tile = grid.tiles()[t];
+    if (!tile.dirty) continue;
+    tile.dirty = false;
+    Box& b = boxes_[t];
+    if (tile.pts.empty()) {
+      if (tile.shape >= 0) memory_.remove_shape(tile.shape);
+      tile.shape = -1;
+      b.valid = false;
+      continue;
+    }
+    enclosing_box(tile.pts, b.c, b.u, b.hx, b.hy);
+    // A sliver still has an inside for Box2D's tests.
+    b.hx = std::max(b.hx, 0.05);
+    b.hy = std::max(b.hy, 0.05);
+    b.valid = true;
+    b2PolygonShape poly;
+    poly.SetAsBox(static_cast<float>(b.hx), static_cast<float>(b.hy),
+                  b2Vec2(static_cast<float>(b.c.x()), static_cast<float>(b.c.y())),
+                  static_cast<float>(std::atan2(b.u.y(), b.u.x())));
+    poly.m_radius = static_cast<float>(params_.skin);
+    tile.shape = memory_.put_shape(tile.shape, poly);
+  }
+}
+
+void PointMap::integrate(const Scan& scan, double leader_speed) {
+  const std::size_t n = scan.size();
+  const double step = kTwoPi / static_cast<double>(n);
+  returns_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (scan.hit[k]) returns_[k] = scan.point(k);
+
+  // 1. Clusters: consecutive returns closer than a little over the rays'
+  // spacing there.
+  auto linked = [&](std::size_t a, std::size_t b) {
+    if (!scan.hit[a] || !scan.hit[b]) return false;
+    const double gap = 2.0 + 1.5 * std::min(scan.ranges[a], scan.ranges[b]) * step;
+    return (returns_[a] - returns_[b]).norm() < gap;
+  };
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (!linked((k + n - 1) % n, k)) {
+      start = k;
+      break;
+    }
+  clusters_.clear();
+  cluster_of_.assign(n, -1);
+  std::vector<int> free_count;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = (start + i) % n, prev = (k + n - 1) % n;
+    if (!scan.hit[k]) continue;
+    if (i == 0 || cluster_of_[prev] < 0 || !linked(prev, k)) {
+      clusters_.emplace_back();
+      free_count.push_back(0);
+    }
+    cluster_of_[k] = static_cast<int>(clusters_.size()) - 1;
+    clusters_.back().pts.push_back(returns_[k]);
+    if (was_free(returns_[k])) ++free_count.back();
+  }
+  tracker_.predict(scan.time);
+  std::vector<char> moving(clusters_.size(), 0);
+  std::vector<Cluster> movers;
+  for (std::size_t c = 0; c < clusters_.size(); ++c) {
+    Cluster& cl = clusters_[c];
+    Vec2 m(0, 0);
+    for (const Vec2& p : cl.pts) m += p;
+    m /= static_cast<double>(cl.pts.size());
+    const Vec2 u = (m - scan.origin).normalized();
+    const Vec2 side(-u.y(), u.x());
+    double half = 0;
+    for (const Vec2& p : cl.pts) half = std::max(half, std::abs((p - m).dot(side)));
+    // Seen from one side, a body's returns lie on its near face: its centre
+    // is further on, by about 2/pi of its radius for a disk.
+    cl.radius = std::max(half + 0.5 * (m - scan.origin).norm() * step, 1.0);
+    cl.centre = m + (2 / std::numbers::pi) * cl.radius * u;
+    const bool small = 2 * half <= params_.max_mover;
+    const bool appeared = 2 * free_count[c] > static_cast<int>(cl.pts.size());
+    if (small && (appeared || tracker_.match(cl) >= 0)) {
+      moving[c] = 1;
+      movers.push_back(cl);
+      // What stood where a moving thing is now was that thing, seen before
+      // it was known to move.
+      memory_.grid().forget_within(cl.centre, cl.radius);
+    }
+  }
+
+  // 3. The static returns, their shadows and the surfaces between them.
+  for (std::size_t k = 0; k < n; ++k) {
+    if (cluster_of_[k] < 0 || moving[static_cast<std::size_t>(cluster_of_[k])]) continue;
+    const Vec2& p = returns_[k];
+    add_static(p);
+    add_static(p + params_.shadow * Vec2(std::cos(scan.bearings[k]), std::sin(scan.bearings[k])));
+    const std::size_t next = (k + 1) % n;
+    if (cluster_of_[next] < 0 || moving[static_cast<std::size_t>(cluster_of_[next])]) continue;
+    const Vec2 gap = returns_[next] - p;
+    const double len = gap.norm();
+    if (len <= 1.0 || len >= params_.link) continue;
+    const int pieces = static_cast<int>(std::ceil(len));
+    for (int j = 1; j < pieces; ++j) add_static(p + gap * (static_cast<double>(j) / pieces));
+  }
+  settled_.clear();
+  tracker_.update(scan.time, movers, settled_);
+  for (const Vec2& p : settled_) add_static(p);
+
+  // 4. What the rays saw through.
+  if (scan.time - last_erase_ >= params_.erase_period) {
+    see_through(scan);
+    last_erase_ = scan.time;
+  }
+  // 5. Shapes, then the movers' sweeps.
+  rebuild_shapes();
+  tracker_.publish(memory_, scan.time, scan.origin, leader_speed);
+
+  past_.push_back(scan);
+  while (past_.size() > 1 && past_[1].time <= scan.time - params_.lag) past_.pop_front();
+}
+
+}  // namespace formsim
