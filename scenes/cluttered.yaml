@@ -1,3 +1,6 @@
+# The oracle sensor model: with the points model the leader's map of these
+# 32 posts is fatter than the posts, and the local free-region search alone
+# (Table 1) does not find the way through them before duration (docs/design.md).
 version: 1
 name: cluttered
 time: {dt: 0.01, duration: 180, seed: 1}
@@ -20,7 +23,7 @@ leader:
   goal: [400, 130]
   goal_tolerance: 2
   planner: free_region
-  sensor: {range: 60, rays: 90, rate_hz: 10}
+  sensor: {range: 60, rays: 90, rate_hz: 10, model: oracle}
 obstacles:
   - circle: {center: [208.1, 144.1], radius: 6.2}
   - box: {center: [92.4, 83.6], size: [4.6, 4.6], angle_deg: 75}

@@ -2,6 +2,9 @@
 # with its leaders, so the column is a chain of SBC followers, each behind
 # the one ahead. Its free region is one lane wide, and it threads a gap the
 # paper's triangle could not.
+# The oracle sensor model: with the points model the gap's edges are mapped
+# a little into the gap, the leader's heading flickers at its mouth, and the
+# chain of SBC followers swings into the wall (docs/design.md).
 version: 1
 name: formation-column
 time: {dt: 0.01, duration: 60, seed: 1}
@@ -25,7 +28,7 @@ leader:
   goal: [260, 100]
   goal_tolerance: 2
   planner: free_region
-  sensor: {range: 60, rays: 90, rate_hz: 10}
+  sensor: {range: 60, rays: 90, rate_hz: 10, model: oracle}
   free_region_test: exact
   free_region_shape: rectangle
 obstacles:

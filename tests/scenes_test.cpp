@@ -65,8 +65,12 @@ INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun,
 
 // The paper's Figures 5 and 6: the leader alone passes without changing its
 // plan but its followers hit obstacles; the formation takes longer, touches nothing.
-TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) {
-  const Scene scene = registry::shipped("paper");
+// Figures 5 and 6 under both sensor models. Leader-only keeps its plan: its
+// path is nearly the straight line (the points model's map of the gate posts
+// is a little fatter than the posts, so the leader strays a little more).
+void expect_figures_5_and_6(const std::string& model, double straightness) {
+  Scene scene = registry::shipped("paper");
+  scene.leader.sensor.model = model;
   const Metrics alone = run(scene, "leader_only");
   const Metrics formation = run(scene, "free_region");
   EXPECT_GT(alone.contacts, 0);
@@ -74,10 +78,14 @@ TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) {
   ASSERT_TRUE(formation.reached_goal);
   ASSERT_TRUE(alone.time_to_goal.has_value());
   EXPECT_GT(*formation.time_to_goal, *alone.time_to_goal);
-  // Leader-only keeps its plan: its path is nearly the straight line.
   const double straight = (scene.leader.goal - Vec2(scene.agents[0].x, scene.agents[0].y)).norm();
-  EXPECT_LT(alone.path_length, 1.02 * straight);
+  EXPECT_LT(alone.path_length, straightness * straight);
   EXPECT_GT(formation.path_length, 1.05 * straight);
+}
+
+TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) { expect_figures_5_and_6("points", 1.04); }
+TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNotUnderTheOracle) {
+  expect_figures_5_and_6("oracle", 1.02);
 }
 
 // Random solvable scenes (issue 3): zero contacts in every one, the goal

@@ -30,7 +30,7 @@ namespace formsim {
 class ObstacleMemory;
 
 struct PointMapParams {
-  double link = 6.0;            // consecutive static returns closer than this are one surface
+  double link = 3.0;            // consecutive static returns closer than this are one surface
   double shadow = 0.5;          // assumed depth behind every return
   double skin = 0.25;           // around each tile's rectangle
   double lag = 0.5;             // s: how old the scan is that free space is read from

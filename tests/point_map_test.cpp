@@ -1,0 +1,223 @@
+// The points sensor model: the map comes from the rays' returns alone, noise
+// matters, what no ray can see stays unknown, and moving things are tracked
+// from their points by a Kalman filter.
+#include "formsim/physics/world.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/point_map.hpp"
+#include "formsim/sensing/range_sensor.hpp"
+#include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+namespace {
+
+std::string trace_of(const Scene& scene, int steps) {
+  Simulation sim(scene);
+  TraceRecorder trace(sim);
+  sim.add_observer(&trace);
+  for (int i = 0; i < steps; ++i) sim.step();
+  return trace.csv();
+}
+
+Metrics run_to_end(const Scene& scene) {
+  Simulation sim(scene);
+  while (!sim.frame().finished) sim.step();
+  return sim.metrics();
+}
+
+TEST(SensorNoise, ChangesThePointsModelsTraceAndTheRunStaysClean) {
+  const Scene calm = registry::shipped("paper");
+  ASSERT_EQ(calm.leader.sensor.model, "points");
+  for (const char* key : {"noise", "bearing_noise_deg", "dropout"}) {
+    Scene noisy = calm;
+    if (std::string(key) == "noise") noisy.leader.sensor.noise = 0.5;
+    if (std::string(key) == "bearing_noise_deg") noisy.leader.sensor.bearing_noise_deg = 0.5;
+    if (std::string(key) == "dropout") noisy.leader.sensor.dropout = 0.02;
+    EXPECT_NE(trace_of(calm, 1500), trace_of(noisy, 1500)) << key;
+  }
+  Scene noisy = calm;
+  noisy.leader.sensor.noise = 0.5;
+  noisy.leader.sensor.bearing_noise_deg = 0.5;
+  noisy.leader.sensor.dropout = 0.02;
+  const Metrics m = run_to_end(noisy);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
+  // The same seed gives the same noise; another seed other noise.
+  EXPECT_EQ(trace_of(noisy, 1500), trace_of(noisy, 1500));
+  Scene other = noisy;
+  other.time.seed += 1;
+  EXPECT_NE(trace_of(noisy, 1500), trace_of(other, 1500));
+}
+
+TEST(SensorNoise, DropoutLosesReturns) {
+  Scene scene = registry::shipped("paper");
+  const PhysicsWorld world(scene);
+  const Pose pose{Vec2(60, 110), 0};
+  auto returns = [&](double dropout) {
+    scene.leader.sensor.dropout = dropout;
+    RangeSensor sensor(scene.leader.sensor, scene.time.dt, 3);
+    Scan scan;
+    int n = 0;
+    for (int k = 0; k < 20; ++k) {
+      sensor.cast(world, pose, 0.1 * k, scan);
+      for (char h : scan.hit) n += h;
+    }
+    return n;
+  };
+  const int all = returns(0), some = returns(0.5);
+  ASSERT_GT(all, 100);
+  EXPECT_GT(some, 0.35 * all);
+  EXPECT_LT(some, 0.65 * all);
+}
+
+// The sensing-to-map interface is what a real range sensor gives: no Box2D
+// type may appear in it.
+TEST(PointMap, ItsInterfaceCarriesNoBox2D) {
+  const test::fs::path dir = test::fs::path(FORMSIM_TEST_DIR) / ".." / "engine" / "include" / "formsim" / "sensing";
+  for (const char* header : {"scan.hpp", "point_map.hpp", "point_tracker.hpp", "point_grid.hpp"}) {
+    const std::string text = test::slurp(dir / header);
+    ASSERT_FALSE(text.empty()) << header;
+    for (const char* word : {"b2", "box2d", "Fixture", "FixtureTag"})
+      EXPECT_EQ(text.find(word), std::string::npos) << header << " mentions " << word;
+  }
+}
+
+// A scene with a wall in front of the leader and a post hidden right behind it.
+Scene hidden_post_scene() {
+  Scene s = registry::shipped("paper");
+  s.obstacles.clear();
+  Obstacle wall;
+  wall.kind = Obstacle::Kind::Box;
+  wall.center = Vec2(60, 110);
+  wall.size = Vec2(4, 40);
+  Obstacle post;
+  post.center = Vec2(75, 110);
+  post.radius = 2;
+  s.obstacles = {wall, post};
+  return s;
+}
+
+TEST(PointMap, AnObstacleHiddenBehindAnotherIsAbsent) {
+  const Scene scene = hidden_post_scene();
+  const PhysicsWorld world(scene);
+  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  ObstacleMemory memory(0, 0);
+  PointMap map(memory, 0);
+  Scan scan;
+  for (int k = 0; k < 5; ++k) {
+    sensor.cast(world, {Vec2(30, 110), 0}, 0.1 * k, scan);
+    map.integrate(scan, 5);
+  }
+  int on_wall = 0, on_post = 0;
+  memory.grid().for_each_near(Vec2(60, 110), 40, [&](const Vec2& p) {
+    if (std::abs(p.x() - 58) < 1.5 && std::abs(p.y() - 110) < 20.5) ++on_wall;
+    if ((p - Vec2(75, 110)).norm() < 5) ++on_post;
+  });
+  EXPECT_GT(on_wall, 10);
+  EXPECT_EQ(on_post, 0);
+  // The planner's shapes hold the wall's face and nothing at the post.
+  EXPECT_GT(memory.known_shapes(), 0);
+  for (int i = 0; i < static_cast<int>(memory.grid().tiles().size()); ++i) {
+    const auto& tile = memory.grid().tiles()[static_cast<std::size_t>(i)];
+    if (tile.shape < 0) continue;
+    const convex::Shape& s = memory.shape(tile.shape).exact;
+    EXPECT_LT(s.hi.x(), 62) << "a shape reaches behind the wall";
+  }
+}
+
+// Synthetic scans: `rays` rays from `origin`, none returning but those given.
+Scan empty_scan(double time, const Vec2& origin, int rays = 90) {
+  Scan s;
+  s.time = time;
+  s.origin = origin;
+  s.max_range = 60;
+  s.heading = 0;
+  for (int k = 0; k < rays; ++k) {
+    s.bearings.push_back(k * 2 * std::numbers::pi / rays);
+    s.ranges.push_back(60);
+    s.hit.push_back(0);
+  }
+  return s;
+}
+void hit(Scan& s, int ray, double range) {
+  s.ranges[static_cast<std::size_t>(ray)] = range;
+  s.hit[static_cast<std::size_t>(ray)] = 1;
+}
+
+TEST(PointMap, WhatTheRaysSeeThroughIsForgotten) {
+  ObstacleMemory memory(0, 0);
+  PointMap map(memory, 0);
+  Scan a = empty_scan(0, Vec2(0, 0));
+  for (int ray : {0, 1, 2}) hit(a, ray, 20);
+  map.integrate(a, 5);
+  ASSERT_GT(memory.grid().size(), 0u);
+  ASSERT_GT(memory.known_shapes(), 0);
+  // The same rays now return nothing: what they hit has gone.
+  for (int k = 1; k <= 4; ++k) map.integrate(empty_scan(0.1 * k, Vec2(0, 0)), 5);
+  EXPECT_EQ(memory.grid().size(), 0u);
+  EXPECT_EQ(memory.known_shapes(), 0);
+}
+
+TEST(PointMap, SomethingWhereFreeSpaceWasSeenIsTrackedNotMapped) {
+  ObstacleMemory memory(0, 0);
+  PointMap map(memory, 0);
+  for (int k = 0; k < 10; ++k) map.integrate(empty_scan(0.1 * k, Vec2(0, 0)), 5);
+  // A thing 20 out at bearing 0 now, where every ray ran free before; it
+  // moves along +y at 3 units/s.
+  for (int k = 10; k < 40; ++k) {
+    const double t = 0.1 * k;
+    const Vec2 c(20, 3 * (t - 1.0));
+    Scan s = empty_scan(t, Vec2(0, 0));
+    const double step = 2 * std::numbers::pi / 90;
+    for (int ray = 0; ray < 90; ++ray) {
+      const double b = ray * step;
+      // A disk of radius 2 at c: the ray's first crossing, if any.
+      const Vec2 u(std::cos(b), std::sin(b));
+      const double along = c.dot(u), off2 = c.squaredNorm() - along * along;
+      if (along > 0 && off2 < 4) hit(s, ray, along - std::sqrt(4 - off2));
+    }
+    map.integrate(s, 5);
+  }
+  EXPECT_EQ(memory.grid().size(), 0u) << "a moving thing's returns entered the static map";
+  const auto& tracks = map.tracker().tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  const Vec2 v = tracks[0].x.tail<2>();
+  EXPECT_NEAR(v.x(), 0, 0.6);
+  EXPECT_NEAR(v.y(), 3, 0.6);
+  // The planner sees its predicted sweep, not the thing where it was.
+  ASSERT_EQ(memory.motion().tracks().size(), 1u);
+  EXPECT_FALSE(memory.moving_points().empty());
+}
+
+TEST(PointTracker, ConvergesOnAConstantVelocityAndGrowsUnseen) {
+  PointTracker tracker;
+  std::vector<Vec2> settled;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.1 * k;
+    tracker.predict(t);
+    Cluster c;
+    // Measurements jitter by +-0.2 around the true centre.
+    c.centre = Vec2(10 + 2 * t, -5 + 1 * t) + 0.2 * Vec2(k % 3 - 1, (k / 3) % 3 - 1);
+    c.radius = 1.5;
+    c.pts = {c.centre};
+    tracker.update(t, {c}, settled);
+  }
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  const auto& t = tracker.tracks()[0];
+  EXPECT_NEAR(t.x(2), 2, 0.3);
+  EXPECT_NEAR(t.x(3), 1, 0.3);
+  const double seen = t.P(0, 0);
+  tracker.predict(5.0);
+  EXPECT_GT(tracker.tracks()[0].P(0, 0), 4 * seen) << "the prediction's covariance grows unseen";
+  EXPECT_TRUE(settled.empty());
+}
+
+}  // namespace
+}  // namespace formsim
