@@ -1,4 +1,4 @@
-# The paper's scene (DESIGN.md §2): the AmigoBot triangle of side 20 heading
+# The paper's scene (docs/design.md §2): the AmigoBot triangle of side 20 heading
 # +x from (22.3, 110). The paper does not give its obstacle layout (Figure 4);
 # this is a reconstruction: gates across y = 110 between x = 60 and x = 250
 # that a single disk (radius 1.8, clearance 3) passes straight through, but

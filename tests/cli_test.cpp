@@ -1,4 +1,4 @@
-// The formsim executable, run as a user would (DESIGN.md §5 contracts).
+// The formsim executable, run as a user would (docs/design.md §5 contracts).
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Unit tests of the control layer: the unicycle model, the angle helper, the
-// formation's desired values and the SBC / SSC laws of DESIGN.md §3.
+// formation's desired values and the SBC / SSC laws of docs/design.md §3.
 #include "formsim/control/formation.hpp"
 #include "formsim/control/formation_control.hpp"
 #include "formsim/control/unicycle.hpp"
@@ -171,7 +171,7 @@ TEST(Formation, PaperTriangleDesiredValues) {
     const FollowerLaw& a2 = f.law(1);
     EXPECT_EQ(a2.role, Role::Sbc);
     EXPECT_EQ(a2.leader_i, 0);
-    // DESIGN.md §3's printed example.
+    // docs/design.md §3's printed example.
     EXPECT_NEAR(a2.target_i.l_d, 1.8716, 5e-5);
     EXPECT_NEAR(a2.target_i.psi_d / kDeg, 147.70, 5e-3);
     // And the closed forms.

@@ -14,7 +14,7 @@
 
 namespace formsim::app {
 
-// Exit codes (DESIGN.md §5).
+// Exit codes (docs/design.md §5).
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitBadInput = 2;

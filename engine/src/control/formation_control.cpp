@@ -26,7 +26,7 @@ Relative relative_to(const UnicycleState& leader, const Vec2& e_leader, const Un
 Command sbc_with(const UnicycleState& leader, const Relative& rel, const SbcTarget& t,
                  double delta, const Gains& gains) {
   const double cg = rel.cos_gamma, sg = rel.sin_gamma;
-  // DESIGN.md §3: b1 makes l' = k1 (l_d - l) + l_d'; b2 makes psi' = k2 e_psi + psi_d'.
+  // docs/design.md §3: b1 makes l' = k1 (l_d - l) + l_d'; b2 makes psi' = k2 e_psi + psi_d'.
   const double b1 = gains.k1 * (t.l_d - rel.l) + t.l_d_dot + leader.v * rel.cos_psi;
   const double b2 = rel.l * (gains.k2 * wrap_angle(t.psi_d - rel.psi()) + t.psi_d_dot) -
                     leader.v * rel.sin_psi + rel.l * leader.w;

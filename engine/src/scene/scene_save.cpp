@@ -99,7 +99,7 @@ void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
   out << YAML::EndMap;
   key_num(out, "settle_time", f.settle_time);
   // Randomness keys are written only when used, so plain scenes keep the
-  // DESIGN.md layout.
+  // docs/design.md layout.
   if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
   out << YAML::EndMap;
 }

@@ -114,7 +114,7 @@ struct FormationRun {
     return agent >= first && agent < first + static_cast<int>(scene.agents.size());
   }
 
-  // Sense and plan (leader), then the followers in graph order (DESIGN.md §3).
+  // Sense and plan (leader), then the followers in graph order (docs/design.md §3).
   // An arrived formation stops where it is and waits for the others.
   void command(std::uint64_t step, double time, double dt, bool overlays, PlannerView& view) {
     if (metrics.reached_goal()) {

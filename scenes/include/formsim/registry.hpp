@@ -17,7 +17,7 @@ std::vector<std::string> shipped_scene_files();
 // Loads a shipped scene by its stem ("paper", "open-field"). Throws SceneError.
 Scene shipped(const std::string& stem);
 
-// The paper's triangle (DESIGN.md §2) heading +x from (22.3, 110), no obstacles.
+// The paper's triangle (docs/design.md §2) heading +x from (22.3, 110), no obstacles.
 Scene paper_triangle_base();
 
 }  // namespace formsim::registry

@@ -39,7 +39,7 @@ class Formation {
   };
   const std::vector<Pair>& pairs() const { return pairs_; }
   // max over pairs |actual - desired| / d, and the sum of squares for the RMS.
-  // All n(n-1)/2 pairs (DESIGN.md's metric), row by row in SIMD-sized runs:
+  // All n(n-1)/2 pairs (docs/design.md's metric), row by row in SIMD-sized runs:
   // 300 agents are 44,850 square roots per step. Not for concurrent calls on
   // one Formation (it keeps its scratch rows).
   void error(const std::vector<UnicycleState>& states, double& max_err, double& sum_sq) const;

@@ -1,4 +1,4 @@
-// The followers' control laws, DESIGN.md §3 (the paper's eqs. 2-3, corrected).
+// The followers' control laws, docs/design.md §3 (the paper's eqs. 2-3, corrected).
 // Each follower is controlled at its offset point q = p + delta e(theta).
 #pragma once
 

@@ -46,7 +46,7 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scen
 // `speed`. The turn rate is limited so that no follower's slot has to move
 // faster than a share of max_speed (the outer slots sweep the widest arc), and
 // the turn radius never drops below min_turn_radius, where the followers'
-// internal dynamics (DESIGN.md §3) stay calm.
+// internal dynamics (docs/design.md §3) stay calm.
 struct SteeringLimits {
   double max_speed = 10;
   double max_turn_rate = 5;      // rad/s, the robot's limit

@@ -1,5 +1,5 @@
 // The scene model: plain structs that mirror the version-1 YAML format
-// (DESIGN.md §5). Angles are degrees here, exactly as in the file, so that a
+// (docs/design.md §5). Angles are degrees here, exactly as in the file, so that a
 // load/save round trip is byte-identical; the engine converts to radians.
 #pragma once
 

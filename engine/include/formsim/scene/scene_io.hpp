@@ -1,4 +1,4 @@
-// Loading, validating and saving version-1 scene files (DESIGN.md §5).
+// Loading, validating and saving version-1 scene files (docs/design.md §5).
 // Every problem is reported as one line: FILE:LINE: key.path: what is wrong.
 #pragma once
 

@@ -10,7 +10,7 @@
 namespace formsim {
 
 // Below this |sin(g_jk - g_ik)| the SSC law (eq. 3) is too close to singular
-// and falls back to SBC on the nearer leader (DESIGN.md §3).
+// and falls back to SBC on the nearer leader (docs/design.md §3).
 inline constexpr double kSscGuard = 0.2;
 
 // Slot of each agent in the leader's frame (x forward): its `slot` key, or

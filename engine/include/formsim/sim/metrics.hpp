@@ -1,4 +1,4 @@
-// Run metrics (DESIGN.md §5), accumulated step by step.
+// Run metrics (docs/design.md §5), accumulated step by step.
 #pragma once
 
 #include <cstdint>
@@ -44,7 +44,7 @@ struct Metrics {
   std::vector<FormationMetrics> formations;
 };
 
-// JSON text with the keys of DESIGN.md §5 (and a few more).
+// JSON text with the keys of docs/design.md §5 (and a few more).
 std::string to_json(const Metrics& m);
 
 }  // namespace formsim
