@@ -6,6 +6,7 @@
 #include "formsim/physics/world.hpp"
 #include "formsim/planning/free_region_planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/point_map.hpp"
 #include "formsim/sensing/range_sensor.hpp"
 
 #include <cmath>
@@ -122,6 +123,40 @@ void BM_SensorScanPaper(benchmark::State& state) {
   state.counters["scans_per_s"] = rate(static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_SensorScanPaper)->ArgName("leader_x")->Arg(22)->Arg(110);
+
+// One update of the points sensor model's map (PointMap::integrate) as the
+// leader drives the paper's line at its speed, a scan every 0.5 units, from
+// the start to past the second gate; the cast is timed apart, in
+// BM_SensorScanPaper.
+void BM_PointMapUpdate(benchmark::State& state) {
+  const Scene& scene = paper();
+  PhysicsWorld world(scene);
+  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  const double y = scene.agents.front().y, x0 = scene.agents.front().x;
+  auto memory = std::make_unique<ObstacleMemory>(0, 0);
+  auto map = std::make_unique<PointMap>(*memory, 0.0);
+  Scan scan;
+  int k = 0;
+  for (auto _ : state) {
+    const double x = x0 + 0.5 * k;
+    if (x > 150) {
+      state.PauseTiming();
+      map.reset();
+      memory = std::make_unique<ObstacleMemory>(0, 0);
+      map = std::make_unique<PointMap>(*memory, 0.0);
+      k = 0;
+      state.ResumeTiming();
+    }
+    state.PauseTiming();
+    sensor.cast(world, {Vec2(x0 + 0.5 * k, y), 0.0}, 0.1 * k, scan);
+    state.ResumeTiming();
+    map->integrate(scan, scene.leader.speed);
+    ++k;
+  }
+  state.counters["shapes"] = memory->known_shapes();
+  state.counters["points"] = static_cast<double>(memory->grid().size());
+}
+BENCHMARK(BM_PointMapUpdate)->Unit(benchmark::kMicrosecond);
 
 // One sensor update from the leader of the scaling scene (the corridor's
 // edges in range): the cost follows what can be hit, not the world's size.
