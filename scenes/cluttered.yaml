@@ -57,4 +57,14 @@ obstacles:
   - circle: {center: [237.7, 105], radius: 3.8}
   - box: {center: [176.2, 241.5], size: [6, 6], angle_deg: 75}
   - box: {center: [391.7, 182.5], size: [4.3, 4.3], angle_deg: 60}
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 110}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.03
+  max_time_to_goal: 110
+  paper_test:
+    reached_goal: false
+    reason: "eq. (7) keeps a circle about the region's centre clear, wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"
+  circle_region:
+    reached_goal: false
+    reason: "the circular region is wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"

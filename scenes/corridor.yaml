@@ -26,4 +26,14 @@ obstacles:
   - box: {center: [95, 78], size: [190, 4], angle_deg: 0}
   - box: {center: [252, 110], size: [4, 220], angle_deg: 0}
   - box: {center: [188, 150], size: [4, 140], angle_deg: 0}
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 85}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.03
+  max_time_to_goal: 85
+  paper_test:
+    reached_goal: false
+    reason: "eq. (7)'s circle about the region's centre cannot turn the corridor's corner from its end, and the local free-region search does not back out to take the corner wider"
+  circle_region:
+    reached_goal: false
+    reason: "the circular region cannot turn the corridor's corner from its end, and the local free-region search does not back out to take the corner wider"

@@ -34,4 +34,14 @@ leader:
 obstacles:
   - box: {center: [140, 70], size: [8, 44], angle_deg: 0}
   - box: {center: [140, 130], size: [8, 44], angle_deg: 0}
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.01, max_time_to_goal: 46}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.01
+  max_time_to_goal: 46
+  paper_test:
+    reached_goal: false
+    reason: "eq. (7)'s circle about a column's centre is as wide as the column is long, wider than the gap"
+  circle_region:
+    reached_goal: false
+    reason: "the circle about a column is as wide as the column is long, wider than the gap"

@@ -31,4 +31,11 @@ leader:
 obstacles:
   - circle: {center: [110, 106], radius: 6}
   - polygon: {points: [[185, 88], [198, 88], [195, 100], [187, 99]]}
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 54}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.03
+  max_time_to_goal: 54
+  paper_test:
+    reached_goal: false
+    reason: "eq. (7)'s circle about the wedge's centre does not fit between the two obstacles the wedge passes, and the local free-region search finds no way round before duration"

@@ -40,4 +40,11 @@ obstacles:
   - polygon: {points: [[198, 103], [200, 92], [212, 96], [210, 103]]}
   # a lone post at x = 240 in the left follower's lane (y = 120)
   - circle: {center: [240, 124], radius: 5}
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.03, max_time_to_goal: 75}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.03
+  max_time_to_goal: 75
+  paper_test:
+    reached_goal: false
+    reason: "eq. (7)'s circle about the region's centre fits between the post at (240, 124) and the east wall at the goal only when arriving from the south-west, an approach the local free-region search does not find"

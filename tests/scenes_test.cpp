@@ -54,6 +54,29 @@ TEST_P(SceneRun, NoContactsUnderFreeRegion) {
   EXPECT_GT(m.min_clearance, 0.0);
 }
 
+// Every planner variant is a real configuration: no contact, and the goal
+// reached unless the scene's file says otherwise with the reason.
+enum class Variant { PaperTest, CircleRegion };
+
+void expect_clean_under(const std::string& file, Variant variant) {
+  Scene scene = load_scene_file(file).scene;
+  auto apply = [&](LeaderSpec& l) {
+    if (variant == Variant::PaperTest) l.free_region_test = "paper";
+    else l.free_region_shape = "circle";
+  };
+  if (scene.formations.empty()) apply(scene.leader);
+  for (FormationEntry& f : scene.formations) apply(f.leader);
+  const ExpectUnder under = !scene.expect ? ExpectUnder{}
+                            : variant == Variant::PaperTest ? scene.expect->paper_test
+                                                            : scene.expect->circle_region;
+  const Metrics m = run(scene);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.reached_goal, under.reached_goal.value_or(true)) << under.reason;
+}
+
+TEST_P(SceneRun, CleanUnderThePaperTest) { expect_clean_under(GetParam(), Variant::PaperTest); }
+TEST_P(SceneRun, CleanUnderTheCircleRegion) { expect_clean_under(GetParam(), Variant::CircleRegion); }
+
 INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun,
                          ::testing::ValuesIn(registry::shipped_scene_files()),
                          [](const auto& info) {

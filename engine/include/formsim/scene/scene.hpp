@@ -99,11 +99,20 @@ struct Obstacle {
 };
 
 // Expectations a scripted scene test asserts (issue 3); all optional.
+// Under a planner variant the scene must still see no contact and reach the
+// goal, unless its file says otherwise here, with the reason.
+struct ExpectUnder {
+  std::optional<bool> reached_goal;
+  std::string reason;
+};
+
 struct Expect {
   std::optional<int> contacts;
   std::optional<bool> reached_goal;
   std::optional<double> max_formation_error_rms;
   std::optional<double> max_time_to_goal;
+  ExpectUnder paper_test;     // leader.free_region_test: paper
+  ExpectUnder circle_region;  // leader.free_region_shape: circle
 };
 
 // One formation of several in a scene (issue 8): its own agents and leader,
