@@ -97,7 +97,7 @@ void BM_SweepClear(benchmark::State& state) {
   std::size_t i = 0, clear = 0;
   for (auto _ : state) {
     const auto& [a, b] = moves[i++ & 255];
-    clear += sweep_clear(region, a, b, p.memory, RegionTest::Exact, 0) ? 1 : 0;
+    clear += sweep_clear(region, a, b, p.memory) ? 1 : 0;
   }
   state.counters["clear_fraction"] =
       static_cast<double>(clear) / static_cast<double>(state.iterations());

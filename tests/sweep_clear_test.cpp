@@ -119,7 +119,7 @@ TEST(SweepClear, RectangleSweepAgreesWithBox2D) {
       if (ref.margin < 0.05) continue;  // near touching: either verdict is Box2D's own
       ++checked;
       blocked += ref.clear ? 0 : 1;
-      EXPECT_EQ(sweep_clear(region, a, b, *field.memory, RegionTest::Exact, 0), ref.clear)
+      EXPECT_EQ(sweep_clear(region, a, b, *field.memory), ref.clear)
           << "case " << t << " grow " << grow;
     }
     EXPECT_GT(checked, 1000);
@@ -153,7 +153,7 @@ TEST(SweepClear, CircleSweepAgreesWithBox2D) {
     }
     if (ref.margin < 0.05) continue;
     ++checked;
-    EXPECT_EQ(sweep_clear(region, a, b, *field.memory, RegionTest::Exact, 0), ref.clear)
+    EXPECT_EQ(sweep_clear(region, a, b, *field.memory), ref.clear)
         << "case " << t;
   }
   EXPECT_GT(checked, 1000);

@@ -1,5 +1,6 @@
 #include "formsim/planning/free_region.hpp"
 
+#include "formsim/scene/geometry.hpp"
 #include "region_overlap.hpp"
 
 #include <box2d/b2_distance.h>
@@ -16,25 +17,48 @@ using namespace region_overlap;
 
 namespace {
 
-bool points_clear(const Vec2& leader, const Vec2& centre, const ObstacleMemory& memory,
-                  double threshold) {
+// Eq. (7) at one placement: the distance from the point to the region's
+// centre by the law of cosines.
+bool eq7_clear(const Vec2& leader, const Vec2& centre, const Vec2& pt, double threshold) {
   const Vec2 ls_vec = centre - leader;
   const double l_s = ls_vec.norm();
-  bool clear = true;
-  auto test = [&](const Vec2& pt) {
-    if (!clear) return;
-    const Vec2 lo_vec = pt - leader;
-    const double l_o = lo_vec.norm();
-    if (l_o - l_s > threshold) return;  // cannot be within the threshold of the centre
-    const double angle =
-        l_o > 0 && l_s > 0 ? std::acos(std::clamp(lo_vec.dot(ls_vec) / (l_o * l_s), -1.0, 1.0)) : 0;
-    if (eq7_distance(l_o, l_s, angle) < threshold) clear = false;
-  };
-  // The remembered points near the centre, and points along the moving
-  // things' predicted sweeps.
-  memory.grid().for_each_near(centre, threshold, test);
-  for (const Vec2& pt : memory.moving_points()) test(pt);
-  return clear;
+  const Vec2 lo_vec = pt - leader;
+  const double l_o = lo_vec.norm();
+  if (l_o - l_s >= threshold) return true;  // cannot be within the threshold of the centre
+  const double angle =
+      l_o > 0 && l_s > 0 ? std::acos(std::clamp(lo_vec.dot(ls_vec) / (l_o * l_s), -1.0, 1.0)) : 0;
+  return eq7_distance(l_o, l_s, angle) >= threshold;
+}
+
+bool inside(const FreeRegion& r, const Pose& pose, const Vec2& pt) {
+  const Vec2 d = pt - pose.p;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  if (r.shape == FreeRegion::Shape::Circle) return (local - r.centre).norm() < r.radius;
+  return local.x() > r.xmin && local.x() < r.xmax && local.y() > r.ymin && local.y() < r.ymax;
+}
+
+// Is pt inside the region swept from a to b: the hull of the two placements
+// (a capsule for the circle)?
+bool in_sweep(const FreeRegion& r, const Pose& a, const Pose& b, const Vec2& pt) {
+  if (r.shape == FreeRegion::Shape::Circle) {
+    const Vec2 ca = placement(a).to_world(r.centre), cb = placement(b).to_world(r.centre);
+    const Vec2 ab = cb - ca;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((pt - ca).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (ca + t * ab - pt).norm() < r.radius;
+  }
+  std::vector<Vec2> corners, more;
+  r.outline(a, corners);
+  r.outline(b, more);
+  corners.insert(corners.end(), more.begin(), more.end());
+  const std::vector<Vec2> hull = geom::convex_hull(std::move(corners));
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 e = hull[(i + 1) % hull.size()] - hull[i];
+    const Vec2 q = pt - hull[i];
+    if (e.x() * q.y() - e.y() * q.x() <= 0) return false;  // hull is counter-clockwise
+  }
+  return true;
 }
 
 }  // namespace
@@ -109,14 +133,33 @@ double eq7_distance(double l_o, double l_s, double theta_l2) {
   return std::sqrt(std::max(0.0, l_o * l_o + l_s * l_s - 2 * l_o * l_s * std::cos(theta_l2)));
 }
 
+bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
+                  const ObstacleMemory& memory, const Eq7Test& t) {
+  const Vec2 ca = cached_placement(a).to_world(region.middle());
+  const Vec2 cb = cached_placement(b).to_world(region.middle());
+  const Vec2 now = cached_placement(t.here).to_world(region.middle());
+  bool clear = true;
+  auto test = [&](const Vec2& pt) {
+    if (!clear) return;
+    if ((pt - now).norm() >= t.threshold) {
+      clear = eq7_clear(a.p, ca, pt, t.threshold) && eq7_clear(b.p, cb, pt, t.threshold);
+    } else if (!inside(*t.hard, t.here, pt)) {
+      clear = !in_sweep(*t.hard, a, b, pt);
+    } else if (!inside(*t.body, t.here, pt)) {
+      clear = !in_sweep(*t.body, a, b, pt);
+    }
+  };
+  // The remembered points near either end, and points along the moving
+  // things' predicted sweeps.
+  const double reach = t.threshold + 0.5 * (cb - ca).norm();
+  memory.grid().for_each_near(0.5 * (ca + cb), reach, test);
+  for (const Vec2& pt : memory.moving_points()) test(pt);
+  return clear;
+}
+
 bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
-                 const ObstacleMemory& memory, RegionTest test, double paper_threshold,
-                 ShapeFilter filter) {
+                 const ObstacleMemory& memory, ShapeFilter filter) {
   const Placement pa = cached_placement(a), pb = cached_placement(b);
-  if (test == RegionTest::Paper) {
-    return points_clear(a.p, pa.to_world(region.middle()), memory, paper_threshold) &&
-           points_clear(b.p, pb.to_world(region.middle()), memory, paper_threshold);
-  }
   bool clear = true;
   auto blocked = [&](const b2Fixture*) { return clear = false; };
   if (region.shape == FreeRegion::Shape::Rectangle) {

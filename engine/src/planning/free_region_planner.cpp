@@ -61,11 +61,18 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
   reach_ += 0.5;
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
-  // Eq. (7)'s threshold d + 2 eps, with eps measured from the agents' surfaces,
-  // and never below the region's own circumradius (so the test stays conservative).
+  // Eq. (7)'s threshold. The paper's d + 2 eps is the free region's width: as
+  // the radius of a circle about the region's centre it is half again as wide
+  // as the region needs, and it shuts goals and gaps the formation fits
+  // through. The region's circumradius is the least radius that still holds
+  // it (docs/design.md §4). The centre is tested every `segment` along a
+  // path: half that more keeps the region clear between the tests.
   const double circum = std::max((Vec2(region_.xmax, region_.ymax) - region_.middle()).norm(),
                                  (Vec2(region_.xmin, region_.ymin) - region_.middle()).norm());
-  paper_threshold_ = leader_only_ ? grow_ : std::max(scene.formation.spacing + 2 * grow_, circum);
+  paper_threshold_ = (region_.shape == FreeRegion::Shape::Circle ? region_.radius : circum) +
+                     0.5 * params_.segment;
+  paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
+  eq7_ = {paper_threshold_, {}, &hard_region_, &body_region_};
   region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
                                                               : region_.xmax - region_.xmin;
   // Room for a long footprint up front: no allocation in the steady state.
@@ -76,7 +83,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
-  command_speed_ = sweep_speed_ = speed_;
+  command_speed_ = speed_;
 }
 
 bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
@@ -110,21 +117,11 @@ double FreeRegionPlanner::desired_with_repulsion(const PlannerInput& in, double 
   return std::atan2(f.y(), f.x());
 }
 
-void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
-  const Vec2 to_goal = goal_ - in.leader.p;
-  const double dist = to_goal.norm();
-  const double goal_dir = std::atan2(to_goal.y(), to_goal.x());
-  const double full = speed_ * params_.horizon + region_length_;
-  const double look = std::max(std::min(full, dist), params_.segment);
-  const ObstacleMemory& memory = *in.memory;
-  view.goal_heading = goal_dir;
-  const bool was_rotating = rotating_;  // plan() clears it once the turn is done
-  rotating_ = false;
+void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memory) {
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   // Each such shape is held to the largest inner region it does not meet yet
   // (bodies plus eps/3, then bodies plus a hair); one the bodies nearly touch
   // already is not held at all, so the formation can always move away.
-  const Pose here{in.leader.p, in.leader.theta};
   overlapping_shapes(touch_region_, here, memory, near_);
   overlapping_shapes(switch_region_, here, memory, near_switch_);
   switch_band_.clear();
@@ -146,145 +143,173 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
         hold_body_.push_back(f);
     }
   }
+}
 
+bool FreeRegionPlanner::heading_clear(const Situation& at, double psi, double length, bool held,
+                                      double speed, int* hint) const {
   // A new heading must be clear a little further than the one being held, so
   // that the choice does not flicker at the edge of an obstacle.
-  auto clear = [&](double psi, double length, bool held, int* hint = nullptr) {
-    active_ = held ? &region_ : &switch_region_;
-    const bool ok = verdict(in.leader, psi, length, look, memory, false, hint) >= length;
-    active_ = &region_;
-    return ok;
-  };
+  const SweepSpec spec{held ? &region_ : &switch_region_, speed};
+  return verdict(spec, at.in.leader, psi, length, at.look, at.memory, false, hint) >= length;
+}
 
-  // Step 1: detect. Is the goal direction's swept region clear?
-  const bool goal_clear = clear(goal_dir, look, !avoiding_, hint_for(0, 0, 1));
+bool FreeRegionPlanner::detect(const Situation& at) {
+  const bool goal_clear =
+      heading_clear(at, at.goal_dir, at.look, !avoiding_, speed_, hint_for(0, 0, 1));
   if (!goal_clear) {
     goal_clear_since_ = -1;
   } else if (goal_clear_since_ < 0) {
-    goal_clear_since_ = in.time;
+    goal_clear_since_ = at.in.time;
   }
+  return goal_clear;
+}
 
-  if (was_rotating && memory.motion().tracks().empty() &&
-      std::abs(wrap_angle(chosen_ - in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
-      rotation_clear(here, chosen_, memory)) {
-    // The last part of a turn in place is finished before anything else is
-    // chosen (hysteresis): re-deciding at every scan flickers between turning
-    // and driving a little. A long turn stays open to a better heading, and
-    // so does every turn while something moves: what was blocked may clear.
+bool FreeRegionPlanner::finishing_turn(const Situation& at, bool was_rotating) const {
+  // Re-deciding at every scan flickers between turning and driving a little
+  // (hysteresis). A long turn stays open to a better heading, and so does
+  // every turn while something moves: what was blocked may clear.
+  return was_rotating && at.memory.motion().tracks().empty() &&
+         std::abs(wrap_angle(chosen_ - at.in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
+         rotation_clear(at.here, chosen_, at.memory);
+}
+
+void FreeRegionPlanner::go_to_destination(const Situation& at) {
+  // Step 4 (or plain Step 1 when nothing was ever in the way).
+  step_ = avoiding_ || std::abs(wrap_angle(at.goal_dir - at.in.leader.theta)) > 5 * kDeg
+              ? TableStep::GoToDestination
+              : TableStep::Detect;
+  avoiding_ = false;
+  chosen_ = at.goal_dir;
+  command_speed_ = speed_;
+  if (goal_reachable(at.in.leader, speed_)) return;
+  // The goal lies inside the turning circle: at full speed the leader would
+  // orbit it. Slow down to turn tighter, or else turn in place to face it.
+  const double slow = params_.slow_factor * speed_;
+  UnicycleState turned = at.in.leader;
+  turned.theta = at.goal_dir;
+  if (goal_reachable(at.in.leader, slow) && heading_clear(at, at.goal_dir, at.look, true, slow)) {
+    command_speed_ = slow;
+  } else if (verdict({&region_, slow}, turned, at.goal_dir, at.look, at.look, at.memory, false) >=
+                 at.look &&
+             rotation_clear(at.here, at.goal_dir, at.memory)) {
+    rotating_ = true;
+    command_speed_ = 0;
+  }
+}
+
+void FreeRegionPlanner::look_for_free_region(const Situation& at) {
+  // Smallest deviation from the goal direction first, on the side already
+  // taken when both are free. If none is clear over the whole look-ahead,
+  // widen the search to shorter look-aheads at lower speed.
+  const double goal_dir = at.goal_dir, look = at.look;
+  const double slow = params_.slow_factor * speed_;
+  const double side = wrap_angle(chosen_ - goal_dir) >= 0 ? 1.0 : -1.0;
+  const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
+  double best_len = -1, best_psi = chosen_;
+  bool found = false;
+  double found_look = look;
+  // Candidates by growing deviation k steps from the goal direction, the side
+  // already taken first; f(psi, k, sgn) returns true to stop.
+  auto each_heading = [&](auto&& f) {
+    for (int k = 0; k <= n; ++k)
+      for (double sgn : {side, -side})
+        if (!(k == 0 && sgn != side) &&
+            f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k, sgn))
+          return;
+  };
+  int phase = 0;
+  for (double scale : {1.0, 0.6, 0.35}) {
+    const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
+    // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
+    const double v = scale == 1.0 ? speed_ : slow;
+    each_heading([&](double psi, int k, double sgn) {
+      const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
+      if (!heading_clear(at, psi, l, held, v, hint_for(phase, k, sgn))) return false;
+      best_psi = psi;
+      found = true;
+      found_look = l;
+      return true;
+    });
+    if (found) break;
+    ++phase;
+  }
+  // Still nothing: turn in place toward the clear heading nearest the goal
+  // direction, when the region can swing round there (the last resort before
+  // following the boundary; it gets the formation out of corners and pockets).
+  if (!found) {
+    const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
+    each_heading([&](double psi, int k, double sgn) {
+      if (k == 0 || std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg) return false;
+      UnicycleState turned = at.in.leader;
+      turned.theta = psi;
+      if (verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint_for(3, k, sgn)) < l ||
+          !rotation_clear(at.here, psi, at.memory))
+        return false;
+      rotating_ = true;
+      best_psi = psi;
+      return true;
+    });
+  }
+  // Or else follow the boundary: the heading that stays clear the longest.
+  if (!found && !rotating_)
+    each_heading([&](double psi, int, double) {
+      const double len = verdict({&region_, slow}, at.in.leader, psi, look, look, at.memory, true);
+      if (len > best_len) {
+        best_len = len;
+        best_psi = psi;
+      }
+      return false;
+    });
+  avoiding_ = true;
+  chosen_ = best_psi;
+  if (rotating_) {
+    step_ = TableStep::LookForFreeRegion;
+    command_speed_ = 0;
+  } else if (found) {
+    step_ = TableStep::Avoid;
+    command_speed_ = found_look >= look ? speed_ : slow;
+  } else {
+    // No free region: follow the longest clear heading slowly, or stop and keep looking.
+    step_ = TableStep::LookForFreeRegion;
+    command_speed_ = best_len > 0.5 * region_length_ ? slow : 0.0;
+  }
+}
+
+void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
+  steer_heading_ = desired_with_repulsion(at.in, chosen_);
+  view.chosen_heading = chosen_;
+  if (at.in.overlays) {
+    const double v = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
+    clear_length({&region_, v}, at.in.leader, chosen_, at.look, at.memory, &view.swept_region);
+  }
+}
+
+void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
+  const Vec2 to_goal = goal_ - in.leader.p;
+  const double full = speed_ * params_.horizon + region_length_;
+  const Situation at{in, *in.memory, {in.leader.p, in.leader.theta},
+                     std::atan2(to_goal.y(), to_goal.x()),
+                     std::max(std::min(full, to_goal.norm()), params_.segment)};
+  view.goal_heading = at.goal_dir;
+  const bool was_rotating = rotating_;  // plan() clears it once the turn is done
+  rotating_ = false;
+  // Eq. (7) holds the points already within its threshold here instead.
+  eq7_.here = at.here;
+  if (test_ == RegionTest::Exact) hold_shapes(at.here, at.memory);
+
+  const bool goal_clear = detect(at);
+  if (finishing_turn(at, was_rotating)) {
     rotating_ = true;
     command_speed_ = 0;
   } else if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {
-    // Step 4 (or plain Step 1 when nothing was ever in the way).
-    step_ = avoiding_ || std::abs(wrap_angle(goal_dir - in.leader.theta)) > 5 * kDeg
-                ? TableStep::GoToDestination
-                : TableStep::Detect;
-    avoiding_ = false;
-    chosen_ = goal_dir;
-    command_speed_ = speed_;
-    if (!goal_reachable(in.leader, speed_)) {
-      // The goal lies inside the turning circle: at full speed the leader would
-      // orbit it. Slow down to turn tighter, or else turn in place to face it.
-      const double slow = params_.slow_factor * speed_;
-      sweep_speed_ = slow;
-      UnicycleState turned = in.leader;
-      turned.theta = goal_dir;
-      if (goal_reachable(in.leader, slow) && clear(goal_dir, look, true)) {
-        command_speed_ = slow;
-      } else if (verdict(turned, goal_dir, look, look, memory, false) >= look &&
-                 rotation_clear(here, goal_dir, memory)) {
-        rotating_ = true;
-        command_speed_ = 0;
-      }
-      sweep_speed_ = speed_;
-    }
-  } else if (avoiding_ && goal_clear && clear(chosen_, look, true)) {
+    go_to_destination(at);
+  } else if (avoiding_ && goal_clear && heading_clear(at, chosen_, at.look, true, speed_)) {
     // Hysteresis: the goal direction is clear, but not yet for long; hold the course.
     step_ = TableStep::Avoid;
   } else {
-    // Step 2: look for a free region, smallest deviation from the goal direction
-    // first, on the side already taken when both are free. If none is clear over
-    // the whole look-ahead, widen the search to shorter look-aheads at lower speed.
-    const double side = wrap_angle(chosen_ - goal_dir) >= 0 ? 1.0 : -1.0;
-    const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
-    double best_len = -1, best_psi = chosen_;
-    bool found = false;
-    double found_look = look;
-    // Candidates by growing deviation k steps from the goal direction, the side
-    // already taken first; f(psi, k, sgn) returns true to stop.
-    auto each_heading = [&](auto&& f) {
-      for (int k = 0; k <= n; ++k)
-        for (double sgn : {side, -side})
-          if (!(k == 0 && sgn != side) &&
-              f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k, sgn))
-            return;
-    };
-    int phase = 0;
-    for (double scale : {1.0, 0.6, 0.35}) {
-      const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
-      // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
-      sweep_speed_ = scale == 1.0 ? speed_ : params_.slow_factor * speed_;
-      each_heading([&](double psi, int k, double sgn) {
-        const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
-        if (!clear(psi, l, held, hint_for(phase, k, sgn))) return false;
-        best_psi = psi;
-        found = true;
-        found_look = l;
-        return true;
-      });
-      if (found) break;
-      ++phase;
-    }
-    // Still nothing: turn in place toward the clear heading nearest the goal
-    // direction, when the region can swing round there (the last resort before
-    // following the boundary; it gets the formation out of corners and pockets).
-    if (!found) {
-      sweep_speed_ = params_.slow_factor * speed_;
-      const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
-      each_heading([&](double psi, int k, double sgn) {
-        if (k == 0 || std::abs(wrap_angle(psi - in.leader.theta)) < 10 * kDeg) return false;
-        UnicycleState turned = in.leader;
-        turned.theta = psi;
-        if (verdict(turned, psi, l, look, memory, false, hint_for(3, k, sgn)) < l ||
-            !rotation_clear(here, psi, memory))
-          return false;
-        rotating_ = true;
-        best_psi = psi;
-        return true;
-      });
-    }
-    // Or else follow the boundary: the heading that stays clear the longest.
-    if (!found && !rotating_)
-      each_heading([&](double psi, int, double) {
-        const double len = verdict(in.leader, psi, look, look, memory, true);
-        if (len > best_len) {
-          best_len = len;
-          best_psi = psi;
-        }
-        return false;
-      });
-    sweep_speed_ = speed_;
-    avoiding_ = true;
-    chosen_ = best_psi;
-    if (rotating_) {
-      step_ = TableStep::LookForFreeRegion;
-      command_speed_ = 0;
-    } else if (found) {
-      step_ = TableStep::Avoid;
-      command_speed_ = found_look >= look ? speed_ : params_.slow_factor * speed_;
-    } else {
-      // No free region: follow the longest clear heading slowly, or stop and keep looking.
-      step_ = TableStep::LookForFreeRegion;
-      command_speed_ = best_len > 0.5 * region_length_ ? params_.slow_factor * speed_ : 0.0;
-    }
+    look_for_free_region(at);
   }
-  sweep_speed_ = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
-  // Step 3: avoid, steering by the potential field around the chosen heading.
-  steer_heading_ = desired_with_repulsion(in, chosen_);
-
-  view.chosen_heading = chosen_;
-  if (in.overlays)
-    clear_length(in.leader, chosen_, look, memory, &view.swept_region);
-  sweep_speed_ = speed_;
+  avoid(at, view);
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {

@@ -61,41 +61,52 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
   return !any;
 }
 
-bool FreeRegionPlanner::sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const {
-  const bool switching = active_ == &switch_region_;
-  if (!sweep_clear(*active_, a, b, memory, test_, paper_threshold_,
-                   {switching ? &near_switch_ : &near_, false}))
+bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
+                                 const ObstacleMemory& memory) const {
+  const bool switching = &outer == &switch_region_;
+  if (test_ == RegionTest::Paper) {
+    // Eq. (7) on the points alone; a heading not yet held needs a wider berth.
+    Eq7Test t = eq7_;
+    if (switching) t.threshold = paper_switch_threshold_;
+    return points_clear(region_, a, b, memory, t);
+  }
+  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false}))
     return false;
   // A shape the switch margin already meets here cannot be blamed on the new
   // heading; it is held to the touch region, so a switch never brings it nearer.
-  if (switching && test_ == RegionTest::Exact && !switch_band_.empty() &&
-      !sweep_clear(touch_region_, a, b, memory, test_, 0, {&switch_band_, true}))
+  if (switching && !switch_band_.empty() &&
+      !sweep_clear(touch_region_, a, b, memory, {&switch_band_, true}))
     return false;
   // Shapes already inside the epsilon band only have to stay clear of the bodies.
-  return (hold_hard_.empty() ||
-          sweep_clear(hard_region_, a, b, memory, RegionTest::Exact, 0, {&hold_hard_, true})) &&
-         (hold_body_.empty() ||
-          sweep_clear(body_region_, a, b, memory, RegionTest::Exact, 0, {&hold_body_, true}));
+  return (hold_hard_.empty() || sweep_clear(hard_region_, a, b, memory, {&hold_hard_, true})) &&
+         (hold_body_.empty() || sweep_clear(body_region_, a, b, memory, {&hold_body_, true}));
 }
 
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
-  if (!footprint) return sweep_path(from, psi, length, memory, nullptr, nullptr, nullptr, true);
+  return clear_length({&region_, speed_}, from, psi, length, memory, footprint);
+}
+
+double FreeRegionPlanner::clear_length(const SweepSpec& spec, const UnicycleState& from, double psi,
+                                       double length, const ObstacleMemory& memory,
+                                       std::vector<Vec2>* footprint) const {
+  if (!footprint) return sweep_path(spec, from, psi, length, memory, nullptr, nullptr, nullptr, true);
   left_.clear();
   right_.clear();
-  const double len = sweep_path(from, psi, length, memory, &left_, &right_, nullptr, true);
+  const double len = sweep_path(spec, from, psi, length, memory, &left_, &right_, nullptr, true);
   footprint->assign(left_.begin(), left_.end());
   footprint->insert(footprint->end(), right_.rbegin(), right_.rend());
   return len;
 }
 
-double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, double length,
+double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi,
+                                     double length,
                                      const ObstacleMemory& memory, std::vector<Vec2>* left,
                                      std::vector<Vec2>* right, Pose* end_pose, bool measure,
                                      int* hint) const {
   const bool open = !left && nothing_near(from.p, length, memory);
-  const double v = std::clamp(sweep_speed_, 0.0, limits_.max_speed);
+  const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
   const TurnRates rates = rates_at(v);
   Pose pose{from.p, from.theta};
   UnicycleState s = from;
@@ -174,7 +185,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   };
   const Pose start{from.p, from.theta};
   auto clear = [&](std::size_t i) {
-    return open || sweep_ok(i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
+    return open || sweep_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
   };
   // A blocked segment's length, or for the straight run when measuring, how
   // far it is clear, by halving.
@@ -186,7 +197,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
     for (int it = 0; it < 6; ++it) {
       const double mid = 0.5 * (lo + hi);
       const Pose p{g.base.p + mid * heading(g.base.theta), g.base.theta};
-      (open || sweep_ok(a, p, memory) ? lo : hi) = mid;
+      (open || sweep_ok(*spec.region, a, p, memory) ? lo : hi) = mid;
     }
     return g.clear_before + lo;
   };
@@ -217,7 +228,7 @@ double FreeRegionPlanner::sweep_path(const UnicycleState& from, double psi, doub
   return length;
 }
 
-bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
+bool FreeRegionPlanner::has_exit(const SweepSpec& spec, const Pose& end, double exit_len,
                                  const ObstacleMemory& memory) const {
   // Not a trap: from the end of the look-ahead, some heading within 90 degrees
   // stays clear for `exit_len` (the dead-end pocket).
@@ -226,7 +237,7 @@ bool FreeRegionPlanner::has_exit(const Pose& end, double exit_len,
   s.p = end.p;
   s.theta = end.theta;
   for (double dev : {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
-    if (sweep_path(s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr, false) >=
+    if (sweep_path(spec, s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr, false) >=
         exit_len)
       return true;
   return false;
@@ -242,23 +253,23 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
   Pose last = from;
   for (int i = 1; i <= n; ++i) {
     const Pose next{from.p, from.theta + turn * i / n};
-    if (!sweep_ok(last, next, memory)) return false;
+    if (!sweep_ok(region_, last, next, memory)) return false;
     last = next;
   }
   return true;
 }
 
-double FreeRegionPlanner::verdict(const UnicycleState& from, double psi, double look,
-                                  double full_look, const ObstacleMemory& memory, bool measure,
-                                  int* hint) const {
+double FreeRegionPlanner::verdict(const SweepSpec& spec, const UnicycleState& from, double psi,
+                                  double look, double full_look, const ObstacleMemory& memory,
+                                  bool measure, int* hint) const {
   Pose end;
-  const double len = sweep_path(from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
+  const double len = sweep_path(spec, from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
   if (len < look) return len;
   // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
   // The way out must reach as far as a full look-ahead would have, plus a turn.
   const double exit_len = std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
-  return has_exit(end, exit_len, memory) ? look : 0.99 * look;
+  return has_exit(spec, end, exit_len, memory) ? look : 0.99 * look;
 }
 
 }  // namespace formsim

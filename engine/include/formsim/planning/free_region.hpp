@@ -38,8 +38,8 @@ FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeReg
 
 // How a region placement is checked against the leader's memory.
 enum class RegionTest {
-  Exact,  // region (swept between two poses) against the recognised shapes, with Box2D
-  Paper   // eq. (7): every sensed point at least d + 2 eps from the region's centre
+  Exact,  // region (swept between two poses) against the map's shapes, with Box2D
+  Paper   // eq. (7): every sensed point at least d + 2 (r + eps) from the region's centre
 };
 
 // Which known shapes a sweep is tested against: all but `list`, or only `list`.
@@ -52,8 +52,25 @@ struct ShapeFilter {
 // Does the region, swept from leader pose a to leader pose b (a short move),
 // stay clear of the (filtered) shapes in `memory`?
 bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
-                 const ObstacleMemory& memory, RegionTest test, double paper_threshold,
-                 ShapeFilter filter = {});
+                 const ObstacleMemory& memory, ShapeFilter filter = {});
+
+// Eq. (7) on the sensed points alone. A point must stay `threshold` from the
+// region's centre, unless it is already nearer than that at the decision's
+// pose `here`: then it is held to staying out of the `hard` region, or of the
+// `body` region when it is inside `hard` already, and one inside `body` is
+// not held, so the formation can always move away from what it grazes.
+struct Eq7Test {
+  double threshold = 0;
+  Pose here;
+  const FreeRegion* hard = nullptr;
+  const FreeRegion* body = nullptr;
+};
+
+// Eq. (7) for the region moving from its placement at leader pose a to the one
+// at b (a short move): the threshold checked at both ends, the held points
+// against the hull of the inner region's two placements.
+bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
+                  const ObstacleMemory& memory, const Eq7Test& test);
 
 // The known shapes the region already meets at `pose`.
 void overlapping_shapes(const FreeRegion& region, const Pose& pose, const ObstacleMemory& memory,

@@ -50,11 +50,49 @@ class FreeRegionPlanner : public Planner {
                       const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
 
  private:
+  // What a swept path is tested with: the outer region its sweep must keep
+  // clear, and the speed it is driven at (which sets the turn rate).
+  struct SweepSpec {
+    const FreeRegion* region;
+    double speed;
+  };
+  // One decision's givens, the same for all of Table 1's steps.
+  struct Situation {
+    const PlannerInput& in;
+    const ObstacleMemory& memory;
+    Pose here;
+    double goal_dir = 0;
+    double look = 0;  // look-ahead L
+  };
+
   void decide(const PlannerInput& in, PlannerView& view);
+  // Table 1, one function a step. Step 1: is the goal direction's swept
+  // region clear?
+  bool detect(const Situation& at);
+  // Step 2: the clear heading of smallest deviation, at shorter look-aheads
+  // and lower speed when none is clear; else a turn in place, or else the
+  // boundary (the heading clear the longest).
+  void look_for_free_region(const Situation& at);
+  // Step 3: steer along the chosen heading, with the potential field.
+  void avoid(const Situation& at, PlannerView& view);
+  // Step 4: turn back toward the goal, slower (or in place) when the goal
+  // lies inside the turning circle.
+  void go_to_destination(const Situation& at);
+  // The last part of a turn in place is finished before anything else is chosen.
+  bool finishing_turn(const Situation& at, bool was_rotating) const;
+  // Is heading psi clear over `length` at `speed`? A heading not yet `held`
+  // must clear the switch region (hysteresis).
+  bool heading_clear(const Situation& at, double psi, double length, bool held, double speed,
+                     int* hint = nullptr) const;
+  // The exact test's holds at the decision's pose: which known shapes the
+  // region grazes already, and the inner region each is held to instead.
+  void hold_shapes(const Pose& here, const ObstacleMemory& memory);
+  double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
+                      const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
   // `hint`, when given, is the index of the segment that blocked this
   // candidate last time (-1: none), tested first when only a yes-or-no
   // verdict is wanted (not `measure`); it is updated on return.
-  double sweep_path(const UnicycleState& from, double psi, double length,
+  double sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
                     const ObstacleMemory& memory, std::vector<Vec2>* left,
                     std::vector<Vec2>* right, Pose* end_pose,
                     bool measure, int* hint = nullptr) const;
@@ -62,15 +100,19 @@ class FreeRegionPlanner : public Planner {
   bool goal_reachable(const UnicycleState& from, double v) const;
   // Can the region swing about the leader from `from` to heading psi?
   bool rotation_clear(const Pose& from, double psi, const ObstacleMemory& memory) const;
-  bool has_exit(const Pose& end, double exit_len, const ObstacleMemory& memory) const;
+  bool has_exit(const SweepSpec& spec, const Pose& end, double exit_len,
+                const ObstacleMemory& memory) const;
   // Clear length of a candidate over `look`, just under `look` when its end is a
   // trap: no way out reaching as far as `full_look` would, plus a turn. Without
   // `measure` a blocked candidate gets some length under `look`, not the exact one.
-  double verdict(const UnicycleState& from, double psi, double look, double full_look,
-                 const ObstacleMemory& memory, bool measure, int* hint = nullptr) const;
+  double verdict(const SweepSpec& spec, const UnicycleState& from, double psi, double look,
+                 double full_look, const ObstacleMemory& memory, bool measure,
+                 int* hint = nullptr) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
-  bool sweep_ok(const Pose& a, const Pose& b, const ObstacleMemory& memory) const;
+  // The region `outer` swept from a to b, with the holds of this decision.
+  bool sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
+                const ObstacleMemory& memory) const;
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
@@ -85,8 +127,6 @@ class FreeRegionPlanner : public Planner {
   FreeRegion body_region_;   // bodies plus a hair
   FreeRegion touch_region_;  // the free region plus a touching margin
   FreeRegion switch_region_; // what a heading not yet held must clear
-  const FreeRegion* active_ = &region_;  // the outer region sweep_ok tests
-  double sweep_speed_ = 0;  // the speed sweeps are driven at (it sets the turn rate)
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
@@ -111,6 +151,8 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<int> hints_;
   RegionTest test_;
   double paper_threshold_;
+  double paper_switch_threshold_;  // what a heading not yet held must clear
+  Eq7Test eq7_;                    // eq. (7) at the decision's pose (paper test)
   double region_length_;
   double reach_ = 0;  // farthest point of any tested region from the leader
   double grow_;
