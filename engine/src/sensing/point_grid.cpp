@@ -4,7 +4,30 @@
 
 namespace formsim {
 
-PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {}
+PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {
+  const double ratio = tile / cell;
+  if (ratio == std::floor(ratio) && ratio >= 1 && ratio * ratio <= 4096) side_ = static_cast<int>(ratio);
+}
+
+int PointGrid::slot_of(const Tile& t, std::int64_t cx, std::int64_t cy) const {
+  if (side_ == 0) return -1;
+  const std::int64_t tx = t.key >> 32;
+  const std::int64_t ty = static_cast<std::int32_t>(t.key & 0xffffffffLL);
+  const std::int64_t lx = cx - tx * side_, ly = cy - ty * side_;
+  if (lx < 0 || ly < 0 || lx >= side_ || ly >= side_) return -1;
+  return static_cast<int>(ly * side_ + lx);
+}
+
+void PointGrid::reslot(Tile& t) const {
+  if (side_ == 0) return;
+  t.slot.assign(static_cast<std::size_t>(side_ * side_), -1);
+  for (std::size_t i = 0; i < t.cells.size(); ++i) {
+    const std::int64_t cx = t.cells[i] >> 32;
+    const std::int64_t cy = static_cast<std::int32_t>(t.cells[i] & 0xffffffffLL);
+    const int k = slot_of(t, cx, cy);
+    if (k >= 0) t.slot[static_cast<std::size_t>(k)] = static_cast<std::int16_t>(i);
+  }
+}
 
 int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   const std::int64_t cx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
@@ -18,11 +41,23 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
     tiles_.back().key = key;
   }
   Tile& t = tiles_[static_cast<std::size_t>(it->second)];
-  for (std::size_t i = 0; i < t.cells.size(); ++i)
-    if (t.cells[i] == cell) {
-      if (t.evidence[i] < cap) ++t.evidence[i];
+  if (fresh) reslot(t);
+  const int k = slot_of(t, cx, cy);
+  if (k >= 0) {
+    // A cell's slot says at once whether it holds a point.
+    const int i = t.slot[static_cast<std::size_t>(k)];
+    if (i >= 0) {
+      if (t.evidence[static_cast<std::size_t>(i)] < cap) ++t.evidence[static_cast<std::size_t>(i)];
       return -1;
     }
+    t.slot[static_cast<std::size_t>(k)] = static_cast<std::int16_t>(t.pts.size());
+  } else {
+    for (std::size_t i = 0; i < t.cells.size(); ++i)
+      if (t.cells[i] == cell) {
+        if (t.evidence[i] < cap) ++t.evidence[i];
+        return -1;
+      }
+  }
   t.pts.push_back(p);
   t.cells.push_back(cell);
   t.evidence.push_back(1);
@@ -39,6 +74,7 @@ void PointGrid::weaken(Tile& t, std::size_t i) {
   t.pts.erase(t.pts.begin() + static_cast<std::ptrdiff_t>(i));
   t.cells.erase(t.cells.begin() + static_cast<std::ptrdiff_t>(i));
   t.evidence.erase(t.evidence.begin() + static_cast<std::ptrdiff_t>(i));
+  reslot(t);  // the later points moved down one
   bound(t);
   t.dirty = true;
   --count_;

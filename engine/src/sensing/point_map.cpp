@@ -124,8 +124,13 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
   const std::size_t n = scan.size();
   const double step = kTwoPi / static_cast<double>(n);
   returns_.resize(n);
+  dirs_.resize(n);
   for (std::size_t k = 0; k < n; ++k)
-    if (scan.hit[k]) returns_[k] = scan.point(k);
+    if (scan.hit[k]) {
+      // Scan::point, with the ray's direction kept for its shadow.
+      dirs_[k] = Vec2(std::cos(scan.bearings[k]), std::sin(scan.bearings[k]));
+      returns_[k] = scan.origin + scan.ranges[k] * dirs_[k];
+    }
 
   // 1. Clusters: consecutive returns closer than a little over the rays'
   // spacing there.
@@ -140,24 +145,27 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
       start = k;
       break;
     }
-  clusters_.clear();
+  // The clusters' storage is kept from scan to scan: only the first
+  // `used` of clusters_ are this scan's.
+  std::size_t used = 0;
   cluster_of_.assign(n, -1);
-  std::vector<int> free_count;
+  free_count_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = (start + i) % n, prev = (k + n - 1) % n;
     if (!scan.hit[k]) continue;
     if (i == 0 || cluster_of_[prev] < 0 || !linked(prev, k)) {
-      clusters_.emplace_back();
-      free_count.push_back(0);
+      if (used == clusters_.size()) clusters_.emplace_back();
+      clusters_[used++].pts.clear();
+      free_count_.push_back(0);
     }
-    cluster_of_[k] = static_cast<int>(clusters_.size()) - 1;
-    clusters_.back().pts.push_back(returns_[k]);
-    if (was_free(returns_[k])) ++free_count.back();
+    cluster_of_[k] = static_cast<int>(used) - 1;
+    clusters_[used - 1].pts.push_back(returns_[k]);
+    if (was_free(returns_[k])) ++free_count_.back();
   }
   tracker_.predict(scan.time);
-  std::vector<char> moving(clusters_.size(), 0);
-  std::vector<Cluster> movers;
-  for (std::size_t c = 0; c < clusters_.size(); ++c) {
+  moving_.assign(used, 0);
+  movers_.clear();
+  for (std::size_t c = 0; c < used; ++c) {
     Cluster& cl = clusters_[c];
     Vec2 m(0, 0);
     for (const Vec2& p : cl.pts) m += p;
@@ -171,10 +179,10 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     cl.radius = std::max(half + 0.5 * (m - scan.origin).norm() * step, 1.0);
     cl.centre = m + (2 / std::numbers::pi) * cl.radius * u;
     const bool small = 2 * half <= params_.max_mover;
-    const bool appeared = 2 * free_count[c] > static_cast<int>(cl.pts.size());
+    const bool appeared = 2 * free_count_[c] > static_cast<int>(cl.pts.size());
     if (small && (appeared || tracker_.match(cl) >= 0)) {
-      moving[c] = 1;
-      movers.push_back(cl);
+      moving_[c] = 1;
+      movers_.push_back(cl);
       // What stood where a moving thing is now was that thing, seen before
       // it was known to move.
       memory_.grid().forget_within(cl.centre, cl.radius);
@@ -183,12 +191,12 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
 
   // 3. The static returns, their shadows and the surfaces between them.
   for (std::size_t k = 0; k < n; ++k) {
-    if (cluster_of_[k] < 0 || moving[static_cast<std::size_t>(cluster_of_[k])]) continue;
+    if (cluster_of_[k] < 0 || moving_[static_cast<std::size_t>(cluster_of_[k])]) continue;
     const Vec2& p = returns_[k];
     add_static(p);
-    add_static(p + params_.shadow * Vec2(std::cos(scan.bearings[k]), std::sin(scan.bearings[k])));
+    add_static(p + params_.shadow * dirs_[k]);
     const std::size_t next = (k + 1) % n;
-    if (cluster_of_[next] < 0 || moving[static_cast<std::size_t>(cluster_of_[next])]) continue;
+    if (cluster_of_[next] < 0 || moving_[static_cast<std::size_t>(cluster_of_[next])]) continue;
     const Vec2 gap = returns_[next] - p;
     const double len = gap.norm();
     if (len <= 1.0 || len >= params_.link) continue;
@@ -196,7 +204,7 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     for (int j = 1; j < pieces; ++j) add_static(p + gap * (static_cast<double>(j) / pieces));
   }
   settled_.clear();
-  tracker_.update(scan.time, movers, settled_);
+  tracker_.update(scan.time, movers_, settled_);
   for (const Vec2& p : settled_) add_static(p);
 
   // 4. What the rays saw through.
@@ -208,8 +216,18 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
   rebuild_shapes();
   tracker_.publish(memory_, scan.time, scan.origin, leader_speed);
 
-  past_.push_back(scan);
-  while (past_.size() > 1 && past_[1].time <= scan.time - params_.lag) past_.pop_front();
+  // Scans leaving the lag window lend their storage to the next ones.
+  if (spare_.empty()) {
+    past_.push_back(scan);
+  } else {
+    past_.push_back(std::move(spare_.back()));
+    spare_.pop_back();
+    past_.back() = scan;
+  }
+  while (past_.size() > 1 && past_[1].time <= scan.time - params_.lag) {
+    spare_.push_back(std::move(past_.front()));
+    past_.pop_front();
+  }
 }
 
 }  // namespace formsim

@@ -53,7 +53,8 @@ int PointTracker::match(const Cluster& c) const {
 }
 
 void PointTracker::update(double time, const std::vector<Cluster>& movers, std::vector<Vec2>& settled) {
-  std::vector<char> used(tracks_.size(), 0);
+  std::vector<char>& used = used_;
+  used.assign(tracks_.size(), 0);
   for (const Cluster& c : movers) {
     int i = match(c);
     if (i >= 0 && used[static_cast<std::size_t>(i)]) {

@@ -21,6 +21,7 @@ class PointGrid {
     std::vector<Vec2> pts;
     std::vector<std::int64_t> cells;     // pts[i]'s cell
     std::vector<std::uint8_t> evidence;  // pts[i]'s
+    std::vector<std::int16_t> slot;      // per cell of the tile: its point's index, or -1
     Vec2 lo{0, 0}, hi{0, 0};             // bounds of pts (when not empty)
     int shape = -1;                      // the memory's shape slot for it (points model)
     bool dirty = false;                  // its shape must be made again (point_map.cpp)
@@ -60,7 +61,12 @@ class PointGrid {
  private:
   static std::int64_t pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
   void bound(Tile& t);
+  // The index of `cell` within its tile's `slot`, or -1 when the tile is not
+  // a whole number of cells (then the cells are searched).
+  int slot_of(const Tile& t, std::int64_t cx, std::int64_t cy) const;
+  void reslot(Tile& t) const;
   double cell_, tile_;
+  int side_ = 0;  // cells along a tile's side, 0 when not whole
   std::vector<Tile> tiles_;
   std::unordered_map<std::int64_t, int> index_;  // tile key -> tiles_ index
   std::size_t count_ = 0;

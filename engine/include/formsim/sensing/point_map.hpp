@@ -74,7 +74,13 @@ class PointMap {
   std::vector<Cluster> clusters_;
   std::vector<int> cluster_of_;  // per ray: its cluster, or -1
   std::vector<Vec2> returns_;
+  std::vector<Vec2> dirs_;  // per returning ray: its unit direction
   std::vector<Vec2> settled_;
+  // Per-scan working storage, kept to spare the allocations.
+  std::vector<int> free_count_;  // per cluster: returns where the lagged scan saw free space
+  std::vector<char> moving_;     // per cluster
+  std::vector<Cluster> movers_;
+  std::vector<Scan> spare_;
 };
 
 }  // namespace formsim

@@ -64,6 +64,7 @@ class PointTracker {
  private:
   TrackerParams params_;
   std::vector<Track> tracks_;
+  std::vector<char> used_;  // update()'s per-track flags, kept to spare the allocation
   std::vector<int> dropped_;
   int next_key_ = 0;
 };
