@@ -1,6 +1,3 @@
-# The oracle sensor model: with the points model the leader's map of these
-# 32 posts is fatter than the posts, and the local free-region search alone
-# (Table 1) does not find the way through them before duration (docs/design.md).
 version: 1
 name: cluttered
 time: {dt: 0.01, duration: 180, seed: 1}
@@ -23,7 +20,7 @@ leader:
   goal: [400, 130]
   goal_tolerance: 2
   planner: free_region
-  sensor: {range: 60, rays: 90, rate_hz: 10, model: oracle}
+  sensor: {range: 60, rays: 90, rate_hz: 10}
 obstacles:
   - circle: {center: [208.1, 144.1], radius: 6.2}
   - box: {center: [92.4, 83.6], size: [4.6, 4.6], angle_deg: 75}
@@ -61,7 +58,7 @@ expect:
   contacts: 0
   reached_goal: true
   max_formation_error_rms: 0.03
-  max_time_to_goal: 110
+  max_time_to_goal: 135
   paper_test:
     reached_goal: false
     reason: "eq. (7) keeps a circle about the region's centre clear, wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"

@@ -1,12 +1,14 @@
-# A moving obstacle (issue 8): a disk crossing the paper triangle's track at
-# 3 units/s, timed to reach the track as the formation does. The leader
-# senses it like any obstacle, estimates its velocity from successive scans
-# and keeps the free region out of where the disk will be when the formation
-# could meet it: it turns early and crosses the disk's line well ahead of it
-# (turning away from where the disk is now would have it chase the formation).
+# A moving obstacle: a disk crossing the paper triangle's track at 3 units/s,
+# timed to reach the track as the formation does. The leader senses it like
+# any obstacle, estimates its velocity from successive scans and keeps the
+# free region out of where the disk will be when the formation could meet it.
+# From its returns alone (the points model) the disk's speed is told from
+# zero only once it is near: the formation stops short of the disk's line
+# and crosses behind it. With the oracle model it turns early and crosses
+# ahead of it.
 version: 1
 name: moving-crossing
-time: {dt: 0.01, duration: 60, seed: 1}
+time: {dt: 0.01, duration: 70, seed: 1}
 bounds: [0, 0, 300, 220]
 formation:
   spacing: 20

@@ -219,5 +219,65 @@ TEST(PointTracker, ConvergesOnAConstantVelocityAndGrowsUnseen) {
   EXPECT_TRUE(settled.empty());
 }
 
+// A static post seen with noisy centres: its velocity estimate stays
+// uncertain, yet it is never confirmed as moving and, having gone nowhere,
+// it is handed to the static map.
+TEST(PointTracker, ANoisyStillThingSettlesUnconfirmed) {
+  PointTracker tracker;
+  std::vector<Vec2> settled;
+  bool ever_confirmed = false;
+  for (int k = 0; k < 60 && settled.empty(); ++k) {
+    const double t = 0.1 * k;
+    tracker.predict(t);
+    Cluster c;
+    c.centre = Vec2(30, 12) + 0.6 * Vec2((k * 7) % 5 - 2, (k * 3) % 5 - 2) / 2.0;
+    c.radius = 2;
+    c.pts = {c.centre};
+    tracker.update(t, {c}, settled);
+    for (const auto& tr : tracker.tracks()) ever_confirmed = ever_confirmed || tr.confirmed;
+  }
+  EXPECT_FALSE(ever_confirmed);
+  EXPECT_FALSE(settled.empty()) << "a post that went nowhere stayed a track";
+  EXPECT_TRUE(tracker.tracks().empty());
+}
+
+TEST(PointTracker, AMoverIsConfirmedAndNeverSettles) {
+  PointTracker tracker;
+  std::vector<Vec2> settled;
+  int confirmed_at = -1;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.1 * k;
+    tracker.predict(t);
+    Cluster c;
+    c.centre = Vec2(30 + 3 * t, 12) + 0.2 * Vec2(k % 3 - 1, 0);
+    c.radius = 2;
+    c.pts = {c.centre};
+    tracker.update(t, {c}, settled);
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    if (confirmed_at < 0 && tracker.tracks()[0].confirmed) confirmed_at = k;
+  }
+  EXPECT_GE(confirmed_at, 1) << "confirmed before any velocity was measured";
+  EXPECT_LE(confirmed_at, 20) << "3 units/s took over 2 s to tell from zero";
+  EXPECT_TRUE(settled.empty());
+}
+
+// A wall beside a tracked post is not that post.
+TEST(PointTracker, ASurfaceBesideATrackIsNotMatched) {
+  PointTracker tracker;
+  std::vector<Vec2> settled;
+  Cluster post;
+  post.centre = Vec2(0, 0);
+  post.radius = 1.5;
+  post.pts = {post.centre};
+  tracker.predict(0);
+  tracker.update(0, {post}, settled);
+  Cluster wall;
+  wall.centre = Vec2(4, 0);
+  wall.radius = 9;
+  EXPECT_EQ(tracker.match(wall), -1);
+  wall.radius = 2;
+  EXPECT_EQ(tracker.match(wall), 0);
+}
+
 }  // namespace
 }  // namespace formsim

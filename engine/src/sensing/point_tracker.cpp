@@ -44,6 +44,8 @@ int PointTracker::match(const Cluster& c) const {
     const double d = (c.centre - t.x.head<2>()).norm();
     const double spread = std::sqrt(0.5 * (t.P(0, 0) + t.P(1, 1)) + t.sigma_meas * t.sigma_meas);
     if (d > params_.gate + t.radius + c.radius + 3 * spread) continue;
+    // Far larger than the thing tracked: a surface beside it, not that thing.
+    if (c.radius > 2 * t.radius + params_.gate) continue;
     if (best < 0 || d < best_d) {
       best = static_cast<int>(i);
       best_d = d;
@@ -74,7 +76,8 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers, std::
       t.P = Eigen::Vector4d(sm * sm, sm * sm, v0, v0).asDiagonal();
       t.radius = c.radius;
       t.sigma_meas = sm;
-      t.time = t.last_seen = time;
+      t.time = t.last_seen = t.born = time;
+      t.first = c.centre;
       t.updates = 1;
       t.hits = c.pts;
       tracks_.push_back(std::move(t));
@@ -102,7 +105,13 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers, std::
     const double speed = t.x.tail<2>().norm();
     const double speed_sigma = std::sqrt(0.5 * (t.P(2, 2) + t.P(3, 3)));
     const bool lost = time - t.last_seen > params_.forget_after;
-    const bool still = t.updates >= params_.settle_updates && speed + 2 * speed_sigma < params_.settle_speed;
+    // The filter's velocity stays uncertain under measurement noise; what
+    // has gone nowhere since it was first seen stands still all the same.
+    const double age = time - t.born;
+    const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age;
+    const bool still = t.updates >= params_.settle_updates &&
+                       (stayed || speed + 2 * speed_sigma < params_.settle_speed);
+    if (speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;
     if (lost || still) {
       if (still) settled.insert(settled.end(), t.hits.begin(), t.hits.end());
       dropped_.push_back(t.key);
@@ -120,7 +129,12 @@ void PointTracker::publish(ObstacleMemory& memory, double time, const Vec2& lead
   for (const Track& t : tracks_) {
     const double sp = std::sqrt(0.5 * (t.P(0, 0) + t.P(1, 1)));
     const double sv = std::sqrt(0.5 * (t.P(2, 2) + t.P(3, 3)));
-    memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), t.x.tail<2>(), sp, sv, time, t.hits);
+    // Until its speed is told from zero, a track is a disk where it stands:
+    // noise alone must not sweep a static thing over the formation's way.
+    if (t.confirmed)
+      memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), t.x.tail<2>(), sp, sv, time, t.hits);
+    else
+      memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), Vec2(0, 0), sp, 0, time, t.hits);
   }
   memory.publish_motion(time, leader, leader_speed);
 }

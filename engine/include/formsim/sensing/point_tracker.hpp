@@ -28,7 +28,8 @@ struct TrackerParams {
   double speed_sigma0 = 4.0;  // units/s: a new track's velocity uncertainty
   double gate = 3.0;          // units beyond both radii and 3 sigma: the association gate
   double forget_after = 2.0;  // s without a matching cluster
-  double settle_speed = 0.4;  // units/s: a track slower than this (with confidence)...
+  double settle_speed = 0.4;  // units/s: a track slower than this (with confidence, or on
+                              // average since it was first seen)...
   int settle_updates = 20;    // ...after this many updates is something static
 };
 
@@ -57,6 +58,9 @@ class PointTracker {
     double time = 0;       // of x
     double last_seen = 0;
     int updates = 0;
+    Vec2 first{0, 0};      // where it was first seen
+    double born = 0;       // when
+    bool confirmed = false;  // its speed has been told from zero
     std::vector<Vec2> hits;
   };
   const std::vector<Track>& tracks() const { return tracks_; }
