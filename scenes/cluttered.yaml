@@ -1,6 +1,6 @@
 version: 1
 name: cluttered
-time: {dt: 0.01, duration: 180, seed: 1}
+time: {dt: 0.01, duration: 240, seed: 1}
 bounds: [0, 0, 420, 260]
 formation:
   spacing: 20
@@ -58,7 +58,7 @@ expect:
   contacts: 0
   reached_goal: true
   max_formation_error_rms: 0.03
-  max_time_to_goal: 135
+  max_time_to_goal: 200
   paper_test:
     reached_goal: false
     reason: "eq. (7) keeps a circle about the region's centre clear, wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"

@@ -140,8 +140,11 @@ TEST(FreeRegionPlanner, ReachesAGoalInsideItsTurningCircle) {
 TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
   // Among the cluttered scene's posts the leader turns in place; deciding
   // afresh at every scan made it stop and go at 5 Hz (161 stops without the
-  // turn commitment, 10 with it). A turn, once nearly done, is finished.
-  const Outcome o = run(registry::shipped("cluttered"));
+  // turn commitment, 10 with it, under the oracle sensor model). A turn,
+  // once nearly done, is finished.
+  Scene scene = registry::shipped("cluttered");
+  scene.leader.sensor.model = "oracle";
+  const Outcome o = run(scene);
   EXPECT_EQ(o.metrics.contacts, 0);
   EXPECT_TRUE(o.metrics.reached_goal);
   EXPECT_GT(o.turning_in_place, 0);

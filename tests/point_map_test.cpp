@@ -241,10 +241,12 @@ TEST(PointTracker, ANoisyStillThingSettlesUnconfirmed) {
   EXPECT_TRUE(tracker.tracks().empty());
 }
 
-TEST(PointTracker, AMoverIsConfirmedAndNeverSettles) {
+// The first scan of a track at which it is confirmed (-1: never), for a thing
+// moving at 3 units/s whose returns do (or do not) keep coming where space
+// was free.
+int confirmed_at(bool fresh, std::vector<Vec2>& settled) {
   PointTracker tracker;
-  std::vector<Vec2> settled;
-  int confirmed_at = -1;
+  int at = -1;
   for (int k = 0; k < 60; ++k) {
     const double t = 0.1 * k;
     tracker.predict(t);
@@ -252,13 +254,27 @@ TEST(PointTracker, AMoverIsConfirmedAndNeverSettles) {
     c.centre = Vec2(30 + 3 * t, 12) + 0.2 * Vec2(k % 3 - 1, 0);
     c.radius = 2;
     c.pts = {c.centre};
+    c.fresh = fresh ? 1 : 0;
     tracker.update(t, {c}, settled);
-    ASSERT_EQ(tracker.tracks().size(), 1u);
-    if (confirmed_at < 0 && tracker.tracks()[0].confirmed) confirmed_at = k;
+    if (tracker.tracks().size() != 1u) return -2;
+    if (at < 0 && tracker.tracks()[0].confirmed) at = k;
   }
-  EXPECT_GE(confirmed_at, 1) << "confirmed before any velocity was measured";
-  EXPECT_LE(confirmed_at, 20) << "3 units/s took over 2 s to tell from zero";
+  return at;
+}
+
+TEST(PointTracker, AMoverIsConfirmedAndNeverSettles) {
+  std::vector<Vec2> settled;
+  const int at = confirmed_at(true, settled);
+  EXPECT_GE(at, 1) << "confirmed before any velocity was measured";
+  EXPECT_LE(at, 20) << "3 units/s took over 2 s to tell from zero";
   EXPECT_TRUE(settled.empty());
+}
+
+// A surface whose centre seems to drift as the viewpoint moves, but which
+// never comes where the sensor saw free space, is not confirmed as moving.
+TEST(PointTracker, DriftWithoutFreeSpaceEvidenceIsNotConfirmed) {
+  std::vector<Vec2> settled;
+  EXPECT_EQ(confirmed_at(false, settled), -1);
 }
 
 // A wall beside a tracked post is not that post.

@@ -179,6 +179,7 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     cl.radius = std::max(half + 0.5 * (m - scan.origin).norm() * step, 1.0);
     cl.centre = m + (2 / std::numbers::pi) * cl.radius * u;
     const bool small = 2 * half <= params_.max_mover;
+    cl.fresh = free_count_[c];
     const bool appeared = 2 * free_count_[c] > static_cast<int>(cl.pts.size());
     if (small && (appeared || tracker_.match(cl) >= 0)) {
       moving_[c] = 1;

@@ -86,6 +86,7 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers, std::
     }
     used[static_cast<std::size_t>(i)] = 1;
     Track& t = tracks_[static_cast<std::size_t>(i)];
+    if (c.fresh > 0 && time - t.born >= params_.fresh_after) ++t.fresh_scans;
     // Kalman update with a position measurement (H = [I 0], R = sm^2 I).
     const Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>() + sm * sm * Eigen::Matrix2d::Identity();
     const Eigen::Matrix<double, 4, 2> K = t.P.leftCols<2>() * S.inverse();
@@ -111,7 +112,9 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers, std::
     const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age;
     const bool still = t.updates >= params_.settle_updates &&
                        (stayed || speed + 2 * speed_sigma < params_.settle_speed);
-    if (speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;
+    // A moving thing keeps coming where space was free; a surface whose
+    // centre only seems to drift as the viewpoint moves does not.
+    if (t.fresh_scans > 0 && speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;
     if (lost || still) {
       if (still) settled.insert(settled.end(), t.hits.begin(), t.hits.end());
       dropped_.push_back(t.key);

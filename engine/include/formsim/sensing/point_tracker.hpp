@@ -21,6 +21,7 @@ struct Cluster {
   Vec2 centre{0, 0};  // the estimated centre of what was hit
   double radius = 0;  // its estimated radius
   std::vector<Vec2> pts;
+  int fresh = 0;      // returns where the sensor had seen free space a moment before
 };
 
 struct TrackerParams {
@@ -31,6 +32,7 @@ struct TrackerParams {
   double settle_speed = 0.4;  // units/s: a track slower than this (with confidence, or on
                               // average since it was first seen)...
   int settle_updates = 20;    // ...after this many updates is something static
+  double fresh_after = 0.3;   // s: free-space evidence this long after a track began confirms it
 };
 
 class PointTracker {
@@ -61,6 +63,7 @@ class PointTracker {
     Vec2 first{0, 0};      // where it was first seen
     double born = 0;       // when
     bool confirmed = false;  // its speed has been told from zero
+    int fresh_scans = 0;     // later scans that saw it come where space was free
     std::vector<Vec2> hits;
   };
   const std::vector<Track>& tracks() const { return tracks_; }
