@@ -113,19 +113,34 @@ TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNotUnderTheOracle) {
 
 // Random solvable scenes (issue 3): zero contacts in every one, the goal
 // reached in >= 95%, the formation held (rms error <= 0.05 of d).
-TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
-  constexpr int kScenes = 60;
+// Runs generated scenes [first, first + count) under free_region, each with
+// no contact and a formation error rms of at most 0.05 d; returns how many
+// reached their goal.
+int reached_cleanly(int first, int count, double noise, double bearing_deg, double dropout) {
   int reached = 0;
-  for (int seed = 1; seed <= kScenes; ++seed) {
-    const Scene scene = registry::generated_scene(static_cast<std::uint64_t>(seed));
-    ASSERT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
+  for (int seed = first; seed < first + count; ++seed) {
+    Scene scene = registry::generated_scene(static_cast<std::uint64_t>(seed));
+    EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
+    scene.leader.sensor.noise = noise;
+    scene.leader.sensor.bearing_noise_deg = bearing_deg;
+    scene.leader.sensor.dropout = dropout;
     const Metrics m = run(scene, "free_region");
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     reached += m.reached_goal ? 1 : 0;
     if (!m.reached_goal) std::cout << scene.name << ": goal not reached\n";
   }
-  EXPECT_GE(reached, static_cast<int>(std::ceil(0.95 * kScenes)));
+  return reached;
+}
+
+TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
+  EXPECT_GE(reached_cleanly(1, 60, 0, 0, 0), 57);  // 95%
+}
+
+// The same with the noise of a real range sensor on other seeds: the map
+// built from noisy, dropping returns keeps every run clean.
+TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlwaysWithSensorNoise) {
+  EXPECT_GE(reached_cleanly(301, 30, 0.5, 0.5, 0.02), 28);  // 93%
 }
 
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the
