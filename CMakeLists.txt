@@ -17,7 +17,7 @@ if(FORMSIM_WERROR)
   add_compile_options(-Werror)
 endif()
 
-# Issue 7: sanitizer builds (scripts/test-asan) and libFuzzer targets (scripts/fuzz).
+# Sanitizer builds (scripts/test-asan) and libFuzzer targets (scripts/fuzz).
 option(FORMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FORMSIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(FORMSIM_SANITIZE)

@@ -13,7 +13,7 @@ colors:
   moving_sweep:   "#E88C1E3C"  # the leader's prediction of what moves
   leader:         "#D66026"   # orange
   followers:      ["#266EBE", "#2E966E", "#8C5AB4", "#C89628"]  # blue, green, purple, ochre
-  other_formations:           # several formations (issue 8): one palette each after the first
+  other_formations:           # several formations: one palette each after the first
     - ["#8C2878", "#1E8C96", "#788C1E"]   # magenta leader; teal, olive followers
     - ["#5A3CAA", "#AA3C5A", "#3CA05A"]   # indigo leader; rose, green followers
   agent_outline:  "#1E1E22"

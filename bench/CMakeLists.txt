@@ -1,4 +1,4 @@
-# Google Benchmark programs (issue 6). Scenes come from the one registry
+# Google Benchmark programs. Scenes come from the one registry
 # (formsim_scenes). `bench/run` runs them and writes bench/results.csv.
 set(FORMSIM_BENCHES step scaling planner render)
 foreach(name IN LISTS FORMSIM_BENCHES)

@@ -1,4 +1,4 @@
-// Shared helpers for the benchmarks (issue 6). Every scene comes from the
+// Shared helpers for the benchmarks. Every scene comes from the
 // one registry (formsim/registry.hpp, formsim/generator.hpp).
 #pragma once
 

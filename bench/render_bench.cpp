@@ -170,7 +170,7 @@ void BM_EncodeOpenCvMp4v(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeOpenCvMp4v)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The peer figure, measured here: OpenCV's own H.264 writer (avc1:
+// A peer figure, measured here: OpenCV's own H.264 writer (avc1:
 // libx264 at OpenCV's preset) at 1280x720 with trivial drawing, one disk
 // moving over a blank frame. It puts the end-to-end figure in proportion to
 // this machine: the reference machine gave about 225 frames/s.

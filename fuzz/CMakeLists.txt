@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 7); only with -DFORMSIM_FUZZ=ON and a compiler that
+# libFuzzer targets; only with -DFORMSIM_FUZZ=ON and a compiler that
 # supports -fsanitize=fuzzer (clang). scripts/fuzz configures, builds and runs.
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer")

@@ -1,4 +1,4 @@
-// libFuzzer target for the scene loader (issue 7): arbitrary bytes through
+// libFuzzer target for the scene loader: arbitrary bytes through
 // load_scene_string (parse, strict read, validate_scene). Whatever loads must
 // survive validate_scene again, save, and load back to a byte-identical save
 // (the saver's contract, scene_io.hpp). The only allowed failure is a

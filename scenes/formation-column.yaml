@@ -1,4 +1,4 @@
-# A column of four (issue 8), 12 apart. Every SSC follower would be collinear
+# A column of four, 12 apart. Every SSC follower would be collinear
 # with its leaders, so the column is a chain of SBC followers, each behind
 # the one ahead. Its free region is one lane wide, and it threads a gap the
 # paper's triangle could not.

@@ -1,4 +1,4 @@
-# A diamond of four (issue 8): two equilateral triangles of side 20 sharing
+# A diamond of four: two equilateral triangles of side 20 sharing
 # the A2-A3 edge, the leader in front and A4 at the back holding its
 # separations from A2 and A3 (SSC).
 version: 1

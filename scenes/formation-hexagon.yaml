@@ -1,4 +1,4 @@
-# A hexagon of seven (issue 8): a regular hexagon of side 12 with an agent at
+# A hexagon of seven: a regular hexagon of side 12 with an agent at
 # its centre, the leader at the front vertex. Every follower after A2 holds
 # two separations (SSC) from agents ahead of it or beside it.
 version: 1

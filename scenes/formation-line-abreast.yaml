@@ -1,4 +1,4 @@
-# Line abreast (issue 8): three agents side by side, 15 apart, the leader in
+# Line abreast: three agents side by side, 15 apart, the leader in
 # the middle and one SBC follower on each flank (an SSC follower would be
 # collinear with its leaders here, which the validator refuses). The free
 # region is the slots' bounding box: wide and shallow.

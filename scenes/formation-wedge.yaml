@@ -1,4 +1,4 @@
-# A wedge of five (issue 8): the paper's triangle with a second rank, side
+# A wedge of five: the paper's triangle with a second rank, side
 # d = 15. A2 follows the leader by SBC; A3, A4 and A5 hold two separations
 # each (SSC), never from two agents in a line with them.
 version: 1

@@ -1,4 +1,4 @@
-# Moving obstacles on waypoints (issue 8): a box and then a disk patrol up
+# Moving obstacles on waypoints: a box and then a disk patrol up
 # and down across the paper triangle's track, out of step. The
 # leader knows nothing of their paths: it sees each one with its rays,
 # estimates its velocity from successive scans and keeps the free region out

@@ -1,4 +1,4 @@
-# Several formations (issue 8): two paper triangles whose straight routes
+# Several formations: two paper triangles whose straight routes
 # cross at right angles, A's reaching the crossing some 12 s before B's.
 # Each leader senses the other formation's agents as moving things and
 # keeps its free region out of where it predicts them. (Timed to arrive

@@ -1,4 +1,4 @@
-# Several formations (issue 8): two paper triangles on one line driving at
+# Several formations: two paper triangles on one line driving at
 # each other. Each sees the other as a moving thing coming straight on and
 # steps aside in time.
 version: 1

@@ -1,7 +1,7 @@
 # The oracle sensor model: with the points model the slow formation, moving
 # away from the fast one, is seen as a standing obstacle (nothing appears
 # where free space was seen), and the fast one stays behind it (docs/design.md).
-# Several formations (issue 8): a faster formation (leader.speed 6) behind a
+# Several formations: a faster formation (leader.speed 6) behind a
 # slower one (3) on the same line. The faster leader sees the slower
 # formation as a moving thing ahead, passes it to one side and goes on.
 version: 1

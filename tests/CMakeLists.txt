@@ -17,13 +17,13 @@ target_compile_options(formsim_tests PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG
 target_precompile_headers(formsim_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <string> <vector>)
 gtest_discover_tests(formsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# The interactive editor driven with xdotool in a virtual X server (issue 4);
+# The interactive editor driven with xdotool in a virtual X server;
 # skipped (exit 77) when Xvfb, xdotool or imagemagick is missing.
 add_test(NAME editor_xvfb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor_xvfb_test.sh $<TARGET_FILE:formsim>)
 set_tests_properties(editor_xvfb PROPERTIES LABELS "xvfb;ui" SKIP_RETURN_CODE 77 TIMEOUT 120)
 
-# The soak run (issue 7): 10^6 steps, opt-in with `ctest -L soak`; scripts/test
+# The soak run: 10^6 steps, opt-in with `ctest -L soak`; scripts/test
 # leaves it out (-LE soak). Under the unit label Soak.* skips itself.
 add_test(NAME soak COMMAND formsim_tests --gtest_filter=Soak.*)
 set_tests_properties(soak PROPERTIES LABELS soak ENVIRONMENT FORMSIM_SOAK=1 TIMEOUT 3600)

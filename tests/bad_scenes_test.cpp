@@ -1,4 +1,4 @@
-// Every broken scene in tests/bad-scenes/ through the real binary (issue 7):
+// Every broken scene in tests/bad-scenes/ through the real binary:
 // `formsim check` and `formsim run` exit 2 with at most a few lines on
 // stderr, the first `FILE:LINE: key.path: message` (the key path left out
 // for syntax errors), and nothing on stdout. Each file's first line,

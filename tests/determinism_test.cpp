@@ -1,4 +1,4 @@
-// Determinism (issue 7): the same scene run twice, in two processes, writes
+// Determinism: the same scene run twice, in two processes, writes
 // byte-identical traces (and metrics apart from wall_time_s). The sweep's
 // --jobs 1 vs --jobs 2 equality is covered by results_test.cpp
 // (Sweep.OneRowPerCombinationAndJobsDoNotChangeRows).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Drives `formsim edit` in a virtual X server (issue 4): drags an obstacle,
+# Drives `formsim edit` in a virtual X server: drags an obstacle,
 # adds a circle (c), deletes one with Delete and one with a right-click,
 # saves (s), checks the saved file, takes a screenshot and checks the window
 # was drawn, then makes one more edit and quits (q), which must autosave.

@@ -1,4 +1,4 @@
-// Formation shapes through slots (issue 8): the shipped shape scenes get the
+// Formation shapes through slots: the shipped shape scenes get the
 // free region of their own slots, and the validator refuses SSC followers
 // that are singular at the desired shape.
 #include "formsim/control/formation.hpp"

@@ -1,4 +1,4 @@
-// Several formations in one scene (issue 8, part 2): the loader and saver,
+// Several formations in one scene: the loader and saver,
 // the single-formation views, each leader sensing only the other
 // formations' agents, the per-formation metrics, and that a
 // single-formation scene runs exactly as before.

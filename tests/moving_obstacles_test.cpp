@@ -1,4 +1,4 @@
-// Moving obstacles (issue 8): the motion's kinematics, the kinematic bodies
+// Moving obstacles: the motion's kinematics, the kinematic bodies
 // that follow it, the contacts they make, the loader and the saver, and the
 // leader's velocity estimate from its scans.
 #include "formsim/physics/world.hpp"

@@ -1,4 +1,4 @@
-// Results people can look at (issue 5): plots, compare, sweeps, sharding.
+// Results people can look at: plots, compare, sweeps, sharding.
 #include "formsim/ui/sweep.hpp"
 
 #include "media_support.hpp"

@@ -1,4 +1,4 @@
-// Robustness of `formsim run` (issue 7): interrupted runs (SIGINT, SIGTERM)
+// Robustness of `formsim run`: interrupted runs (SIGINT, SIGTERM)
 // leave no partial or temporary outputs, output failures (unwritable path,
 // missing folder, full disk) are one line and exit 1 with nothing left
 // behind, and a numerically exploding simulation stops with NumericalError.

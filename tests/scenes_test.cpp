@@ -111,7 +111,7 @@ TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNotUnderTheOracle) {
   expect_figures_5_and_6("oracle", 1.02);
 }
 
-// Random solvable scenes (issue 3): zero contacts in every one, the goal
+// Random solvable scenes: zero contacts in every one, the goal
 // reached in >= 95%, the formation held (rms error <= 0.05 of d).
 // Runs generated scenes [first, first + count) under free_region, each with
 // no contact and a formation error rms of at most 0.05 d; returns how many
@@ -177,7 +177,7 @@ std::string trace_of(Scene scene) {
   return trace.csv();
 }
 
-// Seeds mean something (issue 5): start jitter and sensor noise follow
+// Seeds mean something: start jitter and sensor noise follow
 // time.seed, and the same seed gives the same trace bit for bit.
 TEST(Seeds, DriveStartJitterAndSensorNoise) {
   Scene scene = registry::shipped("paper");

@@ -1,4 +1,4 @@
-// Soak test (issue 7; label "soak", opt-in: FORMSIM_SOAK=1, or
+// Soak test (label "soak", opt-in: FORMSIM_SOAK=1, or
 // `ctest -L soak`). 10^6 steps of the paper's scene with the goal out of
 // reach (the leader is stopped short of it by an unpassable wall, and the
 // duration is 10^4 s at dt = 0.01): no non-finite state, and the peak RSS

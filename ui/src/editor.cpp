@@ -791,7 +791,7 @@ int run_editor(const EditorOptions& options) {
     std::cerr << e.what() << '\n';
     return 2;
   }
-  // The editor's model holds one formation (issue 8 left the editor as it was).
+  // The editor's model holds one formation.
   if (!loaded.scene.formations.empty()) {
     std::cerr << options.scene_path << ": formations: the editor edits single-formation scenes; "
                  "edit a scene with several formations in its file\n";

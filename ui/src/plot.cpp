@@ -519,7 +519,7 @@ void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& t
   }
   for (const auto& o : scene.obstacles) {
     if (o.motion) {
-      // A moving obstacle (issue 8): its path, and its start drawn faintly;
+      // A moving obstacle: its path, and its start drawn faintly;
       // the snapshots show where it was.
       draw_motion_path(roi, ax, o, scene.time.duration, th, st);
       fill_blend(roi, to_fx(ax, obstacle_outline(o)), th.moving_obstacle.bgr(), 0.3);

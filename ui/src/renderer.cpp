@@ -491,7 +491,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   background_.copyTo(out);
 
   // The free region goes under everything else.
-  // With several formations (issue 8) each one's is tinted in its leader's colour.
+  // With several formations each one's is tinted in its leader's colour.
   // (A frame from elsewhere may carry fewer planners than the scene has formations.)
   const std::size_t planners = std::min(formation_count(scene_), 1 + frame.other_planners.size());
   if (options_.planner_overlays)

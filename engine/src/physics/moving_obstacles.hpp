@@ -1,4 +1,4 @@
-// Internal: the moving obstacles (issue 8) as Box2D kinematic bodies. Box2D
+// Internal: the moving obstacles as Box2D kinematic bodies. Box2D
 // reports contacts between dynamic agents and kinematic bodies, and none
 // between kinematic and static bodies, so they pass through walls and each
 // other. Each step sets a body's velocity so that it lands on its path

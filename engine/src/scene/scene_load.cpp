@@ -331,7 +331,7 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   l.finish();
 }
 
-// Several formations (issue 8): each entry has its own agents and leader and
+// Several formations: each entry has its own agents and leader and
 // may have its own formation block; the top level then has neither agents
 // nor leader, so that no agent can belong to two formations.
 void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
@@ -355,7 +355,7 @@ void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
   }
 }
 
-// motion: {velocity: [vx, vy]} or {waypoints: [[x, y], ...], speed: s, loop: b} (issue 8).
+// motion: {velocity: [vx, vy]} or {waypoints: [[x, y], ...], speed: s, loop: b}.
 ObstacleMotion read_motion(YamlReader& r, const Val& v) {
   MapReader m(r, v);
   ObstacleMotion out;
@@ -702,7 +702,7 @@ std::optional<Role> role_from_string(std::string_view name) {
 namespace {
 // Scene files are a few kB (the shipped ones are under 4 kB). yaml-cpp needs
 // about 15 s and 1.2 GB to parse a 10 MB scene, so larger files are refused
-// before parsing, with a message instead of a stall (issue 7).
+// before parsing, with a message instead of a stall.
 constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
 
 SceneError too_large(const std::string& name, const std::string& size) {

@@ -118,7 +118,7 @@ void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
   }
 }
 
-// A moving obstacle's motion (issue 8). Box2D clamps a body's move per step
+// A moving obstacle's motion. Box2D clamps a body's move per step
 // at b2_maxTranslation, so faster obstacles would silently lag their path.
 void check_motion(const Checker& c, const Obstacle& o, const std::string& p, double dt) {
   const ObstacleMotion& m = *o.motion;

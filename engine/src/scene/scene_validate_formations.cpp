@@ -1,4 +1,4 @@
-// Validation of a scene with several formations (issue 8): each formation is
+// Validation of a scene with several formations: each formation is
 // checked as a single-formation scene (formations.hpp), its key paths and
 // lines mapped back to formations[k]; then what only the whole scene can get
 // wrong: agent ids shared between formations, a follower of another

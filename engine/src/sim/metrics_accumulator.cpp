@@ -42,7 +42,7 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
 
 void MetricsAccumulator::update_clearance(double time, const std::vector<UnicycleState>& states) {
   for (std::size_t i = 0; i < states.size(); ++i) {
-    // Both the agent and (issue 8) the obstacles may have come closer.
+    // Both the agent and the obstacles may have come closer.
     const double moved = (states[i].p - clearance_from_[i]).norm() +
                          obstacle_speed_ * (time - clearance_time_[i]);
     if (clearance_bound_[i] - moved > m_.min_clearance) continue;

@@ -58,7 +58,7 @@ Scene world_scene(const Scene& scene) {
   return w;
 }
 
-// The predicted sweeps of what moves (issue 8), for the overlays.
+// The predicted sweeps of what moves, for the overlays.
 void copy_sweeps(const ObstacleMemory& memory, std::vector<std::vector<Vec2>>& out) {
   const auto& tracks = memory.motion().tracks();
   out.resize(tracks.size());

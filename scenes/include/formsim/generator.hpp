@@ -13,7 +13,7 @@ namespace formsim::registry {
 
 Scene generated_scene(std::uint64_t seed);
 
-// For the scaling benchmarks (issue 6): a formation of `agents` (a leader in
+// For the scaling benchmarks: a formation of `agents` (a leader in
 // front plus followers in a grid of slots behind it, lanes d apart and ranks
 // sqrt(3)/2 d apart; each follower is an sbc on the agent ahead of it, or an
 // ssc of the agent ahead and its neighbour nearer the middle lane; 3 agents

@@ -1,4 +1,4 @@
-// A scene with several formations (issue 8) seen as single-formation scenes,
+// A scene with several formations seen as single-formation scenes,
 // so that everything written for one formation (controllers, planners,
 // validation, metrics) serves each of them unchanged.
 #pragma once

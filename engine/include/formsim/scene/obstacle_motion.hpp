@@ -1,4 +1,4 @@
-// Where a moving obstacle is (issue 8): its shape translated by
+// Where a moving obstacle is: its shape translated by
 // motion_offset(o, t) from its place in the scene. Pure functions of the
 // scene model, shared by the physics (which drives kinematic bodies along
 // them), the validator, the renderer and the editor.

@@ -73,7 +73,7 @@ struct LeaderSpec {
   std::string free_region_shape = "rectangle";  // rectangle | circle
 };
 
-// How an obstacle moves (issue 8); it translates and never turns. Either a
+// How an obstacle moves; it translates and never turns. Either a
 // constant velocity, or a path at `speed` from the obstacle's own position
 // (its reference point: a circle's or box's centre, a polygon's vertex mean)
 // through `waypoints`, back to the start and round again when `loop`, else
@@ -98,7 +98,7 @@ struct Obstacle {
   std::optional<ObstacleMotion> motion;  // none: static
 };
 
-// Expectations a scripted scene test asserts (issue 3); all optional.
+// Expectations a scripted scene test asserts; all optional.
 // Under a planner variant the scene must still see no contact and reach the
 // goal, unless its file says otherwise here, with the reason.
 struct ExpectUnder {
@@ -115,7 +115,7 @@ struct Expect {
   ExpectUnder circle_region;  // leader.free_region_shape: circle
 };
 
-// One formation of several in a scene (issue 8): its own agents and leader,
+// One formation of several in a scene: its own agents and leader,
 // and its own formation parameters or (none) the scene's top-level ones.
 struct FormationEntry {
   std::optional<FormationSpec> formation;
@@ -131,7 +131,7 @@ struct Scene {
   FormationSpec formation;
   std::vector<AgentSpec> agents;   // one formation: its agents; several: empty
   LeaderSpec leader;               // one formation: its leader; several: unused
-  // Several formations (issue 8): non-empty instead of agents/leader.
+  // Several formations: non-empty instead of agents/leader.
   // formsim/scene/formations.hpp gives each as a single-formation view.
   std::vector<FormationEntry> formations;
   std::vector<Obstacle> obstacles;

@@ -1,4 +1,4 @@
-// What the leader knows of the things that move (issue 8): moving obstacles
+// What the leader knows of the things that move: moving obstacles
 // and, with several formations, the other formations' agents. Each one its
 // rays hit is a track: its shape, the pose it was last seen at, and a
 // velocity estimated from its successive sightings (a finite difference over

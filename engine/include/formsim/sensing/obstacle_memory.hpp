@@ -56,7 +56,7 @@ class ObstacleMemory {
   MotionTracker& tracker() { return tracker_; }
   void publish_motion(double time, const Vec2& leader, double leader_speed);
   b2Body& tracker_body() { return *body_; }
-  // A ray hit `point` on a body that moves (issue 8), identified by `key`,
+  // A ray hit `point` on a body that moves, identified by `key`,
   // with `shape` in its frame and the body at `xf`. It is tracked, not
   // remembered: see MotionTracker.
   void record_moving_hit(int key, const b2Shape& shape, const b2Transform& xf, const Vec2& point);

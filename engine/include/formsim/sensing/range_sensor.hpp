@@ -43,7 +43,7 @@ class RangeSensor {
   int rays_cast_last() const { return rays_cast_; }
   // The agents [first, first + count) of the physics world are the sensing
   // leader's own formation, which its rays pass through; any other agent (of
-  // another formation, issue 8) is seen and tracked as a moving thing. By
+  // another formation) is seen and tracked as a moving thing. By
   // default every agent is its own.
   void set_own_agents(int first, int count) {
     own_first_ = first;

@@ -34,7 +34,7 @@ struct PlannerView {
   std::vector<Vec2> sensed_points; // the leader's obstacle memory
   std::vector<Vec2> last_scan;     // hits of the latest sensor update
   // What moves, as the leader predicts it: each tracked body swept over the
-  // prediction horizon (world outlines), as the planner sees it (issue 8).
+  // prediction horizon (world outlines), as the planner sees it.
   std::vector<std::vector<Vec2>> moving_sweeps;
 };
 
@@ -44,11 +44,11 @@ struct Frame {
   std::vector<AgentFrame> agents;        // same order as Scene::agents
   int contacts_total = 0;
   std::vector<ContactEvent> new_contacts;  // begun during the last step
-  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles are (issue 8)
+  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles are
   double formation_error = 0;            // max over pairs |l - l_d| / d, now
   double min_clearance = 0;              // smallest surface distance so far in the run
   PlannerView planner;                   // the (first) formation's leader
-  // With several formations (issue 8), the planners of the second and later
+  // With several formations, the planners of the second and later
   // ones: formation k's is planner_of(frame, k).
   std::vector<PlannerView> other_planners;
   bool finished = false;

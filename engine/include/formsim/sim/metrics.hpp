@@ -8,7 +8,7 @@
 
 namespace formsim {
 
-// One formation's share of a run (issue 8): the figures of Metrics that
+// One formation's share of a run: the figures of Metrics that
 // belong to a formation, its contacts being those its agents took part in.
 struct FormationMetrics {
   std::string leader;               // the leader's id, naming the formation

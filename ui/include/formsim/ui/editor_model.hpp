@@ -21,7 +21,7 @@
 namespace formsim::ui {
 
 struct Selection {
-  // Waypoint: one waypoint of a moving obstacle's path (issue 8).
+  // Waypoint: one waypoint of a moving obstacle's path.
   enum class Kind { None, Obstacle, Agent, Goal, Waypoint };
   Kind kind = Kind::None;
   int index = -1;     // obstacle or agent index; -1 otherwise

@@ -35,9 +35,9 @@ struct PlotSnapshot {
   double t = 0;
   std::vector<AgentFrame> agents;
   std::vector<Vec2> free_region;  // world polygon; empty when the planner has none
-  // With several formations (issue 8): the second and later ones' free regions.
+  // With several formations: the second and later ones' free regions.
   std::vector<std::vector<Vec2>> other_free_regions;
-  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles were (issue 8)
+  std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles were
 };
 
 struct PlotContact {

@@ -29,13 +29,13 @@ struct Theme {
   Color bounds{90, 94, 102};
   Color obstacle{62, 66, 76};
   Color obstacle_edge{38, 40, 46};
-  Color moving_obstacle{74, 92, 130};       // issue 8: obstacles with a motion
+  Color moving_obstacle{74, 92, 130};       // obstacles with a motion
   Color motion_path{120, 124, 134, 200};    // their waypoint paths
   Color moving_sweep{232, 140, 30, 60};     // the leader's prediction of what moves
   // Agents
   Color leader{214, 96, 38};
   std::vector<Color> followers{{38, 110, 190}, {46, 150, 110}, {140, 90, 180}, {200, 150, 40}};
-  // Formations after the first (issue 8) take these palettes in turn: a
+  // Formations after the first take these palettes in turn: a
   // leader's colour, then its followers'.
   std::vector<std::vector<Color>> other_formations{{{140, 40, 120}, {30, 140, 150}, {120, 140, 30}},
                                                    {{90, 60, 170}, {170, 60, 90}, {60, 160, 90}}};
