@@ -59,9 +59,13 @@ bool PointMap::passed(const Scan& s, const Vec2& p) const {
   const double rho = d.norm();
   const double step = kTwoPi / static_cast<double>(n);
   if (rho < 1.0 || rho + margin_ >= s.max_range || rho * step > params_.max_hidden) return false;
-  double rel = std::fmod(std::atan2(d.y(), d.x()) - s.heading, kTwoPi);
+  // fmod(x, 2 pi), which is exact: x itself whenever |x| < 2 pi.
+  const double x = std::atan2(d.y(), d.x()) - s.heading;
+  double rel = std::abs(x) < kTwoPi ? x : std::fmod(x, kTwoPi);
   if (rel < 0) rel += kTwoPi;
-  const std::size_t k0 = static_cast<std::size_t>(rel / step) % n, k1 = (k0 + 1) % n;
+  std::size_t k0 = static_cast<std::size_t>(rel / step);
+  if (k0 >= n) k0 %= n;
+  const std::size_t k1 = k0 + 1 == n ? 0 : k0 + 1;
   // Both rays either side of p went on past it. (One alone may graze the
   // edge of what is there.)
   return s.ranges[k0] > rho + margin_ && s.ranges[k1] > rho + margin_;
