@@ -39,6 +39,13 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   if (fresh) {
     tiles_.emplace_back();
     tiles_.back().key = key;
+    // A tile holds at most one point a cell: room for them all at once.
+    if (side_ > 0) {
+      const auto cells = static_cast<std::size_t>(side_ * side_);
+      tiles_.back().pts.reserve(cells);
+      tiles_.back().cells.reserve(cells);
+      tiles_.back().evidence.reserve(cells);
+    }
   }
   Tile& t = tiles_[static_cast<std::size_t>(it->second)];
   if (fresh) reslot(t);
