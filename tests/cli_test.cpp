@@ -137,6 +137,12 @@ TEST(Cli, RunBadInputExits2) {
   const Result set = run_formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
   EXPECT_EQ(set.code, 2);
   EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
+  // A leader key set on a scene of several formations names the keys to set.
+  const Result multi =
+      run_formsim("run " + quote(scene("multi-head-on")) + " --set leader.free_region_test=paper");
+  EXPECT_EQ(multi.code, 2);
+  EXPECT_EQ(std::count(multi.err.begin(), multi.err.end(), '\n'), 1) << multi.err;
+  EXPECT_NE(multi.err.find("formations[i].leader.free_region_test"), std::string::npos) << multi.err;
 }
 
 TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {

@@ -336,9 +336,15 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
 // nor leader, so that no agent can belong to two formations.
 void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
   for (const char* key : {"agents", "leader"})
-    if (auto v = top.optional(key))
+    if (auto v = top.optional(key)) {
+      const std::string set = r.overridden_under(key);
+      if (!set.empty())
+        throw SceneError("--set", 0, set,
+                         "this scene has several formations: set formations[i]." + set +
+                             " for each formation i instead");
       r.fail(*v, std::string("a scene with formations lists each formation's ") + key +
                      " inside its entry; remove the top-level " + key);
+    }
   const std::vector<Val> entries = r.list(fv, "a list of formations, each {agents: [...], leader: {...}}");
   if (entries.empty()) r.fail(fv, "must list at least one formation");
   for (const Val& e : entries) {

@@ -39,6 +39,12 @@ class YamlReader {
     fail(v.path, v.line, message);
   }
   void record(const Val& v) { lines_[v.path] = v.line; }
+  // The first path set from the command line at or under `prefix`, or "".
+  std::string overridden_under(const std::string& prefix) const {
+    for (const std::string& p : overridden_)
+      if (p == prefix || p.rfind(prefix + ".", 0) == 0) return p;
+    return "";
+  }
 
   double number(const Val& v);
   long long integer(const Val& v);
