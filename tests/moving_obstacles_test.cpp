@@ -7,6 +7,7 @@
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/range_sensor.hpp"
+#include "formsim/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -221,6 +222,28 @@ TEST(MovingObstacles, ShippedScenesHaveMovers) {
     EXPECT_GT(max_obstacle_speed(s), 0) << stem;
     EXPECT_TRUE(s.expect.has_value()) << stem;
   }
+}
+
+// moving-crossing's disk comes up x = 130 at 3 units/s from y = 40. From
+// its returns alone the leader waits and crosses that line behind the disk;
+// the oracle, which knows the disk's velocity at once, crosses ahead of it.
+// Returns (leader's y) - (disk's y) as the leader first passes x = 130.
+double crossing_lead(const std::string& model) {
+  Scene scene = registry::shipped("moving-crossing");
+  scene.leader.sensor.model = model;
+  Simulation sim(scene, SimOptions{"", false});
+  while (!sim.finished()) {
+    sim.step();
+    const AgentFrame& lead = sim.frame().agents.front();
+    if (lead.p.x() > 130) return lead.p.y() - (40 + 3 * sim.frame().time);
+  }
+  return 0;
+}
+
+TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
+  const double clear = 6 + 1.8;  // the disk's radius and the leader's
+  EXPECT_LT(crossing_lead("points"), -clear);
+  EXPECT_GT(crossing_lead("oracle"), clear);
 }
 
 }  // namespace
