@@ -1,44 +1,20 @@
 #include "formsim/planning/planner.hpp"
 
+#include "formsim/scene/geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace formsim {
 
-namespace {
-
-// Andrew's monotone chain; the slots are few, so this runs once per planner.
-std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Vec2> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-}  // namespace
 
 SteeringLimits steering_limits(const Scene& scene, const Formation& formation) {
   SteeringLimits s;
   s.max_speed = scene.formation.max_speed;
   s.max_turn_rate = scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0;
   s.min_turn_radius = 0.75 * scene.formation.spacing;
-  s.slot_hull = convex_hull(formation.slots());
+  s.slot_hull = geom::convex_hull(formation.slots());
   return s;
 }
 

@@ -451,13 +451,13 @@ void read_expect(YamlReader& r, MapReader& top, Scene& s) {
   if (auto v = m.optional("reached_goal")) ex.reached_goal = r.boolean(*v);
   if (auto v = m.optional("max_formation_error_rms")) ex.max_formation_error_rms = r.number(*v);
   if (auto v = m.optional("max_time_to_goal")) ex.max_time_to_goal = r.number(*v);
-  for (auto [key, under] : {std::pair{"paper_test", &ex.paper_test},
-                            std::pair{"circle_region", &ex.circle_region}}) {
-    const auto uv = m.optional(key);
+  for (const ExpectVariant& variant : kExpectVariants) {
+    const auto uv = m.optional(variant.key);
     if (!uv) continue;
+    ExpectUnder& under = ex.*variant.under;
     MapReader u(r, *uv);
-    if (auto v = u.optional("reached_goal")) under->reached_goal = r.boolean(*v);
-    if (auto v = u.optional("reason")) under->reason = r.string(*v);
+    if (auto v = u.optional("reached_goal")) under.reached_goal = r.boolean(*v);
+    if (auto v = u.optional("reason")) under.reason = r.string(*v);
     u.finish();
   }
   m.finish();
@@ -520,9 +520,9 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
         {"obstacles[].box", {"angle_deg"}},
         {"obstacles[].motion", {"speed", "loop"}},
         {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
-        {"expect.paper_test", {"reached_goal", "reason"}},
-        {"expect.circle_region", {"reached_goal", "reason"}},
     };
+    for (const ExpectVariant& variant : kExpectVariants)
+      m["expect." + std::string(variant.key)] = {"reached_goal", "reason"};
     // Each entry of `formations` has the same blocks as a single-formation scene.
     for (const char* block : {"formation", "formation.gains", "agents[]", "leader", "leader.sensor"})
       m["formations[]." + std::string(block)] = m.at(block);

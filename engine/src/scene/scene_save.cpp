@@ -197,12 +197,12 @@ std::string save_scene_string(const Scene& s) {
     if (e.reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *e.reached_goal;
     if (e.max_formation_error_rms) key_num(out, "max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) key_num(out, "max_time_to_goal", *e.max_time_to_goal);
-    for (auto [key, under] : {std::pair{"paper_test", &e.paper_test},
-                              std::pair{"circle_region", &e.circle_region}}) {
-      if (!under->reached_goal && under->reason.empty()) continue;
-      out << YAML::Key << key << YAML::Value << YAML::BeginMap;
-      if (under->reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *under->reached_goal;
-      if (!under->reason.empty()) out << YAML::Key << "reason" << YAML::Value << under->reason;
+    for (const ExpectVariant& variant : kExpectVariants) {
+      const ExpectUnder& under = e.*variant.under;
+      if (!under.reached_goal && under.reason.empty()) continue;
+      out << YAML::Key << variant.key << YAML::Value << YAML::BeginMap;
+      if (under.reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *under.reached_goal;
+      if (!under.reason.empty()) out << YAML::Key << "reason" << YAML::Value << under.reason;
       out << YAML::EndMap;
     }
     out << YAML::EndMap;

@@ -359,10 +359,9 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     if (e.contacts && *e.contacts < 0) c.fail("expect.contacts", "must be >= 0, got " + std::to_string(*e.contacts));
     if (e.max_formation_error_rms) c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
-    for (auto [key, under] : {std::pair{"expect.paper_test", &e.paper_test},
-                              std::pair{"expect.circle_region", &e.circle_region}})
-      if (under->reached_goal == false && under->reason.empty())
-        c.fail(std::string(key) + ".reason",
+    for (const ExpectVariant& variant : kExpectVariants)
+      if ((e.*variant.under).reached_goal == false && (e.*variant.under).reason.empty())
+        c.fail("expect." + std::string(variant.key) + ".reason",
                "a scene that does not reach its goal under this variant says why (reason: ...)");
   }
 }

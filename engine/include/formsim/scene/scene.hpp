@@ -115,6 +115,15 @@ struct Expect {
   ExpectUnder circle_region;  // leader.free_region_shape: circle
 };
 
+// The variant blocks of `expect`, by their key, for the reader, the writer
+// and the validator alike.
+struct ExpectVariant {
+  const char* key;
+  ExpectUnder Expect::*under;
+};
+inline constexpr ExpectVariant kExpectVariants[] = {{"paper_test", &Expect::paper_test},
+                                                    {"circle_region", &Expect::circle_region}};
+
 // One formation of several in a scene: its own agents and leader,
 // and its own formation parameters or (none) the scene's top-level ones.
 struct FormationEntry {
