@@ -254,12 +254,14 @@ const char* to_string(Obstacle::Kind kind) {
   return "?";
 }
 
-std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+namespace {
+// Monotone chain over pts, which it sorts in place.
+void monotone_chain(std::vector<Vec2>& pts, std::vector<Vec2>& h) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
   auto turn = [](const Vec2& o, const Vec2& a, const Vec2& b) { return cross(a - o, b - o); };
-  std::vector<Vec2> h(2 * pts.size());
+  h.resize(2 * pts.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     while (k >= 2 && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
@@ -270,7 +272,18 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
     h[k++] = pts[i];
   }
   h.resize(k > 1 ? k - 1 : k);
+}
+}  // namespace
+
+std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+  std::vector<Vec2> h;
+  monotone_chain(pts, h);
   return h;
+}
+
+void convex_hull(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std::vector<Vec2>& hull) {
+  scratch.assign(pts.begin(), pts.end());
+  monotone_chain(scratch, hull);
 }
 
 }  // namespace formsim::geom

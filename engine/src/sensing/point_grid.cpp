@@ -35,7 +35,15 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   const std::int64_t cell = pack(cx, cy);
   const std::int64_t key = pack(static_cast<std::int64_t>(std::floor(p.x() / tile_)),
                                 static_cast<std::int64_t>(std::floor(p.y() / tile_)));
-  auto [it, fresh] = index_.try_emplace(key, static_cast<int>(tiles_.size()));
+  // Consecutive points mostly fall in the same tile: spare the hash lookup.
+  bool fresh = false;
+  if (key != last_key_ || last_index_ < 0) {
+    auto [it, added] = index_.try_emplace(key, static_cast<int>(tiles_.size()));
+    fresh = added;
+    last_key_ = key;
+    last_index_ = it->second;
+  }
+  const int index = last_index_;
   if (fresh) {
     tiles_.emplace_back();
     tiles_.back().key = key;
@@ -47,7 +55,7 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
       tiles_.back().evidence.reserve(cells);
     }
   }
-  Tile& t = tiles_[static_cast<std::size_t>(it->second)];
+  Tile& t = tiles_[static_cast<std::size_t>(index)];
   if (fresh) reslot(t);
   const int k = slot_of(t, cx, cy);
   if (k >= 0) {
@@ -73,7 +81,7 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   t.hi = t.hi.cwiseMax(p);
   ++count_;
   ++version_;
-  return it->second;
+  return index;
 }
 
 void PointGrid::weaken(Tile& t, std::size_t i) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace formsim {
@@ -14,11 +15,28 @@ namespace formsim {
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
+// rough_atan2 is within 2e-6 rad of atan2 (measured over the circle); the
+// bound it is trusted to is 500 times wider.
+constexpr double kRough = 1e-3;
+
+// atan2 by a minimax polynomial of atan on [0, 1] (max error under 2e-6 rad).
+[[gnu::always_inline]] inline double rough_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double mx = std::max(ax, ay);
+  if (mx == 0) return 0;
+  const double t = std::min(ax, ay) / mx, t2 = t * t;
+  double a = t * (0.99997726 + t2 * (-0.33262347 + t2 * (0.19354346 +
+             t2 * (-0.11643287 + t2 * (0.05265332 - 0.01172120 * t2)))));
+  if (ay > ax) a = 0.5 * std::numbers::pi - a;
+  if (x < 0) a = std::numbers::pi - a;
+  return y < 0 ? -a : a;
+}
 
 // The smallest rectangle around `pts` over the directions of their hull's
 // edges (which holds the smallest of all): centre, axis, half extents.
-void enclosing_box(const std::vector<Vec2>& pts, Vec2& c, Vec2& u, double& hx, double& hy) {
-  const std::vector<Vec2> hull = geom::convex_hull(pts);
+void enclosing_box(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std::vector<Vec2>& hull,
+                   Vec2& c, Vec2& u, double& hx, double& hy) {
+  geom::convex_hull(pts, scratch, hull);
   u = Vec2(1, 0);
   if (hull.size() == 1) {
     c = hull[0];
@@ -53,12 +71,16 @@ void enclosing_box(const std::vector<Vec2>& pts, Vec2& c, Vec2& u, double& hx, d
 PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams params)
     : memory_(memory), params_(params), margin_(1.0 + 3 * range_sigma) {}
 
-bool PointMap::passed(const Scan& s, const Vec2& p) const {
+bool PointMap::passed(const Scan& s, const Vec2& p, double over) const {
   const std::size_t n = s.size();
   const Vec2 d = p - s.origin;
   const double rho = d.norm();
   const double step = kTwoPi / static_cast<double>(n);
   if (rho < 1.0 || rho + margin_ >= s.max_range || rho * step > params_.max_hidden) return false;
+  const double beyond = rho + margin_;
+  if (beyond >= over) return false;
+  // Most remembered points are not seen through: rule that out first, cheaply.
+  if (!maybe_passed(s, d, beyond)) return false;
   // fmod(x, 2 pi), which is exact: x itself whenever |x| < 2 pi.
   const double x = std::atan2(d.y(), d.x()) - s.heading;
   double rel = std::abs(x) < kTwoPi ? x : std::fmod(x, kTwoPi);
@@ -68,7 +90,58 @@ bool PointMap::passed(const Scan& s, const Vec2& p) const {
   const std::size_t k1 = k0 + 1 == n ? 0 : k0 + 1;
   // Both rays either side of p went on past it. (One alone may graze the
   // edge of what is there.)
-  return s.ranges[k0] > rho + margin_ && s.ranges[k1] > rho + margin_;
+  return s.ranges[k0] > beyond && s.ranges[k1] > beyond;
+}
+
+bool PointMap::maybe_passed(const Scan& s, const Vec2& d, double beyond) const {
+  // The sector index from a cheap bearing, shifted by whole turns to be
+  // positive (the rough bearing is in [-pi, pi], the heading anything).
+  const int n = static_cast<int>(s.size());
+  const double inv_step = static_cast<double>(n) / kTwoPi;
+  const double heading = std::abs(s.heading) < kTwoPi ? s.heading : std::fmod(s.heading, kTwoPi);
+  const double f = (rough_atan2(d.y(), d.x()) - heading) * inv_step + 3 * n;
+  const int lo = static_cast<int>(f - kRough * inv_step), hi = static_cast<int>(f + kRough * inv_step);
+  for (int j = lo; j <= hi; ++j) {
+    int a = j;
+    while (a >= n) a -= n;
+    const int b = a + 1 == n ? 0 : a + 1;
+    if (s.ranges[static_cast<std::size_t>(a)] > beyond && s.ranges[static_cast<std::size_t>(b)] > beyond)
+      return true;
+  }
+  return false;
+}
+
+double PointMap::reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const {
+  constexpr double kAll = std::numeric_limits<double>::infinity();
+  const Vec2 c = 0.5 * (lo + hi) - s.origin;
+  // From inside (or nearly) the box its bearings span everything.
+  if (c.norm() <= 0.5 * (hi - lo).norm() + 1.0) return kAll;
+  // The bearings of its corners about that of its centre (within a half turn,
+  // the origin being outside).
+  double a0 = 0, a1 = 0;
+  for (const Vec2& q : {Vec2(lo.x(), lo.y()), Vec2(hi.x(), lo.y()), Vec2(lo.x(), hi.y()),
+                        Vec2(hi.x(), hi.y())}) {
+    const Vec2 r = q - s.origin;
+    const double a = rough_atan2(c.x() * r.y() - c.y() * r.x(), c.dot(r));
+    a0 = std::min(a0, a);
+    a1 = std::max(a1, a);
+  }
+  const int n = static_cast<int>(s.size());
+  const double inv_step = static_cast<double>(n) / kTwoPi;
+  const double heading = std::abs(s.heading) < kTwoPi ? s.heading : std::fmod(s.heading, kTwoPi);
+  const double f = (rough_atan2(c.y(), c.x()) - heading) * inv_step + 4 * n;
+  const int lo_k = static_cast<int>(f + (a0 - 2 * kRough) * inv_step);
+  const int hi_k = static_cast<int>(f + (a1 + 2 * kRough) * inv_step);
+  if (hi_k - lo_k >= n) return kAll;
+  double reach = 0;
+  for (int j = lo_k; j <= hi_k; ++j) {
+    int a = j;
+    while (a >= n) a -= n;
+    const int b = a + 1 == n ? 0 : a + 1;
+    reach = std::max(reach, std::min(s.ranges[static_cast<std::size_t>(a)],
+                                     s.ranges[static_cast<std::size_t>(b)]));
+  }
+  return reach;
 }
 
 bool PointMap::was_free(const Vec2& p) const { return !past_.empty() && passed(past_.front(), p); }
@@ -90,9 +163,13 @@ void PointMap::see_through(const Scan& scan) {
   for (PointGrid::Tile& tile : memory_.grid().tiles()) {
     if (tile.pts.empty()) continue;
     const Vec2 nearest = scan.origin.cwiseMax(tile.lo).cwiseMin(tile.hi);
-    if ((nearest - scan.origin).norm() > reach) continue;
+    const double near = (nearest - scan.origin).norm();
+    if (near > reach) continue;
+    // No point of the tile is passed by rays returning short of `over`.
+    const double over = reach_over(scan, tile.lo, tile.hi);
+    if (near + margin_ >= over) continue;
     for (std::size_t i = tile.pts.size(); i-- > 0;)
-      if (passed(scan, tile.pts[i])) memory_.grid().weaken(tile, i);
+      if (passed(scan, tile.pts[i], over)) memory_.grid().weaken(tile, i);
   }
 }
 
@@ -110,7 +187,7 @@ void PointMap::rebuild_shapes() {
       b.valid = false;
       continue;
     }
-    enclosing_box(tile.pts, b.c, b.u, b.hx, b.hy);
+    enclosing_box(tile.pts, hull_scratch_, hull_, b.c, b.u, b.hx, b.hy);
     // A sliver still has an inside for Box2D's tests.
     b.hx = std::max(b.hx, 0.05);
     b.hy = std::max(b.hy, 0.05);

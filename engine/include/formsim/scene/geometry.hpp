@@ -45,6 +45,9 @@ std::string polygon_defect(const std::vector<Vec2>& pts);
 
 // Convex hull (monotone chain), counter-clockwise, collinear points dropped.
 std::vector<Vec2> convex_hull(std::vector<Vec2> pts);
+// The same into `hull`, with `scratch` for the sorted copy: no allocation
+// once both have grown.
+void convex_hull(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std::vector<Vec2>& hull);
 
 // Circle.
 bool point_in_circle(const Vec2& p, const Vec2& center, double radius);

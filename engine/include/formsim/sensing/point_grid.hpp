@@ -69,6 +69,8 @@ class PointGrid {
   int side_ = 0;  // cells along a tile's side, 0 when not whole
   std::vector<Tile> tiles_;
   std::unordered_map<std::int64_t, int> index_;  // tile key -> tiles_ index
+  std::int64_t last_key_ = 0;                     // add()'s last tile, and its index
+  int last_index_ = -1;
   std::size_t count_ = 0;
   std::uint64_t version_ = 0;
   mutable std::vector<Vec2> all_;

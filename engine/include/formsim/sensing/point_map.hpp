@@ -23,6 +23,7 @@
 #include "formsim/sensing/scan.hpp"
 
 #include <deque>
+#include <limits>
 #include <vector>
 
 namespace formsim {
@@ -50,8 +51,18 @@ class PointMap {
   const PointTracker& tracker() const { return tracker_; }
 
  private:
-  // Did the rays of `s` either side of p both go on past it?
-  bool passed(const Scan& s, const Vec2& p) const;
+  // Did the rays of `s` either side of p both go on past it? Not when they
+  // return short of `over` (reach_over's bound for where p lies).
+  bool passed(const Scan& s, const Vec2& p,
+              double over = std::numeric_limits<double>::infinity()) const;
+  // False only when passed() is: no ray pair of the sectors within a small
+  // bound of a cheap bearing of p (offset d from the origin) both reach
+  // `beyond`. The exact bearing's sector is among them.
+  bool maybe_passed(const Scan& s, const Vec2& d, double beyond) const;
+  // The farthest that both rays of any pair around the box [lo, hi] reach:
+  // no point in it is passed by rays returning shorter (infinite when the
+  // box is about the origin).
+  double reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const;
   bool was_free(const Vec2& p) const;  // passed() by the lagged scan
   void add_static(const Vec2& p);
   void see_through(const Scan& scan);
@@ -81,6 +92,7 @@ class PointMap {
   std::vector<char> moving_;     // per cluster
   std::vector<Cluster> movers_;
   std::vector<Scan> spare_;
+  std::vector<Vec2> hull_, hull_scratch_;  // a tile's hull, and its sorted points
 };
 
 }  // namespace formsim
