@@ -12,6 +12,13 @@
 namespace formsim::registry {
 
 Scene generated_scene(std::uint64_t seed);
+// The `traps` family: two or three traps across the straight way to the
+// goal (a gate of two posts, a pocket of three walls open toward the start,
+// or a wall with a door), each narrower than the formation but not than the
+// leader, within 55 units of the way; above and below them the formation
+// always has room to go round. A local rule gets caught in them; a route
+// goes round.
+Scene traps_scene(std::uint64_t seed);
 
 // For the scaling benchmarks: a formation of `agents` (a leader in
 // front plus followers in a grid of slots behind it, lanes d apart and ranks
