@@ -36,6 +36,3 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.03
   max_time_to_goal: 54
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7)'s circle about the wedge's centre does not fit between the two obstacles the wedge passes, and the local free-region search finds no way round before duration"

@@ -45,6 +45,9 @@ TEST_P(SceneRun, MeetsItsExpectations) {
     ASSERT_TRUE(m.time_to_goal.has_value());
     EXPECT_LE(*m.time_to_goal, *e.max_time_to_goal);
   }
+  if (e.outcome) {
+    EXPECT_EQ(m.outcome, *e.outcome);
+  }
 }
 
 TEST_P(SceneRun, NoContactsUnderFreeRegion) {
@@ -56,26 +59,31 @@ TEST_P(SceneRun, NoContactsUnderFreeRegion) {
 
 // Every planner variant is a real configuration: no contact, and the goal
 // reached unless the scene's file says otherwise with the reason.
-enum class Variant { PaperTest, CircleRegion };
+enum class Variant { PaperTest, CircleRegion, RouteGrid };
 
 void expect_clean_under(const std::string& file, Variant variant) {
   Scene scene = load_scene_file(file).scene;
   auto apply = [&](LeaderSpec& l) {
     if (variant == Variant::PaperTest) l.free_region_test = "paper";
-    else l.free_region_shape = "circle";
+    else if (variant == Variant::CircleRegion) l.free_region_shape = "circle";
+    else l.route = "grid";
   };
   if (scene.formations.empty()) apply(scene.leader);
   for (FormationEntry& f : scene.formations) apply(f.leader);
-  const ExpectUnder under = !scene.expect ? ExpectUnder{}
-                            : variant == Variant::PaperTest ? scene.expect->paper_test
-                                                            : scene.expect->circle_region;
+  const ExpectUnder under = !scene.expect                      ? ExpectUnder{}
+                            : variant == Variant::PaperTest    ? scene.expect->paper_test
+                            : variant == Variant::CircleRegion ? scene.expect->circle_region
+                                                               : scene.expect->route_grid;
   const Metrics m = run(scene);
   EXPECT_EQ(m.contacts, 0);
-  EXPECT_EQ(m.reached_goal, under.reached_goal.value_or(true)) << under.reason;
+  // A scene whose goal cannot be reached says so in its expect block.
+  const bool reachable = !scene.expect || scene.expect->outcome.value_or("reached") != "unreachable";
+  EXPECT_EQ(m.reached_goal, under.reached_goal.value_or(reachable)) << under.reason;
 }
 
 TEST_P(SceneRun, CleanUnderThePaperTest) { expect_clean_under(GetParam(), Variant::PaperTest); }
 TEST_P(SceneRun, CleanUnderTheCircleRegion) { expect_clean_under(GetParam(), Variant::CircleRegion); }
+TEST_P(SceneRun, CleanUnderTheRoute) { expect_clean_under(GetParam(), Variant::RouteGrid); }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun,
                          ::testing::ValuesIn(registry::shipped_scene_files()),
@@ -141,6 +149,48 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
 // built from noisy, dropping returns keeps every run clean.
 TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlwaysWithSensorNoise) {
   EXPECT_GE(reached_cleanly(301, 30, 0.5, 0.5, 0.02), 28);  // 93%
+}
+
+// The traps family (gates, pockets, walls with doors the formation does not
+// fit) with the route layer: every run clean, the goal nearly always reached,
+// and never a run left to time out without a verdict.
+TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
+  int reached = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Scene scene = registry::traps_scene(seed);
+    EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
+    scene.leader.route = "grid";
+    const Metrics m = run(scene, "free_region");
+    EXPECT_EQ(m.contacts, 0) << scene.name;
+    EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
+    EXPECT_NE(m.outcome, "unreachable") << scene.name;  // each is solvable by construction
+    reached += m.reached_goal ? 1 : 0;
+  }
+  EXPECT_GE(reached, 19);
+}
+
+// Round a wall whose one door the formation does not fit: Table 1 alone
+// heads for the door and has to find its way round from there; the route
+// goes round at once.
+TEST(RouteLayer, GoesRoundAWallSoonerThanTable1Alone) {
+  Scene scene = registry::shipped("wall-door");
+  const Metrics with_route = run(scene);
+  scene.leader.route = "none";
+  const Metrics alone = run(scene);
+  ASSERT_TRUE(with_route.time_to_goal && alone.time_to_goal);
+  EXPECT_EQ(with_route.contacts, 0);
+  EXPECT_EQ(alone.contacts, 0);
+  EXPECT_LT(*with_route.time_to_goal * 1.3, *alone.time_to_goal);
+}
+
+// A goal walled in: the run ends early with its verdict, well before duration.
+TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
+  const Scene scene = registry::shipped("walled-goal");
+  const Metrics m = run(scene);
+  EXPECT_EQ(m.outcome, "unreachable");
+  EXPECT_FALSE(m.reached_goal);
+  EXPECT_LT(m.sim_time, 0.75 * scene.time.duration);
+  EXPECT_EQ(m.contacts, 0);
 }
 
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the

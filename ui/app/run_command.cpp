@@ -198,11 +198,12 @@ int run(const RunOptions& o) {
 
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "%s: %llu steps, sim time %.2f s, contacts %d, reached_goal %s, %.0f steps/s",
+                  "%s: %llu steps, sim time %.2f s, contacts %d, reached_goal %s, %.0f steps/s, "
+                  "outcome %s",
                   m.scene.empty() ? o.scene.c_str() : m.scene.c_str(),
                   static_cast<unsigned long long>(m.steps), m.sim_time, m.contacts,
                   m.reached_goal ? "true" : "false",
-                  wall > 0 ? static_cast<double>(m.steps) / wall : 0.0);
+                  wall > 0 ? static_cast<double>(m.steps) / wall : 0.0, m.outcome.c_str());
     std::cout << buf << '\n' << std::flush;
 
     if (const auto& failure = outputs.failure()) {

@@ -434,7 +434,10 @@ class EditorWindow {
     renderer_.accumulate(f);
     if (f.contacts_total > last_contacts_) flash_until_ = Clock::now() + std::chrono::milliseconds(900);
     last_contacts_ = f.contacts_total;
-    if (f.finished) model_.set_status(f.reached_goal ? "reached the goal" : "time limit reached");
+    if (f.finished)
+      model_.set_status(f.reached_goal         ? "reached the goal"
+                        : f.planner.unreachable ? "no route to the goal: unreachable"
+                                                : "time limit reached");
   }
 
   double tolerance() const { return model_.pixels_to_world(6.0); }

@@ -664,8 +664,8 @@ std::string planner_title(const Scene& scene, const std::string& planner, const 
       std::snprintf(buf, sizeof buf, "  |  contacts %d  |  goal reached at %.1f s", m->contacts,
                     *m->time_to_goal);
     else
-      std::snprintf(buf, sizeof buf, "  |  contacts %d  |  goal not reached (%.1f s)",
-                    m->contacts, m->sim_time);
+      std::snprintf(buf, sizeof buf, "  |  contacts %d  |  goal %s (%.1f s)", m->contacts,
+                    m->outcome == "unreachable" ? "unreachable" : "not reached", m->sim_time);
     t += buf;
   }
   return t;

@@ -341,6 +341,12 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
     to_fx(camera_, sweep, pts_);
     blend_fill(img, mask_, pts_, theme_.moving_sweep);
   }
+  if (view.route.size() >= 2) {
+    to_fx(camera_, view.route, pts_);
+    const int w = thick(px(theme_.overlay_width));
+    blend_draw(img, mask_, pixel_box(pts_, w + 2), theme_.route.bgr(), theme_.route.alpha(),
+               [&](cv::Mat& m, const cv::Scalar& c) { poly_line(m, pts_, false, c, w); });
+  }
   for (const auto& p : view.sensed_points)
     stamp_dot(img, fx(camera_.to_pixel(p)), theme_.sensed_point.bgr());
   if (leader >= frame.agents.size()) return;

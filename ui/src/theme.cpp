@@ -112,6 +112,7 @@ Theme load_theme_file(const std::string& path) {
   color("swept_region", t.swept_region);
   color("chosen_heading", t.chosen_heading);
   color("goal_heading", t.goal_heading);
+  color("route", t.route);
   color("sensed_point", t.sensed_point);
   color("contact", t.contact);
   color("hud_text", t.hud_text);

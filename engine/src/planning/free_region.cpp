@@ -139,9 +139,10 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
   const Vec2 cb = cached_placement(b).to_world(region.middle());
   const Vec2 now = cached_placement(t.here).to_world(region.middle());
   bool clear = true;
+  double hold = std::max(t.threshold, t.hold);
   auto test = [&](const Vec2& pt) {
     if (!clear) return;
-    if ((pt - now).norm() >= t.threshold) {
+    if ((pt - now).norm() >= hold) {
       clear = eq7_clear(a.p, ca, pt, t.threshold) && eq7_clear(b.p, cb, pt, t.threshold);
     } else if (!inside(*t.hard, t.here, pt)) {
       clear = !in_sweep(*t.hard, a, b, pt);
@@ -153,6 +154,8 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
   // things' predicted sweeps.
   const double reach = t.threshold + 0.5 * (cb - ca).norm();
   memory.grid().for_each_near(0.5 * (ca + cb), reach, test);
+  // What moves is never held beyond the threshold.
+  hold = t.threshold;
   for (const Vec2& pt : memory.moving_points()) test(pt);
   return clear;
 }

@@ -26,6 +26,9 @@ constexpr double kBodyMargin = 0.1;
 // Flank points a drawn footprint is expected to hold at most (two per tested
 // pose); a longer one only grows the buffers once.
 constexpr std::size_t kFootprintReserve = 256;
+// In recovery, what is this much nearer than the free region's edge (or eq.
+// (7)'s threshold) is held to the inner regions.
+constexpr double kRecoverReach = 10.0;
 }  // namespace
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -54,6 +57,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   body_region_ = grown(body_grow);
   touch_region_ = grown(grow_ + kTouch);
   switch_region_ = grown(grow_ + kSwitchMargin);
+  recover_region_ = grown(grow_ + kRecoverReach);
   // The farthest any tested region reaches from the leader (the switch region
   // is the largest), plus the margin Box2D's fat AABBs already give.
   std::vector<Vec2> corners;
@@ -81,6 +85,28 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   segments_.reserve(kFootprintReserve / 2);
   const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
   hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
+  if (!leader_only_ && scene.leader.route == "grid") {
+    // The half-widths across the leader's path that the route keeps clear:
+    // the free region's (eq. (7)'s circle under the paper test), and the bodies'.
+    auto lateral = [](const FreeRegion& r) {
+      std::vector<Vec2> pts;
+      r.outline({Vec2(0, 0), 0}, pts);
+      double w = 0;
+      for (const Vec2& q : pts) w = std::max(w, std::abs(q.y()));
+      return w;
+    };
+    double soft = lateral(region_), hard = lateral(body_region_);
+    if (test_ == RegionTest::Paper) {
+      // Eq. (7) passes nothing nearer its circle's centre than the threshold
+      // (but what it already holds): that is its formation's width.
+      soft = std::max(soft, paper_threshold_ + std::abs(region_.middle().y()));
+      hard = soft;
+    }
+    RouteParams rp;
+    rp.stall_time = scene.leader.stall_time;
+    rp.sensor_range = scene.leader.sensor.range;
+    route_.emplace(scene, soft, hard, speed_ * params_.horizon + region_length_, rp);
+  }
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = speed_;
@@ -117,12 +143,13 @@ double FreeRegionPlanner::desired_with_repulsion(const PlannerInput& in, double 
   return std::atan2(f.y(), f.x());
 }
 
-void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memory) {
+void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memory,
+                                    const FreeRegion& touching) {
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   // Each such shape is held to the largest inner region it does not meet yet
   // (bodies plus eps/3, then bodies plus a hair); one the bodies nearly touch
   // already is not held at all, so the formation can always move away.
-  overlapping_shapes(touch_region_, here, memory, near_);
+  overlapping_shapes(touching, here, memory, near_);
   overlapping_shapes(switch_region_, here, memory, near_switch_);
   switch_band_.clear();
   for (const b2Fixture* f : near_switch_)
@@ -287,15 +314,26 @@ void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
+  // With a route, the goal direction is its next waypoint's.
+  const Vec2 target = route_ ? route_->target(in.leader.p, in.leader.theta, in.time, in.memory->grid()) : goal_;
+  const Vec2 to_target = target - in.leader.p;
   const Situation at{in, *in.memory, {in.leader.p, in.leader.theta},
-                     std::atan2(to_goal.y(), to_goal.x()),
+                     std::atan2(to_target.y(), to_target.x()),
                      std::max(std::min(full, to_goal.norm()), params_.segment)};
   view.goal_heading = at.goal_dir;
+  if (route_) {
+    view.route = route_->path();
+    view.unreachable = route_->unreachable();
+  }
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
   rotating_ = false;
+  // Recovery ends once the formation has got going again.
+  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_) recovering_ = false;
   // Eq. (7) holds the points already within its threshold here instead.
   eq7_.here = at.here;
-  if (test_ == RegionTest::Exact) hold_shapes(at.here, at.memory);
+  eq7_.hold = recovering_ ? paper_threshold_ + kRecoverReach : 0;
+  if (test_ == RegionTest::Exact)
+    hold_shapes(at.here, at.memory, recovering_ ? recover_region_ : touch_region_);
 
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {
@@ -310,6 +348,27 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     look_for_free_region(at);
   }
   avoid(at, view);
+  watch_for_standstill(at);
+}
+
+void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
+  // Table 1 found nothing clear and stopped. While something moves, that is
+  // waiting for it to pass; with nothing moving, it would wait forever. The
+  // recovery then holds everything within reach to the inner regions (as a
+  // navigation stack's recovery clears its inflation): the formation may
+  // pass nearer than epsilon, never through a body, until it has moved on.
+  const bool stopped = command_speed_ == 0 && !rotating_ && at.memory.motion().tracks().empty();
+  if (!stopped) {
+    stopped_since_ = -1;
+    return;
+  }
+  if (stopped_since_ < 0) stopped_since_ = at.in.time;
+  if (!recovering_ && at.in.time - stopped_since_ >= params_.recover_after) {
+    recovering_ = true;
+    ++recoveries_;
+    recover_from_ = at.in.leader.p;
+    stopped_since_ = -1;
+  }
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {

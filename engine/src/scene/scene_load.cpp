@@ -328,6 +328,8 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   }
   if (auto v = l.optional("free_region_test")) ls.free_region_test = r.string(*v);
   if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.string(*v);
+  if (auto v = l.optional("route")) ls.route = r.string(*v);
+  if (auto v = l.optional("stall_time")) ls.stall_time = r.number(*v);
   l.finish();
 }
 
@@ -451,6 +453,7 @@ void read_expect(YamlReader& r, MapReader& top, Scene& s) {
   if (auto v = m.optional("reached_goal")) ex.reached_goal = r.boolean(*v);
   if (auto v = m.optional("max_formation_error_rms")) ex.max_formation_error_rms = r.number(*v);
   if (auto v = m.optional("max_time_to_goal")) ex.max_time_to_goal = r.number(*v);
+  if (auto v = m.optional("outcome")) ex.outcome = r.string(*v);
   for (const ExpectVariant& variant : kExpectVariants) {
     const auto uv = m.optional(variant.key);
     if (!uv) continue;
@@ -513,13 +516,16 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
           "settle_time", "start_jitter"}},
         {"formation.gains", {"k1", "k2"}},
         {"agents[]", {"id", "role", "leader"}},
-        {"leader", {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape"}},
+        {"leader",
+         {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape", "route",
+          "stall_time"}},
         {"leader.sensor",
          {"range", "rays", "rate_hz", "noise", "bearing_noise_deg", "dropout", "model"}},
         {"obstacles[].circle", {"radius"}},
         {"obstacles[].box", {"angle_deg"}},
         {"obstacles[].motion", {"speed", "loop"}},
-        {"expect", {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal"}},
+        {"expect",
+         {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal", "outcome"}},
     };
     for (const ExpectVariant& variant : kExpectVariants)
       m["expect." + std::string(variant.key)] = {"reached_goal", "reason"};

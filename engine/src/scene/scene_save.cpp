@@ -142,6 +142,8 @@ void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   out << YAML::EndMap;
   out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
   out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
+  if (L.route != LeaderSpec{}.route) out << YAML::Key << "route" << YAML::Value << L.route;
+  if (L.stall_time != LeaderSpec{}.stall_time) key_num(out, "stall_time", L.stall_time);
   out << YAML::EndMap;
 }
 
@@ -197,6 +199,7 @@ std::string save_scene_string(const Scene& s) {
     if (e.reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *e.reached_goal;
     if (e.max_formation_error_rms) key_num(out, "max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) key_num(out, "max_time_to_goal", *e.max_time_to_goal);
+    if (e.outcome) out << YAML::Key << "outcome" << YAML::Value << *e.outcome;
     for (const ExpectVariant& variant : kExpectVariants) {
       const ExpectUnder& under = e.*variant.under;
       if (!under.reached_goal && under.reason.empty()) continue;

@@ -292,6 +292,8 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   c.one_of("leader.sensor.model", L.sensor.model, {"points", "oracle"});
   c.one_of("leader.free_region_test", L.free_region_test, {"exact", "paper"});
   c.one_of("leader.free_region_shape", L.free_region_shape, {"rectangle", "circle"});
+  c.one_of("leader.route", L.route, {"none", "grid"});
+  c.positive("leader.stall_time", L.stall_time);
 
   // obstacles
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
@@ -359,6 +361,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     if (e.contacts && *e.contacts < 0) c.fail("expect.contacts", "must be >= 0, got " + std::to_string(*e.contacts));
     if (e.max_formation_error_rms) c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
+    if (e.outcome) c.one_of("expect.outcome", *e.outcome, {"reached", "unreachable", "timed_out"});
     for (const ExpectVariant& variant : kExpectVariants)
       if ((e.*variant.under).reached_goal == false && (e.*variant.under).reason.empty())
         c.fail("expect." + std::string(variant.key) + ".reason",

@@ -16,6 +16,7 @@ std::string to_json(const Metrics& m) {
   j["contacts_agent_obstacle"] = m.contacts_agent_obstacle;
   j["contacts_agent_agent"] = m.contacts_agent_agent;
   j["reached_goal"] = m.reached_goal;
+  j["outcome"] = m.outcome;
   j["time_to_goal"] = m.time_to_goal ? nlohmann::ordered_json(*m.time_to_goal) : nullptr;
   j["path_length"] = m.path_length;
   // No obstacle or wall at all: there is no clearance to report.
@@ -30,6 +31,7 @@ std::string to_json(const Metrics& m) {
     nlohmann::ordered_json e;
     e["leader"] = f.leader;
     e["reached_goal"] = f.reached_goal;
+    e["outcome"] = f.outcome;
     e["time_to_goal"] = f.time_to_goal ? nlohmann::ordered_json(*f.time_to_goal) : nullptr;
     e["path_length"] = f.path_length;
     e["formation_error_rms"] = f.formation_error_rms;

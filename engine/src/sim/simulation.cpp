@@ -84,6 +84,7 @@ struct FormationRun {
   std::vector<UnicycleState> states;
   std::vector<char> saturated;
   std::vector<ContactEvent> contacts;    // of the last step, those of its agents
+  bool unreachable = false;              // the planner found no route to the goal
   const PhysicsWorld* physics_;
 
   FormationRun(Scene view, int first_agent, const std::string& planner_name, std::size_t k,
@@ -116,8 +117,10 @@ struct FormationRun {
 
   // Sense and plan (leader), then the followers in graph order (docs/design.md §3).
   // An arrived formation stops where it is and waits for the others.
+  bool done() const { return unreachable || metrics.reached_goal(); }
+
   void command(std::uint64_t step, double time, double dt, bool overlays, PlannerView& view) {
-    if (metrics.reached_goal()) {
+    if (done()) {
       for (UnicycleState& s : states) s.v = s.w = 0;
       std::fill(saturated.begin(), saturated.end(), 0);
       return;
@@ -149,6 +152,11 @@ struct FormationRun {
     in.memory = memory.get();
     in.overlays = overlays;
     Command lead = planner->plan(in, view);
+    if (view.unreachable) {
+      // No route: the formation stops where it is and the run ends early.
+      unreachable = true;
+      lead = {0, 0};
+    }
     saturated[0] = saturate(lead, scene.formation.max_speed,
                             scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
                        ? 1
@@ -294,7 +302,8 @@ void Simulation::step() {
     run.metrics.after_step(time_after, run.states, run.saturated, run.contacts);
     if (run.metrics.reached_goal()) m.view_of(k).step = TableStep::Arrived;
   }
-  m.finished = m.all_arrived() || time_after >= m.scene.time.duration - 1e-9;
+  m.finished = std::all_of(m.runs.begin(), m.runs.end(), [](const auto& r) { return r->done(); }) ||
+               time_after >= m.scene.time.duration - 1e-9;
   m.publish(step_index, time_after);
 
   for (StepObserver* o : m.observers) {
@@ -358,6 +367,17 @@ Metrics Simulation::metrics() const {
   }
   out.scene = m.scene.name;
   out.planner = m.planner_name;
+  // One formation that cannot reach its goal makes the run's outcome so.
+  const bool unreachable = std::any_of(m.runs.begin(), m.runs.end(), [](const auto& r) {
+    return r->unreachable && !r->metrics.reached_goal();
+  });
+  out.outcome = out.reached_goal ? "reached" : unreachable ? "unreachable" : "timed_out";
+  for (std::size_t k = 0; k < m.runs.size(); ++k) {
+    const FormationRun& run = *m.runs[k];
+    out.formations[k].outcome = run.metrics.reached_goal() ? "reached"
+                                : run.unreachable          ? "unreachable"
+                                                           : "timed_out";
+  }
   out.seed = m.scene.time.seed;
   out.steps = m.frame.step;
   out.sim_time = m.frame.time;

@@ -64,6 +64,9 @@ struct Eq7Test {
   Pose here;
   const FreeRegion* hard = nullptr;
   const FreeRegion* body = nullptr;
+  // Remembered points nearer than this (when above the threshold) to the
+  // centre at `here` are held as well: the planner's recovery.
+  double hold = 0;
 };
 
 // Eq. (7) for the region moving from its placement at leader pose a to the one

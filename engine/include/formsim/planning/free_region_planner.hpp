@@ -17,9 +17,11 @@
 
 #include "formsim/planning/free_region.hpp"
 #include "formsim/planning/planner.hpp"
+#include "formsim/planning/route.hpp"
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 namespace formsim {
 
@@ -32,6 +34,7 @@ struct FreeRegionParams {
   double slow_factor = 0.5;        // speed while following the boundary
   double commit_turn_deg = 30;     // a turn in place this close to its end is finished (25 flickers)
   double repulsion_gain = 2.0;     // potential field, measured to the free region
+  double recover_after = 3.0;      // s stopped with nothing clear (and nothing moving) before recovery
 };
 
 class FreeRegionPlanner : public Planner {
@@ -86,7 +89,10 @@ class FreeRegionPlanner : public Planner {
                      int* hint = nullptr) const;
   // The exact test's holds at the decision's pose: which known shapes the
   // region grazes already, and the inner region each is held to instead.
-  void hold_shapes(const Pose& here, const ObstacleMemory& memory);
+  // Shapes `touching` meets count as grazed (the touch region; in recovery a wider one).
+  void hold_shapes(const Pose& here, const ObstacleMemory& memory, const FreeRegion& touching);
+  // Starts the recovery when Table 1 has stood still too long.
+  void watch_for_standstill(const Situation& at);
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
                       const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
   // `hint`, when given, is the index of the segment that blocked this
@@ -127,6 +133,7 @@ class FreeRegionPlanner : public Planner {
   FreeRegion body_region_;   // bodies plus a hair
   FreeRegion touch_region_;  // the free region plus a touching margin
   FreeRegion switch_region_; // what a heading not yet held must clear
+  FreeRegion recover_region_;  // in recovery, the shapes it meets are held
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
@@ -178,12 +185,19 @@ class FreeRegionPlanner : public Planner {
   mutable std::array<NearAnswer, 2> near_answers_{};
   mutable std::size_t near_next_ = 0;
 
+  // The route layer (leader.route: grid), whose waypoints stand in for the goal.
+  std::optional<Route> route_;
+
   TableStep step_ = TableStep::Detect;
   double chosen_ = 0;          // heading being followed, world frame
   double command_speed_ = 0;
   double goal_clear_since_ = -1;
   bool avoiding_ = false;
   bool rotating_ = false;      // turning in place toward chosen_
+  double stopped_since_ = -1;  // stopped with nothing clear since then (-1: moving)
+  bool recovering_ = false;
+  Vec2 recover_from_{0, 0};
+  int recoveries_ = 0;
   double steer_heading_ = 0;   // chosen_ with the repulsion applied
 };
 

@@ -71,6 +71,10 @@ struct LeaderSpec {
   SensorSpec sensor;
   std::string free_region_test = "exact";    // exact | paper (eq. 7)
   std::string free_region_shape = "rectangle";  // rectangle | circle
+  // grid: Table 1 steers at the next waypoint of a route on the leader's own
+  // map (route.hpp); none: straight at the goal, as in the paper.
+  std::string route = "none";  // none | grid
+  double stall_time = 10;      // s without progress before the route recovers (grid)
 };
 
 // How an obstacle moves; it translates and never turns. Either a
@@ -111,8 +115,10 @@ struct Expect {
   std::optional<bool> reached_goal;
   std::optional<double> max_formation_error_rms;
   std::optional<double> max_time_to_goal;
+  std::optional<std::string> outcome;  // reached | unreachable | timed_out
   ExpectUnder paper_test;     // leader.free_region_test: paper
   ExpectUnder circle_region;  // leader.free_region_shape: circle
+  ExpectUnder route_grid;     // leader.route: grid
 };
 
 // The variant blocks of `expect`, by their key, for the reader, the writer
@@ -122,7 +128,8 @@ struct ExpectVariant {
   ExpectUnder Expect::*under;
 };
 inline constexpr ExpectVariant kExpectVariants[] = {{"paper_test", &Expect::paper_test},
-                                                    {"circle_region", &Expect::circle_region}};
+                                                    {"circle_region", &Expect::circle_region},
+                                                    {"route_grid", &Expect::route_grid}};
 
 // One formation of several in a scene: its own agents and leader,
 // and its own formation parameters or (none) the scene's top-level ones.

@@ -36,6 +36,10 @@ struct PlannerView {
   // What moves, as the leader predicts it: each tracked body swept over the
   // prediction horizon (world outlines), as the planner sees it.
   std::vector<std::vector<Vec2>> moving_sweeps;
+  // The route layer's route, leader to goal (empty without one, or when the
+  // way is straight), and its verdict that no route exists.
+  std::vector<Vec2> route;
+  bool unreachable = false;
 };
 
 struct Frame {

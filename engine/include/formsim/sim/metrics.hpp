@@ -13,6 +13,7 @@ namespace formsim {
 struct FormationMetrics {
   std::string leader;               // the leader's id, naming the formation
   bool reached_goal = false;
+  std::string outcome = "timed_out";  // as Metrics::outcome
   std::optional<double> time_to_goal;
   double path_length = 0;
   double formation_error_rms = 0;
@@ -30,6 +31,9 @@ struct Metrics {
   int contacts_agent_obstacle = 0;
   int contacts_agent_agent = 0;
   bool reached_goal = false;
+  // reached; unreachable (the leader's map admits no route for the
+  // formation, and the run ended early); or timed_out (duration ran out).
+  std::string outcome = "timed_out";
   std::optional<double> time_to_goal;
   double path_length = 0;           // leader
   double min_clearance = 0;         // agent surface to obstacle surface

@@ -49,6 +49,7 @@ struct Theme {
   Color swept_region{70, 150, 110, 255};
   Color chosen_heading{30, 140, 80};
   Color goal_heading{200, 40, 90};
+  Color route{200, 40, 90, 150};            // the route layer's route to the goal
   Color sensed_point{232, 140, 30};
   Color contact{220, 30, 30};
   // HUD
