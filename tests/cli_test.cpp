@@ -95,18 +95,51 @@ TEST(Cli, RunWritesMetricsJson) {
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err;
   const auto j = nlohmann::json::parse(slurp(metrics));
   for (const char* key : {"scene", "planner", "seed", "steps", "sim_time", "contacts",
-                          "reached_goal", "time_to_goal", "path_length", "min_clearance",
+                          "reached_goal", "outcome", "time_to_goal", "path_length", "min_clearance",
                           "formation_error_rms", "formation_error_max", "wall_time_s"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(r.code == 3, j["contacts"].get<int>() > 0);
   EXPECT_GT(j["steps"].get<long>(), 0);
   EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
   EXPECT_TRUE(j["reached_goal"].is_boolean());
+  EXPECT_EQ(j["outcome"], j["reached_goal"].get<bool>() ? "reached" : "timed_out");
+  EXPECT_NE(r.out.find(", outcome " + j["outcome"].get<std::string>() + "\n"), std::string::npos) << r.out;
   // One summary line on stdout, nothing on stderr with --quiet.
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_NE(r.out.find("steps"), std::string::npos);
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"m.json"});
+}
+
+// A goal walled in: the summary line and the metrics say unreachable, and
+// the run ends well before its duration (exit 0: completed without contacts).
+TEST(Cli, RunSaysWhenTheGoalIsUnreachable) {
+  TempDir dir;
+  const fs::path metrics = dir.path / "m.json";
+  const Result r = run_formsim("run walled-goal -q --metrics " + quote(metrics.string()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("outcome unreachable"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(metrics));
+  EXPECT_EQ(j["outcome"], "unreachable");
+  EXPECT_EQ(j["formations"][0]["outcome"], "unreachable");
+  EXPECT_LT(j["sim_time"].get<double>(), 150.0);
+}
+
+// Both families of generated scenes are written, named by family and seed,
+// and load as valid scenes.
+TEST(Cli, GenerateWritesEitherFamily) {
+  TempDir dir;
+  for (const char* family : {"open", "traps"}) {
+    const Result r = run_formsim(std::string("generate --family ") + family + " --seed 5 --count 2 " +
+                                 quote(dir.path.string()));
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"generated-5.yaml", "generated-6.yaml",
+                                                      "traps-5.yaml", "traps-6.yaml"}));
+  const Result check = run_formsim("check " + quote((dir.path / "traps-5.yaml").string()));
+  EXPECT_EQ(check.code, 0) << check.err;
+  const Result bad = run_formsim("generate --family mazes " + quote(dir.path.string()));
+  EXPECT_EQ(bad.code, 2);
 }
 
 TEST(Cli, RunAppliesSetAndPlannerOverrides) {
