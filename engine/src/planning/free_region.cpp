@@ -148,6 +148,11 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
       clear = !in_sweep(*t.hard, a, b, pt);
     } else if (!inside(*t.body, t.here, pt)) {
       clear = !in_sweep(*t.body, a, b, pt);
+    } else if (t.disks) {
+      bool between = true;  // in the body region's box, but not in any agent's disk
+      for (const FreeRegion& d : *t.disks) between = between && !inside(d, t.here, pt);
+      if (between)
+        for (const FreeRegion& d : *t.disks) clear = clear && !in_sweep(d, a, b, pt);
     }
   };
   // The remembered points near either end, and points along the moving

@@ -58,6 +58,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   touch_region_ = grown(grow_ + kTouch);
   switch_region_ = grown(grow_ + kSwitchMargin);
   recover_region_ = grown(grow_ + kRecoverReach);
+  for (const Vec2& s : slots) slot_disks_.push_back(make_free_region({s}, body_grow, FreeRegion::Shape::Circle));
   // The farthest any tested region reaches from the leader (the switch region
   // is the largest), plus the margin Box2D's fat AABBs already give.
   std::vector<Vec2> corners;
@@ -77,6 +78,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
                      0.5 * params_.segment;
   paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
   eq7_ = {paper_threshold_, {}, &hard_region_, &body_region_};
+  if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
   region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
                                                               : region_.xmax - region_.xmin;
   // Room for a long footprint up front: no allocation in the steady state.
@@ -147,8 +149,10 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
                                     const FreeRegion& touching) {
   // Shapes the region grazes or meets already get the inner test (see sweep_ok).
   // Each such shape is held to the largest inner region it does not meet yet
-  // (bodies plus eps/3, then bodies plus a hair); one the bodies nearly touch
-  // already is not held at all, so the formation can always move away.
+  // (bodies plus eps/3, then bodies plus a hair, then the agents' own disks
+  // plus a hair: the box about the bodies holds space between them that no
+  // agent fills); one an agent's disk nearly touches already is not held at
+  // all, so the formation can always move away.
   overlapping_shapes(touching, here, memory, near_);
   overlapping_shapes(switch_region_, here, memory, near_switch_);
   switch_band_.clear();
@@ -156,6 +160,7 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
     if (std::find(near_.begin(), near_.end(), f) == near_.end()) switch_band_.push_back(f);
   hold_hard_.clear();
   hold_body_.clear();
+  hold_disks_.clear();
   scratch_body_.clear();
   if (!near_.empty()) {
     overlapping_shapes(hard_region_, here, memory, scratch_hard_);
@@ -168,6 +173,15 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
         hold_hard_.push_back(f);
       else if (!listed(scratch_body_, f))
         hold_body_.push_back(f);
+    }
+    if (hold_hard_.size() + hold_body_.size() < near_.size() && slot_disks_.size() > 1) {
+      scratch_disks_.clear();
+      for (const FreeRegion& disk : slot_disks_) {
+        overlapping_shapes(disk, here, memory, scratch_hard_);
+        scratch_disks_.insert(scratch_disks_.end(), scratch_hard_.begin(), scratch_hard_.end());
+      }
+      for (const b2Fixture* f : scratch_body_)
+        if (listed(near_, f) && !listed(scratch_disks_, f)) hold_disks_.push_back(f);
     }
   }
 }

@@ -78,8 +78,14 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
       !sweep_clear(touch_region_, a, b, memory, {&switch_band_, true}))
     return false;
   // Shapes already inside the epsilon band only have to stay clear of the bodies.
-  return (hold_hard_.empty() || sweep_clear(hard_region_, a, b, memory, {&hold_hard_, true})) &&
-         (hold_body_.empty() || sweep_clear(body_region_, a, b, memory, {&hold_body_, true}));
+  if (!(hold_hard_.empty() || sweep_clear(hard_region_, a, b, memory, {&hold_hard_, true})) ||
+      !(hold_body_.empty() || sweep_clear(body_region_, a, b, memory, {&hold_body_, true})))
+    return false;
+  // Shapes between the bodies only have to stay clear of each agent's disk.
+  if (!hold_disks_.empty())
+    for (const FreeRegion& disk : slot_disks_)
+      if (!sweep_clear(disk, a, b, memory, {&hold_disks_, true})) return false;
+  return true;
 }
 
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,

@@ -67,6 +67,9 @@ struct Eq7Test {
   // Remembered points nearer than this (when above the threshold) to the
   // centre at `here` are held as well: the planner's recovery.
   double hold = 0;
+  // The agents' own disks (leader frame): a point inside the body region but
+  // outside every disk is held to them.
+  const std::vector<FreeRegion>* disks = nullptr;
 };
 
 // Eq. (7) for the region moving from its placement at leader pose a to the one

@@ -136,8 +136,10 @@ class FreeRegionPlanner : public Planner {
   FreeRegion recover_region_;  // in recovery, the shapes it meets are held
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
-  std::vector<const b2Fixture*> near_, hold_hard_, hold_body_;
-  std::vector<const b2Fixture*> scratch_hard_, scratch_body_;
+  std::vector<const b2Fixture*> near_, hold_hard_, hold_body_, hold_disks_;
+  std::vector<const b2Fixture*> scratch_hard_, scratch_body_, scratch_disks_;
+  // Each agent's disk plus a hair, at its slot (leader frame).
+  std::vector<FreeRegion> slot_disks_;
   // Shapes the switch region meets here, and those of them the touch region
   // does not (held to the touch region when switching heading).
   std::vector<const b2Fixture*> near_switch_, switch_band_;
