@@ -7,6 +7,11 @@ namespace formsim {
 PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {
   const double ratio = tile / cell;
   if (ratio == std::floor(ratio) && ratio >= 1 && ratio * ratio <= 4096) side_ = static_cast<int>(ratio);
+  auto power_of_two = [](double v) {
+    int e = 0;
+    return v > 0 && std::frexp(v, &e) == 0.5;
+  };
+  exact_ = side_ > 0 && power_of_two(cell) && power_of_two(tile);
 }
 
 int PointGrid::slot_of(const Tile& t, std::int64_t cx, std::int64_t cy) const {
@@ -33,8 +38,13 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   const std::int64_t cx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
   const std::int64_t cy = static_cast<std::int64_t>(std::floor(p.y() / cell_));
   const std::int64_t cell = pack(cx, cy);
-  const std::int64_t key = pack(static_cast<std::int64_t>(std::floor(p.x() / tile_)),
-                                static_cast<std::int64_t>(std::floor(p.y() / tile_)));
+  // With power-of-two sizes both divisions are exact, and the tile's index
+  // is the cell's floored by the cells a side.
+  auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+  const std::int64_t key =
+      exact_ ? pack(floor_div(cx, side_), floor_div(cy, side_))
+             : pack(static_cast<std::int64_t>(std::floor(p.x() / tile_)),
+                    static_cast<std::int64_t>(std::floor(p.y() / tile_)));
   // Consecutive points mostly fall in the same tile: spare the hash lookup.
   bool fresh = false;
   if (key != last_key_ || last_index_ < 0) {

@@ -116,13 +116,16 @@ double PointMap::reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const
   const Vec2 c = 0.5 * (lo + hi) - s.origin;
   // From inside (or nearly) the box its bearings span everything.
   if (c.norm() <= 0.5 * (hi - lo).norm() + 1.0) return kAll;
-  // The bearings of its corners about that of its centre (within a half turn,
-  // the origin being outside).
+  // The bearings of its corners about that of its centre, bounded by their
+  // tangents (tan a >= a for a below a right angle; a 4-unit tile seen
+  // from a unit beyond its half-diagonal is within 50 degrees).
   double a0 = 0, a1 = 0;
   for (const Vec2& q : {Vec2(lo.x(), lo.y()), Vec2(hi.x(), lo.y()), Vec2(lo.x(), hi.y()),
                         Vec2(hi.x(), hi.y())}) {
     const Vec2 r = q - s.origin;
-    const double a = rough_atan2(c.x() * r.y() - c.y() * r.x(), c.dot(r));
+    const double along = c.dot(r);
+    if (along <= 0) return kAll;
+    const double a = (c.x() * r.y() - c.y() * r.x()) / along;
     a0 = std::min(a0, a);
     a1 = std::max(a1, a);
   }
