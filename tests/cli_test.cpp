@@ -67,7 +67,19 @@ TEST(Cli, CheckShippedScenesPrintsOk) {
     line += '\n';
     EXPECT_NE(r.out.find(line), std::string::npos) << f;
   }
-  EXPECT_EQ(r.err, "");
+  // Only warnings on stderr: followers none of whose references is the
+  // leader (wedge, diamond, hexagon, column), never the paper's triangle.
+  std::istringstream err(r.err);
+  for (std::string l; std::getline(err, l);)
+    EXPECT_NE(l.find(": warning: "), std::string::npos) << l;
+  EXPECT_EQ(r.err.find("paper.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("formation-wedge.yaml: warning: agents[3] (A4) follows A2, A3, neither the leader"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("formation-column.yaml: warning: agents[3] (A4) follows A3, not the leader: its "
+                       "error adds to A3's (3 links from the leader)"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, CheckBadFileExits2WithFileLine) {

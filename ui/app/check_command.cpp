@@ -16,8 +16,10 @@ Command add_check_command(CLI::App& app) {
     bool all_ok = true;
     for (const auto& arg : *files) {
       try {
-        load_scene_file(resolve_scene_path(arg));
+        const LoadedScene loaded = load_scene_file(resolve_scene_path(arg));
         std::cout << "ok " << arg << '\n' << std::flush;
+        for (const std::string& w : scene_warnings(loaded.scene))
+          std::cerr << arg << ": warning: " << w << '\n';
       } catch (const SceneError& e) {
         std::cerr << e.what() << '\n';
         all_ok = false;

@@ -121,6 +121,9 @@ int run(const RunOptions& o) {
   const std::optional<LoadedScene> parsed = load_scene_arg(o.scene, o.sets);
   if (!parsed) return kExitBadInput;
   const LoadedScene& loaded = *parsed;
+  if (!o.quiet)
+    for (const std::string& w : scene_warnings(loaded.scene))
+      std::cerr << o.scene << ": warning: " << w << '\n';
 
   std::unique_ptr<Simulation> sim;
   try {

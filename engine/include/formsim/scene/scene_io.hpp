@@ -51,6 +51,11 @@ LoadedScene load_scene_string(const std::string& text, const std::string& name =
 void validate_scene(const Scene& scene, const std::string& file = "<scene>",
                     const SourceLines& lines = {});
 
+// What a valid scene may still get wrong, one line each (key path first):
+// a follower none of whose references is the leader, whose error adds to
+// theirs down the chain.
+std::vector<std::string> scene_warnings(const Scene& scene);
+
 // "leader", "sbc", "ssc" -> Role; nullopt for anything else.
 std::optional<Role> role_from_string(std::string_view name);
 
