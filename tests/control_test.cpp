@@ -617,3 +617,37 @@ TEST(Saturate, ClipsAndReports) {
 
 }  // namespace
 }  // namespace formsim
+
+namespace formsim {
+namespace {
+
+// formation.reshape: scale. The commanded shape shrinks about the leader:
+// every desired pair distance scales, the followers' targets carry the rate
+// (eqs. (2), (3)'s l_d dot), and the error is measured against the shape
+// commanded, not the one of the scene.
+TEST(FormationScale, ShrinksTheCommandedShapeAboutTheLeader) {
+  Scene s = triangle_scene(20, 1);
+  Formation f(s);
+  std::vector<double> before;
+  for (const auto& p : f.pairs()) before.push_back(p.desired);
+  f.set_scale(0.5, -0.1);
+  EXPECT_DOUBLE_EQ(f.scale(), 0.5);
+  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, 0.5 * before[k], 1e-12);
+  EXPECT_LT(f.law(1).target_i.l_d_dot, 0);  // shrinking: the separation falls
+  // Agents standing on the shrunk slots have no error; on the scene's, they have.
+  std::vector<UnicycleState> at(3);
+  for (int i = 0; i < 3; ++i) at[static_cast<std::size_t>(i)].p = f.slots()[static_cast<std::size_t>(i)];
+  double max_err = 1, sum_sq = 1;
+  f.error(at, max_err, sum_sq);
+  EXPECT_NEAR(max_err, 0, 1e-12);
+  for (int i = 0; i < 3; ++i) at[static_cast<std::size_t>(i)].p *= 2;
+  f.error(at, max_err, sum_sq);
+  EXPECT_GT(max_err, 0.4);
+  // Back to 1 and still: the targets are the scene's again, with no rate.
+  f.set_scale(1, 0);
+  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, before[k], 1e-12);
+  EXPECT_EQ(f.law(1).target_i.l_d_dot, 0);
+}
+
+}  // namespace
+}  // namespace formsim

@@ -183,6 +183,26 @@ TEST(RouteLayer, GoesRoundAWallSoonerThanTable1Alone) {
   EXPECT_LT(*with_route.time_to_goal * 1.3, *alone.time_to_goal);
 }
 
+// A wall with a door the formation fits only shrunk, and no way round:
+// formation.reshape: scale passes it and grows back after; rigid, it does not
+// reach the goal; neither touches anything.
+TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
+  Scene scene = registry::shipped("door-reshape");
+  const Metrics scaled = run(scene);
+  EXPECT_TRUE(scaled.reached_goal);
+  EXPECT_EQ(scaled.contacts, 0);
+  EXPECT_GE(scaled.reshapes, 1);
+  EXPECT_GT(scaled.reshaped_time, 0);
+  EXPECT_LT(scaled.reshaped_time, scaled.sim_time);  // grown back before the goal
+  EXPECT_LE(scaled.formation_error_rms, 0.05);
+  scene.formation.reshape = "none";
+  const Metrics rigid = run(scene);
+  EXPECT_FALSE(rigid.reached_goal);
+  EXPECT_EQ(rigid.contacts, 0);
+  EXPECT_EQ(rigid.reshapes, 0);
+  EXPECT_EQ(rigid.reshaped_time, 0);
+}
+
 // A goal walled in: the run ends early with its verdict, well before duration.
 TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
   const Scene scene = registry::shipped("walled-goal");

@@ -33,6 +33,7 @@ Formation::Formation(const Scene& scene)
   for (std::size_t i = 0; i < agents.size(); ++i) index[agents[i].id] = static_cast<int>(i);
 
   slots_ = formation_slots(agents);
+  base_slots_ = slots_;
 
   laws_.resize(agents.size());
   for (std::size_t k = 0; k < agents.size(); ++k) {
@@ -40,21 +41,45 @@ Formation::Formation(const Scene& scene)
     law.role = agents[k].role;
     if (law.role == Role::Leader) continue;
     law.leader_i = index.at(agents[k].leaders.at(0));
-    law.target_i = target_between(slots_[law.leader_i], slots_[k], delta_);
-    if (law.role == Role::Ssc) {
-      law.leader_j = index.at(agents[k].leaders.at(1));
-      law.target_j = target_between(slots_[law.leader_j], slots_[k], delta_);
-    }
+    if (law.role == Role::Ssc) law.leader_j = index.at(agents[k].leaders.at(1));
   }
-
   for (int i = 0; i < size(); ++i)
-    for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, (slots_[i] - slots_[j]).norm()});
+    for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, 0});
   desired_.resize(static_cast<Eigen::Index>(pairs_.size()));
-  for (std::size_t k = 0; k < pairs_.size(); ++k) desired_[static_cast<Eigen::Index>(k)] = pairs_[k].desired;
+  set_targets(0);
   xs_.resize(size());
   ys_.resize(size());
   row_.resize(size());
   headings_.resize(agents.size());
+}
+
+void Formation::set_targets(double rate) {
+  for (std::size_t k = 0; k < laws_.size(); ++k) {
+    FollowerLaw& law = laws_[k];
+    if (law.role == Role::Leader) continue;
+    law.target_i = target_between(slots_[law.leader_i], slots_[k], delta_);
+    // d/dt of the separation as the slots scale about the leader.
+    law.target_i.l_d_dot = rate * (slots_[k] - slots_[law.leader_i]).norm() / std::max(scale_, 1e-9);
+    if (law.role == Role::Ssc) {
+      law.target_j = target_between(slots_[law.leader_j], slots_[k], delta_);
+      law.target_j.l_d_dot = rate * (slots_[k] - slots_[law.leader_j]).norm() / std::max(scale_, 1e-9);
+    }
+  }
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    pairs_[k].desired = (slots_[pairs_[k].i] - slots_[pairs_[k].j]).norm();
+    desired_[static_cast<Eigen::Index>(k)] = pairs_[k].desired;
+  }
+}
+
+void Formation::set_scale(double scale, double rate) {
+  if (scale == scale_ && rate == 0) {
+    bool moving = false;
+    for (const FollowerLaw& law : laws_) moving = moving || law.target_i.l_d_dot != 0 || law.target_j.l_d_dot != 0;
+    if (!moving) return;
+  }
+  scale_ = scale;
+  for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k] = scale * base_slots_[k];
+  set_targets(rate);
 }
 
 void Formation::error(const std::vector<UnicycleState>& states, double& max_err,

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
+#include <utility>
 
 namespace formsim {
 
@@ -29,6 +31,10 @@ constexpr std::size_t kFootprintReserve = 256;
 // In recovery, what is this much nearer than the free region's edge (or eq.
 // (7)'s threshold) is held to the inner regions.
 constexpr double kRecoverReach = 10.0;
+// formation.reshape: scale changes by at most this a second, and leaves this
+// much room in a passage.
+constexpr double kScaleRate = 0.1;
+constexpr double kScaleMargin = 0.5;
 }  // namespace
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -43,44 +49,17 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       limits_(steering_limits(scene, formation)) {
   // The inner region keeps a third of epsilon: the hard limit for obstacles the
   // formation is already closer to than epsilon (it may still move away from them).
-  const double hard_grow = scene.formation.agent_radius + scene.formation.epsilon / 3;
-  const double body_grow = scene.formation.agent_radius + kBodyMargin;
+  hard_grow_ = scene.formation.agent_radius + scene.formation.epsilon / 3;
+  body_grow_ = scene.formation.agent_radius + kBodyMargin;
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
-  const std::vector<Vec2> slots = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
-  const auto shape = leader_only_ || scene.leader.free_region_shape == "circle"
-                         ? FreeRegion::Shape::Circle
-                         : FreeRegion::Shape::Rectangle;
-  auto grown = [&](double grow) { return make_free_region(slots, grow, shape); };
-  region_ = grown(grow_);
-  hard_region_ = grown(hard_grow);
-  body_region_ = grown(body_grow);
-  touch_region_ = grown(grow_ + kTouch);
-  switch_region_ = grown(grow_ + kSwitchMargin);
-  recover_region_ = grown(grow_ + kRecoverReach);
-  for (const Vec2& s : slots) slot_disks_.push_back(make_free_region({s}, body_grow, FreeRegion::Shape::Circle));
-  // The farthest any tested region reaches from the leader (the switch region
-  // is the largest), plus the margin Box2D's fat AABBs already give.
-  std::vector<Vec2> corners;
-  switch_region_.outline({Vec2(0, 0), 0}, corners);
-  for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
-  reach_ += 0.5;
+  slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
+  shape_ = leader_only_ || scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
+                                                                       : FreeRegion::Shape::Rectangle;
+  build_regions(1.0);
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
-  // Eq. (7)'s threshold. The paper's d + 2 eps is the free region's width: as
-  // the radius of a circle about the region's centre it is half again as wide
-  // as the region needs, and it shuts goals and gaps the formation fits
-  // through. The region's circumradius is the least radius that still holds
-  // it (docs/design.md §4). The centre is tested every `segment` along a
-  // path: half that more keeps the region clear between the tests.
-  const double circum = std::max((Vec2(region_.xmax, region_.ymax) - region_.middle()).norm(),
-                                 (Vec2(region_.xmin, region_.ymin) - region_.middle()).norm());
-  paper_threshold_ = (region_.shape == FreeRegion::Shape::Circle ? region_.radius : circum) +
-                     0.5 * params_.segment;
-  paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
   eq7_ = {paper_threshold_, {}, &hard_region_, &body_region_};
   if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
-  region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
-                                                              : region_.xmax - region_.xmin;
   // Room for a long footprint up front: no allocation in the steady state.
   left_.reserve(kFootprintReserve);
   right_.reserve(kFootprintReserve);
@@ -97,21 +76,77 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       for (const Vec2& q : pts) w = std::max(w, std::abs(q.y()));
       return w;
     };
-    double soft = lateral(region_), hard = lateral(body_region_);
-    if (test_ == RegionTest::Paper) {
-      // Eq. (7) passes nothing nearer its circle's centre than the threshold
-      // (but what it already holds): that is its formation's width.
-      soft = std::max(soft, paper_threshold_ + std::abs(region_.middle().y()));
-      hard = soft;
-    }
+    // At a scale of the slots: (soft, hard).
+    auto widths = [&](double scale) {
+      std::vector<Vec2> pts = slots_;
+      for (Vec2& q : pts) q *= scale;
+      const FreeRegion r = make_free_region(pts, grow_, shape_);
+      double soft = lateral(r), hard = lateral(make_free_region(pts, body_grow_, shape_));
+      if (test_ == RegionTest::Paper) {
+        // Eq. (7) passes nothing nearer its circle's centre than the threshold
+        // (but what it already holds): that is its formation's width.
+        const double circum = std::max((Vec2(r.xmax, r.ymax) - r.middle()).norm(),
+                                       (Vec2(r.xmin, r.ymin) - r.middle()).norm());
+        const double threshold =
+            (r.shape == FreeRegion::Shape::Circle ? r.radius : circum) + 0.5 * params_.segment;
+        soft = std::max(soft, threshold + std::abs(r.middle().y()));
+        hard = soft;
+      }
+      return std::pair<double, double>{soft, hard};
+    };
+    const auto [soft, hard] = widths(1.0);
     RouteParams rp;
     rp.stall_time = scene.leader.stall_time;
     rp.sensor_range = scene.leader.sensor.range;
+    if (scene.formation.reshape == "scale") {
+      min_scale_ = std::min(1.0, scene.formation.min_spacing_or_default() / scene.formation.spacing);
+      std::tie(rp.min_soft, rp.min_hard) = widths(min_scale_);
+      rp.reshape_gain = scene.formation.reshape_gain;
+      // The slots' widest lateral reach at scale 1: the free region's
+      // half-width is that times the scale plus r + eps.
+      for (const Vec2& q : slots_) slots_lateral_ = std::max(slots_lateral_, std::abs(q.y()));
+    }
     route_.emplace(scene, soft, hard, speed_ * params_.horizon + region_length_, rp);
   }
   const AgentSpec& lead = scene.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = speed_;
+}
+
+void FreeRegionPlanner::build_regions(double scale) {
+  regions_scale_ = scale;
+  std::vector<Vec2> pts = slots_;
+  for (Vec2& q : pts) q *= scale;
+  auto grown = [&](double grow) { return make_free_region(pts, grow, shape_); };
+  region_ = grown(grow_);
+  hard_region_ = grown(hard_grow_);
+  body_region_ = grown(body_grow_);
+  touch_region_ = grown(grow_ + kTouch);
+  switch_region_ = grown(grow_ + kSwitchMargin);
+  recover_region_ = grown(grow_ + kRecoverReach);
+  slot_disks_.clear();
+  for (const Vec2& s : pts) slot_disks_.push_back(make_free_region({s}, body_grow_, FreeRegion::Shape::Circle));
+  // The farthest any tested region reaches from the leader (the switch region
+  // is the largest), plus the margin Box2D's fat AABBs already give.
+  std::vector<Vec2> corners;
+  switch_region_.outline({Vec2(0, 0), 0}, corners);
+  reach_ = 0;
+  for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
+  reach_ += 0.5;
+  region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
+                                                              : region_.xmax - region_.xmin;
+  // Eq. (7)'s threshold. The paper's d + 2 eps is the free region's width: as
+  // the radius of a circle about the region's centre it is half again as wide
+  // as the region needs, and it shuts goals and gaps the formation fits
+  // through. The region's circumradius is the least radius that still holds
+  // it (docs/design.md §4). The centre is tested every `segment` along a
+  // path: half that more keeps the region clear between the tests.
+  const double circum = std::max((Vec2(region_.xmax, region_.ymax) - region_.middle()).norm(),
+                                 (Vec2(region_.xmin, region_.ymin) - region_.middle()).norm());
+  paper_threshold_ = (region_.shape == FreeRegion::Shape::Circle ? region_.radius : circum) +
+                     0.5 * params_.segment;
+  paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
+  eq7_.threshold = paper_threshold_;
 }
 
 bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
@@ -338,6 +373,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   if (route_) {
     view.route = route_->path();
     view.unreachable = route_->unreachable();
+    if (min_scale_ < 1) choose_scale(at);
   }
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
   rotating_ = false;
@@ -385,8 +421,41 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
   }
 }
 
+void FreeRegionPlanner::choose_scale(const Situation& at) {
+  // formation.reshape: scale. Shrink for the narrowest stretch of a route the
+  // formation passes only shrunk; grow back toward 1 once the route ahead is
+  // wide again, and only as far as the grown region meets nothing here (the
+  // followers may still be in the passage behind the leader).
+  double want = 1.0;
+  if (route_->reshaping() && slots_lateral_ > 0) {
+    const double room = route_->clearance_ahead(2 * at.look) - grow_ - kScaleMargin;
+    want = std::clamp(room / slots_lateral_, min_scale_, 1.0);
+  }
+  target_scale_ = want;
+
+  grow_allowed_ = false;
+  if (want > scale_) {
+    const double next = std::min(want, scale_ + kScaleRate * 1.0);
+    std::vector<Vec2> pts = slots_;
+    for (Vec2& q : pts) q *= next;
+    std::vector<const b2Fixture*> met;
+    overlapping_shapes(make_free_region(pts, grow_, shape_), at.here, at.memory, met);
+    grow_allowed_ = met.empty();
+  }
+}
+
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   if (in.scanned && in.memory) decide(in, view);
+  if (min_scale_ < 1) {
+    // The commanded shape moves toward the chosen scale at kScaleRate.
+    const double before = scale_;
+    if (target_scale_ < scale_) scale_ = std::max(target_scale_, scale_ - kScaleRate * in.dt);
+    else if (target_scale_ > scale_ && grow_allowed_) scale_ = std::min(target_scale_, scale_ + kScaleRate * in.dt);
+    scale_rate_ = in.dt > 0 ? (scale_ - before) / in.dt : 0.0;
+    if (std::abs(scale_ - regions_scale_) >= 0.01 || (scale_ == 1.0 && regions_scale_ != 1.0) ||
+        (scale_ == min_scale_ && regions_scale_ != min_scale_))
+      build_regions(scale_);
+  }
   view.step = step_;
   if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};

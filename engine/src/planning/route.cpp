@@ -63,7 +63,13 @@ void dt_1d(float* f, int n, int stride, std::vector<float>& d, std::vector<int>&
 }  // namespace
 
 Route::Route(const Scene& scene, double soft, double hard, double look, RouteParams params)
-    : params_(params), goal_(scene.leader.goal), soft_(soft), hard_(hard), look_(look) {
+    : params_(params),
+      goal_(scene.leader.goal),
+      soft_(soft),
+      hard_(hard),
+      min_soft_(params.min_soft > 0 ? params.min_soft : soft),
+      min_hard_(params.min_hard > 0 ? params.min_hard : hard),
+      look_(look) {
   // The grid covers the scene's bounds (the arena the robot works in), or
   // else the start and the goal with a sensor range about them.
   const Vec2 start(scene.agents.front().x, scene.agents.front().y);
@@ -151,26 +157,65 @@ void Route::distance_transform(const PointGrid& map) {
 bool Route::plan(const Vec2& from, double heading, const PointGrid& map) {
   ++plans_;
   distance_transform(map);
+  reshaping_ = false;
+  if (min_hard_ >= hard_) return search(from, heading, hard_, soft_, kHalfDiagonal);
+  // The formation may shrink: the way for it whole, unless the way for it
+  // shrunk is shorter by more than the gain (or the only one).
+  // For the whole formation, a cell counts only at its worst (a door a
+  // little narrower than the formation must not pass for one it fits).
+  const bool whole = search(from, heading, hard_, soft_, -kHalfDiagonal);
+  const double whole_length = length();
+  std::vector<int> whole_cells = cells_;
+  std::vector<Vec2> whole_path = path_;
+  if (!search(from, heading, min_hard_, min_soft_, kHalfDiagonal)) return whole;
+  if (whole && whole_length <= (1 + params_.reshape_gain) * length()) {
+    cells_ = std::move(whole_cells);
+    path_ = std::move(whole_path);
+    return true;
+  }
+  reshaping_ = true;
+  return true;
+}
+
+double Route::length() const {
+  double l = 0;
+  for (std::size_t i = 1; i < path_.size(); ++i) l += (path_[i] - path_[i - 1]).norm();
+  return l;
+}
+
+double Route::clearance_ahead(double distance) const {
+  double best = std::numeric_limits<double>::infinity(), ahead = 0;
+  for (std::size_t i = along_; i < cells_.size() && ahead <= distance; ++i) {
+    if (i > along_) ahead += (path_[i] - path_[i - 1]).norm();
+    // Where the route leaves and arrives it may pass the bubbles' way.
+    if ((path_[i] - goal_).norm() <= soft_) break;
+    // The cell's worst case: the formation is shrunk to fit it for sure.
+    best = std::min(best, clearance_[static_cast<std::size_t>(cells_[i])] - kHalfDiagonal * cell_);
+  }
+  return best;
+}
+
+bool Route::search(const Vec2& from, double heading, double hard, double soft, double slack) {
   const int n = nx_ * ny_;
   const int start = cell_of(from), goal = cell_of(goal_);
   auto near = [&](int c, const Vec2& p, double r) { return (centre(c) - p).norm() <= r + cell_; };
   // Passable: the bodies fit (optimistically: the cell's best case), or the
   // leader's or the goal's own surroundings, to leave and to arrive.
   auto passable = [&](int c) {
-    return clearance_[static_cast<std::size_t>(c)] + kHalfDiagonal * cell_ >= hard_ ||
-           near(c, from, soft_) || near(c, goal_, soft_);
+    return clearance_[static_cast<std::size_t>(c)] + slack * cell_ >= hard ||
+           near(c, from, soft) || near(c, goal_, soft);
   };
   // Near the start, going against the leader's heading costs a turn the
   // formation makes slowly: of two ways round, the one ahead.
   const Vec2 ahead(std::cos(heading), std::sin(heading));
-  const double turn_reach = 2 * soft_;
+  const double turn_reach = 2 * soft;
   auto cost = [&](int c) {
     const double clear = clearance_[static_cast<std::size_t>(c)];
     // Dearer from twice the free region's half-width down to the bodies':
     // the route keeps to the middle of what is open, where the formation
     // has room to turn.
-    const double open = 2 * soft_;
-    double k = 1 + kNarrowCost * std::clamp((open - clear) / (open - hard_), 0.0, 1.0);
+    const double open = 2 * soft;
+    double k = 1 + kNarrowCost * std::clamp((open - clear) / (open - hard), 0.0, 1.0);
     const Vec2 p = centre(c);
     for (const Penalty& pen : penalties_)
       if ((p - pen.c).squaredNorm() < pen.r * pen.r) k += kPenaltyCost;
@@ -239,7 +284,7 @@ bool Route::line_of_sight(const Vec2& a, const Vec2& b) const {
     const Vec2 p = a + (b - a) * (static_cast<double>(i) / samples);
     if ((p - a).norm() <= soft_ || (p - goal_).norm() <= soft_) continue;
     const double clear = clearance_[static_cast<std::size_t>(cell_of(p))] + kHalfDiagonal * cell_;
-    if (clear < soft_) return false;
+    if (clear < (reshaping_ ? min_soft_ : soft_)) return false;
     for (const Penalty& pen : penalties_)
       if ((p - pen.c).squaredNorm() < pen.r * pen.r) return false;
   }

@@ -266,6 +266,9 @@ void read_formation(YamlReader& r, const Val& v, FormationSpec& fs) {
   }
   if (auto v = f.optional("settle_time")) fs.settle_time = r.number(*v);
   if (auto v = f.optional("start_jitter")) fs.start_jitter = r.number(*v);
+  if (auto v = f.optional("reshape")) fs.reshape = r.string(*v);
+  if (auto v = f.optional("min_spacing")) fs.min_spacing = r.number(*v);
+  if (auto v = f.optional("reshape_gain")) fs.reshape_gain = r.number(*v);
   f.finish();
 }
 
@@ -513,7 +516,7 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
         {"time", {"dt", "duration", "seed"}},
         {"formation",
          {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
-          "settle_time", "start_jitter"}},
+          "settle_time", "start_jitter", "reshape", "min_spacing", "reshape_gain"}},
         {"formation.gains", {"k1", "k2"}},
         {"agents[]", {"id", "role", "leader"}},
         {"leader",

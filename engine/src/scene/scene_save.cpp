@@ -101,6 +101,9 @@ void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
   // Randomness keys are written only when used, so plain scenes keep the
   // docs/design.md layout.
   if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
+  if (f.reshape != FormationSpec{}.reshape) out << YAML::Key << "reshape" << YAML::Value << f.reshape;
+  if (f.min_spacing) key_num(out, "min_spacing", *f.min_spacing);
+  if (f.reshape_gain != FormationSpec{}.reshape_gain) key_num(out, "reshape_gain", f.reshape_gain);
   out << YAML::EndMap;
 }
 

@@ -203,6 +203,20 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
                                          num(0.25 * f.spacing) + ")");
 
+  c.one_of("formation.reshape", f.reshape, {"none", "scale"});
+  if (f.min_spacing) {
+    // Shrunk that far, two neighbours' disks still keep epsilon between them.
+    if (*f.min_spacing < 2 * f.agent_radius + f.epsilon)
+      c.fail("formation.min_spacing", "must be at least 2 agent_radius + epsilon (" +
+                                          num(2 * f.agent_radius + f.epsilon) + "), got " + num(*f.min_spacing));
+    else if (*f.min_spacing > f.spacing)
+      c.fail("formation.min_spacing", "must be at most formation.spacing (" + num(f.spacing) + "), got " +
+                                          num(*f.min_spacing));
+  }
+  c.non_negative("formation.reshape_gain", f.reshape_gain);
+  if (f.reshape != "none" && s.leader.route != "grid" && s.formations.empty())
+    c.fail("formation.reshape", "needs leader.route: grid (the route finds the passages to reshape for)");
+
   // Box2D moves a body at most b2_maxTranslation per step and turns it at most
   // b2_maxRotation; faster bodies are silently clamped.
   const double max_translation = static_cast<double>(b2_maxTranslation);

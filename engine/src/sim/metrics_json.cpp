@@ -25,6 +25,8 @@ std::string to_json(const Metrics& m) {
   j["formation_error_rms"] = m.formation_error_rms;
   j["formation_error_max"] = m.formation_error_max;
   j["saturated_time"] = m.saturated_time;
+  j["reshaped_time"] = m.reshaped_time;
+  j["reshapes"] = m.reshapes;
   j["wall_time_s"] = m.wall_time_s;
   j["formations"] = nlohmann::ordered_json::array();
   for (const FormationMetrics& f : m.formations) {

@@ -163,6 +163,7 @@ struct FormationRun {
                        : 0;
     states[0].v = lead.v;
     states[0].w = lead.w;
+    formation.set_scale(planner->formation_scale(), planner->formation_scale_rate());
     formation.command_followers(states, saturated);
   }
 };
@@ -352,6 +353,8 @@ Metrics Simulation::metrics() const {
     samples += run.metrics.error_samples();
     if (k == 0) continue;
     out.path_length += r.path_length;
+    out.reshaped_time = std::max(out.reshaped_time, r.reshaped_time);
+    out.reshapes += r.reshapes;
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
     if (out.time_to_goal && r.time_to_goal) out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);

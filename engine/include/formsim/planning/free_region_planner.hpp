@@ -44,6 +44,8 @@ class FreeRegionPlanner : public Planner {
   const char* name() const override { return leader_only_ ? "leader_only" : "free_region"; }
   bool uses_sensor() const override { return true; }
   Command plan(const PlannerInput& in, PlannerView& view) override;
+  double formation_scale() const override { return scale_; }
+  double formation_scale_rate() const override { return scale_rate_; }
 
   const FreeRegion& region() const { return region_; }
   // Length along heading `psi` from `from` that the swept free region stays clear,
@@ -69,6 +71,8 @@ class FreeRegionPlanner : public Planner {
   };
 
   void decide(const PlannerInput& in, PlannerView& view);
+  // The regions about the slots shrunk by `scale` (and eq. (7)'s threshold).
+  void build_regions(double scale);
   // Table 1, one function a step. Step 1: is the goal direction's swept
   // region clear?
   bool detect(const Situation& at);
@@ -91,6 +95,8 @@ class FreeRegionPlanner : public Planner {
   // region grazes already, and the inner region each is held to instead.
   // Shapes `touching` meets count as grazed (the touch region; in recovery a wider one).
   void hold_shapes(const Pose& here, const ObstacleMemory& memory, const FreeRegion& touching);
+  // formation.reshape: scale: the shape to shrink to (or grow back to).
+  void choose_scale(const Situation& at);
   // Starts the recovery when Table 1 has stood still too long.
   void watch_for_standstill(const Situation& at);
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
@@ -128,6 +134,14 @@ class FreeRegionPlanner : public Planner {
 
   bool leader_only_;
   FreeRegionParams params_;
+  std::vector<Vec2> slots_;  // leader frame, at scale 1
+  FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
+  double hard_grow_ = 0, body_grow_ = 0;
+  // formation.reshape: scale. The smallest scale (1: no reshaping), the
+  // commanded one and its rate, the one chosen, the regions' own.
+  double min_scale_ = 1, scale_ = 1, scale_rate_ = 0, target_scale_ = 1, regions_scale_ = 1;
+  bool grow_allowed_ = false;
+  double slots_lateral_ = 0;
   FreeRegion region_;
   FreeRegion hard_region_;   // bodies plus a third of epsilon
   FreeRegion body_region_;   // bodies plus a hair

@@ -34,6 +34,9 @@ class Planner {
   virtual bool uses_sensor() const { return false; }
   // The leader's command for the next step. `view` is the frame's overlay state.
   virtual Command plan(const PlannerInput& in, PlannerView& view) = 0;
+  // The shape it commands, as a scale of the slots, and its rate (1/s).
+  virtual double formation_scale() const { return 1.0; }
+  virtual double formation_scale_rate() const { return 0.0; }
 };
 
 // The planner names a scene or --planner may use.

@@ -34,6 +34,11 @@ struct RouteParams {
   double stall_time = 10.0;  // s without progress before recovery
   double sensor_range = 60;  // the goal's surroundings count as seen from this near
   int max_cells = 40000;     // the grid's cell count at most (its cell grows)
+  // A formation that may shrink (formation.reshape: scale): its half-widths
+  // at its smallest (0: it does not shrink), and how much longer going
+  // round whole may be before the shrunk way is taken.
+  double min_soft = 0, min_hard = 0;
+  double reshape_gain = 0.2;
 };
 
 class Route {
@@ -49,6 +54,11 @@ class Route {
   // The route, leader to goal, in world coordinates (empty when direct).
   const std::vector<Vec2>& path() const { return path_; }
   int plans() const { return plans_; }
+  // The route is one the formation passes only shrunk.
+  bool reshaping() const { return reshaping_; }
+  // The least clearance of the route's cells over `distance` ahead of the
+  // leader (each cell's worst case).
+  double clearance_ahead(double distance) const;
   int recoveries() const { return recoveries_; }
 
  private:
@@ -60,6 +70,11 @@ class Route {
   bool still_valid(const PointGrid& map) const;
   // Plans from `from`; false when no route exists.
   bool plan(const Vec2& from, double heading, const PointGrid& map);
+  // A* on the clearance grid for the half-widths hard (passable) and soft
+  // (preferred); a cell's clearance counts `slack` cells more (its best case
+  // at +0.71, its worst at -0.71).
+  bool search(const Vec2& from, double heading, double hard, double soft, double slack);
+  double length() const;  // of path_
   void distance_transform(const PointGrid& map);
   bool line_of_sight(const Vec2& a, const Vec2& b) const;
   Vec2 waypoint(const Vec2& leader);
@@ -68,7 +83,8 @@ class Route {
 
   RouteParams params_;
   Vec2 goal_;
-  double soft_, hard_, look_;
+  double soft_, hard_, min_soft_, min_hard_, look_;
+  bool reshaping_ = false;
   Vec2 lo_{0, 0};  // the grid's lower corner
   double cell_ = 1;
   int nx_ = 0, ny_ = 0;

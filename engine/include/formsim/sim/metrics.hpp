@@ -40,6 +40,8 @@ struct Metrics {
   double formation_error_rms = 0;   // over pairs, / d, after settle_time
   double formation_error_max = 0;
   double saturated_time = 0;        // s during which any agent's command was clipped
+  double reshaped_time = 0;         // s the commanded shape was shrunk (formation.reshape)
+  int reshapes = 0;                 // times it began to shrink
   double wall_time_s = 0;
   // Per formation, in scene order; one entry for a single-formation scene.
   // The figures above cover them all: reached_goal when every leader

@@ -41,6 +41,7 @@ class MetricsAccumulator {
   double dt_;
   double slack_;  // clearance is looked for this far past the minimum so far
   Vec2 last_leader_;
+  bool shrunk_ = false;  // the commanded shape was shrunk at the last step
   double current_error_ = 0;
   double error_sum_sq_ = 0;
   std::uint64_t error_samples_ = 0;
