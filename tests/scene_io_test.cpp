@@ -396,6 +396,31 @@ TEST(Overrides, AddMissingOptionalKeys) {
   EXPECT_EQ(s.expect->contacts, 0);
 }
 
+// The route, recovery, reshape and outcome keys, absent from the file, can
+// all be set, and land in the model.
+TEST(Overrides, RouteReshapeAndOutcomeKeys) {
+  const Scene s = load_scene_string(kMinimal, "m",
+                                    {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
+                                     "formation.min_spacing=8", "formation.reshape_gain=0.5",
+                                     "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
+                                     "expect.route_grid.reason=walled in"})
+                      .scene;
+  EXPECT_EQ(s.leader.route, "grid");
+  EXPECT_EQ(s.leader.stall_time, 4);
+  EXPECT_EQ(s.formation.reshape, "scale");
+  EXPECT_EQ(s.formation.min_spacing, 8);
+  EXPECT_EQ(s.formation.reshape_gain, 0.5);
+  ASSERT_TRUE(s.expect);
+  EXPECT_EQ(s.expect->outcome, "unreachable");
+  EXPECT_EQ(s.expect->route_grid.reached_goal, false);
+  EXPECT_EQ(s.expect->route_grid.reason, "walled in");
+  // And they round-trip through the writer.
+  const Scene again = load_scene_string(save_scene_string(s), "again").scene;
+  EXPECT_EQ(save_scene_string(again), save_scene_string(s));
+  EXPECT_EQ(again.formation.min_spacing, 8);
+  EXPECT_EQ(again.expect->outcome, "unreachable");
+}
+
 TEST(Overrides, LastOneWins) {
   EXPECT_EQ(load_scene_string(kMinimal, "m", {"formation.epsilon=1", "formation.epsilon=2"})
                 .scene.formation.epsilon, 2);

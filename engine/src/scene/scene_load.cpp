@@ -540,17 +540,19 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
   return k;
 }
 const std::set<std::string>& known_maps() {
-  static const std::set<std::string> k = {"time",
-                                          "formation",
-                                          "formation.gains",
-                                          "leader",
-                                          "leader.sensor",
-                                          "expect",
-                                          "expect.paper_test",
-                                          "expect.circle_region",
-                                          "formations[].formation",
-                                          "formations[].formation.gains",
-                                          "formations[].leader.sensor"};
+  static const std::set<std::string> k = [] {
+    std::set<std::string> m = {"time",
+                               "formation",
+                               "formation.gains",
+                               "leader",
+                               "leader.sensor",
+                               "expect",
+                               "formations[].formation",
+                               "formations[].formation.gains",
+                               "formations[].leader.sensor"};
+    for (const ExpectVariant& variant : kExpectVariants) m.insert("expect." + std::string(variant.key));
+    return m;
+  }();
   return k;
 }
 
