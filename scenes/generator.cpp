@@ -1,5 +1,7 @@
 #include "formsim/generator.hpp"
 
+#include "field.hpp"
+
 #include "formsim/registry.hpp"
 #include "formsim/scene/slots.hpp"
 #include "formsim/sim/rng.hpp"
@@ -13,34 +15,14 @@
 
 namespace formsim::registry {
 
-namespace {
-
-struct Placed {
-  Vec2 c;
-  double r;  // bounding radius
-};
-
-double round1(double v) { return std::round(v * 10) / 10; }
-
-}  // namespace
+using field::Placed;
+using field::round1;
 
 Scene generated_scene(std::uint64_t seed) {
   Rng rng(seed * 0x9E3779B97F4A7C15ull + 1);
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
-  Scene s = paper_triangle_base();
-  s.name = "generated-" + std::to_string(seed);
-  s.time.seed = seed;
-  s.time.duration = 180;
   const double width = round1(u(260, 400)), height = round1(u(180, 260));
-  s.bounds = Bounds{0, 0, width, height};
-  const double y0 = round1(height / 2);
-  const double dy = 10, dx = 17.3;
-  s.agents[0].x = 22.3;
-  s.agents[0].y = y0;
-  s.agents[1].x = 22.3 - dx;
-  s.agents[1].y = y0 + dy;
-  s.agents[2].x = 22.3 - dx;
-  s.agents[2].y = y0 - dy;
+  Scene s = field::triangle_field("generated", seed, 180, width, height);
   s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
   // Rays 2 degrees apart: at the sensor's range they are closer than the
   // smallest obstacle is wide, so nothing slips between them unseen.

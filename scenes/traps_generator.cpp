@@ -2,6 +2,8 @@
 // gets stuck in, across the straight way to the goal.
 #include "formsim/generator.hpp"
 
+#include "field.hpp"
+
 #include "formsim/registry.hpp"
 #include "formsim/sim/rng.hpp"
 
@@ -14,12 +16,8 @@ namespace formsim::registry {
 
 namespace {
 
-struct Placed {
-  Vec2 c;
-  double r;  // bounding radius
-};
-
-double round1(double v) { return std::round(v * 10) / 10; }
+using field::Placed;
+using field::round1;
 
 Obstacle box(const Vec2& c, const Vec2& size, double angle_deg = 0) {
   Obstacle o;
@@ -43,19 +41,9 @@ Obstacle circle(const Vec2& c, double r) {
 Scene traps_scene(std::uint64_t seed) {
   Rng rng(seed * 0xD1B54A32D192ED03ull + 7);
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
-  Scene s = paper_triangle_base();
-  s.name = "traps-" + std::to_string(seed);
-  s.time.seed = seed;
-  s.time.duration = 240;
   const double width = round1(u(320, 420)), height = round1(u(230, 270));
-  s.bounds = Bounds{0, 0, width, height};
-  const double y0 = round1(height / 2);
-  s.agents[0].x = 22.3;
-  s.agents[0].y = y0;
-  s.agents[1].x = 5;
-  s.agents[1].y = y0 + 10;
-  s.agents[2].x = 5;
-  s.agents[2].y = y0 - 10;
+  Scene s = field::triangle_field("traps", seed, 240, width, height);
+  const double y0 = s.agents[0].y;
   s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-20, 20)));
   s.leader.sensor.rays = 180;
 
