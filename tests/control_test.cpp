@@ -621,17 +621,19 @@ TEST(Saturate, ClipsAndReports) {
 namespace formsim {
 namespace {
 
-// formation.reshape: scale. The commanded shape shrinks about the leader:
-// every desired pair distance scales, the followers' targets carry the rate
-// (eqs. (2), (3)'s l_d dot), and the error is measured against the shape
-// commanded, not the one of the scene.
-TEST(FormationScale, ShrinksTheCommandedShapeAboutTheLeader) {
+// formation.reshape. The commanded shape blends toward a target (here the
+// slots halved about the leader): every desired pair distance follows, the
+// followers' targets carry the rate (eqs. (2), (3)'s l_d dot), and the
+// error is measured against the shape commanded, not the one of the scene.
+TEST(FormationReshape, BlendsTheCommandedShapeTowardTheTarget) {
   Scene s = triangle_scene(20, 1);
   Formation f(s);
   std::vector<double> before;
   for (const auto& p : f.pairs()) before.push_back(p.desired);
-  f.set_scale(0.5, -0.1);
-  EXPECT_DOUBLE_EQ(f.scale(), 0.5);
+  std::vector<Vec2> half = f.slots();
+  for (Vec2& q : half) q *= 0.25;
+  f.set_reshape(half, 2.0 / 3.0, 0.1);  // 1 - (2/3)(1 - 0.25) = 0.5 of the way
+  EXPECT_DOUBLE_EQ(f.reshape(), 2.0 / 3.0);
   for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, 0.5 * before[k], 1e-12);
   EXPECT_LT(f.law(1).target_i.l_d_dot, 0);  // shrinking: the separation falls
   // Agents standing on the shrunk slots have no error; on the scene's, they have.
@@ -644,7 +646,7 @@ TEST(FormationScale, ShrinksTheCommandedShapeAboutTheLeader) {
   f.error(at, max_err, sum_sq);
   EXPECT_GT(max_err, 0.4);
   // Back to 1 and still: the targets are the scene's again, with no rate.
-  f.set_scale(1, 0);
+  f.set_reshape(half, 0, 0);
   for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, before[k], 1e-12);
   EXPECT_EQ(f.law(1).target_i.l_d_dot, 0);
 }

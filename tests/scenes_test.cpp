@@ -203,6 +203,19 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
   EXPECT_EQ(rigid.reshaped_time, 0);
 }
 
+// The same door as a column: the followers fall in behind the leader in
+// the order they stand, pass, and re-form; nobody touches anyone.
+TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
+  Scene scene = registry::shipped("door-reshape");
+  scene.formation.reshape = "column";
+  const Metrics m = run(scene);
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.contacts_agent_agent, 0);
+  EXPECT_GE(m.reshapes, 1);
+  EXPECT_LT(m.reshaped_time, m.sim_time);
+}
+
 // A goal walled in: the run ends early with its verdict, well before duration.
 TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
   const Scene scene = registry::shipped("walled-goal");

@@ -46,23 +46,32 @@ Formation::Formation(const Scene& scene)
   for (int i = 0; i < size(); ++i)
     for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, 0});
   desired_.resize(static_cast<Eigen::Index>(pairs_.size()));
-  set_targets(0);
+  set_targets(nullptr, 0);
   xs_.resize(size());
   ys_.resize(size());
   row_.resize(size());
   headings_.resize(agents.size());
 }
 
-void Formation::set_targets(double rate) {
+void Formation::set_targets(const std::vector<Vec2>* target, double rate) {
+  // d/dt of the separation from slot i to slot k as beta moves at `rate`.
+  auto separation_rate = [&](std::size_t i, std::size_t k) {
+    if (!target || rate == 0) return 0.0;
+    const Vec2 r = slots_[k] + Vec2(delta_, 0) - slots_[i];
+    const Vec2 dr = ((*target)[k] - (*target)[i] - (base_slots_[k] - base_slots_[i])) * rate;
+    return r.norm() > 0 ? r.dot(dr) / r.norm() : 0.0;
+  };
+  moving_ = false;
   for (std::size_t k = 0; k < laws_.size(); ++k) {
     FollowerLaw& law = laws_[k];
     if (law.role == Role::Leader) continue;
     law.target_i = target_between(slots_[law.leader_i], slots_[k], delta_);
-    // d/dt of the separation as the slots scale about the leader.
-    law.target_i.l_d_dot = rate * (slots_[k] - slots_[law.leader_i]).norm() / std::max(scale_, 1e-9);
+    law.target_i.l_d_dot = separation_rate(static_cast<std::size_t>(law.leader_i), k);
+    moving_ = moving_ || law.target_i.l_d_dot != 0;
     if (law.role == Role::Ssc) {
       law.target_j = target_between(slots_[law.leader_j], slots_[k], delta_);
-      law.target_j.l_d_dot = rate * (slots_[k] - slots_[law.leader_j]).norm() / std::max(scale_, 1e-9);
+      law.target_j.l_d_dot = separation_rate(static_cast<std::size_t>(law.leader_j), k);
+      moving_ = moving_ || law.target_j.l_d_dot != 0;
     }
   }
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -71,15 +80,11 @@ void Formation::set_targets(double rate) {
   }
 }
 
-void Formation::set_scale(double scale, double rate) {
-  if (scale == scale_ && rate == 0) {
-    bool moving = false;
-    for (const FollowerLaw& law : laws_) moving = moving || law.target_i.l_d_dot != 0 || law.target_j.l_d_dot != 0;
-    if (!moving) return;
-  }
-  scale_ = scale;
-  for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k] = scale * base_slots_[k];
-  set_targets(rate);
+void Formation::set_reshape(const std::vector<Vec2>& target, double beta, double rate) {
+  if (beta == beta_ && rate == 0 && !moving_) return;
+  beta_ = beta;
+  for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k] = (1 - beta) * base_slots_[k] + beta * target[k];
+  set_targets(&target, rate);
 }
 
 void Formation::error(const std::vector<UnicycleState>& states, double& max_err,

@@ -31,10 +31,10 @@ constexpr std::size_t kFootprintReserve = 256;
 // In recovery, what is this much nearer than the free region's edge (or eq.
 // (7)'s threshold) is held to the inner regions.
 constexpr double kRecoverReach = 10.0;
-// formation.reshape: scale changes by at most this a second, and leaves this
-// much room in a passage.
-constexpr double kScaleRate = 0.1;
-constexpr double kScaleMargin = 0.5;
+// formation.reshape: the blend toward the reshaped formation changes by at
+// most this a second, and leaves this much room in a passage.
+constexpr double kReshapeRate = 0.15;
+constexpr double kReshapeMargin = 0.5;
 }  // namespace
 
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
@@ -56,7 +56,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
   shape_ = leader_only_ || scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
                                                                        : FreeRegion::Shape::Rectangle;
-  build_regions(1.0);
+  build_regions(0.0);
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
   eq7_ = {paper_threshold_, {}, &hard_region_, &body_region_};
   if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
@@ -76,10 +76,8 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       for (const Vec2& q : pts) w = std::max(w, std::abs(q.y()));
       return w;
     };
-    // At a scale of the slots: (soft, hard).
-    auto widths = [&](double scale) {
-      std::vector<Vec2> pts = slots_;
-      for (Vec2& q : pts) q *= scale;
+    // For slots `pts`: (soft, hard).
+    auto widths = [&](const std::vector<Vec2>& pts) {
       const FreeRegion r = make_free_region(pts, grow_, shape_);
       double soft = lateral(r), hard = lateral(make_free_region(pts, body_grow_, shape_));
       if (test_ == RegionTest::Paper) {
@@ -94,17 +92,18 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       }
       return std::pair<double, double>{soft, hard};
     };
-    const auto [soft, hard] = widths(1.0);
+    const auto [soft, hard] = widths(slots_);
     RouteParams rp;
     rp.stall_time = scene.leader.stall_time;
     rp.sensor_range = scene.leader.sensor.range;
-    if (scene.formation.reshape == "scale") {
-      min_scale_ = std::min(1.0, scene.formation.min_spacing_or_default() / scene.formation.spacing);
-      std::tie(rp.min_soft, rp.min_hard) = widths(min_scale_);
+    if (scene.formation.reshape != "none") {
+      reshaped_ = reshaped_slots(scene, slots_);
+      std::tie(rp.min_soft, rp.min_hard) = widths(reshaped_);
       rp.reshape_gain = scene.formation.reshape_gain;
-      // The slots' widest lateral reach at scale 1: the free region's
-      // half-width is that times the scale plus r + eps.
-      for (const Vec2& q : slots_) slots_lateral_ = std::max(slots_lateral_, std::abs(q.y()));
+      // The slots' widest lateral reach, whole and reshaped: in between, the
+      // free region's half-width is their blend plus r + eps.
+      for (const Vec2& q : slots_) lateral_whole_ = std::max(lateral_whole_, std::abs(q.y()));
+      for (const Vec2& q : reshaped_) lateral_reshaped_ = std::max(lateral_reshaped_, std::abs(q.y()));
     }
     route_.emplace(scene, soft, hard, speed_ * params_.horizon + region_length_, rp);
   }
@@ -113,10 +112,37 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   command_speed_ = speed_;
 }
 
-void FreeRegionPlanner::build_regions(double scale) {
-  regions_scale_ = scale;
+std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {
+  const FormationSpec& f = scene.formation;
+  const double d = f.min_spacing_or_default();
+  if (f.reshape == "scale") {
+    std::vector<Vec2> out = slots;
+    for (Vec2& q : out) q *= std::min(1.0, d / f.spacing);
+    return out;
+  }
+  // column: each follower d behind the one ahead, in the order they stand
+  // from front to back (left before right when abreast), so that none
+  // crosses another's way to its place.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 1; i < slots.size(); ++i) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return slots[a].x() != slots[b].x() ? slots[a].x() > slots[b].x() : slots[a].y() > slots[b].y();
+  });
+  std::vector<Vec2> out(slots.size(), Vec2(0, 0));
+  for (std::size_t k = 0; k < order.size(); ++k) out[order[k]] = Vec2(-d * static_cast<double>(k + 1), 0);
+  return out;
+}
+
+std::vector<Vec2> FreeRegionPlanner::slots_at(double beta) const {
   std::vector<Vec2> pts = slots_;
-  for (Vec2& q : pts) q *= scale;
+  if (beta > 0)
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = (1 - beta) * slots_[i] + beta * reshaped_[i];
+  return pts;
+}
+
+void FreeRegionPlanner::build_regions(double beta) {
+  regions_beta_ = beta;
+  const std::vector<Vec2> pts = slots_at(beta);
   auto grown = [&](double grow) { return make_free_region(pts, grow, shape_); };
   region_ = grown(grow_);
   hard_region_ = grown(hard_grow_);
@@ -373,7 +399,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   if (route_) {
     view.route = route_->path();
     view.unreachable = route_->unreachable();
-    if (min_scale_ < 1) choose_scale(at);
+    if (!reshaped_.empty()) choose_reshape(at);
   }
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
   rotating_ = false;
@@ -421,40 +447,36 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
   }
 }
 
-void FreeRegionPlanner::choose_scale(const Situation& at) {
-  // formation.reshape: scale. Shrink for the narrowest stretch of a route the
-  // formation passes only shrunk; grow back toward 1 once the route ahead is
-  // wide again, and only as far as the grown region meets nothing here (the
-  // followers may still be in the passage behind the leader).
-  double want = 1.0;
-  if (route_->reshaping() && slots_lateral_ > 0) {
-    const double room = route_->clearance_ahead(2 * at.look) - grow_ - kScaleMargin;
-    want = std::clamp(room / slots_lateral_, min_scale_, 1.0);
+void FreeRegionPlanner::choose_reshape(const Situation& at) {
+  // formation.reshape. Reshape as far as the narrowest stretch of a route the
+  // formation passes only reshaped needs; return toward the whole shape once
+  // the route ahead is wide again, and only as far as the region for it
+  // meets nothing here (the followers may still be in the passage behind).
+  double want = 0.0;
+  if (route_->reshaping() && lateral_whole_ > lateral_reshaped_) {
+    const double room = route_->clearance_ahead(2 * at.look) - grow_ - kReshapeMargin;
+    want = std::clamp((lateral_whole_ - room) / (lateral_whole_ - lateral_reshaped_), 0.0, 1.0);
   }
-  target_scale_ = want;
-
-  grow_allowed_ = false;
-  if (want > scale_) {
-    const double next = std::min(want, scale_ + kScaleRate * 1.0);
-    std::vector<Vec2> pts = slots_;
-    for (Vec2& q : pts) q *= next;
+  target_beta_ = want;
+  restore_allowed_ = false;
+  if (want < beta_) {
+    const double next = std::max(want, beta_ - kReshapeRate * 1.0);
     std::vector<const b2Fixture*> met;
-    overlapping_shapes(make_free_region(pts, grow_, shape_), at.here, at.memory, met);
-    grow_allowed_ = met.empty();
+    overlapping_shapes(make_free_region(slots_at(next), grow_, shape_), at.here, at.memory, met);
+    restore_allowed_ = met.empty();
   }
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   if (in.scanned && in.memory) decide(in, view);
-  if (min_scale_ < 1) {
-    // The commanded shape moves toward the chosen scale at kScaleRate.
-    const double before = scale_;
-    if (target_scale_ < scale_) scale_ = std::max(target_scale_, scale_ - kScaleRate * in.dt);
-    else if (target_scale_ > scale_ && grow_allowed_) scale_ = std::min(target_scale_, scale_ + kScaleRate * in.dt);
-    scale_rate_ = in.dt > 0 ? (scale_ - before) / in.dt : 0.0;
-    if (std::abs(scale_ - regions_scale_) >= 0.01 || (scale_ == 1.0 && regions_scale_ != 1.0) ||
-        (scale_ == min_scale_ && regions_scale_ != min_scale_))
-      build_regions(scale_);
+  if (!reshaped_.empty()) {
+    // The commanded shape moves toward the chosen blend at kReshapeRate.
+    const double before = beta_;
+    if (target_beta_ > beta_) beta_ = std::min(target_beta_, beta_ + kReshapeRate * in.dt);
+    else if (target_beta_ < beta_ && restore_allowed_) beta_ = std::max(target_beta_, beta_ - kReshapeRate * in.dt);
+    beta_rate_ = in.dt > 0 ? (beta_ - before) / in.dt : 0.0;
+    if (std::abs(beta_ - regions_beta_) >= 0.02 || ((beta_ == 0 || beta_ == 1) && regions_beta_ != beta_))
+      build_regions(beta_);
   }
   view.step = step_;
   if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);

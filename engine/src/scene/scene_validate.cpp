@@ -203,7 +203,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
                                          num(0.25 * f.spacing) + ")");
 
-  c.one_of("formation.reshape", f.reshape, {"none", "scale"});
+  c.one_of("formation.reshape", f.reshape, {"none", "scale", "column"});
   if (f.min_spacing) {
     // Shrunk that far, two neighbours' disks still keep epsilon between them.
     if (*f.min_spacing < 2 * f.agent_radius + f.epsilon)

@@ -73,7 +73,7 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
   last_leader_ = states[0].p;
   if (std::any_of(saturated.begin(), saturated.end(), [](char s) { return s != 0; }))
     m_.saturated_time += dt_;
-  const bool shrunk = formation_.scale() < 1 - 1e-9;
+  const bool shrunk = formation_.reshape() > 1e-9;
   if (shrunk) m_.reshaped_time += dt_;
   if (shrunk && !shrunk_) ++m_.reshapes;
   shrunk_ = shrunk;

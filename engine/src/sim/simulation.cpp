@@ -163,7 +163,8 @@ struct FormationRun {
                        : 0;
     states[0].v = lead.v;
     states[0].w = lead.w;
-    formation.set_scale(planner->formation_scale(), planner->formation_scale_rate());
+    if (const std::vector<Vec2>* target = planner->reshape_target())
+      formation.set_reshape(*target, planner->reshape(), planner->reshape_rate());
     formation.command_followers(states, saturated);
   }
 };

@@ -29,11 +29,12 @@ class Formation {
   int leader() const { return 0; }
   // Slot of each agent in the leader's frame (x forward); the leader's is (0, 0).
   const std::vector<Vec2>& slots() const { return slots_; }
-  // The commanded shape: the slots shrunk (or grown back) about the leader
-  // by `scale`, changing at `rate` per second (the desired separations' rate
-  // in eqs. (2) and (3)). The formation error is measured against it.
-  void set_scale(double scale, double rate);
-  double scale() const { return scale_; }
+  // The commanded shape: the slots blended `beta` (0..1) of the way to
+  // `target` (leader frame), beta changing at `rate` per second (the desired
+  // separations' rate in eqs. (2) and (3)). The formation error is measured
+  // against it.
+  void set_reshape(const std::vector<Vec2>& target, double beta, double rate);
+  double reshape() const { return beta_; }
   const FollowerLaw& law(int agent) const { return laws_[agent]; }
   double spacing() const { return spacing_; }
 
@@ -56,10 +57,11 @@ class Formation {
   int command_followers(std::vector<UnicycleState>& states, std::vector<char>& saturated) const;
 
  private:
-  void set_targets(double rate);
+  void set_targets(const std::vector<Vec2>* target, double rate);
   std::vector<Vec2> slots_;
-  std::vector<Vec2> base_slots_;  // at scale 1
-  double scale_ = 1;
+  std::vector<Vec2> base_slots_;  // the scene's
+  double beta_ = 0;
+  bool moving_ = false;  // the targets carry a rate
   std::vector<FollowerLaw> laws_;
   std::vector<Pair> pairs_;
   Eigen::ArrayXd desired_;            // pairs_[k].desired, in the same order

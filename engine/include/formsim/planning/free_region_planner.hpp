@@ -44,8 +44,14 @@ class FreeRegionPlanner : public Planner {
   const char* name() const override { return leader_only_ ? "leader_only" : "free_region"; }
   bool uses_sensor() const override { return true; }
   Command plan(const PlannerInput& in, PlannerView& view) override;
-  double formation_scale() const override { return scale_; }
-  double formation_scale_rate() const override { return scale_rate_; }
+  const std::vector<Vec2>* reshape_target() const override {
+    return reshaped_.empty() ? nullptr : &reshaped_;
+  }
+  double reshape() const override { return beta_; }
+  double reshape_rate() const override { return beta_rate_; }
+  // formation.reshape: the slots the formation reshapes to (shrunk to
+  // min_spacing, or a column min_spacing apart behind the leader).
+  static std::vector<Vec2> reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots);
 
   const FreeRegion& region() const { return region_; }
   // Length along heading `psi` from `from` that the swept free region stays clear,
@@ -71,8 +77,10 @@ class FreeRegionPlanner : public Planner {
   };
 
   void decide(const PlannerInput& in, PlannerView& view);
-  // The regions about the slots shrunk by `scale` (and eq. (7)'s threshold).
-  void build_regions(double scale);
+  // The slots blended `beta` of the way to the reshaped ones.
+  std::vector<Vec2> slots_at(double beta) const;
+  // The regions about slots_at(beta) (and eq. (7)'s threshold).
+  void build_regions(double beta);
   // Table 1, one function a step. Step 1: is the goal direction's swept
   // region clear?
   bool detect(const Situation& at);
@@ -95,8 +103,8 @@ class FreeRegionPlanner : public Planner {
   // region grazes already, and the inner region each is held to instead.
   // Shapes `touching` meets count as grazed (the touch region; in recovery a wider one).
   void hold_shapes(const Pose& here, const ObstacleMemory& memory, const FreeRegion& touching);
-  // formation.reshape: scale: the shape to shrink to (or grow back to).
-  void choose_scale(const Situation& at);
+  // formation.reshape: how far to reshape (0: whole, 1: reshaped).
+  void choose_reshape(const Situation& at);
   // Starts the recovery when Table 1 has stood still too long.
   void watch_for_standstill(const Situation& at);
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
@@ -137,11 +145,12 @@ class FreeRegionPlanner : public Planner {
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
   double hard_grow_ = 0, body_grow_ = 0;
-  // formation.reshape: scale. The smallest scale (1: no reshaping), the
-  // commanded one and its rate, the one chosen, the regions' own.
-  double min_scale_ = 1, scale_ = 1, scale_rate_ = 0, target_scale_ = 1, regions_scale_ = 1;
-  bool grow_allowed_ = false;
-  double slots_lateral_ = 0;
+  // formation.reshape: the reshaped slots (empty: rigid), the commanded
+  // blend toward them and its rate, the one chosen, the regions' own.
+  std::vector<Vec2> reshaped_;
+  double beta_ = 0, beta_rate_ = 0, target_beta_ = 0, regions_beta_ = 0;
+  bool restore_allowed_ = false;
+  double lateral_whole_ = 0, lateral_reshaped_ = 0;
   FreeRegion region_;
   FreeRegion hard_region_;   // bodies plus a third of epsilon
   FreeRegion body_region_;   // bodies plus a hair

@@ -34,9 +34,11 @@ class Planner {
   virtual bool uses_sensor() const { return false; }
   // The leader's command for the next step. `view` is the frame's overlay state.
   virtual Command plan(const PlannerInput& in, PlannerView& view) = 0;
-  // The shape it commands, as a scale of the slots, and its rate (1/s).
-  virtual double formation_scale() const { return 1.0; }
-  virtual double formation_scale_rate() const { return 0.0; }
+  // The shape it commands: slots to blend toward (none: the formation's
+  // own), how far (0..1) and how fast (1/s).
+  virtual const std::vector<Vec2>* reshape_target() const { return nullptr; }
+  virtual double reshape() const { return 0.0; }
+  virtual double reshape_rate() const { return 0.0; }
 };
 
 // The planner names a scene or --planner may use.
