@@ -105,6 +105,8 @@ class FreeRegionPlanner : public Planner {
   void hold_shapes(const Pose& here, const ObstacleMemory& memory, const FreeRegion& touching);
   // formation.reshape: how far to reshape (0: whole, 1: reshaped).
   void choose_reshape(const Situation& at);
+  // Moves the commanded blend toward the chosen one, one step of dt.
+  void ramp_reshape(double dt);
   // Starts the recovery when Table 1 has stood still too long.
   void watch_for_standstill(const Situation& at);
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
