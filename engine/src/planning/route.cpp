@@ -336,6 +336,7 @@ Vec2 Route::target(const Vec2& leader, double heading, double time, const PointG
     if (!replan && direct_clear(leader, map)) {
       cells_.clear();
       path_.clear();
+      reshaping_ = false;
       failing_since_ = -1;
       return goal_;
     }

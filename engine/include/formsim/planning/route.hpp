@@ -13,6 +13,11 @@
 // straight line to the goal is clear by `soft`: in open space Table 1 heads
 // for the goal itself, as without a route.
 //
+// A formation that may reshape (formation.reshape) is planned for twice,
+// whole and reshaped; the reshaped way is taken when there is no whole one
+// or it is shorter by more than the gain, and clearance_ahead() tells the
+// planner how far to reshape.
+//
 // Recovery: when the leader has made no progress (stayed within a small
 // distance) for `stall_time`, the place gets a penalty and the route is
 // planned again; the formation goes round another way. When no route
