@@ -183,17 +183,22 @@ TEST(RouteLayer, GoesRoundAWallSoonerThanTable1Alone) {
   EXPECT_LT(*with_route.time_to_goal * 1.3, *alone.time_to_goal);
 }
 
+// Reshaped for the door, arrived without a contact, and re-formed before the goal.
+void expect_reshaped_and_arrived(const Metrics& m) {
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_GE(m.reshapes, 1);
+  EXPECT_GT(m.reshaped_time, 0);
+  EXPECT_LT(m.reshaped_time, m.sim_time);
+}
+
 // A wall with a door the formation fits only shrunk, and no way round:
 // formation.reshape: scale passes it and grows back after; rigid, it does not
 // reach the goal; neither touches anything.
 TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
   Scene scene = registry::shipped("door-reshape");
   const Metrics scaled = run(scene);
-  EXPECT_TRUE(scaled.reached_goal);
-  EXPECT_EQ(scaled.contacts, 0);
-  EXPECT_GE(scaled.reshapes, 1);
-  EXPECT_GT(scaled.reshaped_time, 0);
-  EXPECT_LT(scaled.reshaped_time, scaled.sim_time);  // grown back before the goal
+  expect_reshaped_and_arrived(scaled);
   EXPECT_LE(scaled.formation_error_rms, 0.05);
   scene.formation.reshape = "none";
   const Metrics rigid = run(scene);
@@ -209,11 +214,8 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   Scene scene = registry::shipped("door-reshape");
   scene.formation.reshape = "column";
   const Metrics m = run(scene);
-  EXPECT_TRUE(m.reached_goal);
-  EXPECT_EQ(m.contacts, 0);
+  expect_reshaped_and_arrived(m);
   EXPECT_EQ(m.contacts_agent_agent, 0);
-  EXPECT_GE(m.reshapes, 1);
-  EXPECT_LT(m.reshaped_time, m.sim_time);
 }
 
 // A goal walled in: the run ends early with its verdict, well before duration.
