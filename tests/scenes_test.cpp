@@ -203,6 +203,7 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
   scene.formation.reshape = "none";
   const Metrics rigid = run(scene);
   EXPECT_FALSE(rigid.reached_goal);
+  EXPECT_EQ(rigid.outcome, "unreachable");  // once the wall is seen end to end
   EXPECT_EQ(rigid.contacts, 0);
   EXPECT_EQ(rigid.reshapes, 0);
   EXPECT_EQ(rigid.reshaped_time, 0);

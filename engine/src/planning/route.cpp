@@ -158,7 +158,9 @@ bool Route::plan(const Vec2& from, double heading, const PointGrid& map) {
   ++plans_;
   distance_transform(map);
   reshaping_ = false;
-  if (min_hard_ >= hard_) return search(from, heading, hard_, soft_, kHalfDiagonal);
+  // A rigid formation: each cell at its centre's clearance (a door narrower
+  // than the bodies by a fraction of a cell does not pass).
+  if (min_hard_ >= hard_) return search(from, heading, hard_, soft_, 0.0);
   // The formation may shrink: the way for it whole, unless the way for it
   // shrunk is shorter by more than the gain (or the only one).
   // For the whole formation, a cell counts only at its worst (a door a
