@@ -71,11 +71,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       if (test_ == RegionTest::Paper) {
         // Eq. (7) passes nothing nearer its circle's centre than the threshold
         // (but what it already holds): that is its formation's width.
-        const double circum = std::max((Vec2(r.xmax, r.ymax) - r.middle()).norm(),
-                                       (Vec2(r.xmin, r.ymin) - r.middle()).norm());
-        const double threshold =
-            (r.shape == FreeRegion::Shape::Circle ? r.radius : circum) + 0.5 * params_.segment;
-        soft = std::max(soft, threshold + std::abs(r.middle().y()));
+        soft = std::max(soft, eq7_threshold(r) + std::abs(r.middle().y()));
         hard = soft;
       }
       return std::pair<double, double>{soft, hard};

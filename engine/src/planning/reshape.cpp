@@ -41,18 +41,21 @@ void FreeRegionPlanner::build_regions(double beta) {
   reach_ += 0.5;
   region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
                                                               : region_.xmax - region_.xmin;
-  // Eq. (7)'s threshold. The paper's d + 2 eps is the free region's width: as
-  // the radius of a circle about the region's centre it is half again as wide
-  // as the region needs, and it shuts goals and gaps the formation fits
-  // through. The region's circumradius is the least radius that still holds
-  // it (docs/design.md §4). The centre is tested every `segment` along a
-  // path: half that more keeps the region clear between the tests.
-  const double circum = std::max((Vec2(region_.xmax, region_.ymax) - region_.middle()).norm(),
-                                 (Vec2(region_.xmin, region_.ymin) - region_.middle()).norm());
-  paper_threshold_ = (region_.shape == FreeRegion::Shape::Circle ? region_.radius : circum) +
-                     0.5 * params_.segment;
+  paper_threshold_ = eq7_threshold(region_);
   paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
   eq7_.threshold = paper_threshold_;
+}
+
+double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
+  // The paper's d + 2 eps is the free region's width: as the radius of a
+  // circle about the region's centre it is half again as wide as the region
+  // needs, and it shuts goals and gaps the formation fits through. The
+  // region's circumradius is the least radius that still holds it
+  // (docs/design.md §4). The centre is tested every `segment` along a path:
+  // half that more keeps the region clear between the tests.
+  const double circum = std::max((Vec2(r.xmax, r.ymax) - r.middle()).norm(),
+                                 (Vec2(r.xmin, r.ymin) - r.middle()).norm());
+  return (r.shape == FreeRegion::Shape::Circle ? r.radius : circum) + 0.5 * params_.segment;
 }
 
 std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {

@@ -169,11 +169,13 @@ bool Route::plan(const Vec2& from, double heading, const PointGrid& map) {
   const double whole_length = length();
   std::vector<int> whole_cells = cells_;
   std::vector<Vec2> whole_path = path_;
-  if (!search(from, heading, min_hard_, min_soft_, kHalfDiagonal)) return whole;
-  if (whole && whole_length <= (1 + params_.reshape_gain) * length()) {
+  // (A cell the whole formation passes the reshaped one passes too, so this
+  // search fails only when the whole one did.)
+  const bool reshaped = search(from, heading, min_hard_, min_soft_, kHalfDiagonal);
+  if (!reshaped || (whole && whole_length <= (1 + params_.reshape_gain) * length())) {
     cells_ = std::move(whole_cells);
     path_ = std::move(whole_path);
-    return true;
+    return whole;
   }
   reshaping_ = true;
   return true;

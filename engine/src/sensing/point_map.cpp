@@ -66,6 +66,30 @@ void enclosing_box(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std
   }
 }
 
+double sectors_per_radian(const Scan& s) { return static_cast<double>(s.size()) / kTwoPi; }
+
+// Where a bearing in [-pi, pi] falls among the sectors between the rays (ray
+// k points at heading + k 2 pi / n), in sectors, shifted by whole turns to be
+// positive: the sector is its floor, mod n.
+double sector_position(const Scan& s, double bearing) {
+  const double heading = std::abs(s.heading) < kTwoPi ? s.heading : std::fmod(s.heading, kTwoPi);
+  return (bearing - heading) * sectors_per_radian(s) + 4.0 * static_cast<double>(s.size());
+}
+
+// The farthest that both rays either side of a sector reach, over the
+// sectors lo..hi (positions, taken mod n).
+double pairs_reach(const Scan& s, int lo, int hi) {
+  const int n = static_cast<int>(s.size());
+  double reach = 0;
+  for (int j = lo; j <= hi; ++j) {
+    int a = j;
+    while (a >= n) a -= n;
+    const int b = a + 1 == n ? 0 : a + 1;
+    reach = std::max(reach, std::min(s.ranges[static_cast<std::size_t>(a)], s.ranges[static_cast<std::size_t>(b)]));
+  }
+  return reach;
+}
+
 }  // namespace
 
 PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams params)
@@ -94,21 +118,9 @@ bool PointMap::passed(const Scan& s, const Vec2& p, double over) const {
 }
 
 bool PointMap::maybe_passed(const Scan& s, const Vec2& d, double beyond) const {
-  // The sector index from a cheap bearing, shifted by whole turns to be
-  // positive (the rough bearing is in [-pi, pi], the heading anything).
-  const int n = static_cast<int>(s.size());
-  const double inv_step = static_cast<double>(n) / kTwoPi;
-  const double heading = std::abs(s.heading) < kTwoPi ? s.heading : std::fmod(s.heading, kTwoPi);
-  const double f = (rough_atan2(d.y(), d.x()) - heading) * inv_step + 3 * n;
-  const int lo = static_cast<int>(f - kRough * inv_step), hi = static_cast<int>(f + kRough * inv_step);
-  for (int j = lo; j <= hi; ++j) {
-    int a = j;
-    while (a >= n) a -= n;
-    const int b = a + 1 == n ? 0 : a + 1;
-    if (s.ranges[static_cast<std::size_t>(a)] > beyond && s.ranges[static_cast<std::size_t>(b)] > beyond)
-      return true;
-  }
-  return false;
+  const double f = sector_position(s, rough_atan2(d.y(), d.x()));
+  const double slack = kRough * sectors_per_radian(s);
+  return pairs_reach(s, static_cast<int>(f - slack), static_cast<int>(f + slack)) > beyond;
 }
 
 double PointMap::reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const {
@@ -129,22 +141,12 @@ double PointMap::reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const
     a0 = std::min(a0, a);
     a1 = std::max(a1, a);
   }
-  const int n = static_cast<int>(s.size());
-  const double inv_step = static_cast<double>(n) / kTwoPi;
-  const double heading = std::abs(s.heading) < kTwoPi ? s.heading : std::fmod(s.heading, kTwoPi);
-  const double f = (rough_atan2(c.y(), c.x()) - heading) * inv_step + 4 * n;
-  const int lo_k = static_cast<int>(f + (a0 - 2 * kRough) * inv_step);
-  const int hi_k = static_cast<int>(f + (a1 + 2 * kRough) * inv_step);
-  if (hi_k - lo_k >= n) return kAll;
-  double reach = 0;
-  for (int j = lo_k; j <= hi_k; ++j) {
-    int a = j;
-    while (a >= n) a -= n;
-    const int b = a + 1 == n ? 0 : a + 1;
-    reach = std::max(reach, std::min(s.ranges[static_cast<std::size_t>(a)],
-                                     s.ranges[static_cast<std::size_t>(b)]));
-  }
-  return reach;
+  const double f = sector_position(s, rough_atan2(c.y(), c.x()));
+  const double per_radian = sectors_per_radian(s);
+  const int lo_k = static_cast<int>(f + (a0 - 2 * kRough) * per_radian);
+  const int hi_k = static_cast<int>(f + (a1 + 2 * kRough) * per_radian);
+  if (hi_k - lo_k >= static_cast<int>(s.size())) return kAll;
+  return pairs_reach(s, lo_k, hi_k);
 }
 
 bool PointMap::was_free(const Vec2& p) const { return !past_.empty() && passed(past_.front(), p); }
