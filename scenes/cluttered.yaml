@@ -59,9 +59,6 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.03
   max_time_to_goal: 200
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7) keeps a circle about the region's centre clear, wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"
   circle_region:
     reached_goal: false
     reason: "the circular region is wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"

@@ -31,9 +31,6 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.03
   max_time_to_goal: 85
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7)'s circle about the region's centre cannot turn the corridor's corner from its end, and the local free-region search does not back out to take the corner wider"
   circle_region:
     reached_goal: false
     reason: "the circular region cannot turn the corridor's corner from its end, and the local free-region search does not back out to take the corner wider"

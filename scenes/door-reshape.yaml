@@ -38,9 +38,6 @@ expect:
   contacts: 0
   reached_goal: true
   outcome: reached
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7)'s circle about the region's centre is 28.8 across even at the smallest scale, wider than the 22-wide door: the route finds no way (outcome unreachable)"
   circle_region:
     reached_goal: false
     reason: "the circle about the shrunk slots is 18.9 across: with the switch margin, 0.5 is left either side of the 22-wide door, and Table 1 does not line up for it"

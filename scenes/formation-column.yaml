@@ -39,9 +39,6 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.01
   max_time_to_goal: 46
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7)'s circle about a column's centre is as wide as the column is long, wider than the gap"
   circle_region:
     reached_goal: false
     reason: "the circle about a column is as wide as the column is long, wider than the gap"

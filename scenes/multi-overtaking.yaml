@@ -44,6 +44,3 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.05
   max_time_to_goal: 66
-  paper_test:
-    reached_goal: false
-    reason: "the first formation stops at its goal inside eq. (7)'s circle about the second one's centre at its goal, a few units away"

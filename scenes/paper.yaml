@@ -45,6 +45,3 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.03
   max_time_to_goal: 75
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7)'s circle about the region's centre fits between the post at (240, 124) and the east wall at the goal only when arriving from the south-west, an approach the local free-region search does not find"

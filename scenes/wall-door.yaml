@@ -35,6 +35,3 @@ expect:
   contacts: 0
   reached_goal: true
   outcome: reached
-  paper_test:
-    reached_goal: false
-    reason: "eq. (7) keeps a circle of radius 23 about the region's centre clear, 46 across; the ways round the wall's ends are 45 wide"

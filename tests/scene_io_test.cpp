@@ -403,7 +403,9 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
                                     {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
                                      "formation.min_spacing=8", "formation.reshape_gain=0.5",
                                      "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
-                                     "expect.route_grid.reason=walled in"})
+                                     "expect.route_grid.reason=walled in",
+                                     "expect.paper_test.reached_goal=false",
+                                     "expect.paper_test.reason=too wide"})
                       .scene;
   EXPECT_EQ(s.leader.route, "grid");
   EXPECT_EQ(s.leader.stall_time, 4);
@@ -414,6 +416,8 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
   EXPECT_EQ(s.expect->outcome, "unreachable");
   EXPECT_EQ(s.expect->route_grid.reached_goal, false);
   EXPECT_EQ(s.expect->route_grid.reason, "walled in");
+  EXPECT_EQ(s.expect->paper_test.reached_goal, false);
+  EXPECT_EQ(s.expect->paper_test.reason, "too wide");
   // And they round-trip through the writer.
   const Scene again = load_scene_string(save_scene_string(s), "again").scene;
   EXPECT_EQ(save_scene_string(again), save_scene_string(s));

@@ -50,9 +50,83 @@ TEST(Eq7, PointsClearAtTheThresholdFromTheCentre) {
   const Pose far{{-100, 0}, 0};  // the decision was made where the point was far
   for (const double dy : {threshold - 0.3, threshold + 0.3}) {
     OnePoint f(Vec2(-8.66, dy));
-    const Eq7Test t{threshold, far, &f.hard, &f.body};
+    Eq7Test t;
+    t.threshold = threshold;
+    t.circles.first = f.region.middle();
+    t.here = far;
+    t.hard = &f.hard;
+    t.body = &f.body;
     EXPECT_EQ(points_clear(f.region, at, at, f.memory, t), dy > threshold) << dy;
   }
+}
+
+TEST(Eq7, CirclesCoverTheRegionCellByCell) {
+  // The region spans x in [-22.12, 4.8] and y in [-14.8, 14.8]: 26.92 by
+  // 29.6, cut into 5 by 5 cells of 5.384 by 5.92 (at most 6 a side), each
+  // held by a circle of radius hypot(5.384, 5.92) / 2.
+  const OnePoint f(Vec2(0, 100));
+  const Eq7Circles c = eq7_circles(f.region, 6.0);
+  EXPECT_EQ(c.along, 5);
+  EXPECT_EQ(c.across, 5);
+  EXPECT_NEAR(c.cell.x(), 5.384, 1e-9);
+  EXPECT_NEAR(c.cell.y(), 5.92, 1e-9);
+  EXPECT_NEAR(c.first.x(), -22.12 + 2.692, 1e-9);
+  EXPECT_NEAR(c.first.y(), -14.8 + 2.96, 1e-9);
+  EXPECT_NEAR(c.radius, 0.5 * std::hypot(5.384, 5.92), 1e-9);
+  // A circular region is its own circle.
+  const FreeRegion disk = make_free_region({{0, 0}, {-17.32, 10}}, 2, FreeRegion::Shape::Circle);
+  const Eq7Circles one = eq7_circles(disk, 6.0);
+  EXPECT_EQ(one.along * one.across, 1);
+  EXPECT_DOUBLE_EQ(one.radius, disk.radius);
+  EXPECT_EQ(one.first, disk.centre);
+}
+
+TEST(Eq7, EveryCentreOfTheLatticeIsTested) {
+  // The front left cell's centre is at (-19.428 + 4 * 5.384, -11.84 + 4 *
+  // 5.92) = (2.108, 11.84). A point straight above it clears its circle
+  // (radius 4.0009) by 0.2 or misses it by 0.2.
+  const Pose at{{0, 0}, 0};
+  const Pose far{{-100, 0}, 0};  // the decision was made where the point was far
+  for (const double dy : {-0.2, 0.2}) {
+    OnePoint f(Vec2(2.108, 11.84 + 0.5 * std::hypot(5.384, 5.92) + dy));
+    Eq7Test t;
+    t.circles = eq7_circles(f.region, 6.0);
+    t.threshold = t.circles.radius;
+    t.here = far;
+    t.hard = &f.hard;
+    t.body = &f.body;
+    EXPECT_EQ(points_clear(f.region, at, at, f.memory, t), dy > 0) << dy;
+    // The paper's one circle about the middle, of the region's circumradius,
+    // holds the same point.
+    t.reach = 0;
+    t.circles = Eq7Circles{};
+    t.circles.first = f.region.middle();
+    t.threshold = std::hypot(13.46, 14.8);
+    EXPECT_FALSE(points_clear(f.region, at, at, f.memory, t)) << dy;
+  }
+}
+
+TEST(Eq7, ATurnIsTestedBetweenItsEnds) {
+  // A point 24 from the leader at 120 degrees is clear of the region's
+  // circles (9.2 from the nearest centre); turning 60 degrees clockwise
+  // brings it to 180 degrees, behind the rear ones (4.57 from the nearest),
+  // but on the way, at 142 to 157 degrees, it is inside the rectangle.
+  const double deg = std::numbers::pi / 180;
+  OnePoint f(24.0 * Vec2(std::cos(120 * deg), std::sin(120 * deg)));
+  Eq7Test t;
+  t.circles = eq7_circles(f.region, 6.0);
+  t.threshold = t.circles.radius;
+  t.here = {{-100, 0}, 0};
+  t.hard = &f.hard;
+  t.body = &f.body;
+  const Pose a{{0, 0}, 0}, b{{0, 0}, -60 * deg};
+  EXPECT_TRUE(points_clear(f.region, a, a, f.memory, t));
+  EXPECT_TRUE(points_clear(f.region, b, b, f.memory, t));
+  // Without the region's reach the turn is taken for a short one.
+  EXPECT_TRUE(points_clear(f.region, a, b, f.memory, t));
+  t.reach = std::hypot(22.12, 14.8);
+  EXPECT_FALSE(points_clear(f.region, a, b, f.memory, t));
+  EXPECT_FALSE(points_clear(f.region, b, a, f.memory, t));
 }
 
 TEST(Eq7, APointAlreadyWithinIsHeldToTheInnerRegion) {
@@ -60,7 +134,12 @@ TEST(Eq7, APointAlreadyWithinIsHeldToTheInnerRegion) {
   // decision's pose: it no longer blocks, but the region may not sweep over it.
   OnePoint f(Vec2(0, 16));
   const Pose here{{0, 0}, 0};
-  const Eq7Test t{23.0, here, &f.hard, &f.body};
+  Eq7Test t;
+  t.threshold = 23.0;
+  t.circles.first = f.region.middle();
+  t.here = here;
+  t.hard = &f.hard;
+  t.body = &f.body;
   EXPECT_TRUE(points_clear(f.region, here, {{10, 0}, 0}, f.memory, t));
   // Moving 6 up-left brings the hard region (half-height 12.8) over it.
   EXPECT_FALSE(points_clear(f.region, here, {{0, 6}, 0}, f.memory, t));

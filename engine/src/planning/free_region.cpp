@@ -7,7 +7,6 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -133,17 +132,85 @@ double eq7_distance(double l_o, double l_s, double theta_l2) {
   return std::sqrt(std::max(0.0, l_o * l_o + l_s * l_s - 2 * l_o * l_s * std::cos(theta_l2)));
 }
 
+Eq7Circles eq7_circles(const FreeRegion& r, double spacing) {
+  Eq7Circles c;
+  if (r.shape == FreeRegion::Shape::Circle) {
+    c.first = r.centre;
+    c.radius = r.radius;
+    return c;
+  }
+  const Vec2 size(r.xmax - r.xmin, r.ymax - r.ymin);
+  auto cells = [&](double side) {
+    return std::clamp(static_cast<int>(std::ceil(side / spacing - 1e-9)), 1, kMaxEq7Cells);
+  };
+  c.along = cells(size.x());
+  c.across = cells(size.y());
+  c.cell = Vec2(size.x() / c.along, size.y() / c.across);
+  c.first = Vec2(r.xmin, r.ymin) + 0.5 * c.cell;
+  c.radius = 0.5 * c.cell.norm();
+  return c;
+}
+
+namespace {
+// The lattice centre nearest a point given in the leader's frame: the
+// nearest in each coordinate.
+Vec2 nearest_centre(const Eq7Circles& c, const Vec2& local) {
+  auto index = [](double at, double first, double size, int n) {
+    return std::clamp(std::round((at - first) / size), 0.0, static_cast<double>(n - 1));
+  };
+  return c.first + Vec2(index(local.x(), c.first.x(), c.cell.x(), c.along) * c.cell.x(),
+                        index(local.y(), c.first.y(), c.cell.y(), c.across) * c.cell.y());
+}
+
+// How far a turn may swing the region's far end between two eq. (7) tests.
+constexpr double kEq7Swing = 0.25;
+
+Vec2 to_local(const Placement& at, const Vec2& pt) {
+  const Vec2 d = pt - at.p;
+  return Vec2(at.c * d.x() + at.s * d.y(), -at.s * d.x() + at.c * d.y());
+}
+}  // namespace
+
 bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
                   const ObstacleMemory& memory, const Eq7Test& t) {
-  const Vec2 ca = cached_placement(a).to_world(region.middle());
-  const Vec2 cb = cached_placement(b).to_world(region.middle());
-  const Vec2 now = cached_placement(t.here).to_world(region.middle());
+  const Placement pa = cached_placement(a), pb = cached_placement(b), pn = cached_placement(t.here);
+  const Vec2 ma = pa.to_world(region.middle()), mb = pb.to_world(region.middle());
+  const double threshold = t.threshold;
+  // Eq. (7) to the nearest centre at a placement is eq. (7) to all of them.
+  auto eq7 = [&](const Vec2& leader, const Placement& at, const Vec2& pt) {
+    const Vec2 centre = at.to_world(nearest_centre(t.circles, to_local(at, pt)));
+    return eq7_clear(leader, centre, pt, threshold);
+  };
+  // A turn swings the region's far end by `swing`: a point that near either
+  // end's circles is tested at placements between, each swung at most
+  // kEq7Swing from the last.
+  const double turn = wrap_angle(b.theta - a.theta);
+  const double swing = std::abs(turn) * t.reach;
+  const int between = static_cast<int>(std::ceil(swing / kEq7Swing)) - 1;
+  auto near = [&](const Placement& at, const Vec2& pt) {
+    const Vec2 local = to_local(at, pt);
+    return (local - nearest_centre(t.circles, local)).norm() < threshold + swing;
+  };
+  auto eq7_sweep = [&](const Vec2& pt) {
+    if (!eq7(a.p, pa, pt) || !eq7(b.p, pb, pt)) return false;
+    if (between <= 0 || !(near(pa, pt) || near(pb, pt))) return true;
+    for (int i = 1; i <= between; ++i) {
+      const double f = static_cast<double>(i) / (between + 1);
+      const Pose p{a.p + f * (b.p - a.p), a.theta + f * turn};
+      if (!eq7(p.p, placement(p), pt)) return false;
+    }
+    return true;
+  };
+  auto from_now = [&](const Vec2& pt) {
+    const Vec2 local = to_local(pn, pt);
+    return (local - nearest_centre(t.circles, local)).norm();
+  };
   bool clear = true;
-  double hold = std::max(t.threshold, t.hold);
+  double hold = std::max(threshold, t.hold);
   auto test = [&](const Vec2& pt) {
     if (!clear) return;
-    if ((pt - now).norm() >= hold) {
-      clear = eq7_clear(a.p, ca, pt, t.threshold) && eq7_clear(b.p, cb, pt, t.threshold);
+    if (from_now(pt) >= hold) {
+      clear = eq7_sweep(pt);
     } else if (!inside(*t.hard, t.here, pt)) {
       clear = !in_sweep(*t.hard, a, b, pt);
     } else if (!inside(*t.body, t.here, pt)) {
@@ -155,12 +222,13 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
         for (const FreeRegion& d : *t.disks) clear = clear && !in_sweep(d, a, b, pt);
     }
   };
-  // The remembered points near either end, and points along the moving
+  // The remembered points near either placement, and points along the moving
   // things' predicted sweeps.
-  const double reach = t.threshold + 0.5 * (cb - ca).norm();
-  memory.grid().for_each_near(0.5 * (ca + cb), reach, test);
+  const Vec2 corner = t.circles.first - region.middle();
+  const double reach = threshold + corner.norm() + 0.5 * (mb - ma).norm();
+  memory.grid().for_each_near(0.5 * (ma + mb), reach, test);
   // What moves is never held beyond the threshold.
-  hold = t.threshold;
+  hold = threshold;
   for (const Vec2& pt : memory.moving_points()) test(pt);
   return clear;
 }

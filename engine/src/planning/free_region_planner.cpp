@@ -46,7 +46,8 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
                                                                        : FreeRegion::Shape::Rectangle;
   build_regions(0.0);
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
-  eq7_ = {paper_threshold_, {}, &hard_region_, &body_region_};
+  eq7_.hard = &hard_region_;
+  eq7_.body = &body_region_;
   if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
   // Room for a long footprint up front: no allocation in the steady state.
   left_.reserve(kFootprintReserve);
@@ -69,9 +70,11 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       const FreeRegion r = make_free_region(pts, grow_, shape_);
       double soft = lateral(r), hard = lateral(make_free_region(pts, body_grow_, shape_));
       if (test_ == RegionTest::Paper) {
-        // Eq. (7) passes nothing nearer its circle's centre than the threshold
-        // (but what it already holds): that is its formation's width.
-        soft = std::max(soft, eq7_threshold(r) + std::abs(r.middle().y()));
+        // Eq. (7) passes nothing nearer its circles' centres than their
+        // radius (but what it already holds): that is its formation's width.
+        const Eq7Circles c = eq7_circles(r, params_.segment);
+        const double side = c.first.y() + (c.across - 1) * c.cell.y();
+        soft = std::max({soft, std::abs(c.first.y()) + c.radius, std::abs(side) + c.radius});
         hard = soft;
       }
       return std::pair<double, double>{soft, hard};

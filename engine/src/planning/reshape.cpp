@@ -44,18 +44,23 @@ void FreeRegionPlanner::build_regions(double beta) {
   paper_threshold_ = eq7_threshold(region_);
   paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
   eq7_.threshold = paper_threshold_;
+  eq7_.circles = eq7_circles(region_, params_.segment);
+  region_.outline({Vec2(0, 0), 0}, corners);
+  eq7_.reach = 0;
+  for (const Vec2& q : corners) eq7_.reach = std::max(eq7_.reach, q.norm());
 }
 
 double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
-  // The paper's d + 2 eps is the free region's width: as the radius of a
-  // circle about the region's centre it is half again as wide as the region
-  // needs, and it shuts goals and gaps the formation fits through. The
-  // region's circumradius is the least radius that still holds it
-  // (docs/design.md §4). The centre is tested every `segment` along a path:
-  // half that more keeps the region clear between the tests.
-  const double circum = std::max((Vec2(r.xmax, r.ymax) - r.middle()).norm(),
-                                 (Vec2(r.xmin, r.ymin) - r.middle()).norm());
-  return (r.shape == FreeRegion::Shape::Circle ? r.radius : circum) + 0.5 * params_.segment;
+  // The paper's d + 2 eps about the region's one centre is half again as wide
+  // as the region needs, and shuts goals and gaps the formation fits through.
+  // Eq. (7) is measured instead to the centres of a lattice of cells over the
+  // region, each circle the least that holds its cell (docs/design.md §4).
+  // A disk's straight sweep is a capsule, held by the two ends' disks grown
+  // to its corners.
+  const Eq7Circles c = eq7_circles(r, params_.segment);
+  const double radius =
+      r.shape == FreeRegion::Shape::Circle ? std::hypot(c.radius, 0.5 * params_.segment) : c.radius;
+  return radius;
 }
 
 std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {

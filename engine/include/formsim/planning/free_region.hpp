@@ -39,7 +39,7 @@ FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeReg
 // How a region placement is checked against the leader's memory.
 enum class RegionTest {
   Exact,  // region (swept between two poses) against the map's shapes, with Box2D
-  Paper   // eq. (7): every sensed point at least d + 2 (r + eps) from the region's centre
+  Paper   // eq. (7): every sensed point outside circles about centres along the region
 };
 
 // Which known shapes a sweep is tested against: all but `list`, or only `list`.
@@ -54,18 +54,33 @@ struct ShapeFilter {
 bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
                  const ObstacleMemory& memory, ShapeFilter filter = {});
 
-// Eq. (7) on the sensed points alone. A point must stay `threshold` from the
-// region's centre, unless it is already nearer than that at the decision's
-// pose `here`: then it is held to staying out of the `hard` region, or of the
-// `body` region when it is inside `hard` already, and one inside `body` is
-// not held, so the formation can always move away from what it grazes.
+// Eq. (7)'s circles for a region: a rectangle cut into a lattice of cells at
+// most `spacing` on a side, each held by the least circle about its centre;
+// a circular region is its own circle.
+struct Eq7Circles {
+  int along = 1, across = 1;  // cells along the leader's x and y
+  Vec2 first{0, 0};           // the rear right cell's centre, leader frame
+  Vec2 cell{1, 1};            // a cell's size
+  double radius = 0;          // each circle's
+};
+constexpr int kMaxEq7Cells = 64;  // along either side
+Eq7Circles eq7_circles(const FreeRegion& region, double spacing);
+
+// Eq. (7) on the sensed points alone. A point must stay `threshold` from every
+// centre of the region's circles, unless it is already nearer than that at the
+// decision's pose `here`: then it is held to staying out of the `hard` region,
+// or of the `body` region when it is inside `hard` already, and one inside
+// `body` is not held, so the formation can always move away from what it grazes.
 struct Eq7Test {
   double threshold = 0;
+  Eq7Circles circles;
+  // The region's farthest point from the leader: how far a turn swings it.
+  double reach = 0;
   Pose here;
   const FreeRegion* hard = nullptr;
   const FreeRegion* body = nullptr;
   // Remembered points nearer than this (when above the threshold) to the
-  // centre at `here` are held as well: the planner's recovery.
+  // centres at `here` are held as well: the planner's recovery.
   double hold = 0;
   // The agents' own disks (leader frame): a point inside the body region but
   // outside every disk is held to them.
@@ -74,7 +89,10 @@ struct Eq7Test {
 
 // Eq. (7) for the region moving from its placement at leader pose a to the one
 // at b (a short move): the threshold checked at both ends, the held points
-// against the hull of the inner region's two placements.
+// against the hull of the inner region's two placements. Straight on, the
+// rectangles at the two ends hold every placement between them (a disk's
+// capsule needs the threshold grown to its corners); where a turn could swing
+// the region over a point, the placements between are tested too.
 bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
                   const ObstacleMemory& memory, const Eq7Test& test);
 

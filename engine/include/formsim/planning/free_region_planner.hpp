@@ -81,7 +81,7 @@ class FreeRegionPlanner : public Planner {
   std::vector<Vec2> slots_at(double beta) const;
   // The regions about slots_at(beta) (and eq. (7)'s threshold).
   void build_regions(double beta);
-  // Eq. (7)'s threshold for region r: its circumradius plus half a segment.
+  // Eq. (7)'s threshold for region r: the radius of its cells' circles.
   double eq7_threshold(const FreeRegion& r) const;
   // Table 1, one function a step. Step 1: is the goal direction's swept
   // region clear?
