@@ -1,6 +1,7 @@
 #include "formsim/sensing/point_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace formsim {
 
@@ -12,6 +13,12 @@ PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {
     return v > 0 && std::frexp(v, &e) == 0.5;
   };
   exact_ = side_ > 0 && power_of_two(cell) && power_of_two(tile);
+  if (exact_) {
+    // Multiplying by a power of two's reciprocal is exact, and flooring by a
+    // power of two is an arithmetic shift: add() needs no division.
+    inv_cell_ = 1.0 / cell;
+    while ((1 << side_shift_) < side_) ++side_shift_;
+  }
 }
 
 int PointGrid::slot_of(const Tile& t, std::int64_t cx, std::int64_t cy) const {
@@ -35,14 +42,13 @@ void PointGrid::reslot(Tile& t) const {
 }
 
 int PointGrid::add(const Vec2& p, std::uint8_t cap) {
-  const std::int64_t cx = static_cast<std::int64_t>(std::floor(p.x() / cell_));
-  const std::int64_t cy = static_cast<std::int64_t>(std::floor(p.y() / cell_));
+  const std::int64_t cx = static_cast<std::int64_t>(std::floor(exact_ ? p.x() * inv_cell_ : p.x() / cell_));
+  const std::int64_t cy = static_cast<std::int64_t>(std::floor(exact_ ? p.y() * inv_cell_ : p.y() / cell_));
   const std::int64_t cell = pack(cx, cy);
   // With power-of-two sizes both divisions are exact, and the tile's index
   // is the cell's floored by the cells a side.
-  auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
   const std::int64_t key =
-      exact_ ? pack(floor_div(cx, side_), floor_div(cy, side_))
+      exact_ ? pack(cx >> side_shift_, cy >> side_shift_)
              : pack(static_cast<std::int64_t>(std::floor(p.x() / tile_)),
                     static_cast<std::int64_t>(std::floor(p.y() / tile_)));
   // Consecutive points mostly fall in the same tile: spare the hash lookup.

@@ -68,6 +68,8 @@ class PointGrid {
   double cell_, tile_;
   int side_ = 0;  // cells along a tile's side, 0 when not whole
   bool exact_ = false;  // cell and tile are powers of two: a tile index from the cell's
+  double inv_cell_ = 0;  // 1 / cell, when exact_
+  int side_shift_ = 0;    // log2(side_), when exact_
   std::vector<Tile> tiles_;
   std::unordered_map<std::int64_t, int> index_;  // tile key -> tiles_ index
   std::int64_t last_key_ = 0;                     // add()'s last tile, and its index
