@@ -7,6 +7,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -156,14 +157,14 @@ namespace {
 // nearest in each coordinate.
 Vec2 nearest_centre(const Eq7Circles& c, const Vec2& local) {
   auto index = [](double at, double first, double size, int n) {
-    return std::clamp(std::round((at - first) / size), 0.0, static_cast<double>(n - 1));
+    return std::clamp(std::floor((at - first) / size + 0.5), 0.0, static_cast<double>(n - 1));
   };
   return c.first + Vec2(index(local.x(), c.first.x(), c.cell.x(), c.along) * c.cell.x(),
                         index(local.y(), c.first.y(), c.cell.y(), c.across) * c.cell.y());
 }
 
-// How far a turn may swing the region's far end between two eq. (7) tests.
-constexpr double kEq7Swing = 0.25;
+// The most placements a move is tested at between its ends.
+constexpr int kMaxBetween = 128;
 
 Vec2 to_local(const Placement& at, const Vec2& pt) {
   const Vec2 d = pt - at.p;
@@ -181,30 +182,44 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     const Vec2 centre = at.to_world(nearest_centre(t.circles, to_local(at, pt)));
     return eq7_clear(leader, centre, pt, threshold);
   };
-  // A turn swings the region's far end by `swing`: a point that near either
-  // end's circles is tested at placements between, each swung at most
-  // kEq7Swing from the last.
+  // A turn swings the region's far end by `swing`: the placements between a
+  // move's ends are tested too, each swung at most kEq7Swing from the last.
   const double turn = wrap_angle(b.theta - a.theta);
-  const double swing = std::abs(turn) * t.reach;
-  const int between = static_cast<int>(std::ceil(swing / kEq7Swing)) - 1;
-  auto near = [&](const Placement& at, const Vec2& pt) {
+  const double shift = (b.p - a.p).norm();
+  const int between =
+      std::min(static_cast<int>(std::ceil(std::abs(turn) * t.reach / kEq7Swing)) - 1, kMaxBetween);
+  // Only a point within the region's reach of the leader's way can be swept.
+  const double pivot_reach = t.reach + threshold + shift;
+  // From one placement to the next such a point moves at most this far in
+  // the leader's frame, and so does its distance to the nearest centre.
+  const double move = (pivot_reach * std::abs(turn) + shift) / (between + 1);
+  std::array<Placement, kMaxBetween> mids;  // the placements between, made on first need
+  bool made = false;
+  auto distance = [&](const Placement& at, const Vec2& pt) {
     const Vec2 local = to_local(at, pt);
-    return (local - nearest_centre(t.circles, local)).norm() < threshold + swing;
+    return (local - nearest_centre(t.circles, local)).norm();
   };
   auto eq7_sweep = [&](const Vec2& pt) {
     if (!eq7(a.p, pa, pt) || !eq7(b.p, pb, pt)) return false;
-    if (between <= 0 || !(near(pa, pt) || near(pb, pt))) return true;
-    for (int i = 1; i <= between; ++i) {
-      const double f = static_cast<double>(i) / (between + 1);
-      const Pose p{a.p + f * (b.p - a.p), a.theta + f * turn};
-      if (!eq7(p.p, placement(p), pt)) return false;
+    if (between <= 0 || (pt - a.p).norm() > pivot_reach) return true;
+    // The distance eq. (7) computes, measured directly; the placements that
+    // the margin over the threshold cannot close are stepped over.
+    auto skip = [&](double d) { return std::max(1, static_cast<int>((d - threshold) / move)); };
+    for (int i = skip(distance(pa, pt)); i <= between;) {
+      if (!made) {
+        for (int k = 0; k < between; ++k) {
+          const double f = static_cast<double>(k + 1) / (between + 1);
+          mids[static_cast<std::size_t>(k)] = placement({a.p + f * (b.p - a.p), a.theta + f * turn});
+        }
+        made = true;
+      }
+      const double d = distance(mids[static_cast<std::size_t>(i - 1)], pt);
+      if (d < threshold) return false;
+      i += skip(d);
     }
     return true;
   };
-  auto from_now = [&](const Vec2& pt) {
-    const Vec2 local = to_local(pn, pt);
-    return (local - nearest_centre(t.circles, local)).norm();
-  };
+  auto from_now = [&](const Vec2& pt) { return distance(pn, pt); };
   bool clear = true;
   double hold = std::max(threshold, t.hold);
   auto test = [&](const Vec2& pt) {

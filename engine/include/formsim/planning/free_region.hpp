@@ -64,6 +64,9 @@ struct Eq7Circles {
   double radius = 0;          // each circle's
 };
 constexpr int kMaxEq7Cells = 64;  // along either side
+// How far a turn may swing the region's farthest point between two eq. (7)
+// tests of a move.
+constexpr double kEq7Swing = 0.25;
 Eq7Circles eq7_circles(const FreeRegion& region, double spacing);
 
 // Eq. (7) on the sensed points alone. A point must stay `threshold` from every
