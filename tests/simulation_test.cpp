@@ -183,6 +183,74 @@ TEST(Simulation, TimeLimitBeforeTheGoal) {
   EXPECT_FALSE(sim2.metrics().reached_goal);
 }
 
+// The turn-rate smoothness metrics, against the leader's commands read
+// from the frames step by step.
+struct TurnRateFigures {
+  double tv = 0;
+  int sign_changes = 0;
+};
+TurnRateFigures turn_rate_figures(Simulation& sim) {
+  TurnRateFigures f;
+  double last = 0;
+  int side = 0;
+  const double band = 0.5 * kPi / 180;
+  while (!sim.finished()) {
+    sim.step();
+    const double w = sim.frame().agents[0].w;
+    f.tv += std::abs(w - last);
+    last = w;
+    const int s = w > band ? 1 : w < -band ? -1 : 0;
+    if (s != 0 && side != 0 && s != side) ++f.sign_changes;
+    if (s != 0) side = s;
+  }
+  return f;
+}
+
+TEST(Simulation, TurnRateMetricsOfOneTurn) {
+  // One turn toward the goal and none back: the rate rises once and falls
+  // once, to zero, so its variation is twice its peak, with no sign change.
+  Simulation sim(open_field(), {});
+  double peak = 0;
+  double last = 0, tv = 0;
+  while (!sim.finished()) {
+    sim.step();
+    const double w = sim.frame().agents[0].w;
+    peak = std::max(peak, std::abs(w));
+    tv += std::abs(w - last);
+    last = w;
+  }
+  const Metrics m = sim.metrics();
+  ASSERT_GT(peak, 0.1);
+  EXPECT_NEAR(m.omega_tv_per_s * m.sim_time, tv, 1e-9);
+  EXPECT_NEAR(tv, 2 * peak, 0.05 * peak);
+  EXPECT_EQ(m.omega_sign_changes_per_s, 0.0);
+}
+
+TEST(Simulation, TurnRateMetricsOfAWeave) {
+  // Posts on alternate sides of the way make the free-region planner weave:
+  // each change of side beyond the band counts once.
+  Scene s = open_field();
+  s.leader.planner = "free_region";
+  s.leader.goal = Vec2(280, 110);
+  for (int k = 0; k < 4; ++k) {
+    Obstacle o;
+    o.center = Vec2(80 + 50 * k, k % 2 ? 95 : 125);
+    o.radius = 4;
+    s.obstacles.push_back(o);
+  }
+  Simulation sim(s, {});
+  const TurnRateFigures f = turn_rate_figures(sim);
+  const Metrics m = sim.metrics();
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_GT(f.sign_changes, 1);
+  EXPECT_NEAR(m.omega_sign_changes_per_s * m.sim_time, f.sign_changes, 1e-9);
+  EXPECT_NEAR(m.omega_tv_per_s * m.sim_time, f.tv, 1e-9);
+  // And in the JSON, beside the other figures.
+  const std::string json = to_json(m);
+  EXPECT_NE(json.find("\"omega_tv_per_s\""), std::string::npos);
+  EXPECT_NE(json.find("\"omega_sign_changes_per_s\""), std::string::npos);
+}
+
 TEST(Simulation, UnknownPlannerThrows) {
   EXPECT_THROW(Simulation(open_field(), SimOptions{"no_such_planner"}), std::invalid_argument);
   Scene s = open_field();

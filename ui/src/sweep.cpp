@@ -267,7 +267,8 @@ const char* const kMetricColumns[] = {
     "sim_time",      "contacts",       "contacts_agent_obstacle",
     "contacts_agent_agent",            "reached_goal",    "time_to_goal",
     "path_length",   "min_clearance",  "formation_error_rms",
-    "formation_error_max",             "saturated_time",  "wall_time_s"};
+    "formation_error_max",             "saturated_time",  "wall_time_s",
+    "omega_tv_per_s",                  "omega_sign_changes_per_s"};
 
 }  // namespace
 
@@ -337,6 +338,8 @@ std::string results_csv_row(const RunResult& r) {
   num(m.formation_error_max);
   num(m.saturated_time);
   num(m.wall_time_s);
+  num(m.omega_tv_per_s);
+  num(m.omega_sign_changes_per_s);
   row += '\n';
   return row;
 }

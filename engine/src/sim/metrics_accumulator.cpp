@@ -10,6 +10,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Clearance is looked for this far at first; beyond it an agent is "far".
 constexpr double kFar = 1e6;
+// A turn rate this small either side of zero is going straight on: crossing
+// it does not count as turning the other way.
+constexpr double kStraightBand = 0.5 * 3.14159265358979323846 / 180;
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,
@@ -69,6 +72,15 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
     else
       ++m_.contacts_agent_obstacle;
   }
+  time_ = time;
+  const double w = states[0].w;
+  w_tv_ += std::abs(w - last_w_);
+  last_w_ = w;
+  const int side = w > kStraightBand ? 1 : w < -kStraightBand ? -1 : 0;
+  if (side != 0) {
+    if (w_side_ != 0 && side != w_side_) ++w_sign_changes_;
+    w_side_ = side;
+  }
   m_.path_length += (states[0].p - last_leader_).norm();
   last_leader_ = states[0].p;
   if (std::any_of(saturated.begin(), saturated.end(), [](char s) { return s != 0; }))
@@ -98,6 +110,10 @@ Metrics MetricsAccumulator::result() const {
   Metrics out = m_;
   out.formation_error_rms =
       error_samples_ ? std::sqrt(error_sum_sq_ / static_cast<double>(error_samples_)) : 0.0;
+  if (time_ > 0) {
+    out.omega_tv_per_s = w_tv_ / time_;
+    out.omega_sign_changes_per_s = w_sign_changes_ / time_;
+  }
   return out;
 }
 

@@ -27,6 +27,8 @@ std::string to_json(const Metrics& m) {
   j["saturated_time"] = m.saturated_time;
   j["reshaped_time"] = m.reshaped_time;
   j["reshapes"] = m.reshapes;
+  j["omega_tv_per_s"] = m.omega_tv_per_s;
+  j["omega_sign_changes_per_s"] = m.omega_sign_changes_per_s;
   j["wall_time_s"] = m.wall_time_s;
   j["formations"] = nlohmann::ordered_json::array();
   for (const FormationMetrics& f : m.formations) {
@@ -39,6 +41,8 @@ std::string to_json(const Metrics& m) {
     e["formation_error_rms"] = f.formation_error_rms;
     e["formation_error_max"] = f.formation_error_max;
     e["contacts"] = f.contacts;
+    e["omega_tv_per_s"] = f.omega_tv_per_s;
+    e["omega_sign_changes_per_s"] = f.omega_sign_changes_per_s;
     j["formations"].push_back(e);
   }
   return j.dump(2) + "\n";

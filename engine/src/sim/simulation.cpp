@@ -349,6 +349,8 @@ Metrics Simulation::metrics() const {
     f.formation_error_rms = r.formation_error_rms;
     f.formation_error_max = r.formation_error_max;
     f.contacts = r.contacts;
+    f.omega_tv_per_s = r.omega_tv_per_s;
+    f.omega_sign_changes_per_s = r.omega_sign_changes_per_s;
     out.formations.push_back(f);
     sum_sq += run.metrics.error_sum_sq();
     samples += run.metrics.error_samples();
@@ -356,6 +358,8 @@ Metrics Simulation::metrics() const {
     out.path_length += r.path_length;
     out.reshaped_time = std::max(out.reshaped_time, r.reshaped_time);
     out.reshapes += r.reshapes;
+    out.omega_tv_per_s = std::max(out.omega_tv_per_s, r.omega_tv_per_s);
+    out.omega_sign_changes_per_s = std::max(out.omega_sign_changes_per_s, r.omega_sign_changes_per_s);
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
     if (out.time_to_goal && r.time_to_goal) out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);

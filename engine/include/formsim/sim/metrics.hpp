@@ -19,6 +19,8 @@ struct FormationMetrics {
   double formation_error_rms = 0;
   double formation_error_max = 0;
   int contacts = 0;
+  double omega_tv_per_s = 0;            // as Metrics'
+  double omega_sign_changes_per_s = 0;  // as Metrics'
 };
 
 struct Metrics {
@@ -42,6 +44,12 @@ struct Metrics {
   double saturated_time = 0;        // s during which any agent's command was clipped
   double reshaped_time = 0;         // s the commanded shape was shrunk (formation.reshape)
   int reshapes = 0;                 // times it began to shrink
+  // How smooth the leader's commanded turn rate is: its total variation
+  // (sum of |w_k - w_k-1|, rad/s) per simulated second, and how often per
+  // second it turns the other way (beyond +-0.5 deg/s either side). With
+  // several formations, the most of any leader.
+  double omega_tv_per_s = 0;
+  double omega_sign_changes_per_s = 0;
   double wall_time_s = 0;
   // Per formation, in scene order; one entry for a single-formation scene.
   // The figures above cover them all: reached_goal when every leader

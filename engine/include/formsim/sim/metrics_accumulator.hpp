@@ -42,6 +42,11 @@ class MetricsAccumulator {
   double slack_;  // clearance is looked for this far past the minimum so far
   Vec2 last_leader_;
   bool shrunk_ = false;  // the commanded shape was shrunk at the last step
+  double last_w_ = 0;    // the leader's turn rate command at the last step
+  int w_side_ = 0;       // the side it last turned to beyond the band: -1, 0 or 1
+  double w_tv_ = 0;
+  int w_sign_changes_ = 0;
+  double time_ = 0;      // of the last step
   double current_error_ = 0;
   double error_sum_sq_ = 0;
   std::uint64_t error_samples_ = 0;
