@@ -405,7 +405,8 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
                                      "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
                                      "expect.route_grid.reason=walled in",
                                      "expect.paper_test.reached_goal=false",
-                                     "expect.paper_test.reason=too wide"})
+                                     "expect.paper_test.reason=too wide",
+                                     "formation.max_turn_accel_deg=40", "formation.max_accel=3"})
                       .scene;
   EXPECT_EQ(s.leader.route, "grid");
   EXPECT_EQ(s.leader.stall_time, 4);
@@ -418,10 +419,13 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
   EXPECT_EQ(s.expect->route_grid.reason, "walled in");
   EXPECT_EQ(s.expect->paper_test.reached_goal, false);
   EXPECT_EQ(s.expect->paper_test.reason, "too wide");
+  EXPECT_EQ(s.formation.max_turn_accel_deg, 40);
+  EXPECT_EQ(s.formation.max_accel, 3);
   // And they round-trip through the writer.
   const Scene again = load_scene_string(save_scene_string(s), "again").scene;
   EXPECT_EQ(save_scene_string(again), save_scene_string(s));
   EXPECT_EQ(again.formation.min_spacing, 8);
+  EXPECT_EQ(again.formation.max_turn_accel_deg, 40);
   EXPECT_EQ(again.expect->outcome, "unreachable");
 }
 

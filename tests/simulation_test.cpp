@@ -251,6 +251,44 @@ TEST(Simulation, TurnRateMetricsOfAWeave) {
   EXPECT_NE(json.find("\"omega_sign_changes_per_s\""), std::string::npos);
 }
 
+TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
+  // With formation.max_accel and max_turn_accel_deg the leader's command
+  // moves from step to step by at most accel * dt, from rest; the weave
+  // stays clean and arrives, and its turn rate varies less than unlimited.
+  Scene s = open_field();
+  s.leader.planner = "free_region";
+  s.leader.goal = Vec2(280, 110);
+  for (int k = 0; k < 4; ++k) {
+    Obstacle o;
+    o.center = Vec2(80 + 50 * k, k % 2 ? 95 : 125);
+    o.radius = 4;
+    s.obstacles.push_back(o);
+  }
+  Simulation free_run(s, {});
+  free_run.run();
+  s.formation.max_accel = 4;
+  s.formation.max_turn_accel_deg = 30;
+  Simulation sim(s, {});
+  const double dv = 4 * s.time.dt, dw = 30 * kPi / 180 * s.time.dt;
+  double v = 0, w = 0, worst_v = 0, worst_w = 0;
+  while (!sim.finished()) {
+    sim.step();
+    const AgentFrame& a = sim.frame().agents[0];
+    if (sim.finished()) break;  // an arrived leader stops at once
+    worst_v = std::max(worst_v, std::abs(a.v - v));
+    worst_w = std::max(worst_w, std::abs(a.w - w));
+    v = a.v;
+    w = a.w;
+  }
+  EXPECT_LE(worst_v, dv * (1 + 1e-12));
+  EXPECT_LE(worst_w, dw * (1 + 1e-12));
+  EXPECT_GT(worst_w, 0.5 * dw);  // the limit was reached, not idle
+  const Metrics m = sim.metrics();
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_LT(m.omega_tv_per_s, free_run.metrics().omega_tv_per_s);
+}
+
 TEST(Simulation, UnknownPlannerThrows) {
   EXPECT_THROW(Simulation(open_field(), SimOptions{"no_such_planner"}), std::invalid_argument);
   Scene s = open_field();

@@ -258,6 +258,8 @@ void read_formation(YamlReader& r, const Val& v, FormationSpec& fs) {
   if (auto v = f.optional("agent_radius")) fs.agent_radius = r.number(*v);
   if (auto v = f.optional("max_speed")) fs.max_speed = r.number(*v);
   if (auto v = f.optional("max_turn_rate_deg")) fs.max_turn_rate_deg = r.number(*v);
+  if (auto v = f.optional("max_turn_accel_deg")) fs.max_turn_accel_deg = r.number(*v);
+  if (auto v = f.optional("max_accel")) fs.max_accel = r.number(*v);
   if (auto g = f.optional("gains")) {
     MapReader gm(r, *g);
     if (auto v = gm.optional("k1")) fs.gains.k1 = r.number(*v);
@@ -516,7 +518,8 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
         {"time", {"dt", "duration", "seed"}},
         {"formation",
          {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
-          "settle_time", "start_jitter", "reshape", "min_spacing", "reshape_gain"}},
+          "max_turn_accel_deg", "max_accel", "settle_time", "start_jitter", "reshape", "min_spacing",
+          "reshape_gain"}},
         {"formation.gains", {"k1", "k2"}},
         {"agents[]", {"id", "role", "leader"}},
         {"leader",

@@ -93,6 +93,8 @@ void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
   key_num(out, "agent_radius", f.agent_radius);
   key_num(out, "max_speed", f.max_speed);
   key_num(out, "max_turn_rate_deg", f.max_turn_rate_deg);
+  if (f.max_turn_accel_deg) key_num(out, "max_turn_accel_deg", *f.max_turn_accel_deg);
+  if (f.max_accel) key_num(out, "max_accel", *f.max_accel);
   out << YAML::Key << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap;
   key_num(out, "k1", f.gains.k1);
   key_num(out, "k2", f.gains.k2);

@@ -111,6 +111,22 @@ struct FormationRun {
     saturated.assign(scene.agents.size(), 0);
   }
 
+  // The leader's command moves from the last one by at most the scene's
+  // accelerations allow (formation.max_accel, max_turn_accel_deg).
+  Command last_lead{0, 0};
+  void limit_change(Command& u, double dt) {
+    const FormationSpec& f = scene.formation;
+    if (f.max_accel) {
+      const double dv = *f.max_accel * dt;
+      u.v = std::clamp(u.v, last_lead.v - dv, last_lead.v + dv);
+    }
+    if (f.max_turn_accel_deg) {
+      const double dw = *f.max_turn_accel_deg * std::numbers::pi / 180.0 * dt;
+      u.w = std::clamp(u.w, last_lead.w - dw, last_lead.w + dw);
+    }
+    last_lead = u;
+  }
+
   bool owns(int agent) const {
     return agent >= first && agent < first + static_cast<int>(scene.agents.size());
   }
@@ -161,6 +177,7 @@ struct FormationRun {
                             scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
                        ? 1
                        : 0;
+    limit_change(lead, dt);
     states[0].v = lead.v;
     states[0].w = lead.w;
     if (const std::vector<Vec2>* target = planner->reshape_target())

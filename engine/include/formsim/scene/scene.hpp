@@ -35,6 +35,10 @@ struct FormationSpec {
   double agent_radius = 1.8;
   double max_speed = 10;
   double max_turn_rate_deg = 300;
+  // The leader's command changes by at most these a second: its turn rate
+  // (deg/s^2) and its speed (units/s^2). Absent: at once.
+  std::optional<double> max_turn_accel_deg;
+  std::optional<double> max_accel;
   Gains gains;
   double settle_time = 5;     // formation error is measured after this
   double start_jitter = 0;    // followers start up to this far off their poses (seeded)
