@@ -7,6 +7,7 @@
 #include "formsim/sim/simulation.hpp"
 
 #include <atomic>
+#include <ctime>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -115,6 +116,64 @@ void BM_PaperBox2DStepWithCommands(benchmark::State& state) {
   state.counters["steps_per_s"] = rate(static_cast<double>(steps));
 }
 BENCHMARK(BM_PaperBox2DStepWithCommands);
+
+// The full step and the bare Box2D step in alternating chunks of 100 steps,
+// each chunk timed in the thread's CPU time: a slow spell of the shared host
+// lands on both alike, so their ratio holds where that of two separate
+// benchmarks moves by 10% from run to run. Restarts are not timed.
+std::int64_t thread_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+void BM_PaperStepOverBare(benchmark::State& state) {
+  constexpr int kChunk = 100;
+  const Scene& scene = paper();
+  const double dt = scene.time.dt;
+  const SimOptions options{"", false};
+  auto sim = std::make_unique<Simulation>(scene, options);
+  auto world = std::make_unique<PhysicsWorld>(scene);
+  auto drive = [&] {
+    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+  };
+  drive();
+  std::uint64_t k = 0;
+  std::int64_t full_ns = 0, bare_ns = 0, steps = 0;
+  for (auto _ : state) {
+    std::int64_t t = thread_cpu_ns();
+    for (int i = 0; i < kChunk; ++i) {
+      if (sim->finished()) {
+        full_ns += thread_cpu_ns() - t;
+        sim = std::make_unique<Simulation>(scene, options);
+        t = thread_cpu_ns();
+      }
+      sim->step();
+    }
+    full_ns += thread_cpu_ns() - t;
+    t = thread_cpu_ns();
+    for (int i = 0; i < kChunk; ++i) {
+      if (k == 1000) {
+        bare_ns += thread_cpu_ns() - t;
+        world = std::make_unique<PhysicsWorld>(scene);
+        drive();
+        k = 0;
+        t = thread_cpu_ns();
+      }
+      ++k;
+      world->step(dt, k, static_cast<double>(k) * dt);
+    }
+    bare_ns += thread_cpu_ns() - t;
+    steps += kChunk;
+  }
+  benchmark::DoNotOptimize(sim->frame().time);
+  benchmark::DoNotOptimize(world->agent_pose(0).p.x());
+  const double n = static_cast<double>(std::max<std::int64_t>(steps, 1));
+  state.counters["full_ns"] = static_cast<double>(full_ns) / n;
+  state.counters["bare_ns"] = static_cast<double>(bare_ns) / n;
+  state.counters["ratio"] = bare_ns > 0 ? static_cast<double>(full_ns) / static_cast<double>(bare_ns) : 0.0;
+}
+BENCHMARK(BM_PaperStepOverBare);
 
 // A whole headless paper run (construction included), as `formsim run` does it.
 void BM_PaperRun(benchmark::State& state) {
