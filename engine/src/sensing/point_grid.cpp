@@ -5,6 +5,15 @@
 
 namespace formsim {
 
+namespace {
+// floor() as an integer without the libm call (x86-64's baseline has no
+// rounding instruction): exact wherever the cell index fits 32 bits.
+std::int64_t floor_index(double x) {
+  const auto i = static_cast<std::int64_t>(x);
+  return static_cast<double>(i) > x ? i - 1 : i;
+}
+}  // namespace
+
 PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {
   const double ratio = tile / cell;
   if (ratio == std::floor(ratio) && ratio >= 1 && ratio * ratio <= 4096) side_ = static_cast<int>(ratio);
@@ -42,15 +51,14 @@ void PointGrid::reslot(Tile& t) const {
 }
 
 int PointGrid::add(const Vec2& p, std::uint8_t cap) {
-  const std::int64_t cx = static_cast<std::int64_t>(std::floor(exact_ ? p.x() * inv_cell_ : p.x() / cell_));
-  const std::int64_t cy = static_cast<std::int64_t>(std::floor(exact_ ? p.y() * inv_cell_ : p.y() / cell_));
+  const std::int64_t cx = floor_index(exact_ ? p.x() * inv_cell_ : p.x() / cell_);
+  const std::int64_t cy = floor_index(exact_ ? p.y() * inv_cell_ : p.y() / cell_);
   const std::int64_t cell = pack(cx, cy);
   // With power-of-two sizes both divisions are exact, and the tile's index
   // is the cell's floored by the cells a side.
   const std::int64_t key =
       exact_ ? pack(cx >> side_shift_, cy >> side_shift_)
-             : pack(static_cast<std::int64_t>(std::floor(p.x() / tile_)),
-                    static_cast<std::int64_t>(std::floor(p.y() / tile_)));
+             : pack(floor_index(p.x() / tile_), floor_index(p.y() / tile_));
   // Consecutive points mostly fall in the same tile: spare the hash lookup.
   bool fresh = false;
   if (key != last_key_ || last_index_ < 0) {
