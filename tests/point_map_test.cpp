@@ -122,6 +122,14 @@ TEST(PointMap, AnObstacleHiddenBehindAnotherIsAbsent) {
   });
   EXPECT_GT(on_wall, 10);
   EXPECT_EQ(on_post, 0);
+  // The map hands back the last scan's returns as the scan itself gives them.
+  std::vector<Vec2> returns;
+  map.last_returns(returns);
+  std::vector<Vec2> expected;
+  for (std::size_t k = 0; k < scan.size(); ++k)
+    if (scan.hit[k]) expected.push_back(scan.point(k));
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(returns, expected);
   // The planner's shapes hold the wall's face and nothing at the post.
   EXPECT_GT(memory.known_shapes(), 0);
   for (int i = 0; i < static_cast<int>(memory.grid().tiles().size()); ++i) {

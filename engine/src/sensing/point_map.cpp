@@ -206,6 +206,12 @@ void PointMap::rebuild_shapes() {
   }
 }
 
+void PointMap::last_returns(std::vector<Vec2>& out) const {
+  out.clear();
+  for (std::size_t k = 0; k < cluster_of_.size(); ++k)
+    if (cluster_of_[k] >= 0) out.push_back(returns_[k]);  // every return has a cluster
+}
+
 void PointMap::integrate(const Scan& scan, double leader_speed) {
   const std::size_t n = scan.size();
   const double step = kTwoPi / static_cast<double>(n);

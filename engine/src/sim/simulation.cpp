@@ -149,9 +149,7 @@ struct FormationRun {
       sensor->cast(*physics_, {states[0].p, states[0].theta}, time, scan);
       if (point_map) {
         point_map->integrate(scan, scene.leader.speed);
-        view.last_scan.clear();
-        for (std::size_t k = 0; k < scan.size(); ++k)
-          if (scan.hit[k]) view.last_scan.push_back(scan.point(k));
+        point_map->last_returns(view.last_scan);
       } else {
         sensor->reveal(*memory, view.last_scan);
         memory->update_motion(time, states[0].p, scene.leader.speed);

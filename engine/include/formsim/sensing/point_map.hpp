@@ -49,6 +49,9 @@ class PointMap {
   void integrate(const Scan& scan, double leader_speed);
 
   const PointTracker& tracker() const { return tracker_; }
+  // The last scan's returns, world frame, in ray order: Scan::point of each
+  // ray that returned, as integrate() has already computed them.
+  void last_returns(std::vector<Vec2>& out) const;
 
  private:
   // Did the rays of `s` either side of p both go on past it? Not when they
