@@ -34,10 +34,11 @@ Pose integrate_finely(Pose pose, const Command& u, double dt) {
 
 // The footprint the planner should draw with nothing in the way: the region's
 // flanks at the start, at every segment's end in the turn and at the end,
-// with the steering law applied every 0.2 s.
+// with the steering law applied every 0.2 s (its turn rate ramped from the
+// leader's own by at most `turn_accel` rad/s^2, when given).
 std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& formation,
                                       const FreeRegion& region, const UnicycleState& from,
-                                      double psi, double length) {
+                                      double psi, double length, double turn_accel = 0) {
   const SteeringLimits lim = steering_limits(scene, formation);
   const double v = std::clamp(scene.leader.speed, 0.0, lim.max_speed);
   const TurnRates rates = turn_rates(lim, v);
@@ -46,9 +47,11 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
   Pose pose{from.p, from.theta};
   region.append_flanks(pose, left, right);
   UnicycleState s = from;
-  double travelled = 0, since = 0;
+  double travelled = 0, since = 0, last_w = from.w;
   while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
-    const Command u = steer_towards(s, psi, v, rates, lim.heading_gain);
+    Command u = steer_towards(s, psi, v, rates, lim.heading_gain);
+    if (turn_accel > 0) u.w = std::clamp(u.w, last_w - turn_accel * dt, last_w + turn_accel * dt);
+    last_w = u.w;
     pose = integrate_finely(pose, u, dt);
     s.theta = pose.theta;
     travelled += u.v * dt;
@@ -84,6 +87,35 @@ TEST(SweepPath, TurnFootprintMatchesFineIntegration) {
     }
     for (std::size_t i = 0; i < ref.size(); ++i)
       EXPECT_LT((drawn[i] - ref[i]).norm(), 1e-6) << "turn " << turn << " point " << i;
+  }
+}
+
+TEST(SweepPath, UnderATurnAccelerationLimitTheRateRampsFromTheLeaders) {
+  // formation.max_turn_accel_deg: the path starts turning at the leader's
+  // own rate (here 6 deg/s the other way) and changes it by at most 20
+  // deg/s each second, as the leader's command will.
+  Scene scene = registry::paper_triangle_base();
+  scene.formation.max_turn_accel_deg = 20;
+  const Formation formation(scene);
+  const FreeRegionPlanner planner(scene, formation, false);
+  const Scene plain_scene = registry::paper_triangle_base();
+  const FreeRegionPlanner plain(plain_scene, formation, false);
+  const ObstacleMemory empty(0, 0);
+  const UnicycleState from{{50, 80}, 10 * kDeg, 5, -6 * kDeg};
+  for (double turn : {30.0, -75.0, 120.0}) {
+    const double psi = from.theta + turn * kDeg;
+    std::vector<Vec2> drawn, unlimited;
+    EXPECT_EQ(planner.clear_length(from, psi, 60, empty, &drawn), 60);
+    plain.clear_length(from, psi, 60, empty, &unlimited);
+    const std::vector<Vec2> ref =
+        reference_footprint(scene, formation, planner.region(), from, psi, 60, 20 * kDeg);
+    ASSERT_EQ(drawn.size(), ref.size()) << "turn " << turn;
+    double apart = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      EXPECT_LT((drawn[i] - ref[i]).norm(), 1e-6) << "turn " << turn << " point " << i;
+      if (i < unlimited.size()) apart = std::max(apart, (drawn[i] - unlimited[i]).norm());
+    }
+    EXPECT_GT(apart, 0.1) << "turn " << turn;  // the ramp is not the instant turn
   }
 }
 

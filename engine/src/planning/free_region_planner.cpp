@@ -39,6 +39,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // formation is already closer to than epsilon (it may still move away from them).
   hard_grow_ = scene.formation.agent_radius + scene.formation.epsilon / 3;
   body_grow_ = scene.formation.agent_radius + kBodyMargin;
+  turn_accel_ = scene.formation.max_turn_accel_deg.value_or(0) * std::numbers::pi / 180;
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();

@@ -122,6 +122,13 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   bool turning = true, complete = false;
   segments_.clear();
   auto continues = [&](double theta) { return std::abs(wrap_angle(psi - theta)) > 1e-3; };
+  // Under a turn acceleration limit the rate ramps from the leader's own.
+  double last_w = from.w;
+  auto steer = [&](const UnicycleState& at) {
+    Command u = steer_towards(at, psi, v, rates, limits_.heading_gain);
+    if (turn_accel_ > 0) u.w = std::clamp(u.w, last_w - turn_accel_ * dt, last_w + turn_accel_ * dt);
+    return u;
+  };
   const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
   // Appends the path's next tested segments; false once the path is complete.
   // The turn is integrated with the leader's own steering law: the formation
@@ -133,7 +140,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   auto extend = [&]() -> bool {
     if (complete) return false;
     while (turning && travelled < length && continues(s.theta)) {
-      const Command u = steer_towards(s, psi, v, rates, limits_.heading_gain);
+      const Command u = steer(s);
+      last_w = u.w;
       const double ds = u.v * dt;
       double theta = pose.theta + u.w * dt;
       int steps = 1;
@@ -144,7 +152,7 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       const bool saturated = u.w == rates.left || u.w == -rates.right;
       while (saturated && u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
         s.theta = theta;
-        if (steer_towards(s, psi, v, rates, limits_.heading_gain).w != u.w) break;
+        if (steer(s).w != u.w) break;
         theta += u.w * dt;
         travelled += ds;
         since_test += ds;

@@ -197,6 +197,9 @@ class FreeRegionPlanner : public Planner {
   double speed_;
   double tolerance_;
   SteeringLimits limits_;
+  // formation.max_turn_accel_deg (rad/s^2), 0 without: the swept paths ramp
+  // the turn rate as the leader's command does.
+  double turn_accel_ = 0;
   struct RatesAt {
     double v = -1;
     TurnRates rates;
