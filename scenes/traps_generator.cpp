@@ -38,11 +38,14 @@ Obstacle circle(const Vec2& c, double r) {
 
 }  // namespace
 
-Scene traps_scene(std::uint64_t seed) {
+namespace {
+
+// Traps of every kind, or pockets only (the same draws either way).
+Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_only) {
   Rng rng(seed * 0xD1B54A32D192ED03ull + 7);
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(320, 420)), height = round1(u(230, 270));
-  Scene s = field::triangle_field("traps", seed, 240, width, height);
+  Scene s = field::triangle_field(family, seed, 240, width, height);
   const double y0 = s.agents[0].y;
   s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-20, 20)));
   s.leader.sensor.rays = 180;
@@ -65,7 +68,8 @@ Scene traps_scene(std::uint64_t seed) {
     const double x = 80 + span * (t + 0.5) / traps + u(-10, 10);
     const double yc = y0 + u(-10, 10);
     const double gap = u(leader_fits, formation_needs - 4);  // the leader fits, the formation not
-    const double kind = u(0, 3);
+    const double drawn = u(0, 3);  // drawn for pockets too: the rest of the scene is the same
+    const double kind = pockets_only ? 1.5 : drawn;
     if (kind < 1) {
       // A gate: two posts with a gap between them.
       const double r1 = u(5, 12), r2 = u(5, 12);
@@ -108,5 +112,11 @@ Scene traps_scene(std::uint64_t seed) {
   s.expect = e;
   return s;
 }
+
+}  // namespace
+
+Scene traps_scene(std::uint64_t seed) { return trap_field(seed, "traps", false); }
+
+Scene pockets_scene(std::uint64_t seed) { return trap_field(seed, "pockets", true); }
 
 }  // namespace formsim::registry

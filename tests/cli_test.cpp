@@ -2,6 +2,8 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -137,20 +139,26 @@ TEST(Cli, RunSaysWhenTheGoalIsUnreachable) {
   EXPECT_LT(j["sim_time"].get<double>(), 150.0);
 }
 
-// Both families of generated scenes are written, named by family and seed,
-// and load as valid scenes.
-TEST(Cli, GenerateWritesEitherFamily) {
+// Every family of generated scenes is written, named by family and seed,
+// and loads as a valid scene; an unknown family is refused.
+TEST(Cli, GenerateWritesEveryFamily) {
   TempDir dir;
-  for (const char* family : {"open", "traps"}) {
+  std::vector<std::string> expected;
+  for (const char* family : {"open", "traps", "pockets", "mazes", "shapes", "moving"}) {
     const Result r = run_formsim(std::string("generate --family ") + family + " --seed 5 --count 2 " +
                                  quote(dir.path.string()));
     EXPECT_EQ(r.code, 0) << r.err;
+    const std::string stem = std::string(family) == "open" ? "generated" : family;
+    expected.push_back(stem + "-5.yaml");
+    expected.push_back(stem + "-6.yaml");
   }
-  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"generated-5.yaml", "generated-6.yaml",
-                                                      "traps-5.yaml", "traps-6.yaml"}));
-  const Result check = run_formsim("check " + quote((dir.path / "traps-5.yaml").string()));
-  EXPECT_EQ(check.code, 0) << check.err;
-  const Result bad = run_formsim("generate --family mazes " + quote(dir.path.string()));
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(dir.entries(), expected);
+  for (const char* file : {"traps-5.yaml", "mazes-6.yaml", "moving-5.yaml", "shapes-6.yaml"}) {
+    const Result check = run_formsim("check " + quote((dir.path / file).string()));
+    EXPECT_EQ(check.code, 0) << file << ": " << check.err;
+  }
+  const Result bad = run_formsim("generate --family labyrinths " + quote(dir.path.string()));
   EXPECT_EQ(bad.code, 2);
 }
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 namespace formsim {
 namespace {
@@ -240,6 +241,52 @@ TEST(ScalingScenes, EveryBenchmarkSizeValidates) {
       EXPECT_EQ(static_cast<int>(s.obstacles.size()), obstacles);
       EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
     }
+}
+
+// Every family of `formsim generate`: valid scenes named FAMILY-SEED, the
+// same for the same seed, another for the next.
+TEST(GeneratedFamilies, ValidRepeatableAndNamedForTheirFamily) {
+  for (const registry::Family& f : registry::families()) {
+    const std::string prefix = std::string(f.name) == "open" ? "generated-" : std::string(f.name) + "-";
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const Scene s = f.make(seed);
+      EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
+      EXPECT_EQ(s.name, prefix + std::to_string(seed));
+      EXPECT_EQ(save_scene_string(s), save_scene_string(f.make(seed))) << s.name;
+      EXPECT_NE(save_scene_string(s), save_scene_string(f.make(seed + 1))) << s.name;
+    }
+  }
+}
+
+// shapes: the six formations in turn, by seed; moving: patrols that move;
+// mazes: walls from edge to edge.
+TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
+  std::set<std::size_t> sizes;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) sizes.insert(registry::shapes_scene(seed).agents.size());
+  EXPECT_EQ(sizes, (std::set<std::size_t>{3, 4, 5}));
+  EXPECT_EQ(registry::shapes_scene(4).agents[3].role, Role::Ssc);  // wedge, SSC rear rank
+  EXPECT_EQ(registry::shapes_scene(5).agents[3].role, Role::Sbc);  // wedge, SBC rear rank
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    int patrols = 0;
+    for (const Obstacle& o : registry::moving_scene(seed).obstacles) patrols += o.motion ? 1 : 0;
+    EXPECT_GE(patrols, 1);
+    const Scene maze = registry::mazes_scene(seed);
+    double wall = 0;  // the wall length at the first wall's x
+    for (const Obstacle& o : maze.obstacles)
+      if (o.center.x() == maze.obstacles.front().center.x()) wall += o.size.y();
+    const double door = maze.bounds->ymax - maze.bounds->ymin - wall;
+    const FormationSpec& f = maze.formation;
+    EXPECT_GT(door, f.spacing + 2 * (f.agent_radius + f.epsilon) + 8);
+  }
+}
+
+// Pockets on the way, default settings: every run clean and arrived.
+TEST(GeneratedFamilies, PocketsAreLeftCleanly) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Metrics m = run(registry::pockets_scene(seed), "free_region");
+    EXPECT_EQ(m.contacts, 0) << seed;
+    EXPECT_TRUE(m.reached_goal) << seed;
+  }
 }
 
 TEST(GeneratedScenes, SameSeedSameScene) {

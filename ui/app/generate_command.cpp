@@ -4,9 +4,12 @@
 #include "formsim/generator.hpp"
 #include "formsim/scene/scene_io.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace formsim::app {
 
@@ -27,12 +30,14 @@ Command add_generate_command(CLI::App& app) {
   sub->add_option("--count", opt->count, "How many scenes")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  sub->add_option("--family", opt->family,
-                  "open: posts scattered wider apart than the formation (generated-SEED.yaml); "
-                  "traps: gates, pockets and walls with doors across the way that the leader "
-                  "fits and the formation does not (traps-SEED.yaml)")
-      ->check(CLI::IsMember({"open", "traps"}))
-      ->capture_default_str();
+  std::string help = "Which kind of scenes:";
+  std::vector<std::string> names;
+  for (const registry::Family& f : registry::families()) {
+    help.append(" ").append(f.name).append(": ").append(f.help).append(";");
+    names.emplace_back(f.name);
+  }
+  help.back() = '.';
+  sub->add_option("--family", opt->family, help)->check(CLI::IsMember(names))->capture_default_str();
   sub->add_option("OUTDIR", opt->out_dir, "Folder to write into (created if missing)")->required();
   return {sub, [opt]() {
             namespace fs = std::filesystem;
@@ -42,13 +47,14 @@ Command add_generate_command(CLI::App& app) {
               print_error("cannot create " + opt->out_dir + ": " + ec.message());
               return kExitFailure;
             }
+            const auto& all = registry::families();
+            const auto family = std::find_if(all.begin(), all.end(),
+                                             [&](const registry::Family& f) { return f.name == opt->family; });
             for (int i = 0; i < opt->count; ++i) {
               const std::uint64_t seed = opt->seed + static_cast<std::uint64_t>(i);
-              const bool traps = opt->family == "traps";
-              const Scene scene = traps ? registry::traps_scene(seed) : registry::generated_scene(seed);
+              const Scene scene = family->make(seed);
               validate_scene(scene, scene.name);
-              std::string path = (fs::path(opt->out_dir) / (traps ? "traps-" : "generated-")).string();
-              path.append(std::to_string(seed)).append(".yaml");
+              const std::string path = (fs::path(opt->out_dir) / (scene.name + ".yaml")).string();
               save_scene_file(scene, path);
               std::cout << path << '\n';
             }

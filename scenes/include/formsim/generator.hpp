@@ -8,6 +8,7 @@
 #include "formsim/scene/scene.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace formsim::registry {
 
@@ -19,6 +20,25 @@ Scene generated_scene(std::uint64_t seed);
 // always has room to go round. A local rule gets caught in them; a route
 // goes round.
 Scene traps_scene(std::uint64_t seed);
+// The traps family's pockets alone: U-shaped traps on the way.
+Scene pockets_scene(std::uint64_t seed);
+// Walls across the whole field, each with one door the formation fits,
+// consecutive doors on opposite halves.
+Scene mazes_scene(std::uint64_t seed);
+// The open field of the same seed with another formation (triangle, column,
+// line abreast, diamond, wedge with an SSC or an SBC rear rank, by seed % 6).
+Scene shapes_scene(std::uint64_t seed);
+// Patrols crossing the way back and forth, and scattered posts.
+Scene moving_scene(std::uint64_t seed);
+
+// Every family `formsim generate --family` offers, by name: its scenes are
+// named FAMILY-SEED (the open family's generated-SEED).
+struct Family {
+  const char* name;
+  const char* help;
+  Scene (*make)(std::uint64_t seed);
+};
+const std::vector<Family>& families();
 
 // For the scaling benchmarks: a formation of `agents` (a leader in
 // front plus followers in a grid of slots behind it, lanes d apart and ranks
