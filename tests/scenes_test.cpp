@@ -220,6 +220,31 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   EXPECT_EQ(m.contacts_agent_agent, 0);
 }
 
+// The frames carry the commanded shape while it is reshaped, for the
+// renderer and the plot: the leader's own slot where the leader is, the
+// followers' closer together than the scene's spacing; none before or after.
+TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
+  const Scene scene = registry::shipped("door-reshape");
+  Simulation sim(scene, SimOptions{"", true});
+  EXPECT_TRUE(sim.frame().planner.commanded_slots.empty());
+  double closest = scene.formation.spacing;
+  int shown = 0;
+  while (!sim.finished()) {
+    sim.step();
+    const Frame& f = sim.frame();
+    const std::vector<Vec2>& slots = f.planner.commanded_slots;
+    if (slots.empty()) continue;
+    ++shown;
+    ASSERT_EQ(slots.size(), scene.agents.size());
+    EXPECT_LT((slots[0] - f.agents[0].p).norm(), 1e-9);
+    closest = std::min(closest, (slots[1] - slots[2]).norm());
+  }
+  EXPECT_GT(shown, 100);
+  EXPECT_LT(closest, 0.6 * scene.formation.spacing);
+  EXPECT_TRUE(sim.metrics().reached_goal);
+  EXPECT_TRUE(sim.frame().planner.commanded_slots.empty());  // grown back before the goal
+}
+
 // A goal walled in: the run ends early with its verdict, well before duration.
 TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
   const Scene scene = registry::shipped("walled-goal");

@@ -209,6 +209,25 @@ TEST(Renderer, DrawsPlannerOverlaysAndTrails) {
   EXPECT_GT(cv::countNonZero(gray > 10), 300);
 }
 
+TEST(Renderer, DrawsTheCommandedSlotsAsRings) {
+  // A reshaped shape: each agent's slot a ring in its colour, empty inside.
+  const Scene s = test_scene();
+  const Theme theme = builtin_theme();
+  Renderer r(s, cv::Size(640, 360), theme);
+  Frame f = start_frame(s);
+  cv::Mat plain, with;
+  r.draw(f, plain);
+  const Vec2 slot(150, 60);  // open ground
+  f.planner.commanded_slots = {slot};
+  r.draw(f, with);
+  const double ring_px = r.camera().to_pixels(s.formation.agent_radius);
+  const cv::Point c = pixel(r.camera(), slot);
+  const cv::Point on(c.x + static_cast<int>(std::lround(ring_px)), c.y);
+  const cv::Vec3b before = plain.at<cv::Vec3b>(on), after = with.at<cv::Vec3b>(on);
+  EXPECT_GT(cv::norm(cv::Vec3d(before) - cv::Vec3d(after)), 30.0) << before << " " << after;
+  EXPECT_EQ(plain.at<cv::Vec3b>(c), with.at<cv::Vec3b>(c));  // hollow
+}
+
 TEST(Theme, ReadsYamlAndFallsBack) {
   TempDir dir;
   const fs::path file = dir.path / "theme.yaml";

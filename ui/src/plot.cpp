@@ -64,6 +64,7 @@ void PlotRecorder::add(const Frame& frame, double clearance) {
   for (std::size_t k = 0; k < frame.other_planners.size(); ++k)
     snap.other_free_regions[k] = frame.other_planners[k].free_region;
   snap.obstacle_shifts = frame.obstacle_shifts;
+  snap.commanded_slots = frame.planner.commanded_slots;
   if (frame.time + 1e-9 >= next_snapshot_) {
     rec_.snapshots.push_back(snap);
     next_snapshot_ = (std::floor(frame.time / interval_ + 1e-9) + 1) * interval_;
@@ -585,6 +586,10 @@ void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, const PlotS
         cv::line(roi, fx(ax.local(s.agents[i].p)), fx(ax.local(s.agents[j].p)),
                  th.formation_edge.bgr(), lw(st.px(1.2)), cv::LINE_AA, kShift);
   const double r = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
+  // The commanded (reshaped) slots, as rings the agents are steered into.
+  for (std::size_t i = 0; i < s.commanded_slots.size(); ++i)
+    cv::circle(roi, fx(ax.local(s.commanded_slots[i])), static_cast<int>(std::lround(r * kOne)),
+               th.agent_color(scene, i).bgr(), lw(st.px(1.2)), cv::LINE_AA, kShift);
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const cv::Point2d c = ax.local(s.agents[i].p);
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)),
@@ -712,6 +717,9 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   legend.push_back({"free region at snapshot", theme.free_region.bgr(), LegendEntry::Kind::Fill,
                     std::max(0.18, theme.free_region.alpha())});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
+  if (std::any_of(run.snapshots.begin(), run.snapshots.end(),
+                  [](const PlotSnapshot& s) { return !s.commanded_slots.empty(); }))
+    legend.push_back({"reshaped slots (ring)", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Line});
   if (max_obstacle_speed(scene) > 0)
     legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   legend.push_back({"goal", theme.goal.bgr(), LegendEntry::Kind::Line});

@@ -566,6 +566,17 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     });
   }
 
+  // The commanded (reshaped) slots: rings the agents are steered into.
+  if (options_.planner_overlays)
+    for (std::size_t k = 0; k < planners; ++k) {
+      const std::vector<Vec2>& slots = planner_of(frame, k).commanded_slots;
+      const std::size_t first = first_agent(scene_, k);
+      const int r = static_cast<int>(std::lround(r_px * kOne));
+      for (std::size_t i = 0; i < slots.size(); ++i)
+        cv::circle(out, fx(camera_.to_pixel(slots[i])), r, theme_.agent_color(scene_, first + i).bgr(),
+                   thick(px(theme_.agent_outline_width)) + 1, cv::LINE_AA, kShift);
+    }
+
   // Agents: disks with an outline and a heading tick.
   for (std::size_t i = 0; i < frame.agents.size(); ++i) {
     const auto& a = frame.agents[i];

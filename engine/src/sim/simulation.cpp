@@ -127,6 +127,15 @@ struct FormationRun {
     last_lead = u;
   }
 
+  // The commanded shape at the leader's pose, while it is reshaped.
+  void show_commanded_shape(PlannerView& view) const {
+    view.commanded_slots.clear();
+    if (formation.reshape() <= 0) return;
+    const Vec2 u = heading(states[0].theta);
+    for (const Vec2& q : formation.slots())
+      view.commanded_slots.push_back(states[0].p + q.x() * u + q.y() * Vec2(-u.y(), u.x()));
+  }
+
   bool owns(int agent) const {
     return agent >= first && agent < first + static_cast<int>(scene.agents.size());
   }
@@ -180,6 +189,7 @@ struct FormationRun {
     states[0].w = lead.w;
     if (const std::vector<Vec2>* target = planner->reshape_target())
       formation.set_reshape(*target, planner->reshape(), planner->reshape_rate());
+
     formation.command_followers(states, saturated);
   }
 };
@@ -234,6 +244,8 @@ struct Simulation::Impl {
     frame.time = time;
     frame.formation_error = 0;
     frame.min_clearance = std::numeric_limits<double>::infinity();
+    if (overlays)
+      for (std::size_t k = 0; k < runs.size(); ++k) runs[k]->show_commanded_shape(view_of(k));
     for (const auto& run : runs) {
       for (std::size_t i = 0; i < run->states.size(); ++i) {
         AgentFrame& a = frame.agents[static_cast<std::size_t>(run->first) + i];

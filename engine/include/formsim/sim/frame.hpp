@@ -40,6 +40,10 @@ struct PlannerView {
   // way is straight), and its verdict that no route exists.
   std::vector<Vec2> route;
   bool unreachable = false;
+  // The commanded shape while it differs from the scene's (formation.reshape):
+  // each agent's slot, world frame, at the leader's pose, in agent order;
+  // empty otherwise.
+  std::vector<Vec2> commanded_slots;
 };
 
 struct Frame {
