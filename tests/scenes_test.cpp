@@ -220,6 +220,41 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   EXPECT_EQ(m.contacts_agent_agent, 0);
 }
 
+// The shipped diamond, line abreast and wedge through the same door as a
+// column: each falls in behind the leader and re-forms with its agents
+// never nearer each other than their disks plus epsilon / 2, so none
+// crossed another's way to its place.
+TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
+  const Scene door = registry::shipped("door-reshape");
+  for (const char* name : {"formation-diamond", "formation-line-abreast", "formation-wedge"}) {
+    const Scene shape = registry::shipped(name);
+    Scene scene = door;
+    scene.formation.spacing = shape.formation.spacing;
+    scene.formation.reshape = "column";
+    scene.agents = shape.agents;
+    double rear = scene.agents[0].x;
+    for (const AgentSpec& a : scene.agents) rear = std::min(rear, a.x);
+    const Vec2 shift(5 - rear, 110 - scene.agents[0].y);  // the rearmost 5 from the west wall
+    for (AgentSpec& a : scene.agents) {
+      a.x += shift.x();
+      a.y += shift.y();
+    }
+    ASSERT_NO_THROW(validate_scene(scene, name));
+    Simulation sim(scene, {});
+    double nearest = 1e9;
+    while (!sim.finished()) {
+      sim.step();
+      const auto& agents = sim.frame().agents;
+      for (std::size_t i = 0; i < agents.size(); ++i)
+        for (std::size_t j = i + 1; j < agents.size(); ++j)
+          nearest = std::min(nearest, (agents[i].p - agents[j].p).norm());
+    }
+    const Metrics m = sim.metrics();
+    expect_reshaped_and_arrived(m);
+    EXPECT_GT(nearest, 2 * scene.formation.agent_radius + 0.5 * scene.formation.epsilon) << name;
+  }
+}
+
 // The frames carry the commanded shape while it is reshaped, for the
 // renderer and the plot: the leader's own slot where the leader is, the
 // followers' closer together than the scene's spacing; none before or after.
