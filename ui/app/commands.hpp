@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include "formsim/ui/exit_codes.hpp"
+
 #include <functional>
 #include <optional>
 #include <string>
@@ -14,11 +16,10 @@
 
 namespace formsim::app {
 
-// Exit codes (docs/design.md §5).
-constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitContacts = 3;
+using formsim::kExitBadInput;
+using formsim::kExitContacts;
+using formsim::kExitFailure;
+using formsim::kExitOk;
 
 struct Command {
   CLI::App* app = nullptr;    // the subcommand

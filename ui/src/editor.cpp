@@ -10,10 +10,12 @@
 // Win32 backend returns virtual-key codes << 16. All of these are accepted.
 #include "formsim/ui/editor.hpp"
 
+#include "formsim/planning/planner.hpp"
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/editor_model.hpp"
+#include "formsim/ui/exit_codes.hpp"
 #include "formsim/ui/renderer.hpp"
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
@@ -781,24 +783,26 @@ int run_editor(const EditorOptions& options) {
   try {
     loaded = load_scene_file(options.scene_path, options.overrides);
     if (!options.planner.empty()) {
-      if (options.planner != "free_region" && options.planner != "leader_only" &&
-          options.planner != "straight") {
-        std::cerr << "formsim: --planner: unknown planner '" << options.planner
-                  << "' (expected free_region, leader_only or straight)\n";
-        return 2;
+      const std::vector<std::string>& names = planner_names();
+      if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
+        std::string known;
+        for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+        std::cerr << "formsim: --planner: unknown planner '" << options.planner << "' (expected one of "
+                  << known << ")\n";
+        return kExitBadInput;
       }
       loaded.scene.leader.planner = options.planner;
       validate_scene(loaded.scene, options.scene_path, loaded.lines);
     }
   } catch (const SceneError& e) {
     std::cerr << e.what() << '\n';
-    return 2;
+    return kExitBadInput;
   }
   // The editor's model holds one formation.
   if (!loaded.scene.formations.empty()) {
     std::cerr << options.scene_path << ": formations: the editor edits single-formation scenes; "
                  "edit a scene with several formations in its file\n";
-    return 2;
+    return kExitBadInput;
   }
   cv::Size size = options.size;
   size.width += size.width % 2;  // the video sink needs even sizes
