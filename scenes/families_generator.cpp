@@ -18,24 +18,10 @@ namespace formsim::registry {
 
 namespace {
 
+using field::box;
+using field::circle;
 using field::Placed;
 using field::round1;
-
-Obstacle circle(const Vec2& c, double r) {
-  Obstacle o;
-  o.kind = Obstacle::Kind::Circle;
-  o.center = Vec2(round1(c.x()), round1(c.y()));
-  o.radius = round1(r);
-  return o;
-}
-
-Obstacle box(const Vec2& c, const Vec2& size) {
-  Obstacle o;
-  o.kind = Obstacle::Kind::Box;
-  o.center = Vec2(round1(c.x()), round1(c.y()));
-  o.size = Vec2(round1(size.x()), round1(size.y()));
-  return o;
-}
 
 // One follower: its id, role, references and slot (leader frame, x forward).
 struct Member {

@@ -18,6 +18,25 @@ struct Placed {
 
 inline double round1(double v) { return std::round(v * 10) / 10; }
 
+// Obstacles with their figures rounded to 0.1 (angles to a degree), as a
+// scene file would hold them.
+inline Obstacle circle(const Vec2& c, double r) {
+  Obstacle o;
+  o.kind = Obstacle::Kind::Circle;
+  o.center = Vec2(round1(c.x()), round1(c.y()));
+  o.radius = round1(r);
+  return o;
+}
+
+inline Obstacle box(const Vec2& c, const Vec2& size, double angle_deg = 0) {
+  Obstacle o;
+  o.kind = Obstacle::Kind::Box;
+  o.center = Vec2(round1(c.x()), round1(c.y()));
+  o.size = Vec2(round1(size.x()), round1(size.y()));
+  o.angle_deg = std::round(angle_deg);
+  return o;
+}
+
 // Named family-seed, seeded with seed, bounds [0, 0, width, height], the
 // leader at (22.3, height / 2) and its followers 17.3 behind, 10 either side.
 inline Scene triangle_field(const std::string& family, std::uint64_t seed, double duration,

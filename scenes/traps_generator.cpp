@@ -16,29 +16,10 @@ namespace formsim::registry {
 
 namespace {
 
+using field::box;
+using field::circle;
 using field::Placed;
 using field::round1;
-
-Obstacle box(const Vec2& c, const Vec2& size, double angle_deg = 0) {
-  Obstacle o;
-  o.kind = Obstacle::Kind::Box;
-  o.center = Vec2(round1(c.x()), round1(c.y()));
-  o.size = Vec2(round1(size.x()), round1(size.y()));
-  o.angle_deg = std::round(angle_deg);
-  return o;
-}
-
-Obstacle circle(const Vec2& c, double r) {
-  Obstacle o;
-  o.kind = Obstacle::Kind::Circle;
-  o.center = Vec2(round1(c.x()), round1(c.y()));
-  o.radius = round1(r);
-  return o;
-}
-
-}  // namespace
-
-namespace {
 
 // Traps of every kind, or pockets only (the same draws either way).
 Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_only) {

@@ -226,9 +226,8 @@ TEST(Simulation, TurnRateMetricsOfOneTurn) {
   EXPECT_EQ(m.omega_sign_changes_per_s, 0.0);
 }
 
-TEST(Simulation, TurnRateMetricsOfAWeave) {
-  // Posts on alternate sides of the way make the free-region planner weave:
-  // each change of side beyond the band counts once.
+// Posts on alternate sides of the open field's way, for the free-region planner.
+Scene weave() {
   Scene s = open_field();
   s.leader.planner = "free_region";
   s.leader.goal = Vec2(280, 110);
@@ -238,6 +237,13 @@ TEST(Simulation, TurnRateMetricsOfAWeave) {
     o.radius = 4;
     s.obstacles.push_back(o);
   }
+  return s;
+}
+
+TEST(Simulation, TurnRateMetricsOfAWeave) {
+  // Posts on alternate sides of the way make the free-region planner weave:
+  // each change of side beyond the band counts once.
+  Scene s = weave();
   Simulation sim(s, {});
   const TurnRateFigures f = turn_rate_figures(sim);
   const Metrics m = sim.metrics();
@@ -255,15 +261,7 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
   // With formation.max_accel and max_turn_accel_deg the leader's command
   // moves from step to step by at most accel * dt, from rest; the weave
   // stays clean and arrives, and its turn rate varies less than unlimited.
-  Scene s = open_field();
-  s.leader.planner = "free_region";
-  s.leader.goal = Vec2(280, 110);
-  for (int k = 0; k < 4; ++k) {
-    Obstacle o;
-    o.center = Vec2(80 + 50 * k, k % 2 ? 95 : 125);
-    o.radius = 4;
-    s.obstacles.push_back(o);
-  }
+  Scene s = weave();
   Simulation free_run(s, {});
   free_run.run();
   s.formation.max_accel = 4;
