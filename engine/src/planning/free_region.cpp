@@ -182,8 +182,9 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     const Vec2 centre = at.to_world(nearest_centre(t.circles, to_local(at, pt)));
     return eq7_clear(leader, centre, pt, threshold);
   };
-  // A turn swings the region's far end by `swing`: the placements between a
-  // move's ends are tested too, each swung at most kEq7Swing from the last.
+  // A turn swings the region's far end: the placements between a move's ends
+  // are tested too, each swung at most kEq7Swing from the last (coarser past
+  // kMaxBetween of them).
   const double turn = wrap_angle(b.theta - a.theta);
   const double shift = (b.p - a.p).norm();
   const int between =
@@ -204,7 +205,9 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     if (between <= 0 || (pt - a.p).norm() > pivot_reach) return true;
     // The distance eq. (7) computes, measured directly; the placements that
     // the margin over the threshold cannot close are stepped over.
-    auto skip = [&](double d) { return std::max(1, static_cast<int>((d - threshold) / move)); };
+    auto skip = [&](double d) {
+      return std::max(1, static_cast<int>(std::min((d - threshold) / move, between + 1.0)));
+    };
     for (int i = skip(distance(pa, pt)); i <= between;) {
       if (!made) {
         for (int k = 0; k < between; ++k) {
@@ -239,8 +242,11 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
   };
   // The remembered points near either placement, and points along the moving
   // things' predicted sweeps.
+  // (A turn's middles bow off the line between its ends by at most the
+  // middle's distance from the leader times the turn.)
   const Vec2 corner = t.circles.first - region.middle();
-  const double reach = threshold + corner.norm() + 0.5 * (mb - ma).norm();
+  const double reach =
+      threshold + corner.norm() + 0.5 * (mb - ma).norm() + region.middle().norm() * std::abs(turn);
   memory.grid().for_each_near(0.5 * (ma + mb), reach, test);
   // What moves is never held beyond the threshold.
   hold = threshold;

@@ -58,9 +58,7 @@ double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
   // A disk's straight sweep is a capsule, held by the two ends' disks grown
   // to its corners.
   const Eq7Circles c = eq7_circles(r, params_.segment);
-  const double radius =
-      r.shape == FreeRegion::Shape::Circle ? std::hypot(c.radius, 0.5 * params_.segment) : c.radius;
-  return radius;
+  return r.shape == FreeRegion::Shape::Circle ? std::hypot(c.radius, 0.5 * params_.segment) : c.radius;
 }
 
 std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace formsim {
 
@@ -12,7 +13,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kFar = 1e6;
 // A turn rate this small either side of zero is going straight on: crossing
 // it does not count as turning the other way.
-constexpr double kStraightBand = 0.5 * 3.14159265358979323846 / 180;
+constexpr double kStraightBand = 0.5 * std::numbers::pi / 180;
 }  // namespace
 
 MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,

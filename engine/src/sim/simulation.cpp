@@ -189,7 +189,6 @@ struct FormationRun {
     states[0].w = lead.w;
     if (const std::vector<Vec2>* target = planner->reshape_target())
       formation.set_reshape(*target, planner->reshape(), planner->reshape_rate());
-
     formation.command_followers(states, saturated);
   }
 };
