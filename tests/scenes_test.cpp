@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <set>
 
@@ -301,6 +303,26 @@ TEST(ScalingScenes, EveryBenchmarkSizeValidates) {
       EXPECT_EQ(static_cast<int>(s.obstacles.size()), obstacles);
       EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
     }
+}
+
+// The README's scene example is a valid scene that runs clean to its goal.
+TEST(ReadmeScene, TheExampleLoadsAndArrivesWithoutContact) {
+  std::ifstream in(std::string(FORMSIM_SCENES_DIR) + "/../README.md");
+  ASSERT_TRUE(in) << "README.md";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t section = text.find("## Scene format");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t open = text.find("```yaml\n", section);
+  ASSERT_NE(open, std::string::npos);
+  const std::size_t body = open + 8, close = text.find("```", body);
+  ASSERT_NE(close, std::string::npos);
+  const Scene scene = load_scene_string(text.substr(body, close - body), "README.md").scene;
+  EXPECT_EQ(scene.name, "my-scene");
+  ASSERT_EQ(scene.agents.size(), 3u);
+  EXPECT_EQ(scene.obstacles.size(), 3u);
+  const Metrics m = run(scene);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
 }
 
 // Every family of `formsim generate`: valid scenes named FAMILY-SEED, the
