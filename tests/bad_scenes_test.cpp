@@ -107,7 +107,9 @@ std::vector<Case> cases() {
 
 }  // namespace
 
-TEST(BadScenes, AtLeastTwentyFive) { EXPECT_GE(bad_scenes().size(), 25u); }
+// All of them are found: a broken glob would leave the parameterised test
+// below with nothing to run. (A new bad scene raises the count.)
+TEST(BadScenes, AllOfThemAreFound) { EXPECT_EQ(bad_scenes().size(), 106u); }
 
 class BadScene : public testing::TestWithParam<Case> {};
 

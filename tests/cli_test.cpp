@@ -106,13 +106,13 @@ TEST(Cli, RunWritesMetricsJson) {
   const fs::path metrics = dir.path / "m.json";
   const Result r = run_formsim("run " + quote(scene("open-field")) + " --quiet --metrics " +
                            quote(metrics.string()));
-  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;  // the open field is clean
   const auto j = nlohmann::json::parse(slurp(metrics));
   for (const char* key : {"scene", "planner", "seed", "steps", "sim_time", "contacts",
                           "reached_goal", "outcome", "time_to_goal", "path_length", "min_clearance",
                           "formation_error_rms", "formation_error_max", "wall_time_s"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(r.code == 3, j["contacts"].get<int>() > 0);
+  EXPECT_EQ(j["contacts"].get<int>(), 0);
   EXPECT_GT(j["steps"].get<long>(), 0);
   EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
   EXPECT_TRUE(j["reached_goal"].is_boolean());

@@ -336,8 +336,22 @@ TEST(EditorModel, SaveFailureIsReported) {
 }
 
 TEST(EditorControls, HelpTextListsEveryControl) {
-  const std::string text = editor_controls_text();
-  for (const char* key : {"space", "n", "r", "left-drag", "Delete", "c / b", "+ / -", "[ / ]",
-                          "wheel", "arrows", ", / .", "p", "v", "s", "h", "q, Esc"})
-    EXPECT_NE(text.find(key), std::string::npos) << key;
+  // Each line after the title is "  KEYS  ACTION", the keys in a column 22
+  // wide: the key column holds exactly these controls, each with an action.
+  std::istringstream text(editor_controls_text());
+  std::string line;
+  std::getline(text, line);
+  EXPECT_EQ(line, "Controls:");
+  std::vector<std::string> keys;
+  while (std::getline(text, line)) {
+    ASSERT_GT(line.size(), 24u) << line;
+    ASSERT_EQ(line.substr(0, 2), "  ") << line;
+    std::string k = line.substr(2, 22);
+    k.erase(k.find_last_not_of(' ') + 1);
+    keys.push_back(k);
+    EXPECT_NE(line.substr(24).find_first_not_of(' '), std::string::npos) << line;
+  }
+  EXPECT_EQ(keys, (std::vector<std::string>{"space", "n", "r", "left-drag", "right-click, Delete", "c / b",
+                                            "+ / -", "[ / ]", "wheel, z / x", "middle-drag, arrows", "f",
+                                            ", / .", "p", "v", "s", "h", "q, Esc"}));
 }

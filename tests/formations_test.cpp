@@ -147,16 +147,34 @@ TEST(Formations, ContactsBetweenFormationsCountForBoth) {
   EXPECT_LE(m.formations[0].contacts + m.formations[1].contacts, 2 * m.contacts);
 }
 
+// A single formation's entry holds its run's figures, as the frames show
+// them: the arrival, its time, the leader's path and the contacts.
 TEST(Formations, SingleFormationMetricsAreItsOwn) {
-  Simulation sim(registry::shipped("paper"));
-  sim.run();
+  const Scene scene = registry::shipped("paper");
+  Simulation sim(scene);
+  double path = 0, arrived = -1;
+  int contacts = 0;
+  Vec2 last = sim.frame().agents[0].p;
+  while (!sim.finished()) {
+    sim.step();
+    const Frame& f = sim.frame();
+    path += (f.agents[0].p - last).norm();
+    last = f.agents[0].p;
+    contacts += static_cast<int>(f.new_contacts.size());
+    if (arrived < 0 && (last - scene.leader.goal).norm() <= scene.leader.goal_tolerance) arrived = f.time;
+  }
   const Metrics m = sim.metrics();
   ASSERT_EQ(m.formations.size(), 1u);
-  EXPECT_EQ(m.formations[0].reached_goal, m.reached_goal);
-  EXPECT_EQ(m.formations[0].time_to_goal, m.time_to_goal);
-  EXPECT_EQ(m.formations[0].path_length, m.path_length);
-  EXPECT_EQ(m.formations[0].formation_error_rms, m.formation_error_rms);
-  EXPECT_EQ(m.formations[0].contacts, m.contacts);
+  const FormationMetrics& one = m.formations[0];
+  EXPECT_EQ(one.leader, "A1");
+  EXPECT_TRUE(one.reached_goal);
+  ASSERT_TRUE(one.time_to_goal.has_value());
+  EXPECT_DOUBLE_EQ(*one.time_to_goal, arrived);
+  EXPECT_NEAR(one.path_length, path, 1e-9 * path);
+  EXPECT_EQ(one.contacts, contacts);
+  EXPECT_EQ(one.outcome, "reached");
+  EXPECT_GT(one.formation_error_rms, 0.0);
+  EXPECT_LT(one.formation_error_rms, 0.05);
 }
 
 }  // namespace

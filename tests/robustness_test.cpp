@@ -20,6 +20,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <sys/mount.h>
 #include <sys/wait.h>
@@ -90,7 +91,7 @@ std::string with_gains(const std::string& gains) {
   std::string text = slurp(scene("paper"));
   const std::string from = "gains: {k1: 1, k2: 1}";
   const auto at = text.find(from);
-  if (at == std::string::npos) return text;
+  if (at == std::string::npos) throw std::runtime_error("paper.yaml has no line '" + from + "'");
   return text.replace(at, from.size(), gains);
 }
 
@@ -190,47 +191,38 @@ TEST(Robustness, FullTmpfsVideoExits1AndLeavesNothing) {
 
 // ---- numerical guards -------------------------------------------------------
 
-// Absurd gains (valid: positive and finite) make the followers' commands
-// overflow. The simulation must either stay finite or stop with a
-// NumericalError naming the agent and the step; it must never carry NaN on.
-TEST(Robustness, HugeGainsStopWithNumericalErrorOrStayFinite) {
+// Absurd gains (valid: positive and finite) would make the followers'
+// commands overflow; saturation clips them, so every state stays finite and
+// nothing throws. (A state that does go non-finite stops the run with a
+// NumericalError: Simulation.NonFiniteStateThrowsNumericalError.)
+TEST(Robustness, HugeGainsAreClippedAndStayFinite) {
   for (const char* gains : {"gains: {k1: 1e308, k2: 1e308}", "gains: {k1: 1e300, k2: 1}"}) {
     SCOPED_TRACE(gains);
     const formsim::LoadedScene l = formsim::load_scene_string(with_gains(gains), "huge-gains.yaml");
     formsim::Simulation sim(l.scene);
-    try {
-      for (int i = 0; i < 2000 && !sim.finished(); ++i) {
+    int steps = 0;
+    EXPECT_NO_THROW({
+      for (; steps < 2000 && !sim.finished(); ++steps) {
         sim.step();
-        for (const auto& a : sim.frame().agents) {
+        for (const auto& a : sim.frame().agents)
           ASSERT_TRUE(std::isfinite(a.p.x()) && std::isfinite(a.p.y()) && std::isfinite(a.theta))
               << "non-finite state published at step " << sim.frame().step;
-        }
       }
-    } catch (const formsim::NumericalError& e) {
-      EXPECT_TRUE(std::regex_match(std::string(e.what()),
-                                   std::regex("agent A[0-9]+ has a non-finite state at step [0-9]+")))
-          << e.what();
-    }
+    });
+    EXPECT_EQ(steps, 2000);
   }
 }
 
-// The CLI maps a NumericalError to one line and exit 1, with no outputs. A
-// --set cannot produce NaN (the validator rejects it), so this drives the
-// CLI with a scene file whose gains are absurd, and accepts a finite run.
-TEST(Robustness, CliNumericalFailureIsOneLineExit1) {
+// The CLI runs such a scene to its end: exit 0, and its metrics.
+TEST(Robustness, CliRunsHugeGainsToTheEnd) {
   ScratchDir d;
   const fs::path file = d.path() / "huge-gains.yaml";
   std::ofstream(file) << with_gains("gains: {k1: 1e308, k2: 1e308}");
   const fs::path metrics = d.path() / "m.json", trace = d.path() / "t.csv";
   Child c(d.path(), {"run", file.string(), "--quiet", "--set", "time.duration=5", "--metrics",
                      metrics.string(), "--trace", trace.string()});
-  const int code = c.wait();
-  if (code == 1) {
-    EXPECT_TRUE(std::regex_match(c.err(), std::regex("formsim: agent A[0-9]+ has a non-finite state at step [0-9]+\n")))
-        << c.err();
-    EXPECT_EQ(d.entries(), std::vector<std::string>{"huge-gains.yaml"});
-  } else {
-    EXPECT_TRUE(code == 0 || code == 3) << code << ": " << c.err();
-    EXPECT_TRUE(nlohmann::json::accept(slurp(metrics)));
-  }
+  EXPECT_EQ(c.wait(), 0) << c.err();
+  const auto j = nlohmann::json::parse(slurp(metrics));
+  EXPECT_EQ(j["steps"].get<long>(), 500);
+  EXPECT_TRUE(fs::exists(trace));
 }

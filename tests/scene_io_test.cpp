@@ -76,9 +76,10 @@ std::string fixture_name(const testing::TestParamInfo<std::string>& info) {
 
 // ---- shipped scenes ---------------------------------------------------------
 
-TEST(ShippedScenes, ThereAreSome) {
+// Every shipped scene is found (a new one raises the count).
+TEST(ShippedScenes, AllTwentyAreFound) {
   const auto files = shipped_scenes();
-  EXPECT_GE(files.size(), 2u);
+  EXPECT_EQ(files.size(), 20u);
   const auto has = [&](const char* stem) {
     return std::any_of(files.begin(), files.end(),
                        [&](const std::string& f) { return fs::path(f).stem() == stem; });
@@ -147,7 +148,8 @@ TEST(OpenFieldScene, NeedsATurnOfAtLeast60Degrees) {
 
 // ---- bad fixtures -----------------------------------------------------------
 
-TEST(BadFixtures, AtLeastFifteen) { EXPECT_GE(bad_fixtures().size(), 15u); }
+// All of them are found (a new bad scene raises the count).
+TEST(BadFixtures, AllOfThemAreFound) { EXPECT_EQ(bad_fixtures().size(), 106u); }
 
 class BadFixture : public testing::TestWithParam<std::string> {};
 

@@ -53,11 +53,18 @@ TEST_P(SceneRun, MeetsItsExpectations) {
   }
 }
 
+// No contact, and not by standing still: the leaders went their way and
+// arrived, unless the scene expects the goal to be found unreachable.
 TEST_P(SceneRun, NoContactsUnderFreeRegion) {
   const Scene scene = load_scene_file(GetParam()).scene;
   const Metrics m = run(scene, "free_region");
   EXPECT_EQ(m.contacts, 0);
   EXPECT_GT(m.min_clearance, 0.0);
+  EXPECT_GT(m.path_length, 20.0);
+  if (scene.expect && scene.expect->outcome == "unreachable")
+    EXPECT_EQ(m.outcome, "unreachable");
+  else
+    EXPECT_TRUE(m.reached_goal);
 }
 
 // Every planner variant is a real configuration: no contact, and the goal
@@ -403,6 +410,17 @@ TEST(Seeds, DriveStartJitterAndSensorNoise) {
   Scene other = scene;
   other.time.seed = scene.time.seed + 1;
   EXPECT_NE(a, trace_of(other));
+  // Each alone: the seed moves the jittered start, and the noisy returns.
+  for (const bool jitter : {true, false}) {
+    Scene one = registry::shipped("paper");
+    if (jitter)
+      one.formation.start_jitter = 2;
+    else
+      one.leader.sensor.noise = 0.5;
+    Scene reseeded = one;
+    reseeded.time.seed = one.time.seed + 1;
+    EXPECT_NE(trace_of(one), trace_of(reseeded)) << (jitter ? "start_jitter" : "sensor noise");
+  }
   Scene calm = scene;
   calm.formation.start_jitter = 0;
   calm.leader.sensor.noise = 0;
