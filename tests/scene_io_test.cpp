@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -396,6 +397,20 @@ TEST(Overrides, AddMissingOptionalKeys) {
   EXPECT_EQ(s.formation.gains.k1, 1);
   ASSERT_TRUE(s.expect);
   EXPECT_EQ(s.expect->contacts, 0);
+}
+
+// docs/scene-format.md names every scalar key a scene accepts (a formation
+// of several has the same keys as the top level).
+TEST(SceneFormatDoc, NamesEveryKey) {
+  std::ifstream in(std::string(FORMSIM_SCENES_DIR) + "/../docs/scene-format.md");
+  ASSERT_TRUE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::string> keys = scene_scalar_keys();
+  EXPECT_GT(keys.size(), 50u);
+  for (const std::string& k : keys) {
+    if (k.rfind("formations[].", 0) == 0) continue;
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << k;
+  }
 }
 
 // The route, recovery, reshape and outcome keys, absent from the file, can

@@ -795,4 +795,11 @@ LoadedScene load_scene_file(const std::string& path, const std::vector<std::stri
   return load_scene_string(text, path, overrides);
 }
 
+std::vector<std::string> scene_scalar_keys() {
+  std::vector<std::string> out;
+  for (const auto& [section, keys] : known_scalars())
+    for (const std::string& k : keys) out.push_back(section.empty() ? k : section + "." + k);
+  return out;
+}
+
 }  // namespace formsim

@@ -45,7 +45,7 @@ struct FormationSpec {
   // scale: for a passage the route finds too narrow for the formation, it
   // shrinks uniformly (down to min_spacing) and grows back after; none: it
   // stays rigid, as in the paper. Needs leader.route: grid.
-  std::string reshape = "none";       // none | scale
+  std::string reshape = "none";       // none | scale | column
   std::optional<double> min_spacing;  // default: 2 agent_radius + epsilon
   double reshape_gain = 0.2;          // reshape only when going round is longer by more than this share
   double min_spacing_or_default() const { return min_spacing.value_or(2 * agent_radius + epsilon); }

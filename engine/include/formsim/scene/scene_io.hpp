@@ -46,6 +46,10 @@ LoadedScene load_scene_file(const std::string& path,
 LoadedScene load_scene_string(const std::string& text, const std::string& name = "<string>",
                               const std::vector<std::string>& overrides = {});
 
+// Every scalar key a scene accepts (and --set can set), as key paths with
+// lists written `[]`: "time.dt", "agents[].role", "formations[].leader.speed".
+std::vector<std::string> scene_scalar_keys();
+
 // Semantic validation of a model (used by the loader and by the editor before
 // accepting an edit). Throws SceneError naming `file` and the line from `lines`.
 void validate_scene(const Scene& scene, const std::string& file = "<scene>",
