@@ -10,6 +10,9 @@ endif()
 
 option(FORMSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FORMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# OFF builds the engine, the scene registry and the engine's tests alone:
+# no OpenCV, no CLI.
+option(FORMSIM_UI "Build the OpenCV UI, the CLI and their tests" ON)
 option(FORMSIM_WERROR "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -32,9 +35,11 @@ find_package(box2d 2.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc highgui videoio)  # videoio: bench only
-find_package(CLI11 REQUIRED)
-find_package(PNG REQUIRED)
+if(FORMSIM_UI)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc highgui videoio)  # videoio: bench only
+  find_package(CLI11 REQUIRED)
+  find_package(PNG REQUIRED)
+endif()
 
 # Shipped scenes are found through this path by the CLI, tests and benchmarks.
 set(FORMSIM_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
@@ -42,7 +47,9 @@ set(FORMSIM_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
 add_subdirectory(engine)
 add_subdirectory(scenes)
-add_subdirectory(ui)
+if(FORMSIM_UI)
+  add_subdirectory(ui)
+endif()
 if(FORMSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -1,12 +1,17 @@
 # Google Benchmark programs. Scenes come from the one registry
 # (formsim_scenes). `bench/run` runs them and writes bench/results.csv.
-set(FORMSIM_BENCHES step scaling planner render)
+set(FORMSIM_BENCHES step scaling planner)
+if(FORMSIM_UI)
+  list(APPEND FORMSIM_BENCHES render)  # drawing and encoding video
+endif()
 foreach(name IN LISTS FORMSIM_BENCHES)
   add_executable(formsim_bench_${name} ${name}_bench.cpp)
   target_include_directories(formsim_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(formsim_bench_${name} PRIVATE formsim_scenes formsim_engine benchmark::benchmark)
 endforeach()
-target_link_libraries(formsim_bench_render PRIVATE formsim_ui opencv_videoio)
+if(FORMSIM_UI)
+  target_link_libraries(formsim_bench_render PRIVATE formsim_ui opencv_videoio)
+endif()
 add_custom_target(formsim_benches)
 foreach(name IN LISTS FORMSIM_BENCHES)
   add_dependencies(formsim_benches formsim_bench_${name})

@@ -84,6 +84,7 @@ inline std::string quote(const std::string& s) {
   return q;
 }
 
+#ifdef FORMSIM_BINARY  // the UI and CLI suite: running the formsim binary
 struct Result {
   int code = -1;
   std::string out;
@@ -150,5 +151,6 @@ class Child {
   int code_ = -1;
   std::string err_text_, out_text_;
 };
+#endif  // FORMSIM_BINARY
 
 }  // namespace formsim::test
