@@ -9,7 +9,6 @@
 #include "formsim/sim/rng.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -18,10 +17,7 @@ namespace formsim::registry {
 
 namespace {
 
-using field::box;
-using field::circle;
-using field::Placed;
-using field::round1;
+using namespace field;  // the shared builders: box, circle, Placed, round1
 
 // One follower: its id, role, references and slot (leader frame, x forward).
 struct Member {
