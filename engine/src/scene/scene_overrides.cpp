@@ -1,0 +1,199 @@
+// Overrides (--set key.path=value) applied to the YAML tree before it is
+// read, and the keys they may set. Errors in an override itself are
+// reported with the file name "--set" and line 0.
+#include "formsim/scene/scene_io.hpp"
+#include "scene_overrides.hpp"
+#include "yaml_reader.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace formsim {
+
+namespace {
+
+using detail::line_of;
+
+
+// Scalar keys that may be set even when absent from the file, by the path of
+// their map (list indices written as []), and the optional maps that may be
+// created on the way.
+const std::map<std::string, std::set<std::string>>& known_scalars() {
+  static const std::map<std::string, std::set<std::string>> k = [] {
+    std::map<std::string, std::set<std::string>> m = {
+        {"", {"version", "name"}},
+        {"time", {"dt", "duration", "seed"}},
+        {"formation",
+         {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
+          "max_turn_accel_deg", "max_accel", "settle_time", "start_jitter", "reshape", "min_spacing",
+          "reshape_gain"}},
+        {"formation.gains", {"k1", "k2"}},
+        {"agents[]", {"id", "role", "leader"}},
+        {"leader",
+         {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape", "route",
+          "stall_time"}},
+        {"leader.sensor",
+         {"range", "rays", "rate_hz", "noise", "bearing_noise_deg", "dropout", "model"}},
+        {"obstacles[].circle", {"radius"}},
+        {"obstacles[].box", {"angle_deg"}},
+        {"obstacles[].motion", {"speed", "loop"}},
+        {"expect",
+         {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal", "outcome"}},
+    };
+    for (const ExpectVariant& variant : kExpectVariants)
+      m["expect." + std::string(variant.key)] = {"reached_goal", "reason"};
+    // Each entry of `formations` has the same blocks as a single-formation scene.
+    for (const char* block : {"formation", "formation.gains", "agents[]", "leader", "leader.sensor"})
+      m["formations[]." + std::string(block)] = m.at(block);
+    return m;
+  }();
+  return k;
+}
+const std::set<std::string>& known_maps() {
+  static const std::set<std::string> k = [] {
+    std::set<std::string> m = {"time",
+                               "formation",
+                               "formation.gains",
+                               "leader",
+                               "leader.sensor",
+                               "expect",
+                               "formations[].formation",
+                               "formations[].formation.gains",
+                               "formations[].leader.sensor"};
+    for (const ExpectVariant& variant : kExpectVariants) m.insert("expect." + std::string(variant.key));
+    return m;
+  }();
+  return k;
+}
+
+struct Segment {
+  std::string key;
+  std::optional<std::size_t> index;
+};
+
+[[noreturn]] void set_fail(const std::string& path, const std::string& msg) {
+  throw SceneError("--set", 0, path, msg);
+}
+
+// Applies one "a.b[2].c=value"; returns the normalised key path it set.
+std::string apply_override(YAML::Node root, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    set_fail(text, "expected key.path=value (e.g. formation.epsilon=5)");
+  const std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  std::vector<Segment> segs;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    Segment seg;
+    const auto br = part.find('[');
+    if (br != std::string::npos) {
+      if (part.back() != ']') set_fail(path, "bad list index in '" + part + "'");
+      const std::string idx = part.substr(br + 1, part.size() - br - 2);
+      std::size_t n = 0;
+      const auto [p, ec] = std::from_chars(idx.data(), idx.data() + idx.size(), n);
+      if (ec != std::errc() || p != idx.data() + idx.size() || idx.empty())
+        set_fail(path, "bad list index in '" + part + "'");
+      seg.index = n;
+      part = part.substr(0, br);
+    }
+    if (part.empty()) set_fail(path, "empty key in the key path");
+    seg.key = part;
+    segs.push_back(seg);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    set_fail(path, "cannot parse value '" + value + "': " + e.msg);
+  }
+  if (parsed.IsMap() || parsed.IsSequence())
+    set_fail(path, "--set takes a scalar value, got " + detail::describe(parsed));
+  if (!parsed.IsDefined() || parsed.IsNull()) parsed = YAML::Node(value);  // "key=" sets ""
+
+  YAML::Node node = root;
+  std::string walked, schema;  // schema: path with [] for indices
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const Segment& seg = segs[i];
+    const bool last = i + 1 == segs.size() && !seg.index;
+    const std::string here = walked.empty() ? seg.key : walked + "." + seg.key;
+    const std::string here_schema = schema.empty() ? seg.key : schema + "." + seg.key;
+    if (!node.IsMap()) set_fail(path, "'" + walked + "' is " + detail::describe(node) + ", not a mapping");
+    YAML::Node child = node[seg.key];  // node is a map: non-const [] on a map is safe
+    if (!child.IsDefined()) {
+      node.remove(seg.key);  // undo any zombie
+      const auto ks = known_scalars().find(schema);
+      if (last && ks != known_scalars().end() && ks->second.count(seg.key)) {
+        node[seg.key] = parsed;
+        return here;
+      }
+      if (!seg.index && known_maps().count(here_schema)) {
+        node[seg.key] = YAML::Node(YAML::NodeType::Map);
+        node.reset(node[seg.key]);  // reset, not =: Node::operator= writes through
+        walked = here;
+        schema = here_schema;
+        continue;
+      }
+      set_fail(path, "no key '" + seg.key + "' " +
+                         (walked.empty() ? "at the top level" : "in '" + walked + "'") +
+                         " of this scene, and it is not a settable optional key");
+    }
+    walked = here;
+    schema = here_schema;
+    if (seg.index) {
+      if (!child.IsSequence()) set_fail(path, "'" + walked + "' is " + detail::describe(child) + ", not a list");
+      if (*seg.index >= child.size())
+        set_fail(path, "index " + std::to_string(*seg.index) + " is past the end of '" + walked +
+                           "' (" + std::to_string(child.size()) + " entries)");
+      walked += "[" + std::to_string(*seg.index) + "]";
+      schema += "[]";
+      if (i + 1 == segs.size()) {
+        YAML::Node elem = child[*seg.index];
+        if (elem.IsMap() || elem.IsSequence())
+          set_fail(path, "'" + walked + "' is " + detail::describe(elem) + "; --set changes scalars only");
+        child[*seg.index] = parsed;
+        return walked;
+      }
+      node.reset(child[*seg.index]);
+      continue;
+    }
+    if (last) {
+      if (child.IsMap() || child.IsSequence())
+        set_fail(path, "'" + walked + "' is " + detail::describe(child) +
+                           "; --set changes scalars only (set its keys one by one)");
+      node[seg.key] = parsed;
+      return walked;
+    }
+    node.reset(child);
+  }
+  set_fail(path, "bad key path");
+}
+
+}  // namespace
+
+namespace detail {
+std::string apply_scene_override(YAML::Node root, const std::string& text) {
+  return apply_override(std::move(root), text);
+}
+}  // namespace detail
+
+std::vector<std::string> scene_scalar_keys() {
+  std::vector<std::string> out;
+  for (const auto& [section, keys] : known_scalars())
+    for (const std::string& k : keys) out.push_back(section.empty() ? k : section + "." + k);
+  return out;
+}
+
+}  // namespace formsim
