@@ -1,0 +1,229 @@
+// A sweep's summary figure, and the choice of epsilon from its results.
+#include "formsim/ui/sweep.hpp"
+#include "sweep_text.hpp"
+
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
+#include "formsim/ui/plot.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace formsim::ui {
+
+using namespace sweep_text;
+
+// ------------------------------------------------------------------ figures
+
+namespace {
+
+struct Group {
+  std::string label;
+  std::map<double, std::vector<std::size_t>> at;  // x -> row indices
+};
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+void write_summary_png(const std::string& path, const CsvTable& table) {
+  const int seed_col = table.column("seed");
+  if (seed_col < 1) throw SweepError("results table has no seed column");
+  std::vector<int> params;
+  for (int c = 1; c < seed_col; ++c) params.push_back(c);
+  // x: the first swept parameter with more than one value, else the seed.
+  int xcol = seed_col;
+  for (int c : params) {
+    std::set<std::string> distinct;
+    for (const auto& r : table.rows) distinct.insert(r[c]);
+    if (distinct.size() > 1) {
+      xcol = c;
+      break;
+    }
+  }
+  // Numeric x, or categories in order of appearance.
+  bool numeric = true;
+  for (const auto& r : table.rows) numeric = numeric && to_number(r[xcol]).has_value();
+  std::vector<std::string> categories;
+  auto xval = [&](const std::string& s) {
+    if (numeric) return *to_number(s);
+    auto it = std::find(categories.begin(), categories.end(), s);
+    if (it == categories.end()) {
+      categories.push_back(s);
+      return static_cast<double>(categories.size() - 1);
+    }
+    return static_cast<double>(it - categories.begin());
+  };
+  std::vector<Group> groups;
+  std::map<std::string, std::size_t> group_of;
+  const int status = table.column("status");
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const auto& r = table.rows[i];
+    if (status >= 0 && r[status] != "ok") continue;
+    std::string label;
+    for (int c : params) {
+      if (c == xcol) continue;
+      if (!label.empty()) label += ", ";
+      label += table.header[c];
+      label += '=';
+      label += r[c];
+    }
+    auto [it, fresh] = group_of.emplace(label, groups.size());
+    if (fresh) groups.push_back({label, {}});
+    groups[it->second].at[xval(r[xcol])].push_back(i);
+  }
+  const bool seeds = xcol != seed_col && [&] {
+    std::set<std::string> s;
+    for (const auto& r : table.rows) s.insert(r[seed_col]);
+    return s.size() > 1;
+  }();
+  auto series_of = [&](const char* metric, bool only_reached) {
+    const int col = table.column(metric);
+    const int reached = table.column("reached_goal");
+    std::vector<Series> out;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      Series s;
+      s.label = groups[g].label.empty() ? std::string(seeds ? "mean over seeds" : "")
+                                        : groups[g].label;
+      s.color = series_color(g);
+      for (const auto& [x, rows] : groups[g].at) {
+        std::vector<double> v;
+        for (std::size_t i : rows) {
+          const auto& r = table.rows[i];
+          if (only_reached && reached >= 0 && r[reached] != "true") continue;
+          if (auto n = to_number(r[col])) v.push_back(*n);
+        }
+        s.x.push_back(x);
+        s.y.push_back(mean(v));
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  };
+  std::vector<std::pair<double, std::string>> xticks;
+  if (!numeric)
+    for (std::size_t i = 0; i < categories.size(); ++i)
+      xticks.emplace_back(static_cast<double>(i), categories[i]);
+  const std::string xl = table.header[xcol];
+  const std::string per = seeds ? " (mean over seeds)" : "";
+  Chart contacts{std::string("contacts") + per, xl, "contacts", series_of("contacts", false), xticks, {}, true};
+  Chart ttg{std::string("time to goal") + (seeds ? std::string(" (mean over seeds that reached)") : ""), xl,
+            "time to goal (s)", series_of("time_to_goal", true), xticks, {}, false};
+  Chart clr{std::string("minimum clearance") + per, xl, "clearance (units)", series_of("min_clearance", false),
+            xticks, {}, true};
+  std::string title = "sweep summary: ";
+  title += std::to_string(table.rows.size());
+  title += " runs";
+  const int sc = table.column("scene");
+  if (sc >= 0 && !table.rows.empty()) {
+    title += " of ";
+    title += table.rows[0][sc];
+  }
+  write_png(path, plot_charts(title, {contacts, ttg, clr}, {1200, 1200}));
+}
+
+EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results) {
+  EpsilonChoice c;
+  std::size_t k = spec.params.size();
+  for (std::size_t i = 0; i < spec.params.size(); ++i)
+    if (spec.params[i].key == "formation.epsilon") k = i;
+  if (k == spec.params.size()) throw SweepError("the sweep does not vary formation.epsilon");
+  std::map<double, std::vector<const RunResult*>> by;
+  std::map<double, std::string> text;
+  for (const auto& r : results) {
+    const auto e = to_number(r.combo.values[k]);
+    if (!e) throw SweepError(err("formation.epsilon is not a number: ", r.combo.values[k]));
+    by[*e].push_back(&r);
+    text[*e] = r.combo.values[k];
+  }
+  for (const auto& [eps, runs] : by) {
+    EpsilonChoice::Row row;
+    row.value = text[eps];
+    row.epsilon = eps;
+    row.runs = runs.size();
+    row.all_reached = true;
+    double csum = 0;
+    std::vector<double> ttg;
+    bool failed = false;
+    for (const RunResult* r : runs) {
+      if (!r->error.empty()) {
+        failed = true;
+        row.all_reached = false;
+        continue;
+      }
+      csum += r->metrics.contacts;
+      row.contacts_max = std::max(row.contacts_max, r->metrics.contacts);
+      if (r->metrics.reached_goal && r->metrics.time_to_goal)
+        ttg.push_back(*r->metrics.time_to_goal);
+      else
+        row.all_reached = false;
+    }
+    row.contacts_mean = csum / static_cast<double>(runs.size());
+    row.time_to_goal_mean = mean(ttg);
+    const std::size_t idx = c.rows.size();
+    c.rows.push_back(row);
+    if (!failed && row.contacts_max == 0) {
+      if (!c.safest) c.safest = idx;
+      if (row.all_reached &&
+          (!c.fastest || row.time_to_goal_mean < c.rows[*c.fastest].time_to_goal_mean))
+        c.fastest = idx;
+    }
+  }
+  return c;
+}
+
+void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
+                       const std::string& scene_name) {
+  Series cm{"mean contacts", {}, {}, series_color(0), false, true};
+  Series cx{"max contacts", {}, {}, series_color(1), true, true};
+  Series tt{"mean (all runs reached)", {}, {}, series_color(2), false, true};
+  Series tp{"mean (not all reached)", {}, {}, series_color(4), true, true};
+  for (const auto& r : choice.rows) {
+    cm.x.push_back(r.epsilon);
+    cm.y.push_back(r.contacts_mean);
+    cx.x.push_back(r.epsilon);
+    cx.y.push_back(r.contacts_max);
+    tt.x.push_back(r.epsilon);
+    tt.y.push_back(r.all_reached ? r.time_to_goal_mean : NAN);
+    tp.x.push_back(r.epsilon);
+    tp.y.push_back(r.time_to_goal_mean);
+  }
+  std::vector<std::pair<double, std::string>> marks1, marks2;
+  if (choice.safest) {
+    std::string s = "smallest safe eps = ";
+    s += choice.rows[*choice.safest].value;
+    marks1.emplace_back(choice.rows[*choice.safest].epsilon, s);
+  }
+  if (choice.fastest) {
+    std::string s = "fastest safe eps = ";
+    s += choice.rows[*choice.fastest].value;
+    marks2.emplace_back(choice.rows[*choice.fastest].epsilon, s);
+  }
+  std::size_t runs = choice.rows.empty() ? 0 : choice.rows[0].runs;
+  std::string per = runs > 1 ? std::string(" over ") + std::to_string(runs) + " runs per epsilon" : "";
+  Chart a{std::string("contacts vs epsilon") + per, "formation.epsilon (scene units)", "contacts",
+          {cm, cx}, {}, marks1, true};
+  Chart b{std::string("time to goal vs epsilon") + per + " (gaps: no run reached)", "formation.epsilon (scene units)", "time to goal (s)",
+          {tp, tt}, {}, marks2, false};
+  std::string title = "choosing epsilon: ";
+  title += scene_name;
+  write_png(path, plot_charts(title, {a, b}, kChartPlotSize));
+}
+
+}  // namespace formsim::ui
