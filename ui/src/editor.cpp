@@ -20,6 +20,9 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
+#include "editor_keys.hpp"
+#include "editor_x11.hpp"
+
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -37,150 +40,9 @@
 
 namespace formsim::ui {
 
-// ------------------------------------------------------------ X11 helper
-
-namespace {
-
-// A few Xlib calls, loaded at run time so that formsim links no X library
-// (HighGUI's Qt backend pulls libX11 in anyway). Used to probe the display
-// before Qt gets a chance to abort on a dead one, to check for GLX, and to
-// read the pointer position in the OpenGL view, which reports no hover moves.
-class XLib {
- public:
-  XLib() {
-    lib_ = ::dlopen("libX11.so.6", RTLD_LAZY | RTLD_LOCAL);
-    if (!lib_) return;
-    load(open_, "XOpenDisplay");
-    load(close_, "XCloseDisplay");
-    load(root_, "XDefaultRootWindow");
-    load(query_tree_, "XQueryTree");
-    load(fetch_name_, "XFetchName");
-    load(free_, "XFree");
-    load(query_pointer_, "XQueryPointer");
-    load(query_extension_, "XQueryExtension");
-    if (open_ && close_) display_ = open_(nullptr);
-  }
-  ~XLib() {
-    if (display_) close_(display_);
-    if (lib_) ::dlclose(lib_);
-  }
-  XLib(const XLib&) = delete;
-  XLib& operator=(const XLib&) = delete;
-
-  bool loaded() const { return lib_ && open_ && close_; }
-  bool connected() const { return display_ != nullptr; }
-
-  bool has_extension(const char* name) const {
-    if (!display_ || !query_extension_) return false;
-    int op = 0, ev = 0, err = 0;
-    return query_extension_(display_, name, &op, &ev, &err) != 0;
-  }
-
-  // The top-level window whose WM_NAME is `title` (0 if none).
-  unsigned long find_window(const std::string& title) const {
-    if (!display_ || !root_ || !query_tree_ || !fetch_name_ || !free_) return 0;
-    return find(root_(display_), title, 0);
-  }
-
-  // The pointer relative to `window`; false if it is on another screen.
-  bool pointer(unsigned long window, int& x, int& y) const {
-    if (!display_ || !query_pointer_ || !window) return false;
-    unsigned long root = 0, child = 0;
-    int rx = 0, ry = 0;
-    unsigned int mask = 0;
-    return query_pointer_(display_, window, &root, &child, &rx, &ry, &x, &y, &mask) != 0;
-  }
-
- private:
-  template <class F>
-  void load(F& f, const char* name) {
-    f = reinterpret_cast<F>(::dlsym(lib_, name));
-  }
-
-  unsigned long find(unsigned long w, const std::string& title, int depth) const {
-    char* name = nullptr;
-    if (fetch_name_(display_, w, &name) && name) {
-      const bool match = title == name;
-      free_(name);
-      if (match) return w;
-    }
-    if (depth >= 3) return 0;
-    unsigned long root = 0, parent = 0, *kids = nullptr;
-    unsigned int n = 0;
-    if (!query_tree_(display_, w, &root, &parent, &kids, &n)) return 0;
-    unsigned long found = 0;
-    for (unsigned int i = 0; i < n && !found; ++i) found = find(kids[i], title, depth + 1);
-    if (kids) free_(kids);
-    return found;
-  }
-
-  void* lib_ = nullptr;
-  void* display_ = nullptr;
-  void* (*open_)(const char*) = nullptr;
-  int (*close_)(void*) = nullptr;
-  unsigned long (*root_)(void*) = nullptr;
-  int (*query_tree_)(void*, unsigned long, unsigned long*, unsigned long*, unsigned long**,
-                     unsigned int*) = nullptr;
-  int (*fetch_name_)(void*, unsigned long, char**) = nullptr;
-  int (*free_)(void*) = nullptr;
-  int (*query_pointer_)(void*, unsigned long, unsigned long*, unsigned long*, int*, int*, int*,
-                        int*, unsigned int*) = nullptr;
-  int (*query_extension_)(void*, const char*, int*, int*, int*) = nullptr;
-};
-
-}  // namespace
-
-bool display_available() {
-  const char* x = std::getenv("DISPLAY");
-  if (x && *x) {
-    // Ask the X server itself: Qt aborts the process when it cannot connect,
-    // so a stale $DISPLAY must be caught here. The probe stays connected: an
-    // X server with no other client (Xvfb, xvfb-run) resets when its last
-    // client leaves and refuses the window's connection meanwhile.
-    static const XLib probe;
-    return !probe.loaded() || probe.connected();  // cannot probe: let the backend try
-  }
-  const char* w = std::getenv("WAYLAND_DISPLAY");
-  return w && *w;
-}
-
-// ----------------------------------------------------------------- controls
-
-const std::vector<ControlHelp>& editor_controls() {
-  static const std::vector<ControlHelp> rows = {
-      {"space", "play / pause"},
-      {"n", "single step (pauses)"},
-      {"r", "reset to the scene's initial state"},
-      {"left-drag", "move an obstacle, a path's waypoint, an agent's start pose (the leader moves the formation) or the goal"},
-      {"right-click, Delete", "remove the obstacle under the cursor"},
-      {"c / b", "add a circle / a box at the cursor"},
-      {"+ / -", "enlarge / shrink the selected obstacle"},
-      {"[ / ]", "rotate the selected box clockwise / counter-clockwise"},
-      {"wheel, z / x", "zoom in / out"},
-      {"middle-drag, arrows", "pan"},
-      {"f", "fit the scene in the window"},
-      {", / .", "simulation speed slower / faster (x0.25 .. x8)"},
-      {"p", "cycle the planner (free_region, leader_only, straight) and restart"},
-      {"v", "start / stop recording a video next to the scene"},
-      {"s", "save the scene"},
-      {"h", "show / hide this help"},
-      {"q, Esc", "quit (unsaved edits go to SCENE.autosave.yaml)"},
-  };
-  return rows;
-}
-
-std::string editor_controls_text() {
-  std::string out = "Controls:\n";
-  for (const auto& c : editor_controls()) {
-    std::string keys = c.keys;
-    keys.resize(std::max<std::size_t>(keys.size(), 22), ' ');
-    out += "  ";
-    out += keys;
-    out += c.action;
-    out += '\n';
-  }
-  return out;
-}
+using editor_detail::decode_key;
+using editor_detail::Key;
+using editor_detail::XLib;
 
 namespace {
 
@@ -190,58 +52,6 @@ double since(Clock::time_point t0, Clock::time_point t1) {
   return std::chrono::duration<double>(t1 - t0).count();
 }
 
-enum class Key {
-  None, Other, Space, Step, Reset, Delete, Circle, Box, Bigger, Smaller, RotCw, RotCcw,
-  ZoomIn, ZoomOut, Left, Right, Up, Down, Planner, Video, Save, Help, Quit, Slower, Faster, Fit
-};
-
-Key decode_key(int code) {
-  if (code < 0) return Key::None;
-  switch (code) {  // Qt key codes (if a backend passes them through) and Win32 VK << 16
-    case 0x01000012: case 0x250000: return Key::Left;
-    case 0x01000013: case 0x260000: return Key::Up;
-    case 0x01000014: case 0x270000: return Key::Right;
-    case 0x01000015: case 0x280000: return Key::Down;
-    case 0x01000007: case 0x2e0000: return Key::Delete;
-    case 0x01000000: return Key::Quit;  // Qt::Key_Escape
-    default: break;
-  }
-  const int k = code < 0x01000000 ? (code & 0xffff) : code;  // drop GTK modifier bits
-  switch (k) {
-    case 0xff51: return Key::Left;
-    case 0xff52: return Key::Up;
-    case 0xff53: return Key::Right;
-    case 0xff54: return Key::Down;
-    case 0xffff: case 0xff9f: case 127: return Key::Delete;
-    case 0xffab: return Key::Bigger;   // keypad +
-    case 0xffad: return Key::Smaller;  // keypad -
-    case 0xff1b: case 27: return Key::Quit;
-    default: break;
-  }
-  if (k > 127) return Key::Other;
-  switch (k >= 'A' && k <= 'Z' ? k - 'A' + 'a' : k) {
-    case ' ': return Key::Space;
-    case 'n': return Key::Step;
-    case 'r': return Key::Reset;
-    case 'c': return Key::Circle;
-    case 'b': return Key::Box;
-    case '+': case '=': return Key::Bigger;
-    case '-': case '_': return Key::Smaller;
-    case '[': return Key::RotCw;
-    case ']': return Key::RotCcw;
-    case 'z': return Key::ZoomIn;
-    case 'x': return Key::ZoomOut;
-    case 'p': return Key::Planner;
-    case 'v': return Key::Video;
-    case 's': return Key::Save;
-    case 'h': case '?': return Key::Help;
-    case 'q': return Key::Quit;
-    case ',': case '<': return Key::Slower;
-    case '.': case '>': return Key::Faster;
-    case 'f': return Key::Fit;
-    default: return Key::Other;
-  }
-}
 
 struct MouseEvent {
   int event, x, y, flags;
