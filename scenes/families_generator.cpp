@@ -92,7 +92,6 @@ Scene moving_scene(std::uint64_t seed) {
   Scene s = field::triangle_field("moving", seed, 180, width, height);
   const double y0 = s.agents[0].y;
   s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-30, 30)));
-  s.leader.sensor.rays = 180;
   const FormationSpec& f = s.formation;
   const double gap = f.spacing + 2 * (f.agent_radius + f.epsilon) + 30;
   std::vector<Placed> placed;
@@ -127,9 +126,6 @@ Scene moving_scene(std::uint64_t seed) {
     placed.push_back({c, r + 0.2});
     ++n;
   }
-  Expect e;
-  e.contacts = 0;
-  s.expect = e;
   return s;
 }
 
@@ -141,7 +137,6 @@ Scene mazes_scene(std::uint64_t seed) {
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(320, 420)), height = round1(u(200, 260));
   Scene s = field::triangle_field("mazes", seed, 240, width, height);
-  s.leader.sensor.rays = 180;
   const FormationSpec& f = s.formation;
   const double needs = f.spacing + 2 * (f.agent_radius + f.epsilon);
   const int walls = static_cast<int>(u(2, 4));
@@ -156,9 +151,6 @@ Scene mazes_scene(std::uint64_t seed) {
     upper = !upper;
   }
   s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
-  Expect e;
-  e.contacts = 0;
-  s.expect = e;
   return s;
 }
 

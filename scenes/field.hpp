@@ -38,7 +38,8 @@ inline Obstacle box(const Vec2& c, const Vec2& size, double angle_deg = 0) {
 }
 
 // Named family-seed, seeded with seed, bounds [0, 0, width, height], the
-// leader at (22.3, height / 2) and its followers 17.3 behind, 10 either side.
+// leader at (22.3, height / 2) and its followers 17.3 behind, 10 either side,
+// a sensor of 180 rays, and `expect: {contacts: 0}`.
 inline Scene triangle_field(const std::string& family, std::uint64_t seed, double duration,
                             double width, double height) {
   Scene s = paper_triangle_base();
@@ -53,6 +54,13 @@ inline Scene triangle_field(const std::string& family, std::uint64_t seed, doubl
   s.agents[1].y = y0 + 10;
   s.agents[2].x = 22.3 - 17.3;
   s.agents[2].y = y0 - 10;
+  // Rays 2 degrees apart: at the sensor's range they are closer than the
+  // smallest obstacle is wide, so nothing slips between them unseen.
+  s.leader.sensor.rays = 180;
+  // What a generated scene asserts: no contact.
+  Expect e;
+  e.contacts = 0;
+  s.expect = e;
   return s;
 }
 

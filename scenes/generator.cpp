@@ -24,9 +24,6 @@ Scene generated_scene(std::uint64_t seed) {
   const double width = round1(u(260, 400)), height = round1(u(180, 260));
   Scene s = field::triangle_field("generated", seed, 180, width, height);
   s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
-  // Rays 2 degrees apart: at the sensor's range they are closer than the
-  // smallest obstacle is wide, so nothing slips between them unseen.
-  s.leader.sensor.rays = 180;
 
   const FormationSpec& f = s.formation;
   // Wider than the free region (d + 2 (r + eps)) by room to turn in: the
@@ -67,9 +64,6 @@ Scene generated_scene(std::uint64_t seed) {
     placed.push_back({c, r + 0.2});
     s.obstacles.push_back(o);
   }
-  Expect e;
-  e.contacts = 0;
-  s.expect = e;
   return s;
 }
 

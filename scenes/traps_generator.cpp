@@ -29,7 +29,6 @@ Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_onl
   Scene s = field::triangle_field(family, seed, 240, width, height);
   const double y0 = s.agents[0].y;
   s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-20, 20)));
-  s.leader.sensor.rays = 180;
 
   const FormationSpec& f = s.formation;
   const double leader_fits = 2 * (f.agent_radius + f.epsilon) + 2;  // a gap the leader passes
@@ -88,9 +87,6 @@ Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_onl
     add(circle(c, r), c, r);
     ++n;
   }
-  Expect e;
-  e.contacts = 0;
-  s.expect = e;
   return s;
 }
 

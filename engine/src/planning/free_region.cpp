@@ -194,7 +194,10 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
   // From one placement to the next such a point moves at most this far in
   // the leader's frame, and so does its distance to the nearest centre.
   const double move = (pivot_reach * std::abs(turn) + shift) / (between + 1);
-  std::array<Placement, kMaxBetween> mids;  // the placements between, made on first need
+  // The placements between, made on first need (left uninitialised until
+  // then: most calls never need them).
+  std::array<Vec2, kMaxBetween> mid_p;
+  std::array<double, kMaxBetween> mid_c, mid_s;
   bool made = false;
   auto distance = [&](const Placement& at, const Vec2& pt) {
     const Vec2 local = to_local(at, pt);
@@ -210,13 +213,17 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     };
     for (int i = skip(distance(pa, pt)); i <= between;) {
       if (!made) {
-        for (int k = 0; k < between; ++k) {
+        for (std::size_t k = 0; k < static_cast<std::size_t>(between); ++k) {
           const double f = static_cast<double>(k + 1) / (between + 1);
-          mids[static_cast<std::size_t>(k)] = placement({a.p + f * (b.p - a.p), a.theta + f * turn});
+          const Placement m = placement({a.p + f * (b.p - a.p), a.theta + f * turn});
+          mid_p[k] = m.p;
+          mid_c[k] = m.c;
+          mid_s[k] = m.s;
         }
         made = true;
       }
-      const double d = distance(mids[static_cast<std::size_t>(i - 1)], pt);
+      const auto k = static_cast<std::size_t>(i - 1);
+      const double d = distance({mid_p[k], mid_c[k], mid_s[k]}, pt);
       if (d < threshold) return false;
       i += skip(d);
     }
