@@ -299,6 +299,23 @@ TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
   EXPECT_EQ(m.contacts, 0);
 }
 
+// longest_stall: Table 1 alone stands before the wall-door scene's door,
+// too narrow for the formation, until its own recovery gets it going; the
+// route leads round without a stop.
+TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
+  const Scene routed = registry::shipped("wall-door");
+  ASSERT_EQ(routed.leader.route, "grid");
+  const Metrics m = run(routed);
+  ASSERT_TRUE(m.reached_goal);
+  EXPECT_LT(m.longest_stall, 5.0);
+  Scene local = routed;
+  local.leader.route = "none";
+  const Metrics stood = run(local);
+  EXPECT_GT(stood.longest_stall, 10.0);
+  EXPECT_LT(stood.longest_stall, stood.sim_time);
+  EXPECT_NE(to_json(stood).find("\"longest_stall\""), std::string::npos);
+}
+
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the
 // same validation as a user's scene, SSC conditioning included; a bench that
 // aborts on its own scene measures nothing.

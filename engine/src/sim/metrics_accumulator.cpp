@@ -39,6 +39,7 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
     start[i].theta = p.theta;
   }
   last_leader_ = start[0].p;
+  stall_from_ = start[0].p;
   double sum_sq = 0;
   formation_.error(start, current_error_, sum_sq);
   update_clearance(0.0, start);
@@ -81,6 +82,13 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
   if (side != 0) {
     if (w_side_ != 0 && side != w_side_) ++w_sign_changes_;
     w_side_ = side;
+  }
+  if (!m_.reached_goal) {
+    if ((states[0].p - stall_from_).norm() > slack_) {
+      stall_from_ = states[0].p;
+      stall_since_ = time;
+    }
+    m_.longest_stall = std::max(m_.longest_stall, time - stall_since_);
   }
   m_.path_length += (states[0].p - last_leader_).norm();
   last_leader_ = states[0].p;

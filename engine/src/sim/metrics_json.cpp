@@ -29,6 +29,7 @@ std::string to_json(const Metrics& m) {
   j["reshapes"] = m.reshapes;
   j["omega_tv_per_s"] = m.omega_tv_per_s;
   j["omega_sign_changes_per_s"] = m.omega_sign_changes_per_s;
+  j["longest_stall"] = m.longest_stall;
   j["wall_time_s"] = m.wall_time_s;
   j["formations"] = nlohmann::ordered_json::array();
   for (const FormationMetrics& f : m.formations) {
@@ -43,6 +44,7 @@ std::string to_json(const Metrics& m) {
     e["contacts"] = f.contacts;
     e["omega_tv_per_s"] = f.omega_tv_per_s;
     e["omega_sign_changes_per_s"] = f.omega_sign_changes_per_s;
+    e["longest_stall"] = f.longest_stall;
     j["formations"].push_back(e);
   }
   return j.dump(2) + "\n";

@@ -377,6 +377,7 @@ Metrics Simulation::metrics() const {
     f.contacts = r.contacts;
     f.omega_tv_per_s = r.omega_tv_per_s;
     f.omega_sign_changes_per_s = r.omega_sign_changes_per_s;
+    f.longest_stall = r.longest_stall;
     out.formations.push_back(f);
     sum_sq += run.metrics.error_sum_sq();
     samples += run.metrics.error_samples();
@@ -386,6 +387,7 @@ Metrics Simulation::metrics() const {
     out.reshapes += r.reshapes;
     out.omega_tv_per_s = std::max(out.omega_tv_per_s, r.omega_tv_per_s);
     out.omega_sign_changes_per_s = std::max(out.omega_sign_changes_per_s, r.omega_sign_changes_per_s);
+    out.longest_stall = std::max(out.longest_stall, r.longest_stall);
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
     if (out.time_to_goal && r.time_to_goal) out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);

@@ -21,6 +21,7 @@ struct FormationMetrics {
   int contacts = 0;
   double omega_tv_per_s = 0;            // as Metrics'
   double omega_sign_changes_per_s = 0;  // as Metrics'
+  double longest_stall = 0;             // as Metrics'
 };
 
 struct Metrics {
@@ -50,6 +51,10 @@ struct Metrics {
   // several formations, the most of any leader.
   double omega_tv_per_s = 0;
   double omega_sign_changes_per_s = 0;
+  // The longest time (s) the leader stayed within a quarter spacing of where
+  // it last made progress, before it reached its goal: the longest stall.
+  // With several formations, the longest of any leader.
+  double longest_stall = 0;
   double wall_time_s = 0;
   // Per formation, in scene order; one entry for a single-formation scene.
   // The figures above cover them all: reached_goal when every leader
