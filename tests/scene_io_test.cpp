@@ -423,8 +423,13 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
                                      "expect.route_grid.reason=walled in",
                                      "expect.paper_test.reached_goal=false",
                                      "expect.paper_test.reason=too wide",
-                                     "formation.max_turn_accel_deg=40", "formation.max_accel=3"})
+                                     "formation.max_turn_accel_deg=40", "formation.max_accel=3",
+                                     "leader.predict_followers=false"})
                       .scene;
+  EXPECT_FALSE(s.leader.predict_followers);
+  // And it is saved, so that the scene loads back the same.
+  EXPECT_NE(save_scene_string(s).find("predict_followers: false"), std::string::npos);
+  EXPECT_FALSE(load_scene_string(save_scene_string(s), "saved").scene.leader.predict_followers);
   EXPECT_EQ(s.leader.route, "grid");
   EXPECT_EQ(s.leader.stall_time, 4);
   EXPECT_EQ(s.formation.reshape, "scale");

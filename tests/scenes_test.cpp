@@ -158,7 +158,7 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
 // The same with the noise of a real range sensor on other seeds: the map
 // built from noisy, dropping returns keeps every run clean.
 TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlwaysWithSensorNoise) {
-  EXPECT_GE(reached_cleanly(301, 30, 0.5, 0.5, 0.02), 28);  // 93%
+  EXPECT_GE(reached_cleanly(301, 60, 0.5, 0.5, 0.02), 55);  // 92%
 }
 
 // The traps family (gates, pockets, walls with doors the formation does not
@@ -314,6 +314,23 @@ TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
   EXPECT_GT(stood.longest_stall, 10.0);
   EXPECT_LT(stood.longest_stall, stood.sim_time);
   EXPECT_NE(to_json(stood).find("\"longest_stall\""), std::string::npos);
+}
+
+// Followers as they are: a wedge whose rear rank follows the front rank by
+// SBC swings off its slots in turns. The rigid free region alone lets a rear
+// agent touch a post; predicting each follower by its own law keeps them all
+// clear, and the formation gets through.
+TEST(FollowerPrediction, KeepsAChainedWedgesRearRankOffThePosts) {
+  Scene scene = registry::shapes_scene(521);
+  ASSERT_EQ(scene.agents.size(), 5u);
+  ASSERT_EQ(scene.agents[3].leaders, std::vector<std::string>{"A2"});  // the SBC rear rank
+  ASSERT_TRUE(scene.leader.predict_followers);
+  const Metrics predicted = run(scene);
+  EXPECT_EQ(predicted.contacts, 0);
+  EXPECT_TRUE(predicted.reached_goal);
+  scene.leader.predict_followers = false;
+  const Metrics rigid = run(scene);
+  EXPECT_GT(rigid.contacts_agent_obstacle, 0);
 }
 
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the

@@ -28,6 +28,7 @@ constexpr std::size_t kFootprintReserve = 256;
 FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
                                      bool leader_only, FreeRegionParams params)
     : leader_only_(leader_only),
+      formation_(formation),
       params_(params),
       grow_(scene.formation.agent_radius + scene.formation.epsilon),
       epsilon_(scene.formation.epsilon),
@@ -46,6 +47,11 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   shape_ = leader_only_ || scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
                                                                        : FreeRegion::Shape::Rectangle;
   build_regions(0.0);
+  predict_ = scene.leader.predict_followers;
+  for (int i = 1; i < formation.size(); ++i) {
+    const FollowerLaw& law = formation.law(i);
+    chained_ = chained_ || (law.leader_i != 0 && law.leader_j != 0);
+  }
   test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
   eq7_.hard = &hard_region_;
   eq7_.body = &body_region_;
@@ -315,6 +321,7 @@ void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
 }
 
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
+  agents_ = in.agents;
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
   // With a route, the goal direction is its next waypoint's.

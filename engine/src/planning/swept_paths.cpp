@@ -270,7 +270,13 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
     if (!sweep_ok(region_, last, next, memory)) return false;
     last = next;
   }
-  return true;
+  UnicycleState at;
+  at.p = from.p;
+  at.theta = from.theta;
+  if (agents_ && !agents_->empty()) at.w = (*agents_)[0].w;
+  // A follower of the leader itself turns with the region; one down a chain
+  // (following followers only) swings far off its slot in a turn in place.
+  return !chained_ || followers_clear({&region_, 0.0}, at, psi, 1.0, memory) >= 1.0;
 }
 
 double FreeRegionPlanner::verdict(const SweepSpec& spec, const UnicycleState& from, double psi,
@@ -279,6 +285,8 @@ double FreeRegionPlanner::verdict(const SweepSpec& spec, const UnicycleState& fr
   Pose end;
   const double len = sweep_path(spec, from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
   if (len < look) return len;
+  const double followers = followers_clear(spec, from, psi, look, memory);
+  if (followers < look) return followers;
   // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
   // The way out must reach as far as a full look-ahead would have, plus a turn.

@@ -128,6 +128,7 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.string(*v);
   if (auto v = l.optional("route")) ls.route = r.string(*v);
   if (auto v = l.optional("stall_time")) ls.stall_time = r.number(*v);
+  if (auto v = l.optional("predict_followers")) ls.predict_followers = r.boolean(*v);
   l.finish();
 }
 

@@ -38,7 +38,7 @@ const std::map<std::string, std::set<std::string>>& known_scalars() {
         {"agents[]", {"id", "role", "leader"}},
         {"leader",
          {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape", "route",
-          "stall_time"}},
+          "stall_time", "predict_followers"}},
         {"leader.sensor",
          {"range", "rays", "rate_hz", "noise", "bearing_noise_deg", "dropout", "model"}},
         {"obstacles[].circle", {"radius"}},

@@ -149,6 +149,8 @@ void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
   if (L.route != LeaderSpec{}.route) out << YAML::Key << "route" << YAML::Value << L.route;
   if (L.stall_time != LeaderSpec{}.stall_time) key_num(out, "stall_time", L.stall_time);
+  if (L.predict_followers != LeaderSpec{}.predict_followers)
+    out << YAML::Key << "predict_followers" << YAML::Value << L.predict_followers;
   out << YAML::EndMap;
 }
 

@@ -154,6 +154,7 @@ struct FormationRun {
     in.time = time;
     in.dt = dt;
     in.leader = states[0];
+    in.agents = &states;
     if (sensor && sensor->due(step)) {
       sensor->cast(*physics_, {states[0].p, states[0].theta}, time, scan);
       if (point_map) {

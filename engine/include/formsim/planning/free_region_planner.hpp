@@ -132,6 +132,12 @@ class FreeRegionPlanner : public Planner {
   double verdict(const SweepSpec& spec, const UnicycleState& from, double psi, double look,
                  double full_look, const ObstacleMemory& memory, bool measure,
                  int* hint = nullptr) const;
+  // Followers as they are and will be (follower_prediction.cpp): how far the
+  // leader may go toward psi before a follower, driven by its own law
+  // (eqs. 2-3) from where it stands, would meet a known shape (its body
+  // plus a hair); `length` when none would.
+  double followers_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
+                         double length, const ObstacleMemory& memory) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
@@ -145,6 +151,9 @@ class FreeRegionPlanner : public Planner {
   TurnRates rates_at(double v) const;
 
   bool leader_only_;
+  const Formation& formation_;
+  bool chained_ = false;  // some follower follows followers only (a chain)
+  bool predict_ = true;   // leader.predict_followers
   FreeRegionParams params_;
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
@@ -231,6 +240,12 @@ class FreeRegionPlanner : public Planner {
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;   // chosen_ with the repulsion applied
+  // The agents at this decision (PlannerInput::agents), and followers_clear's
+  // scratch copy of them.
+  const std::vector<UnicycleState>* agents_ = nullptr;
+  mutable std::vector<UnicycleState> predicted_;
+  mutable std::vector<char> predicted_saturated_;
+  mutable std::vector<float> follower_radius_;
 };
 
 }  // namespace formsim

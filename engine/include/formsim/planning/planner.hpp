@@ -21,6 +21,9 @@ struct PlannerInput {
   double time = 0;
   double dt = 0;
   UnicycleState leader;                   // pose and last command
+  // The formation's agents as they are (leader first), when the caller has
+  // them: the free-region planner predicts the followers from here.
+  const std::vector<UnicycleState>* agents = nullptr;
   const ObstacleMemory* memory = nullptr;  // what the leader has sensed (sensing planners)
   bool scanned = false;                   // the memory was updated by a scan this tick
   bool overlays = true;                   // fill the view's regions for drawing

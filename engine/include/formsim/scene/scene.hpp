@@ -86,6 +86,10 @@ struct LeaderSpec {
   // map (route.hpp); none: straight at the goal, as in the paper.
   std::string route = "none";  // none | grid
   double stall_time = 10;      // s without progress before the route recovers (grid)
+  // The free-region planner also predicts each follower by its own law from
+  // where it stands and tests its disk (docs/design.md §4.8); false: the
+  // rigid free region alone, as in the paper.
+  bool predict_followers = true;
 };
 
 // How an obstacle moves; it translates and never turns. Either a

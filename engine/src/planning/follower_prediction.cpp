@@ -1,0 +1,97 @@
+// FreeRegionPlanner's followers as they are and will be: the rigid free
+// region holds the slots, but a follower drives by its own law (eqs. 2-3)
+// from where it stands. A chain (a column, a wedge's rear rank) swings off
+// its slot in turns, most of all when a turn reverses; this predicts each
+// follower along a candidate path and tests its disk (docs/design.md §4.8).
+#include "formsim/planning/free_region_planner.hpp"
+
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include "free_region_margins.hpp"
+#include "region_overlap.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace formsim {
+
+namespace {
+// The followers' law is integrated finely (SBC's turn rate is divided by the
+// offset delta), their disks tested every few steps, each test's disk grown
+// by half the way moved since the last.
+constexpr double kPredictDt = 0.05;
+constexpr int kStepsPerTest = 4;
+
+bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory) {
+  bool met = false;
+  region_overlap::disk_overlaps(c, radius, memory, ShapeFilter{}, [&](const b2Fixture*) {
+    met = true;
+    return false;
+  });
+  return met;
+}
+}  // namespace
+
+double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleState& from,
+                                          double psi, double length,
+                                          const ObstacleMemory& memory) const {
+  // Only from where the formation really is, with the exact test; in
+  // recovery the formation may pass nearer than the margins.
+  if (!predict_ || !agents_ || agents_->size() < 2 || leader_only_ || recovering_ || test_ != RegionTest::Exact ||
+      static_cast<int>(agents_->size()) != formation_.size())
+    return length;
+  const UnicycleState& leader = (*agents_)[0];
+  if ((leader.p - from.p).squaredNorm() > 1e-12 || leader.theta != from.theta) return length;
+  // v = 0 is the turn in place toward psi (plan()), followed while the
+  // followers settle; `length` is then returned unless a follower meets a shape.
+  const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
+  const double w_in_place = limits_.in_place_turn_rate();
+
+  predicted_ = *agents_;
+  predicted_saturated_.assign(predicted_.size(), 0);
+  // The margins are the free region's: a follower's own disk need only stay
+  // clear of the shapes, by a hair. One that touches one already is not
+  // tested (it can only move away).
+  follower_radius_.assign(predicted_.size(), 0.0f);
+  const float body = static_cast<float>(body_grow_);
+  for (std::size_t i = 1; i < predicted_.size(); ++i)
+    if (!meets_shape(predicted_[i].p, body, memory)) follower_radius_[i] = body;
+
+  const TurnRates rates = rates_at(v);
+  const double horizon =
+      v > 0 ? length / v : std::abs(wrap_angle(psi - from.theta)) / std::max(w_in_place, 1e-9) + 2.0;
+  std::vector<Vec2> tested(predicted_.size());
+  for (std::size_t i = 0; i < predicted_.size(); ++i) tested[i] = predicted_[i].p;
+  double last_w = from.w;
+  int step = 0;
+  for (double t = 0; t < horizon; t += kPredictDt) {
+    // The leader steers as the swept paths have it (swept_paths.cpp).
+    UnicycleState& lead = predicted_[0];
+    Command u = v > 0 ? steer_towards(lead, psi, v, rates, limits_.heading_gain)
+                      : Command{0, std::clamp(limits_.heading_gain * wrap_angle(psi - lead.theta),
+                                              -w_in_place, w_in_place)};
+    if (turn_accel_ > 0)
+      u.w = std::clamp(u.w, last_w - turn_accel_ * kPredictDt, last_w + turn_accel_ * kPredictDt);
+    last_w = u.w;
+    lead.v = u.v;
+    lead.w = u.w;
+    formation_.command_followers(predicted_, predicted_saturated_);
+    for (UnicycleState& a : predicted_) {
+      const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, kPredictDt);
+      a.p = p.p;
+      a.theta = p.theta;
+    }
+    if (++step % kStepsPerTest != 0) continue;
+    for (std::size_t i = 1; i < predicted_.size(); ++i) {
+      if (follower_radius_[i] <= 0) continue;
+      const Vec2 mid = 0.5 * (predicted_[i].p + tested[i]);
+      const double half = 0.5 * (predicted_[i].p - tested[i]).norm();
+      tested[i] = predicted_[i].p;
+      if (meets_shape(mid, follower_radius_[i] + static_cast<float>(half), memory))
+        return std::max(0.0, v * (t - kStepsPerTest * kPredictDt));
+    }
+  }
+  return length;
+}
+
+}  // namespace formsim
