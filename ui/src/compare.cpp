@@ -1,5 +1,7 @@
 #include "formsim/ui/compare.hpp"
 
+#include "render_primitives.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -7,6 +9,8 @@
 #include <cstdio>
 
 namespace formsim::ui {
+
+using render_detail::text;
 
 SplitScreen::SplitScreen(const Scene& scene, const std::vector<std::string>& labels,
                          cv::Size size, const Theme& theme)
@@ -59,20 +63,16 @@ void SplitScreen::draw_label(std::size_t i, const Frame& frame) {
   const int gap = 3 * pad;
   const int h = s1.height + 2 * pad + base;
   const cv::Rect bar(r.x, r.y + r.height - h, r.width, h);
-  cv::Mat roi = image_(bar);
-  cv::Mat dark(roi.size(), roi.type(), cv::Scalar(40, 36, 35));
-  cv::addWeighted(dark, 0.82, roi, 0.18, 0, roi);
+  render_detail::blend_rect(image_, bar, cv::Scalar(40, 36, 35), 0.82);
   const int y = bar.y + pad + s1.height;
   int x = bar.x + pad;
-  cv::putText(image_, labels_[i], {x, y}, cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 255),
-              th + 1, cv::LINE_AA);
+  text(image_, labels_[i], {x, y}, fs, cv::Scalar(255, 255, 255), th + 1);
   x += s1.width + gap;
   const cv::Scalar cc = frame.contacts_total > 0 ? cv::Scalar(80, 80, 255) : cv::Scalar(150, 220, 150);
-  cv::putText(image_, contacts, {x, y}, cv::FONT_HERSHEY_SIMPLEX, fs, cc, th, cv::LINE_AA);
+  text(image_, contacts, {x, y}, fs, cc, th);
   x += s2.width;
   if (!state.empty() && x + s3.width < bar.x + bar.width)
-    cv::putText(image_, state, {x, y}, cv::FONT_HERSHEY_SIMPLEX, fs * 0.85,
-                cv::Scalar(220, 220, 220), th, cv::LINE_AA);
+    text(image_, state, {x, y}, fs * 0.85, cv::Scalar(220, 220, 220), th);
 }
 
 }  // namespace formsim::ui

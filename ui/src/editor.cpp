@@ -11,7 +11,6 @@
 #include "formsim/ui/editor.hpp"
 
 #include "formsim/planning/planner.hpp"
-#include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/editor_model.hpp"
@@ -22,6 +21,7 @@
 
 #include "editor_keys.hpp"
 #include "editor_x11.hpp"
+#include "render_primitives.hpp"
 
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
@@ -43,6 +43,7 @@ namespace formsim::ui {
 using editor_detail::decode_key;
 using editor_detail::Key;
 using editor_detail::XLib;
+using render_detail::text;
 
 namespace {
 
@@ -61,18 +62,8 @@ void on_mouse(int event, int x, int y, int flags, void* user) {
   static_cast<std::vector<MouseEvent>*>(user)->push_back({event, x, y, flags});
 }
 
-// Text with a halo so it stays readable over anything.
-void text(cv::Mat& img, const std::string& s, cv::Point org, double fs, const cv::Scalar& color,
-          int th = 1) {
-  cv::putText(img, s, org, cv::FONT_HERSHEY_SIMPLEX, fs, color, th, cv::LINE_AA);
-}
-
 void panel(cv::Mat& img, cv::Rect box, const Color& c) {
-  box &= cv::Rect(0, 0, img.cols, img.rows);
-  if (box.empty()) return;
-  cv::Mat roi = img(box);
-  cv::Mat layer(roi.size(), roi.type(), c.bgr());
-  cv::addWeighted(layer, c.alpha(), roi, 1.0 - c.alpha(), 0.0, roi);
+  render_detail::blend_rect(img, box, c.bgr(), c.alpha());
 }
 
 std::string video_path_for(const std::string& scene_path) {
@@ -445,10 +436,7 @@ class EditorWindow {
           return;
         }
         std::vector<cv::Point> pts;
-        if (o.kind == Obstacle::Kind::Box)
-          for (const auto& q : geom::box_corners(o.center, o.size, o.angle_deg)) pts.push_back(cam.to_pixel(q));
-        else
-          for (const auto& q : o.points) pts.push_back(cam.to_pixel(q));
+        for (const auto& q : render_detail::obstacle_corners(o)) pts.push_back(cam.to_pixel(q));
         cv::polylines(image_, std::vector<std::vector<cv::Point>>{pts}, true, c, th, cv::LINE_AA);
         return;
       }

@@ -43,7 +43,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   const auto snaps = pick_snapshots(run);
   for (const auto* s : snaps) draw_snapshot(img, ax, scene, *s, theme, st, false);
   for (std::size_t i = 0; i < run.paths.size(); ++i)
-    draw_path(img, ax, run.paths[i], theme.agent_color(scene, i).bgr(), lw(st.px(2)));
+    draw_path(img, ax, run.paths[i], theme.agent_color(scene, i).bgr(), thick(st.px(2)));
   for (const auto* s : snaps) draw_snapshot(img, ax, scene, *s, theme, st, true);
   draw_contacts(img, ax, run.contacts, st);
   ax.draw_frame(img, st, "x (scene units, 0.1 m)", "y (scene units)", "", {}, false);
@@ -104,7 +104,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     for (const auto& c : run.contacts) {
       const cv::Point2d p = a.local(c.t, a.yr().lo);
       cv::drawMarker(roi, cv::Point(static_cast<int>(p.x), static_cast<int>(p.y - st.px(8))), kRed,
-                     cv::MARKER_TILTED_CROSS, P(11), lw(st.px(2)), cv::LINE_AA);
+                     cv::MARKER_TILTED_CROSS, P(11), thick(st.px(2)), cv::LINE_AA);
     }
   };
   const cv::Scalar leader_c = theme.agent_color(0, true).bgr();
@@ -113,7 +113,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     const Axes a(cells[0], tr, headroom(data_range(ferr, true)));
     a.draw_frame(img, st, "time (s)", "error / d", "formation error (max over pairs)");
     a.vline(img, scene.formation.settle_time, kMuted, 1, true);
-    a.line(img, t, ferr, blue, lw(st.px(2)));
+    a.line(img, t, ferr, blue, thick(st.px(2)));
     contact_ticks(a);
     draw_legend(img, {{"|l - l_d| / d", blue, LegendEntry::Kind::Line},
                       {"settle time", kMuted, LegendEntry::Kind::Dashed}},
@@ -125,9 +125,9 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     with_eps.push_back(0);
     const Axes a(cells[1], tr, headroom(data_range(with_eps, true)));
     a.draw_frame(img, st, "time (s)", "clearance (units)", "minimum clearance");
-    a.hline(img, eps, kRed, lw(st.px(1.6)), true);
+    a.hline(img, eps, kRed, thick(st.px(1.6)), true);
     a.hline(img, 0, kInk, 1, false);
-    a.line(img, t, clr, blue, lw(st.px(2)));
+    a.line(img, t, clr, blue, thick(st.px(2)));
     contact_ticks(a);
     char buf[64];
     std::snprintf(buf, sizeof buf, "epsilon = %g", eps);
@@ -140,13 +140,13 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     vr.push_back(scene.leader.speed);
     const Axes a(cells[2], tr, data_range(vr, true));
     a.draw_frame(img, st, "time (s)", "speed (units/s)", "leader speed v1 (commanded)");
-    a.line(img, t, v, leader_c, lw(st.px(2)));
+    a.line(img, t, v, leader_c, thick(st.px(2)));
   }
   {
     const Axes a(cells[3], tr, data_range(w, false));
     a.draw_frame(img, st, "time (s)", "turn rate (deg/s)", "leader turn rate w1 (commanded)");
     a.hline(img, 0, kMuted, 1, false);
-    a.line(img, t, w, leader_c, lw(st.px(2)));
+    a.line(img, t, w, leader_c, thick(st.px(2)));
   }
   return img;
 }
@@ -176,7 +176,7 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k];
     const cv::Scalar c = series_color(k);
-    if (!r.paths.empty()) draw_path(img, ax, r.paths[0], c, lw(st.px(2.6)), k % 2 == 1);
+    if (!r.paths.empty()) draw_path(img, ax, r.paths[0], c, thick(st.px(2.6)), k % 2 == 1);
     // The final formation, in the planner's colour.
     if (!r.snapshots.empty()) {
       cv::Mat roi = img(ax.area());
@@ -300,14 +300,14 @@ void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart) {
   const Axes a(plot, xr, yr);
   a.draw_frame(img, st, chart.xlabel, chart.ylabel, chart.title, chart.xticks);
   for (const auto& [x, note] : chart.vlines) {
-    a.vline(img, x, kRed, lw(st.px(1.6)), true);
+    a.vline(img, x, kRed, thick(st.px(1.6)), true);
     const cv::Point2d p = a.px(x, yr.hi);
     text(img, note, {static_cast<int>(p.x + st.px(6)), static_cast<int>(p.y + st.px(20))},
          st.tick_font(), kRed, st.text_thick());
   }
   std::vector<LegendEntry> legend;
   for (const auto& s : chart.series) {
-    a.line(img, s.x, s.y, s.color, lw(st.px(2.2)), s.dashed);
+    a.line(img, s.x, s.y, s.color, thick(st.px(2.2)), s.dashed);
     if (s.markers) {
       cv::Mat roi = img(a.area());
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)

@@ -17,23 +17,16 @@ namespace formsim::ui::plot_detail {
 
 // ------------------------------------------------------- scene drawing
 
-inline std::vector<Vec2> obstacle_outline(const Obstacle& o) {
-  std::vector<Vec2> pts;
-  if (o.kind == Obstacle::Kind::Box) {
-    const double a = o.angle_deg * M_PI / 180.0;
-    const Vec2 ux(std::cos(a), std::sin(a)), uy(-std::sin(a), std::cos(a));
-    const double hx = 0.5 * o.size.x(), hy = 0.5 * o.size.y();
-    pts = {o.center - hx * ux - hy * uy, o.center + hx * ux - hy * uy,
-           o.center + hx * ux + hy * uy, o.center - hx * ux + hy * uy};
-  } else if (o.kind == Obstacle::Kind::Polygon) {
-    pts = o.points;
-  } else {
-    for (int i = 0; i < 48; ++i) {
-      const double a = 2 * M_PI * i / 48;
-      pts.push_back(o.center + o.radius * Vec2(std::cos(a), std::sin(a)));
-    }
-  }
-  return pts;
+// The plot's axes as the view obstacle_shape maps through: world points to
+// pixels of the axes' area, lengths at its (equal) scale.
+struct AxesView {
+  const Axes& ax;
+  cv::Point2d to_pixel(const Vec2& p) const { return ax.local(p); }
+  double to_pixels(double length) const { return ax.scale_x() * length; }
+};
+
+inline ObstacleShape obstacle_shape(const Axes& ax, const Obstacle& o) {
+  return render_detail::obstacle_shape(o, AxesView{ax});
 }
 
 inline std::vector<cv::Point> to_fx(const Axes& ax, const std::vector<Vec2>& pts) {
@@ -67,7 +60,7 @@ inline void draw_motion_path(cv::Mat& roi, const Axes& ax, const Obstacle& o, do
   std::vector<Vec2> path = motion_path(o);
   if (path.empty()) path = {obstacle_reference(o), obstacle_reference(o) + motion_offset(o, duration)};
   cv::polylines(roi, std::vector<std::vector<cv::Point>>{to_fx(ax, path)}, false,
-                th.motion_path.bgr(), lw(st.px(1.5)), cv::LINE_AA, kShift);
+                th.motion_path.bgr(), thick(st.px(1.5)), cv::LINE_AA, kShift);
 }
 
 inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& th,
@@ -77,21 +70,18 @@ inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const T
   if (scene.bounds) {
     const auto& b = *scene.bounds;
     const cv::Point2d p0 = ax.local(b.xmin, b.ymax), p1 = ax.local(b.xmax, b.ymin);
-    cv::rectangle(roi, fx(p0), fx(p1), th.bounds.bgr(), lw(st.px(2.5)), cv::LINE_AA, kShift);
+    cv::rectangle(roi, fx(p0), fx(p1), th.bounds.bgr(), thick(st.px(2.5)), cv::LINE_AA, kShift);
   }
   for (const auto& o : scene.obstacles) {
     if (o.motion) {
       // A moving obstacle: its path, and its start drawn faintly;
       // the snapshots show where it was.
       draw_motion_path(roi, ax, o, scene.time.duration, th, st);
-      fill_blend(roi, to_fx(ax, obstacle_outline(o)), th.moving_obstacle.bgr(), 0.3);
+      fill_blend(roi, obstacle_shape(ax, o), th.moving_obstacle.bgr(), 0.3);
       continue;
     }
-    const auto pts = to_fx(ax, obstacle_outline(o));
-    cv::fillPoly(roi, std::vector<std::vector<cv::Point>>{pts}, th.obstacle.bgr(), cv::LINE_AA,
-                 kShift);
-    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, th.obstacle_edge.bgr(),
-                  lw(st.px(1)), cv::LINE_AA, kShift);
+    render_detail::draw_obstacle_shape(roi, obstacle_shape(ax, o), th.obstacle.bgr(),
+                                       th.obstacle_edge.bgr(), thick(st.px(1)));
   }
   // The goals: a ring of the goal tolerance and a filled centre.
   for (std::size_t k = 0; k < formation_count(scene); ++k) {
@@ -99,9 +89,9 @@ inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const T
     const cv::Point2d g = ax.local(L.goal);
     const double gr = std::max(st.px(5), ax.scale_x() * L.goal_tolerance);
     cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(),
-               lw(st.px(2)), cv::LINE_AA, kShift);
+               thick(st.px(2)), cv::LINE_AA, kShift);
     cv::drawMarker(roi, cv::Point(static_cast<int>(g.x), static_cast<int>(g.y)), th.goal.bgr(),
-                   cv::MARKER_STAR, static_cast<int>(st.px(16)), lw(st.px(2)), cv::LINE_AA);
+                   cv::MARKER_STAR, static_cast<int>(st.px(16)), thick(st.px(2)), cv::LINE_AA);
   }
 }
 
@@ -123,7 +113,7 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     const auto pts = to_fx(ax, s.free_region);
     fill_blend(roi, pts, th.free_region.bgr(), std::max(0.18, th.free_region.alpha()));
     cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true,
-                  th.swept_region.bgr(), lw(st.px(1)), cv::LINE_AA, kShift);
+                  th.swept_region.bgr(), thick(st.px(1)), cv::LINE_AA, kShift);
   }
   // The other formations' free regions, in their leaders' colours.
   for (std::size_t k = 0; k < s.other_free_regions.size() && k + 1 < scene.formations.size(); ++k) {
@@ -131,26 +121,26 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     const auto pts = to_fx(ax, s.other_free_regions[k]);
     const cv::Scalar c = th.agent_color(scene, first_agent(scene, k + 1)).bgr();
     fill_blend(roi, pts, c, std::max(0.18, th.free_region.alpha()));
-    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, c, lw(st.px(1)), cv::LINE_AA, kShift);
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, c, thick(st.px(1)), cv::LINE_AA, kShift);
   }
   for (const ObstacleShift& m : s.obstacle_shifts) {
     if (m.obstacle < 0 || static_cast<std::size_t>(m.obstacle) >= scene.obstacles.size()) continue;
-    const auto pts = to_fx(ax, obstacle_outline(translated(scene.obstacles[static_cast<std::size_t>(m.obstacle)], m.offset)));
-    fill_blend(roi, pts, th.moving_obstacle.bgr(), 0.75);
-    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, th.obstacle_edge.bgr(),
-                  lw(st.px(1)), cv::LINE_AA, kShift);
+    const ObstacleShape shape = obstacle_shape(
+        ax, translated(scene.obstacles[static_cast<std::size_t>(m.obstacle)], m.offset));
+    fill_blend(roi, shape, th.moving_obstacle.bgr(), 0.75);
+    render_detail::outline_obstacle(roi, shape, th.obstacle_edge.bgr(), thick(st.px(1)));
   }
   const auto leaders = leader_indices(scene);
   for (std::size_t i = 0; i < s.agents.size() && i < leaders.size(); ++i)
     for (int j : leaders[i])
       if (j >= 0 && static_cast<std::size_t>(j) < s.agents.size())
         cv::line(roi, fx(ax.local(s.agents[i].p)), fx(ax.local(s.agents[j].p)),
-                 th.formation_edge.bgr(), lw(st.px(1.2)), cv::LINE_AA, kShift);
+                 th.formation_edge.bgr(), thick(st.px(1.2)), cv::LINE_AA, kShift);
   const double r = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
   // The commanded (reshaped) slots, as rings the agents are steered into.
   for (std::size_t i = 0; i < s.commanded_slots.size(); ++i)
     cv::circle(roi, fx(ax.local(s.commanded_slots[i])), static_cast<int>(std::lround(r * kOne)),
-               th.agent_color(scene, i).bgr(), lw(st.px(1.2)), cv::LINE_AA, kShift);
+               th.agent_color(scene, i).bgr(), thick(st.px(1.2)), cv::LINE_AA, kShift);
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const cv::Point2d c = ax.local(s.agents[i].p);
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)),
@@ -158,7 +148,7 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)), th.agent_outline.bgr(), 1,
                cv::LINE_AA, kShift);
     const cv::Point2d h = c + cv::Point2d(std::cos(s.agents[i].theta), -std::sin(s.agents[i].theta)) * r;
-    cv::line(roi, fx(c), fx(h), th.heading.bgr(), lw(st.px(1.5)), cv::LINE_AA, kShift);
+    cv::line(roi, fx(c), fx(h), th.heading.bgr(), thick(st.px(1.5)), cv::LINE_AA, kShift);
   }
   if (label && !s.agents.empty()) {
     const cv::Point2d c = ax.local(s.agents[0].p);
@@ -166,7 +156,7 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     std::snprintf(buf, sizeof buf, "%gs", std::round(s.t * 10) / 10);
     const double f = st.tick_font() * 0.9;
     text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
-         f, kWhite, st.text_thick() + lw(st.px(2.5)));
+         f, kWhite, st.text_thick() + thick(st.px(2.5)));
     text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
          f, kInk, st.text_thick());
   }
@@ -190,7 +180,7 @@ inline void draw_contacts(cv::Mat& img, const Axes& ax, const std::vector<PlotCo
   for (const auto& c : contacts) {
     const cv::Point2d p = ax.local(c.point);
     cv::drawMarker(roi, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
-                   kRed, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), lw(st.px(2.4)),
+                   kRed, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), thick(st.px(2.4)),
                    cv::LINE_AA);
   }
 }

@@ -3,6 +3,8 @@
 // and legends. Internal to formsim_ui.
 #pragma once
 
+#include "render_primitives.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -14,9 +16,15 @@
 
 namespace formsim::ui::plot_detail {
 
-constexpr int kShift = 4;
-constexpr double kOne = 1 << kShift;
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+using render_detail::Align;
+using render_detail::fx;
+using render_detail::kFont;
+using render_detail::kOne;
+using render_detail::kShift;
+using render_detail::ObstacleShape;
+using render_detail::text;
+using render_detail::text_size;
+using render_detail::thick;
 
 inline const cv::Scalar kWhite(255, 255, 255);
 inline const cv::Scalar kInk(40, 36, 35);
@@ -24,39 +32,16 @@ inline const cv::Scalar kGridInk(228, 226, 222);
 inline const cv::Scalar kMuted(110, 104, 100);
 inline const cv::Scalar kRed(30, 30, 220);
 
-inline cv::Point fx(const cv::Point2d& p) {
-  return {static_cast<int>(std::lround(p.x * kOne)), static_cast<int>(std::lround(p.y * kOne))};
-}
-
-inline int lw(double w) { return std::max(1, static_cast<int>(std::lround(w))); }
-
 // Sizes scale with the figure's width (designed at 1400 px).
 struct Style {
   double u = 1;
   double tick_font() const { return 0.48 * u; }
   double label_font() const { return 0.56 * u; }
   double title_font() const { return 0.66 * u; }
-  int text_thick() const { return lw(1.0 * u); }
-  int title_thick() const { return lw(1.6 * u); }
+  int text_thick() const { return thick(1.0 * u); }
+  int title_thick() const { return thick(1.6 * u); }
   double px(double v) const { return v * u; }
 };
-
-inline cv::Size text_size(const std::string& s, double scale, int thick) {
-  int base = 0;
-  cv::Size sz = cv::getTextSize(s, kFont, scale, thick, &base);
-  return sz;
-}
-
-enum class Align { Left, Center, Right };
-
-// `at` is the baseline point; alignment is horizontal.
-inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, const cv::Scalar& c,
-          int thick, Align align = Align::Left) {
-  const cv::Size sz = text_size(s, scale, thick);
-  if (align == Align::Center) at.x -= sz.width / 2;
-  if (align == Align::Right) at.x -= sz.width;
-  cv::putText(img, s, at, kFont, scale, c, thick, cv::LINE_AA);
-}
 
 // Text rotated 90 degrees counter-clockwise, centred on `center`.
 inline void text_vertical(cv::Mat& img, const std::string& s, cv::Point center, double scale,
@@ -80,22 +65,24 @@ inline void text_vertical(cv::Mat& img, const std::string& s, cv::Point center, 
     }
 }
 
-// Fills a polygon (sub-pixel points) blended at `alpha`.
-inline void fill_blend(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c,
-                double alpha) {
-  if (pts.size() < 3) return;
-  cv::Rect box = cv::boundingRect(pts);
-  box = cv::Rect(box.x >> kShift, box.y >> kShift, (box.width >> kShift) + 2,
-                 (box.height >> kShift) + 2) &
-        cv::Rect(0, 0, img.cols, img.rows);
+// Fills an obstacle, or a polygon (sub-pixel points), blended at `alpha`:
+// drawn on a copy of its pixel box, which is then weighed in.
+inline void fill_blend(cv::Mat& img, const ObstacleShape& shape, const cv::Scalar& c, double alpha) {
+  if (!shape.circle && shape.corners.size() < 3) return;
+  const cv::Rect box = render_detail::pixel_box(shape, 0) & cv::Rect(0, 0, img.cols, img.rows);
   if (box.empty()) return;
   cv::Mat roi = img(box);
   cv::Mat layer = roi.clone();
-  std::vector<cv::Point> local = pts;
   const cv::Point off(box.x * static_cast<int>(kOne), box.y * static_cast<int>(kOne));
-  for (auto& p : local) p -= off;
-  cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{local}, c, cv::LINE_AA, kShift);
+  render_detail::fill_obstacle(layer, render_detail::shifted(shape, -off), c);
   cv::addWeighted(layer, alpha, roi, 1.0 - alpha, 0.0, roi);
+}
+
+inline void fill_blend(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c,
+                double alpha) {
+  ObstacleShape polygon;
+  polygon.corners = pts;
+  fill_blend(img, polygon, c, alpha);
 }
 
 // A polyline with optional dashes, in image pixels.
@@ -242,18 +229,18 @@ class Axes {
         cv::line(img, {area_.x, y}, {area_.x + area_.width, y}, kGridInk, 1);
       }
     }
-    cv::rectangle(img, area_, kInk, lw(st.px(1.2)));
+    cv::rectangle(img, area_, kInk, thick(st.px(1.2)));
     const int th = text_size("0", tf, tt).height;
     for (const auto& [v, s] : xt) {
       const int x = static_cast<int>(std::lround(px(v, 0).x));
       const int yb = area_.y + area_.height;
-      cv::line(img, {x, yb}, {x, yb + tick}, kInk, lw(st.px(1)));
+      cv::line(img, {x, yb}, {x, yb + tick}, kInk, thick(st.px(1)));
       text(img, s, {x, yb + tick + th + static_cast<int>(st.px(5))}, tf, kInk, tt, Align::Center);
     }
     int widest = 0;
     for (double v : yt.values) {
       const int y = static_cast<int>(std::lround(px(0, v).y));
-      cv::line(img, {area_.x - tick, y}, {area_.x, y}, kInk, lw(st.px(1)));
+      cv::line(img, {area_.x - tick, y}, {area_.x, y}, kInk, thick(st.px(1)));
       const std::string s = tick_label(v, yt.step);
       widest = std::max(widest, text_size(s, tf, tt).width);
       text(img, s, {area_.x - tick - static_cast<int>(st.px(4)), y + th / 2}, tf, kInk, tt,
@@ -317,7 +304,7 @@ struct LegendEntry {
 
 inline void draw_swatch(cv::Mat& img, const LegendEntry& e, cv::Rect sw, const Style& st) {
   const cv::Point mid(sw.x + sw.width / 2, sw.y + sw.height / 2);
-  const int t = lw(st.px(2.5));
+  const int t = thick(st.px(2.5));
   switch (e.kind) {
     case LegendEntry::Kind::Line:
       cv::line(img, {sw.x, mid.y}, {sw.x + sw.width, mid.y}, e.color, t, cv::LINE_AA);
@@ -328,7 +315,7 @@ inline void draw_swatch(cv::Mat& img, const LegendEntry& e, cv::Rect sw, const S
       break;
     case LegendEntry::Kind::Cross:
       cv::drawMarker(img, mid, e.color, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(13)),
-                     lw(st.px(2.2)), cv::LINE_AA);
+                     thick(st.px(2.2)), cv::LINE_AA);
       break;
     case LegendEntry::Kind::Fill: {
       const std::vector<cv::Point> pts{fx({double(sw.x), double(sw.y)}),

@@ -1,8 +1,10 @@
-// The renderer's drawing primitives (renderer.cpp, renderer_overlays.cpp):
-// sub-pixel points, polygons, alpha blending by coverage masks, obstacle
-// outlines and arrows. Internal to formsim_ui.
+// The drawing primitives of the renderer (renderer.cpp, renderer_overlays.cpp),
+// the plots (plot_toolkit.hpp) and the editor: sub-pixel points, polygons,
+// alpha blending by coverage masks, obstacles and arrows. Internal to
+// formsim_ui.
 #pragma once
 
+#include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene.hpp"
 #include "formsim/ui/camera.hpp"
 
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace formsim::ui::render_detail {
@@ -24,6 +27,25 @@ inline cv::Point fx(const cv::Point2d& p) {
 }
 
 inline int thick(double w) { return std::max(1, static_cast<int>(std::lround(w))); }
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+inline cv::Size text_size(const std::string& s, double scale, int thickness) {
+  int base = 0;
+  return cv::getTextSize(s, kFont, scale, thickness, &base);
+}
+
+enum class Align { Left, Center, Right };
+
+// `at` is the baseline point; alignment is horizontal.
+inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, const cv::Scalar& c,
+                 int thickness, Align align = Align::Left) {
+  if (align != Align::Left) {
+    const cv::Size sz = text_size(s, scale, thickness);
+    at.x -= align == Align::Center ? sz.width / 2 : sz.width;
+  }
+  cv::putText(img, s, at, kFont, scale, c, thickness, cv::LINE_AA);
+}
 
 // World points to fixed-point pixels, into `out` (reused: no allocation per
 // frame once it has grown).
@@ -88,6 +110,16 @@ inline void blend_coverage(cv::Mat img, const cv::Mat& mask, const cv::Scalar& c
   }
 }
 
+// Weighs `color` into `box` at `alpha` with cv::addWeighted's rounding: the
+// editor's and the split screen's panels. (blend_solid is the renderer's.)
+inline void blend_rect(cv::Mat& img, cv::Rect box, const cv::Scalar& color, double alpha) {
+  box &= cv::Rect(0, 0, img.cols, img.rows);
+  if (box.empty()) return;
+  cv::Mat roi = img(box);
+  const cv::Mat layer(roi.size(), roi.type(), color);
+  cv::addWeighted(layer, alpha, roi, 1.0 - alpha, 0.0, roi);
+}
+
 // Fills `box` with `color` at `alpha`.
 inline void blend_solid(cv::Mat& img, cv::Rect box, const cv::Scalar& color, double alpha) {
   box &= cv::Rect(0, 0, img.cols, img.rows);
@@ -129,19 +161,74 @@ inline void blend_fill(cv::Mat& img, cv::Mat& mask, const std::vector<cv::Point>
              [&](cv::Mat& m, const cv::Scalar& c) { fill_poly(m, fxpts, c); });
 }
 
-inline std::vector<Vec2> obstacle_outline(const Obstacle& o) {
-  std::vector<Vec2> pts;
+// A box's or a polygon's corners in world coordinates; none for a circle.
+inline std::vector<Vec2> obstacle_corners(const Obstacle& o) {
   if (o.kind == Obstacle::Kind::Box) {
-    const double a = o.angle_deg * M_PI / 180.0;
-    const Vec2 ux(std::cos(a), std::sin(a));
-    const Vec2 uy(-std::sin(a), std::cos(a));
-    const double hx = 0.5 * o.size.x(), hy = 0.5 * o.size.y();
-    pts = {o.center - hx * ux - hy * uy, o.center + hx * ux - hy * uy,
-           o.center + hx * ux + hy * uy, o.center - hx * ux + hy * uy};
-  } else if (o.kind == Obstacle::Kind::Polygon) {
-    pts = o.points;
+    const auto c = geom::box_corners(o.center, o.size, o.angle_deg);
+    return {c.begin(), c.end()};
   }
-  return pts;
+  if (o.kind == Obstacle::Kind::Polygon) return o.points;
+  return {};
+}
+
+// An obstacle in fixed-point pixels. A circle stays a centre and a radius
+// for cv::circle, which polygonises it for its radius in pixels (5-degree
+// steps from 15 px up, coarser below): within a third of a pixel of the
+// true circle at any zoom, where a fixed number of sides in world units
+// shows its corners on a large circle.
+struct ObstacleShape {
+  bool circle = false;
+  cv::Point center;                // a circle's
+  int radius = 0;                  // a circle's
+  std::vector<cv::Point> corners;  // a box's or a polygon's
+};
+
+// `view` maps world points (to_pixel) and lengths (to_pixels) to pixels:
+// a Camera, or the plots' axes.
+template <class View>
+ObstacleShape obstacle_shape(const Obstacle& o, const View& view) {
+  ObstacleShape s;
+  if (o.kind == Obstacle::Kind::Circle) {
+    s.circle = true;
+    s.center = fx(view.to_pixel(o.center));
+    s.radius = static_cast<int>(std::lround(view.to_pixels(o.radius) * kOne));
+    return s;
+  }
+  for (const auto& p : obstacle_corners(o)) s.corners.push_back(fx(view.to_pixel(p)));
+  return s;
+}
+
+inline ObstacleShape shifted(ObstacleShape s, cv::Point by) {
+  s.center += by;
+  for (auto& p : s.corners) p += by;
+  return s;
+}
+
+inline cv::Rect pixel_box(const ObstacleShape& s, int margin) {
+  if (!s.circle) return pixel_box(s.corners, margin);
+  const cv::Point r(s.radius, s.radius);
+  return pixel_box(std::vector<cv::Point>{s.center - r, s.center + r}, margin);
+}
+
+inline void fill_obstacle(cv::Mat& img, const ObstacleShape& s, const cv::Scalar& color) {
+  if (s.circle)
+    cv::circle(img, s.center, s.radius, color, cv::FILLED, cv::LINE_AA, kShift);
+  else if (s.corners.size() >= 3)
+    fill_poly(img, s.corners, color);
+}
+
+inline void outline_obstacle(cv::Mat& img, const ObstacleShape& s, const cv::Scalar& color,
+                             int thickness) {
+  if (s.circle)
+    cv::circle(img, s.center, s.radius, color, thickness, cv::LINE_AA, kShift);
+  else if (s.corners.size() >= 3)
+    poly_line(img, s.corners, true, color, thickness);
+}
+
+inline void draw_obstacle_shape(cv::Mat& img, const ObstacleShape& s, const cv::Scalar& fill,
+                                const cv::Scalar& edge, int edge_thickness) {
+  fill_obstacle(img, s, fill);
+  outline_obstacle(img, s, edge, edge_thickness);
 }
 
 inline void arrow(cv::Mat& img, const cv::Point2d& from, const cv::Point2d& to, const cv::Scalar& c,

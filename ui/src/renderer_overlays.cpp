@@ -22,19 +22,8 @@ namespace formsim::ui {
 using namespace render_detail;
 
 void Renderer::draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const {
-  const int edge = thick(px(theme_.obstacle_edge_width));
-  if (o.kind == Obstacle::Kind::Circle) {
-    const cv::Point c = fx(camera_.to_pixel(o.center));
-    const int r = static_cast<int>(std::lround(camera_.to_pixels(o.radius) * kOne));
-    cv::circle(img, c, r, fill.bgr(), cv::FILLED, cv::LINE_AA, kShift);
-    cv::circle(img, c, r, theme_.obstacle_edge.bgr(), edge, cv::LINE_AA, kShift);
-    return;
-  }
-  std::vector<cv::Point> pts;
-  to_fx(camera_, obstacle_outline(o), pts);
-  if (pts.size() < 3) return;
-  fill_poly(img, pts, fill.bgr());
-  poly_line(img, pts, true, theme_.obstacle_edge.bgr(), edge);
+  draw_obstacle_shape(img, obstacle_shape(o, camera_), fill.bgr(), theme_.obstacle_edge.bgr(),
+                      thick(px(theme_.obstacle_edge_width)));
 }
 
 void Renderer::draw_motion_path(const Obstacle& o, cv::Mat& img) const {
