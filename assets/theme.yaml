@@ -1,5 +1,6 @@
-# formsim renderer theme. Colours are sRGB "#RRGGBB" or "#RRGGBBAA" (alpha:
-# 00 transparent .. FF opaque). Widths are pixels at a 720-pixel-high image
+# formsim theme: the renderer, the figures, the split screen and the editor.
+# Colours are sRGB "#RRGGBB" or "#RRGGBBAA" (alpha: 00 transparent .. FF
+# opaque). Widths are pixels at a 720-pixel-high image
 # and scale with the image height. Keys left out keep their built-in value.
 version: 1
 colors:
@@ -28,11 +29,27 @@ colors:
   contact:        "#DC1E1E"
   hud_text:       "#232428"
   hud_background: "#FFFFFFC8"
+  hud_flash_text: "#FFFFFF"   # on the flashing new-contact line
+  # compare's split screen: the label bar under each panel
+  split_label_background: "#232428"   # at widths.split_label_opacity
+  split_label_text:   "#FFFFFF"
+  split_contacts:     "#FF5050"       # the contact count, once there are any
+  split_no_contacts:  "#96DC96"
+  split_state:        "#DCDCDC"
+  # the figures (--plot, sweep summaries)
+  figure_background:  "#FFFFFF"
+  figure_ink:         "#232428"   # text, frames, ticks, outlines
+  figure_grid:        "#DEE2E4"
+  figure_muted:       "#64686E"   # reference lines, the final formation
+  figure_marker:      "#DC1E1E"   # contacts, the epsilon line, marked values
+  figure_legend_edge: "#B6BABE"
+  figure_series:      ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9", "#F0E442", "#3C3C3C"]  # Okabe-Ito
 widths:
   bounds: 2
   obstacle_edge: 1
   trail: 2
   trail_opacity: 0.55
+  split_label_opacity: 0.82
   formation_edge: 1.5
   agent_outline: 1
   heading: 2

@@ -249,6 +249,20 @@ TEST(Theme, ReadsYamlAndFallsBack) {
   EXPECT_NO_THROW(load_default_theme());
 }
 
+TEST(Theme, FiguresAndSplitScreenColoursComeFromTheFile) {
+  TempDir dir;
+  const fs::path file = dir.path / "theme.yaml";
+  std::ofstream(file) << "colors:\n  figure_ink: \"#010203\"\n"
+                         "  figure_series: [\"#0A0B0C\", \"#0D0E0F\"]\n"
+                         "widths:\n  split_label_opacity: 0.5\n";
+  const Theme t = load_theme_file(file.string());
+  EXPECT_EQ(to_string(t.figure_ink), "#010203");
+  EXPECT_EQ(to_string(t.series_color(0)), "#0A0B0C");
+  EXPECT_EQ(to_string(t.series_color(3)), "#0D0E0F");  // the series cycle
+  EXPECT_EQ(t.split_label_opacity, 0.5);
+  EXPECT_EQ(to_string(t.split_contacts), to_string(builtin_theme().split_contacts));
+}
+
 TEST(VideoSink, WritesMp4WithFrameCountAndSizeAndNoTempFile) {
   TempDir dir;
   const std::string out = (dir.path / "clip.mp4").string();

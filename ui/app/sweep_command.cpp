@@ -5,6 +5,7 @@
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/ui/sweep.hpp"
+#include "formsim/ui/theme.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -120,7 +121,7 @@ void make_out_dir(const std::string& dir) {
   }
 }
 
-int merge(const SweepCliOptions& o) {
+int merge(const SweepCliOptions& o, const ui::Theme& theme) {
   std::vector<ui::NamedText> files;
   std::optional<std::size_t> expected;
   std::optional<std::string> params;
@@ -160,7 +161,7 @@ int merge(const SweepCliOptions& o) {
   const std::string out_csv = (fs::path(o.out) / "results.csv").string();
   write_file_atomic(out_csv, merged);
   const ui::CsvTable table = ui::parse_csv(merged);
-  ui::write_summary_png((fs::path(o.out) / "summary.png").string(), table);
+  ui::write_summary_png((fs::path(o.out) / "summary.png").string(), table, theme);
   // The merged manifest: the first shard's, as one shard of one.
   for (const auto& d : o.merge) {
     const fs::path manifest = fs::path(d) / "sweep.json";
@@ -176,13 +177,15 @@ int merge(const SweepCliOptions& o) {
 }
 
 int sweep(const SweepCliOptions& o) {
+  // Read before any run: a malformed theme file fails the sweep at once.
+  const ui::Theme theme = ui::load_default_theme();
   if (!o.merge.empty()) {
     if (!o.scene.empty() || !o.sets.empty() || !o.seeds.empty() || !o.shard.empty() ||
         o.choose_epsilon) {
       print_error("--merge takes only folders and --out (no SCENE, --set, --seeds, --shard)");
       return kExitBadInput;
     }
-    return merge(o);
+    return merge(o, theme);
   }
   if (o.scene.empty()) {
     print_error("sweep: SCENE is required (or --merge DIR...)");
@@ -266,7 +269,7 @@ int sweep(const SweepCliOptions& o) {
   write_file_atomic((out / "results.csv").string(), ui::results_csv(spec, results));
   write_file_atomic((out / "sweep.json").string(), ui::sweep_manifest(spec, shard));
   const ui::CsvTable table = ui::parse_csv(ui::results_csv(spec, results));
-  ui::write_summary_png((out / "summary.png").string(), table);
+  ui::write_summary_png((out / "summary.png").string(), table, theme);
 
   std::size_t failed = 0, with_contacts = 0, reached = 0;
   for (const auto& r : results) {
@@ -295,7 +298,8 @@ int sweep(const SweepCliOptions& o) {
   if (o.choose_epsilon) {
     const ui::EpsilonChoice c = ui::choose_epsilon(spec, results);
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
-                          results.empty() ? o.scene : results[0].metrics.scene);
+                          results.empty() ? o.scene : results[0].metrics.scene,
+                          theme);
     const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
     if (c.safest)
       std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s",

@@ -63,16 +63,17 @@ void SplitScreen::draw_label(std::size_t i, const Frame& frame) {
   const int gap = 3 * pad;
   const int h = s1.height + 2 * pad + base;
   const cv::Rect bar(r.x, r.y + r.height - h, r.width, h);
-  render_detail::blend_rect(image_, bar, cv::Scalar(40, 36, 35), 0.82);
+  render_detail::blend_rect(image_, bar, theme_.split_label_background.bgr(),
+                            theme_.split_label_opacity);
   const int y = bar.y + pad + s1.height;
   int x = bar.x + pad;
-  text(image_, labels_[i], {x, y}, fs, cv::Scalar(255, 255, 255), th + 1);
+  text(image_, labels_[i], {x, y}, fs, theme_.split_label_text.bgr(), th + 1);
   x += s1.width + gap;
-  const cv::Scalar cc = frame.contacts_total > 0 ? cv::Scalar(80, 80, 255) : cv::Scalar(150, 220, 150);
+  const cv::Scalar cc = (frame.contacts_total > 0 ? theme_.split_contacts : theme_.split_no_contacts).bgr();
   text(image_, contacts, {x, y}, fs, cc, th);
   x += s2.width;
   if (!state.empty() && x + s3.width < bar.x + bar.width)
-    text(image_, state, {x, y}, fs * 0.85, cv::Scalar(220, 220, 220), th);
+    text(image_, state, {x, y}, fs * 0.85, theme_.split_state.bgr(), th);
 }
 
 }  // namespace formsim::ui

@@ -483,7 +483,7 @@ class EditorWindow {
         if (on)
           cv::rectangle(image_, cv::Rect(org.x - 3, org.y - ts.height - 3, ts.width + 6, ts.height + 7),
                         theme_.contact.bgr(), cv::FILLED);
-        text(image_, lines[i].first, org, fs, on ? cv::Scalar(255, 255, 255) : theme_.contact.bgr(), th);
+        text(image_, lines[i].first, org, fs, (on ? theme_.hud_flash_text : theme_.contact).bgr(), th);
       } else {
         text(image_, lines[i].first, org, fs, theme_.hud_text.bgr(), th);
       }

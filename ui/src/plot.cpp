@@ -24,14 +24,13 @@ using namespace plot_detail;
 
 cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metrics,
                  const Theme& theme, cv::Size size) {
-  cv::Mat img(size, CV_8UC3, kWhite);
-  Style st;
-  st.u = size.width / 1400.0;
+  const Style st(theme, size.width / 1400.0);
+  cv::Mat img(size, CV_8UC3, st.background);
   const int W = size.width, H = size.height;
   auto P = [&](double v) { return static_cast<int>(std::lround(st.px(v))); };
 
   // Title.
-  text(img, planner_title(scene, run.label, metrics), {P(90), P(40)}, st.title_font(), kInk,
+  text(img, planner_title(scene, run.label, metrics), {P(90), P(40)}, st.title_font(), st.ink,
        st.title_thick());
 
   // Trajectory panel: the top 56 % of the figure.
@@ -68,7 +67,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   {
     char buf[64];
     std::snprintf(buf, sizeof buf, "contact (%zu)", run.contacts.size());
-    legend.push_back({buf, kRed, LegendEntry::Kind::Cross});
+    legend.push_back({buf, st.marker, LegendEntry::Kind::Cross});
   }
   draw_legend(img, legend, {ax.area().x, ax.area().y + ax.area().height + P(72)},
               W - ax.area().x - P(30), st);
@@ -103,20 +102,20 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     cv::Mat roi = img(a.area());
     for (const auto& c : run.contacts) {
       const cv::Point2d p = a.local(c.t, a.yr().lo);
-      cv::drawMarker(roi, cv::Point(static_cast<int>(p.x), static_cast<int>(p.y - st.px(8))), kRed,
+      cv::drawMarker(roi, cv::Point(static_cast<int>(p.x), static_cast<int>(p.y - st.px(8))), st.marker,
                      cv::MARKER_TILTED_CROSS, P(11), thick(st.px(2)), cv::LINE_AA);
     }
   };
   const cv::Scalar leader_c = theme.agent_color(0, true).bgr();
-  const cv::Scalar blue = series_color(0);
+  const cv::Scalar blue = theme.series_color(0).bgr();
   {
     const Axes a(cells[0], tr, headroom(data_range(ferr, true)));
     a.draw_frame(img, st, "time (s)", "error / d", "formation error (max over pairs)");
-    a.vline(img, scene.formation.settle_time, kMuted, 1, true);
+    a.vline(img, scene.formation.settle_time, st.muted, 1, true);
     a.line(img, t, ferr, blue, thick(st.px(2)));
     contact_ticks(a);
     draw_legend(img, {{"|l - l_d| / d", blue, LegendEntry::Kind::Line},
-                      {"settle time", kMuted, LegendEntry::Kind::Dashed}},
+                      {"settle time", st.muted, LegendEntry::Kind::Dashed}},
                 {a.area().x + a.area().width - P(300), a.area().y + P(8)}, P(292), st);
   }
   {
@@ -125,14 +124,14 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     with_eps.push_back(0);
     const Axes a(cells[1], tr, headroom(data_range(with_eps, true)));
     a.draw_frame(img, st, "time (s)", "clearance (units)", "minimum clearance");
-    a.hline(img, eps, kRed, thick(st.px(1.6)), true);
-    a.hline(img, 0, kInk, 1, false);
+    a.hline(img, eps, st.marker, thick(st.px(1.6)), true);
+    a.hline(img, 0, st.ink, 1, false);
     a.line(img, t, clr, blue, thick(st.px(2)));
     contact_ticks(a);
     char buf[64];
     std::snprintf(buf, sizeof buf, "epsilon = %g", eps);
     draw_legend(img, {{"min clearance", blue, LegendEntry::Kind::Line},
-                      {buf, kRed, LegendEntry::Kind::Dashed}},
+                      {buf, st.marker, LegendEntry::Kind::Dashed}},
                 {a.area().x + a.area().width - P(300), a.area().y + P(8)}, P(292), st);
   }
   {
@@ -145,7 +144,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   {
     const Axes a(cells[3], tr, data_range(w, false));
     a.draw_frame(img, st, "time (s)", "turn rate (deg/s)", "leader turn rate w1 (commanded)");
-    a.hline(img, 0, kMuted, 1, false);
+    a.hline(img, 0, st.muted, 1, false);
     a.line(img, t, w, leader_c, thick(st.px(2)));
   }
   return img;
@@ -155,15 +154,14 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
 
 cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
                      const std::vector<Metrics>& metrics, const Theme& theme, cv::Size size) {
-  cv::Mat img(size, CV_8UC3, kWhite);
-  Style st;
-  st.u = size.width / 1400.0;
+  const Style st(theme, size.width / 1400.0);
+  cv::Mat img(size, CV_8UC3, st.background);
   const int W = size.width, H = size.height;
   auto P = [&](double v) { return static_cast<int>(std::lround(st.px(v))); };
 
   std::string title = scene.name.empty() ? std::string("scene") : scene.name;
   title += "  |  leader paths by planner";
-  text(img, title, {P(90), P(40)}, st.title_font(), kInk, st.title_thick());
+  text(img, title, {P(90), P(40)}, st.title_font(), st.ink, st.title_thick());
 
   const int traj_bottom = static_cast<int>(H * 0.66);
   const cv::Rect traj_box(P(95), P(78), W - P(95) - P(30), traj_bottom - P(78) - P(120));
@@ -175,7 +173,7 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
   std::vector<LegendEntry> legend;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k];
-    const cv::Scalar c = series_color(k);
+    const cv::Scalar c = theme.series_color(k).bgr();
     if (!r.paths.empty()) draw_path(img, ax, r.paths[0], c, thick(st.px(2.6)), k % 2 == 1);
     // The final formation, in the planner's colour.
     if (!r.snapshots.empty()) {
@@ -184,7 +182,7 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
       for (const auto& a : r.snapshots.back().agents) {
         cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), c,
                    cv::FILLED, cv::LINE_AA, kShift);
-        cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), kInk, 1,
+        cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), st.ink, 1,
                    cv::LINE_AA, kShift);
       }
     }
@@ -198,14 +196,14 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
     total_contacts += r.contacts.size();
   }
   ax.draw_frame(img, st, "x (scene units, 0.1 m)", "y (scene units)", "", {}, false);
-  legend.push_back({"final formation", kMuted, LegendEntry::Kind::Disk});
+  legend.push_back({"final formation", st.muted, LegendEntry::Kind::Disk});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
   if (max_obstacle_speed(scene) > 0)
     legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   {
     char buf[64];
     std::snprintf(buf, sizeof buf, "contact (%zu, any planner)", total_contacts);
-    legend.push_back({buf, kRed, LegendEntry::Kind::Cross});
+    legend.push_back({buf, st.marker, LegendEntry::Kind::Cross});
   }
   draw_legend(img, legend, {ax.area().x, ax.area().y + ax.area().height + P(72)},
               W - ax.area().x - P(30), st);
@@ -247,20 +245,20 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
       const double x = static_cast<double>(k);
       if (!std::isfinite(vals[k])) {
         const cv::Point2d p = a.local(x, yr2.lo + 0.08 * yr2.span());
-        text(roi, "n/a", {static_cast<int>(p.x), static_cast<int>(p.y)}, st.tick_font(), kMuted,
+        text(roi, "n/a", {static_cast<int>(p.x), static_cast<int>(p.y)}, st.tick_font(), st.muted,
              st.text_thick(), Align::Center);
         continue;
       }
       const cv::Point2d p0 = a.local(x - half, std::max(yr2.lo, 0.0));
       const cv::Point2d p1 = a.local(x + half, vals[k]);
-      cv::rectangle(roi, fx(p0), fx(p1), series_color(k), cv::FILLED, cv::LINE_AA, kShift);
+      cv::rectangle(roi, fx(p0), fx(p1), theme.series_color(k).bgr(), cv::FILLED, cv::LINE_AA, kShift);
       const bool whole = std::abs(vals[k] - std::round(vals[k])) < 1e-9;
       const std::string s = (whole || std::abs(vals[k]) >= 100) ? fmt("%.0f", vals[k])
                             : std::abs(vals[k]) >= 10 ? fmt("%.1f", vals[k])
                                                       : fmt("%.3g", vals[k]);
       const double ytext = std::min(p0.y, p1.y) - st.px(6);
       text(roi, s, {static_cast<int>(p1.x - (p1.x - p0.x) / 2), static_cast<int>(std::max(ytext, st.px(14)))},
-           st.tick_font(), kInk, st.text_thick(), Align::Center);
+           st.tick_font(), st.ink, st.text_thick(), Align::Center);
     }
   }
   return img;
@@ -268,17 +266,8 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
 
 // ------------------------------------------------------------ line charts
 
-cv::Scalar series_color(std::size_t i) {
-  // Okabe-Ito, as BGR.
-  static const cv::Scalar palette[] = {
-      {178, 114, 0},   {0, 159, 230},  {115, 158, 0},  {167, 121, 204},
-      {0, 94, 213},    {233, 180, 86}, {66, 228, 240}, {60, 60, 60}};
-  return palette[i % (sizeof palette / sizeof palette[0])];
-}
-
-void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart) {
-  Style st;
-  st.u = img.cols / 1200.0;
+void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart, const Theme& theme) {
+  const Style st(theme, img.cols / 1200.0);
   auto P = [&](double v) { return static_cast<int>(std::lround(st.px(v))); };
   std::vector<double> xs, ys;
   for (const auto& s : chart.series) {
@@ -300,10 +289,10 @@ void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart) {
   const Axes a(plot, xr, yr);
   a.draw_frame(img, st, chart.xlabel, chart.ylabel, chart.title, chart.xticks);
   for (const auto& [x, note] : chart.vlines) {
-    a.vline(img, x, kRed, thick(st.px(1.6)), true);
+    a.vline(img, x, st.marker, thick(st.px(1.6)), true);
     const cv::Point2d p = a.px(x, yr.hi);
     text(img, note, {static_cast<int>(p.x + st.px(6)), static_cast<int>(p.y + st.px(20))},
-         st.tick_font(), kRed, st.text_thick());
+         st.tick_font(), st.marker, st.text_thick());
   }
   std::vector<LegendEntry> legend;
   for (const auto& s : chart.series) {
@@ -323,17 +312,17 @@ void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart) {
   draw_legend(img, legend, {plot.x + plot.width + P(12), plot.y}, legend_w - P(12), st, false);
 }
 
-cv::Mat plot_charts(const std::string& title, const std::vector<Chart>& charts, cv::Size size) {
-  cv::Mat img(size, CV_8UC3, kWhite);
-  Style st;
-  st.u = size.width / 1200.0;
+cv::Mat plot_charts(const std::string& title, const std::vector<Chart>& charts, const Theme& theme,
+                    cv::Size size) {
+  const Style st(theme, size.width / 1200.0);
+  cv::Mat img(size, CV_8UC3, st.background);
   text(img, title, {static_cast<int>(st.px(95)), static_cast<int>(st.px(38))}, st.title_font(),
-       kInk, st.title_thick());
+       st.ink, st.title_thick());
   if (charts.empty()) return img;
   const int top = static_cast<int>(st.px(55));
   const int h = (size.height - top) / static_cast<int>(charts.size());
   for (std::size_t i = 0; i < charts.size(); ++i)
-    draw_chart(img, cv::Rect(0, top + static_cast<int>(i) * h, size.width, h), charts[i]);
+    draw_chart(img, cv::Rect(0, top + static_cast<int>(i) * h, size.width, h), charts[i], theme);
   return img;
 }
 

@@ -156,9 +156,9 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     std::snprintf(buf, sizeof buf, "%gs", std::round(s.t * 10) / 10);
     const double f = st.tick_font() * 0.9;
     text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
-         f, kWhite, st.text_thick() + thick(st.px(2.5)));
+         f, st.background, st.text_thick() + thick(st.px(2.5)));
     text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
-         f, kInk, st.text_thick());
+         f, st.ink, st.text_thick());
   }
 }
 
@@ -180,7 +180,7 @@ inline void draw_contacts(cv::Mat& img, const Axes& ax, const std::vector<PlotCo
   for (const auto& c : contacts) {
     const cv::Point2d p = ax.local(c.point);
     cv::drawMarker(roi, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
-                   kRed, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), thick(st.px(2.4)),
+                   st.marker, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), thick(st.px(2.4)),
                    cv::LINE_AA);
   }
 }

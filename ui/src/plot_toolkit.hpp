@@ -5,6 +5,8 @@
 
 #include "render_primitives.hpp"
 
+#include "formsim/ui/theme.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -26,15 +28,19 @@ using render_detail::text;
 using render_detail::text_size;
 using render_detail::thick;
 
-inline const cv::Scalar kWhite(255, 255, 255);
-inline const cv::Scalar kInk(40, 36, 35);
-inline const cv::Scalar kGridInk(228, 226, 222);
-inline const cv::Scalar kMuted(110, 104, 100);
-inline const cv::Scalar kRed(30, 30, 220);
-
-// Sizes scale with the figure's width (designed at 1400 px).
+// Sizes scale with the figure's width (designed at 1400 px); the inks are
+// the theme's figure colours.
 struct Style {
   double u = 1;
+  cv::Scalar background, ink, grid, muted, marker, legend_edge;
+  Style(const Theme& th, double scale)
+      : u(scale),
+        background(th.figure_background.bgr()),
+        ink(th.figure_ink.bgr()),
+        grid(th.figure_grid.bgr()),
+        muted(th.figure_muted.bgr()),
+        marker(th.figure_marker.bgr()),
+        legend_edge(th.figure_legend_edge.bgr()) {}
   double tick_font() const { return 0.48 * u; }
   double label_font() const { return 0.56 * u; }
   double title_font() const { return 0.66 * u; }
@@ -222,28 +228,28 @@ class Axes {
     if (grid) {
       for (const auto& [v, s] : xt) {
         const int x = static_cast<int>(std::lround(px(v, 0).x));
-        cv::line(img, {x, area_.y}, {x, area_.y + area_.height}, kGridInk, 1);
+        cv::line(img, {x, area_.y}, {x, area_.y + area_.height}, st.grid, 1);
       }
       for (double v : yt.values) {
         const int y = static_cast<int>(std::lround(px(0, v).y));
-        cv::line(img, {area_.x, y}, {area_.x + area_.width, y}, kGridInk, 1);
+        cv::line(img, {area_.x, y}, {area_.x + area_.width, y}, st.grid, 1);
       }
     }
-    cv::rectangle(img, area_, kInk, thick(st.px(1.2)));
+    cv::rectangle(img, area_, st.ink, thick(st.px(1.2)));
     const int th = text_size("0", tf, tt).height;
     for (const auto& [v, s] : xt) {
       const int x = static_cast<int>(std::lround(px(v, 0).x));
       const int yb = area_.y + area_.height;
-      cv::line(img, {x, yb}, {x, yb + tick}, kInk, thick(st.px(1)));
-      text(img, s, {x, yb + tick + th + static_cast<int>(st.px(5))}, tf, kInk, tt, Align::Center);
+      cv::line(img, {x, yb}, {x, yb + tick}, st.ink, thick(st.px(1)));
+      text(img, s, {x, yb + tick + th + static_cast<int>(st.px(5))}, tf, st.ink, tt, Align::Center);
     }
     int widest = 0;
     for (double v : yt.values) {
       const int y = static_cast<int>(std::lround(px(0, v).y));
-      cv::line(img, {area_.x - tick, y}, {area_.x, y}, kInk, thick(st.px(1)));
+      cv::line(img, {area_.x - tick, y}, {area_.x, y}, st.ink, thick(st.px(1)));
       const std::string s = tick_label(v, yt.step);
       widest = std::max(widest, text_size(s, tf, tt).width);
-      text(img, s, {area_.x - tick - static_cast<int>(st.px(4)), y + th / 2}, tf, kInk, tt,
+      text(img, s, {area_.x - tick - static_cast<int>(st.px(4)), y + th / 2}, tf, st.ink, tt,
            Align::Right);
     }
     const double lf = st.label_font();
@@ -252,14 +258,14 @@ class Axes {
       text(img, xlabel,
            {area_.x + area_.width / 2, area_.y + area_.height + tick + th + lh +
                                             static_cast<int>(st.px(16))},
-           lf, kInk, tt, Align::Center);
+           lf, st.ink, tt, Align::Center);
     if (!ylabel.empty())
       text_vertical(img, ylabel,
                     {area_.x - tick - widest - static_cast<int>(st.px(10)) - lh / 2,
                      area_.y + area_.height / 2},
-                    lf, kInk, tt);
+                    lf, st.ink, tt);
     if (!title.empty())
-      text(img, title, {area_.x, area_.y - static_cast<int>(st.px(10))}, st.label_font(), kInk,
+      text(img, title, {area_.x, area_.y - static_cast<int>(st.px(10))}, st.label_font(), st.ink,
            st.title_thick());
   }
 
@@ -328,7 +334,7 @@ inline void draw_swatch(cv::Mat& img, const LegendEntry& e, cv::Rect sw, const S
     }
     case LegendEntry::Kind::Disk:
       cv::circle(img, mid, sw.height / 2, e.color, cv::FILLED, cv::LINE_AA);
-      cv::circle(img, mid, sw.height / 2, kInk, 1, cv::LINE_AA);
+      cv::circle(img, mid, sw.height / 2, st.ink, 1, cv::LINE_AA);
       break;
     case LegendEntry::Kind::Marker:
       cv::line(img, {sw.x, mid.y}, {sw.x + sw.width, mid.y}, e.color, t, cv::LINE_AA);
@@ -362,8 +368,8 @@ inline int draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, cv
   const int height = y + row_h + pad - static_cast<int>(st.px(6));
   const cv::Rect box(origin.x, origin.y, std::min(width, max_x + pad), height);
   if (boxed) {
-    cv::rectangle(img, box, kWhite, cv::FILLED);
-    cv::rectangle(img, box, cv::Scalar(190, 186, 182), 1);
+    cv::rectangle(img, box, st.background, cv::FILLED);
+    cv::rectangle(img, box, st.legend_edge, 1);
   }
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const cv::Point p = origin + at[i];
@@ -371,7 +377,7 @@ inline int draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, cv
     draw_swatch(img, entries[i], swr, st);
     const int th = text_size("H", f, tt).height;
     text(img, entries[i].label,
-         {p.x + sw + static_cast<int>(st.px(7)), swr.y + sh / 2 + th / 2}, f, kInk, tt);
+         {p.x + sw + static_cast<int>(st.px(7)), swr.y + sh / 2 + th / 2}, f, st.ink, tt);
   }
   return height;
 }

@@ -42,7 +42,7 @@ double mean(const std::vector<double>& v) {
 
 }  // namespace
 
-void write_summary_png(const std::string& path, const CsvTable& table) {
+void write_summary_png(const std::string& path, const CsvTable& table, const Theme& theme) {
   const int seed_col = table.column("seed");
   if (seed_col < 1) throw SweepError("results table has no seed column");
   std::vector<int> params;
@@ -101,7 +101,7 @@ void write_summary_png(const std::string& path, const CsvTable& table) {
       Series s;
       s.label = groups[g].label.empty() ? std::string(seeds ? "mean over seeds" : "")
                                         : groups[g].label;
-      s.color = series_color(g);
+      s.color = theme.series_color(g).bgr();
       for (const auto& [x, rows] : groups[g].at) {
         std::vector<double> v;
         for (std::size_t i : rows) {
@@ -135,7 +135,7 @@ void write_summary_png(const std::string& path, const CsvTable& table) {
     title += " of ";
     title += table.rows[0][sc];
   }
-  write_png(path, plot_charts(title, {contacts, ttg, clr}, {1200, 1200}));
+  write_png(path, plot_charts(title, {contacts, ttg, clr}, theme, {1200, 1200}));
 }
 
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results) {
@@ -189,11 +189,11 @@ EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>
 }
 
 void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
-                       const std::string& scene_name) {
-  Series cm{"mean contacts", {}, {}, series_color(0), false, true};
-  Series cx{"max contacts", {}, {}, series_color(1), true, true};
-  Series tt{"mean (all runs reached)", {}, {}, series_color(2), false, true};
-  Series tp{"mean (not all reached)", {}, {}, series_color(4), true, true};
+                       const std::string& scene_name, const Theme& theme) {
+  Series cm{"mean contacts", {}, {}, theme.series_color(0).bgr(), false, true};
+  Series cx{"max contacts", {}, {}, theme.series_color(1).bgr(), true, true};
+  Series tt{"mean (all runs reached)", {}, {}, theme.series_color(2).bgr(), false, true};
+  Series tp{"mean (not all reached)", {}, {}, theme.series_color(4).bgr(), true, true};
   for (const auto& r : choice.rows) {
     cm.x.push_back(r.epsilon);
     cm.y.push_back(r.contacts_mean);
@@ -223,7 +223,7 @@ void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
           {tp, tt}, {}, marks2, false};
   std::string title = "choosing epsilon: ";
   title += scene_name;
-  write_png(path, plot_charts(title, {a, b}, kChartPlotSize));
+  write_png(path, plot_charts(title, {a, b}, theme, kChartPlotSize));
 }
 
 }  // namespace formsim::ui

@@ -48,6 +48,11 @@ std::string to_string(const Color& c) {
   return buf;
 }
 
+const Color& Theme::series_color(std::size_t i) const {
+  static const Color black;
+  return figure_series.empty() ? black : figure_series[i % figure_series.size()];
+}
+
 const Color& Theme::agent_color(std::size_t agent_index, bool is_leader) const {
   if (is_leader || followers.empty()) return leader;
   // Agent 0 is normally the leader; followers take the palette in order.
@@ -117,6 +122,18 @@ Theme load_theme_file(const std::string& path) {
   color("contact", t.contact);
   color("hud_text", t.hud_text);
   color("hud_background", t.hud_background);
+  color("hud_flash_text", t.hud_flash_text);
+  color("split_label_background", t.split_label_background);
+  color("split_label_text", t.split_label_text);
+  color("split_contacts", t.split_contacts);
+  color("split_no_contacts", t.split_no_contacts);
+  color("split_state", t.split_state);
+  color("figure_background", t.figure_background);
+  color("figure_ink", t.figure_ink);
+  color("figure_grid", t.figure_grid);
+  color("figure_muted", t.figure_muted);
+  color("figure_marker", t.figure_marker);
+  color("figure_legend_edge", t.figure_legend_edge);
   colors["other_formations"] = [&t](const YAML::Node& n) {
     if (!n.IsSequence() || n.size() == 0)
       throw ThemeError("expected a non-empty list of palettes [leader, follower, ...]");
@@ -128,12 +145,17 @@ Theme load_theme_file(const std::string& path) {
       for (const auto& c : palette) t.other_formations.back().push_back(parse_color(c.as<std::string>()));
     }
   };
-  colors["followers"] = [&t](const YAML::Node& n) {
-    if (!n.IsSequence() || n.size() == 0) throw ThemeError("expected a non-empty list of colours");
-    t.followers.clear();
-    for (const auto& c : n) t.followers.push_back(parse_color(c.as<std::string>()));
+  auto color_list = [&](const char* key, std::vector<Color>& slot) {
+    colors[key] = [&slot](const YAML::Node& n) {
+      if (!n.IsSequence() || n.size() == 0) throw ThemeError("expected a non-empty list of colours");
+      slot.clear();
+      for (const auto& c : n) slot.push_back(parse_color(c.as<std::string>()));
+    };
   };
+  color_list("followers", t.followers);
+  color_list("figure_series", t.figure_series);
   number("trail_opacity", t.trail_opacity);
+  number("split_label_opacity", t.split_label_opacity);
   number("bounds", t.bounds_width);
   number("obstacle_edge", t.obstacle_edge_width);
   number("trail", t.trail_width);
@@ -180,6 +202,7 @@ Theme load_theme_file(const std::string& path) {
                        ": unknown key (expected colors, widths)");
   }
   t.trail_opacity = std::min(1.0, t.trail_opacity);
+  t.split_label_opacity = std::min(1.0, t.split_label_opacity);
   t.margin_px = static_cast<int>(margin);
   return t;
 }

@@ -105,13 +105,10 @@ struct Chart {
   bool y_from_zero = true;
 };
 // Draws `chart` into `area` of `img` (axes, ticks, labels, legend).
-void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart);
+void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart, const Theme& theme);
 // A figure of charts stacked vertically, with a title on top.
-cv::Mat plot_charts(const std::string& title, const std::vector<Chart>& charts,
+cv::Mat plot_charts(const std::string& title, const std::vector<Chart>& charts, const Theme& theme,
                     cv::Size size = kChartPlotSize);
-
-// A distinct colour for series i (a colour-blind friendly cycle), BGR.
-cv::Scalar series_color(std::size_t i);
 
 // Encodes `img` as PNG and writes it atomically. Throws OutputError.
 void write_png(const std::string& path, const cv::Mat& img);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "formsim/sim/metrics.hpp"
+#include "formsim/ui/theme.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -112,7 +113,7 @@ std::string merge_results(const std::vector<NamedText>& files,
 
 // The summary figure: metrics against the first swept parameter, one curve
 // per value of the other parameters, mean over seeds. Written atomically.
-void write_summary_png(const std::string& path, const CsvTable& table);
+void write_summary_png(const std::string& path, const CsvTable& table, const Theme& theme);
 
 // Choosing epsilon from a sweep over formation.epsilon.
 struct EpsilonChoice {
@@ -131,6 +132,6 @@ struct EpsilonChoice {
 };
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results);
 void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
-                       const std::string& scene_name);
+                       const std::string& scene_name, const Theme& theme);
 
 }  // namespace formsim::ui

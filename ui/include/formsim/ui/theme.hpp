@@ -1,4 +1,5 @@
-// The renderer's palette and line widths, read from assets/theme.yaml.
+// The palette and line widths of the renderer, the figures, the split screen
+// and the editor, read from assets/theme.yaml.
 #pragma once
 
 #include "formsim/scene/scene.hpp"
@@ -55,6 +56,25 @@ struct Theme {
   // HUD
   Color hud_text{35, 36, 40};
   Color hud_background{255, 255, 255, 200};
+  Color hud_flash_text{255, 255, 255};       // on the flashing new-contact line
+  // The split screen's panel labels (compare)
+  Color split_label_background{35, 36, 40};  // at split_label_opacity
+  Color split_label_text{255, 255, 255};     // the planner's name
+  Color split_contacts{255, 80, 80};         // the contact count, once there are any
+  Color split_no_contacts{150, 220, 150};
+  Color split_state{220, 220, 220};          // "reached goal at ..."
+  double split_label_opacity = 0.82;
+  // Figures (run, compare and sweep plots)
+  Color figure_background{255, 255, 255};
+  Color figure_ink{35, 36, 40};              // text, frames, ticks, outlines
+  Color figure_grid{222, 226, 228};
+  Color figure_muted{100, 104, 110};         // reference lines, "n/a", the final formation
+  Color figure_marker{220, 30, 30};          // contacts, the epsilon line, marked values
+  Color figure_legend_edge{182, 186, 190};
+  // Chart series and bars in turn: Okabe-Ito, told apart with colour blindness.
+  std::vector<Color> figure_series{{0, 114, 178},   {230, 159, 0},  {0, 158, 115},
+                                   {204, 121, 167}, {213, 94, 0},   {86, 180, 233},
+                                   {240, 228, 66},  {60, 60, 60}};
 
   // Line widths in pixels at a 720-pixel-high image; scaled with the height.
   double bounds_width = 2;
@@ -72,6 +92,7 @@ struct Theme {
   double font_scale = 0.5;      // OpenCV Hershey scale at 720 px
   int margin_px = 16;           // camera margin around the scene
 
+  const Color& series_color(std::size_t i) const;
   const Color& agent_color(std::size_t agent_index, bool is_leader) const;
   // Agent `agent` of the scene's combined agent list (formations.hpp), in
   // the colours of its formation.
