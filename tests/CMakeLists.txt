@@ -24,7 +24,7 @@ function(formsim_test_target target)
 endfunction()
 
 add_executable(formsim_engine_tests ${FORMSIM_ENGINE_TEST_SOURCES})
-target_link_libraries(formsim_engine_tests PRIVATE formsim_scenes formsim_engine GTest::gtest_main
+target_link_libraries(formsim_engine_tests PRIVATE formsim_sweep formsim_scenes formsim_engine GTest::gtest_main
                                            nlohmann_json::nlohmann_json yaml-cpp)
 formsim_test_target(formsim_engine_tests)
 

@@ -1,5 +1,6 @@
-// Results people can look at: plots, compare, sweeps, sharding.
-#include "formsim/ui/sweep.hpp"
+// Results people can look at: plots, compare, sweeps, sharding, through the
+// formsim program (the sweep's spec and CSV alone: parameter_sweep_test.cpp).
+#include "formsim/sweep.hpp"
 
 #include "media_support.hpp"
 #include "test_support.hpp"
@@ -15,7 +16,7 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
-using namespace formsim::ui;
+using namespace formsim::sweep;
 
 namespace {
 
@@ -61,47 +62,6 @@ std::pair<std::size_t, double> colour_stats(const cv::Mat& img) {
 }
 
 }  // namespace
-
-TEST(SweepValues, SingleListAndRange) {
-  EXPECT_EQ(expand_values("3"), (std::vector<std::string>{"3"}));
-  EXPECT_EQ(expand_values("a,b,c"), (std::vector<std::string>{"a", "b", "c"}));
-  EXPECT_EQ(expand_values("0:0.3:0.1"), (std::vector<std::string>{"0", "0.1", "0.2", "0.3"}));
-  EXPECT_EQ(expand_values("1:8:0.5").size(), 15u);
-  EXPECT_EQ(expand_values("1:8:0.5").back(), "8");
-  EXPECT_EQ(expand_values("1:2:0.3"), (std::vector<std::string>{"1", "1.3", "1.6", "1.9"}));
-  EXPECT_EQ(expand_values("5:1:-2"), (std::vector<std::string>{"5", "3", "1"}));
-  EXPECT_EQ(expand_values("1,4:6:1"), (std::vector<std::string>{"1", "4", "5", "6"}));
-  for (const char* bad : {"", "1:2", "1:2:0", "1:2:-1", "a:b:c", "1,,2", "1:2:3:4"})
-    EXPECT_THROW(expand_values(bad), SweepError) << bad;
-  EXPECT_THROW(parse_sweep_set("noequals"), SweepError);
-  EXPECT_EQ(parse_seed_range("1..20"), (std::pair<std::uint64_t, std::uint64_t>{1, 20}));
-  EXPECT_EQ(parse_seed_range("7"), (std::pair<std::uint64_t, std::uint64_t>{7, 7}));
-  EXPECT_THROW(parse_seed_range("5..1"), SweepError);
-  EXPECT_THROW(parse_shard("0/3"), SweepError);
-  EXPECT_THROW(parse_shard("4/3"), SweepError);
-  EXPECT_EQ(shard_indices(7, parse_shard("2/3")), (std::vector<std::size_t>{1, 4}));
-}
-
-TEST(SweepValues, CombinationOrderFirstSlowestSeedFastest) {
-  SweepSpec spec;
-  spec.params = {{"a", {"1", "2"}}, {"b", {"x", "y", "z"}}};
-  spec.seeds = {{10, 11}};
-  ASSERT_EQ(spec.combinations(), 12u);
-  const Combination c = combination(spec, 7);  // a=2 (7/6), b=x ((7/2)%3 = 0), seed 11
-  EXPECT_EQ(c.values, (std::vector<std::string>{"2", "x"}));
-  EXPECT_EQ(*c.seed, 11u);
-  EXPECT_EQ(c.overrides(spec), (std::vector<std::string>{"a=2", "b=x", "time.seed=11"}));
-}
-
-TEST(CsvFields, QuotedWhenNeeded) {
-  EXPECT_EQ(csv_field("plain"), "plain");
-  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
-  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
-  const CsvTable t = parse_csv("x,y\n\"a,b\",\"c\"\"d\"\n");
-  ASSERT_EQ(t.rows.size(), 1u);
-  EXPECT_EQ(t.rows[0][0], "a,b");
-  EXPECT_EQ(t.rows[0][1], "c\"d");
-}
 
 TEST(Sweep, OneRowPerCombinationAndJobsDoNotChangeRows) {
   TempDir d;

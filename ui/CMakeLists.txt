@@ -1,16 +1,16 @@
-# formsim_ui: OpenCV renderer, video sink, plots and the interactive editor.
+# formsim_ui: OpenCV renderer, video sink, plots (the sweep's figures among
+# them) and the interactive editor.
 # It reads engine frames; it never touches Box2D.
 # The MP4 writer uses FFmpeg's libraries directly (OpenCV 4.6 cannot choose
 # libx264's preset): Debian's libavcodec-dev libavformat-dev libavutil-dev
 # libswscale-dev, found with pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
-find_package(Threads REQUIRED)
 file(GLOB_RECURSE FORMSIM_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(formsim_ui STATIC ${FORMSIM_UI_SOURCES})
 target_include_directories(formsim_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes opencv_core opencv_imgproc
+target_link_libraries(formsim_ui PUBLIC formsim_engine formsim_scenes formsim_sweep opencv_core opencv_imgproc
                                         opencv_highgui
                                  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
                                          Threads::Threads ${CMAKE_DL_LIBS})

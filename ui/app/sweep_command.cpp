@@ -4,7 +4,8 @@
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
-#include "formsim/ui/sweep.hpp"
+#include "formsim/sweep.hpp"
+#include "formsim/ui/sweep_figures.hpp"
 #include "formsim/ui/theme.hpp"
 
 #include <nlohmann/json.hpp>
@@ -122,7 +123,7 @@ void make_out_dir(const std::string& dir) {
 }
 
 int merge(const SweepCliOptions& o, const ui::Theme& theme) {
-  std::vector<ui::NamedText> files;
+  std::vector<sweep::NamedText> files;
   std::optional<std::size_t> expected;
   std::optional<std::string> params;
   for (const auto& d : o.merge) {
@@ -152,15 +153,15 @@ int merge(const SweepCliOptions& o, const ui::Theme& theme) {
   }
   std::string merged;
   try {
-    merged = ui::merge_results(files, expected);
-  } catch (const ui::SweepError& e) {
+    merged = sweep::merge_results(files, expected);
+  } catch (const sweep::SweepError& e) {
     print_error(e.what());
     return kExitBadInput;
   }
   make_out_dir(o.out);
   const std::string out_csv = (fs::path(o.out) / "results.csv").string();
   write_file_atomic(out_csv, merged);
-  const ui::CsvTable table = ui::parse_csv(merged);
+  const sweep::CsvTable table = sweep::parse_csv(merged);
   ui::write_summary_png((fs::path(o.out) / "summary.png").string(), table, theme);
   // The merged manifest: the first shard's, as one shard of one.
   for (const auto& d : o.merge) {
@@ -192,39 +193,39 @@ int sweep(const SweepCliOptions& o) {
     return kExitBadInput;
   }
 
-  ui::SweepSpec spec;
+  sweep::SweepSpec spec;
   spec.scene_path = resolve_scene_path(o.scene);
-  ui::Shard shard;
+  sweep::Shard shard;
   try {
     std::set<std::string> keys;
     for (const auto& s : o.sets) {
-      ui::SweepParam p = ui::parse_sweep_set(s);
+      sweep::SweepParam p = sweep::parse_sweep_set(s);
       if (!keys.insert(p.key).second)
-        throw ui::SweepError(std::string("--set: ") + p.key + " is given twice");
+        throw sweep::SweepError(std::string("--set: ") + p.key + " is given twice");
       spec.params.push_back(std::move(p));
     }
     if (!o.seeds.empty()) {
       if (keys.count("time.seed"))
-        throw ui::SweepError("--seeds and --set time.seed=... both set the seed; use one");
-      spec.seeds = ui::parse_seed_range(o.seeds);
+        throw sweep::SweepError("--seeds and --set time.seed=... both set the seed; use one");
+      spec.seeds = sweep::parse_seed_range(o.seeds);
     }
-    if (!o.shard.empty()) shard = ui::parse_shard(o.shard);
+    if (!o.shard.empty()) shard = sweep::parse_shard(o.shard);
     if (o.choose_epsilon) {
       if (shard.count != 1)
-        throw ui::SweepError("--choose-epsilon needs every run: it cannot be sharded");
+        throw sweep::SweepError("--choose-epsilon needs every run: it cannot be sharded");
       auto it = std::find_if(spec.params.begin(), spec.params.end(),
-                             [](const ui::SweepParam& p) { return p.key == "formation.epsilon"; });
-      ui::SweepParam eps;
+                             [](const sweep::SweepParam& p) { return p.key == "formation.epsilon"; });
+      sweep::SweepParam eps;
       if (it == spec.params.end()) {
-        eps = {"formation.epsilon", ui::expand_values("0.5:8:0.5")};
+        eps = {"formation.epsilon", sweep::expand_values("0.5:8:0.5")};
       } else {
         eps = *it;
         spec.params.erase(it);
       }
       spec.params.insert(spec.params.begin(), eps);
     }
-    if (spec.combinations() > 10'000'000) throw ui::SweepError("more than 10 million runs");
-  } catch (const ui::SweepError& e) {
+    if (spec.combinations() > 10'000'000) throw sweep::SweepError("more than 10 million runs");
+  } catch (const sweep::SweepError& e) {
     print_error(e.what());
     return kExitBadInput;
   }
@@ -238,7 +239,7 @@ int sweep(const SweepCliOptions& o) {
   if (::access(o.out.c_str(), W_OK) != 0)
     throw OutputError(std::string("cannot write into ") + o.out);
 
-  ui::SweepOptions so;
+  sweep::SweepOptions so;
   so.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   so.shard = shard;
   ProgressBar bar(o.quiet);
@@ -246,12 +247,12 @@ int sweep(const SweepCliOptions& o) {
   g_sweep_stop = false;
   so.stop = &g_sweep_stop;
 
-  std::vector<ui::RunResult> results;
+  std::vector<sweep::RunResult> results;
   const auto t0 = Clock::now();
   std::signal(SIGINT, on_sweep_interrupt);
   std::signal(SIGTERM, on_sweep_interrupt);
   try {
-    results = ui::run_sweep(spec, so);
+    results = sweep::run_sweep(spec, so);
   } catch (const SceneError& e) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -266,9 +267,9 @@ int sweep(const SweepCliOptions& o) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  write_file_atomic((out / "results.csv").string(), ui::results_csv(spec, results));
-  write_file_atomic((out / "sweep.json").string(), ui::sweep_manifest(spec, shard));
-  const ui::CsvTable table = ui::parse_csv(ui::results_csv(spec, results));
+  write_file_atomic((out / "results.csv").string(), sweep::results_csv(spec, results));
+  write_file_atomic((out / "sweep.json").string(), sweep::sweep_manifest(spec, shard));
+  const sweep::CsvTable table = sweep::parse_csv(sweep::results_csv(spec, results));
   ui::write_summary_png((out / "summary.png").string(), table, theme);
 
   std::size_t failed = 0, with_contacts = 0, reached = 0;
@@ -296,7 +297,7 @@ int sweep(const SweepCliOptions& o) {
   std::cout << buf << '\n';
 
   if (o.choose_epsilon) {
-    const ui::EpsilonChoice c = ui::choose_epsilon(spec, results);
+    const sweep::EpsilonChoice c = sweep::choose_epsilon(spec, results);
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
                           results.empty() ? o.scene : results[0].metrics.scene,
                           theme);

@@ -1,10 +1,10 @@
 // Parameter sweeps: the Cartesian product of --set value lists (and seeds),
 // run in parallel, one Simulation per run, written as one CSV row per run in
-// the order of the combination index whatever the number of jobs.
+// the order of the combination index whatever the number of jobs. No
+// OpenCV: the figures are formsim_ui's (formsim/ui/sweep_figures.hpp).
 #pragma once
 
 #include "formsim/sim/metrics.hpp"
-#include "formsim/ui/theme.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace formsim::ui {
+namespace formsim::sweep {
 
 // A bad sweep specification (the CLI reports it and exits 2).
 class SweepError : public std::runtime_error {
@@ -111,9 +111,10 @@ struct NamedText {
 std::string merge_results(const std::vector<NamedText>& files,
                           std::optional<std::size_t> expected);
 
-// The summary figure: metrics against the first swept parameter, one curve
-// per value of the other parameters, mean over seeds. Written atomically.
-void write_summary_png(const std::string& path, const CsvTable& table, const Theme& theme);
+// A CSV field or swept value as a number; none unless all of it is a finite number.
+std::optional<double> to_number(const std::string& s);
+// The mean of `v`; NaN when it is empty.
+double mean(const std::vector<double>& v);
 
 // Choosing epsilon from a sweep over formation.epsilon.
 struct EpsilonChoice {
@@ -131,7 +132,5 @@ struct EpsilonChoice {
   std::optional<std::size_t> fastest;      // min mean time to goal among zero-contact, all-reached
 };
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results);
-void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
-                       const std::string& scene_name, const Theme& theme);
 
-}  // namespace formsim::ui
+}  // namespace formsim::sweep

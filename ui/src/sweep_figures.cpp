@@ -1,30 +1,21 @@
-// A sweep's summary figure, and the choice of epsilon from its results.
-#include "formsim/ui/sweep.hpp"
-#include "sweep_text.hpp"
+// A sweep's summary figure, and the figure of the choice of epsilon.
+#include "formsim/ui/sweep_figures.hpp"
 
-#include "formsim/scene/scene_io.hpp"
-#include "formsim/sim/simulation.hpp"
-#include "formsim/sim/trace_recorder.hpp"
 #include "formsim/ui/plot.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <mutex>
 #include <set>
-#include <sstream>
-#include <thread>
 
 namespace formsim::ui {
 
-using namespace sweep_text;
-
-// ------------------------------------------------------------------ figures
+using sweep::CsvTable;
+using sweep::EpsilonChoice;
+using sweep::mean;
+using sweep::SweepError;
+using sweep::to_number;
 
 namespace {
 
@@ -32,13 +23,6 @@ struct Group {
   std::string label;
   std::map<double, std::vector<std::size_t>> at;  // x -> row indices
 };
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
 
 }  // namespace
 
@@ -136,56 +120,6 @@ void write_summary_png(const std::string& path, const CsvTable& table, const The
     title += table.rows[0][sc];
   }
   write_png(path, plot_charts(title, {contacts, ttg, clr}, theme, {1200, 1200}));
-}
-
-EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results) {
-  EpsilonChoice c;
-  std::size_t k = spec.params.size();
-  for (std::size_t i = 0; i < spec.params.size(); ++i)
-    if (spec.params[i].key == "formation.epsilon") k = i;
-  if (k == spec.params.size()) throw SweepError("the sweep does not vary formation.epsilon");
-  std::map<double, std::vector<const RunResult*>> by;
-  std::map<double, std::string> text;
-  for (const auto& r : results) {
-    const auto e = to_number(r.combo.values[k]);
-    if (!e) throw SweepError(err("formation.epsilon is not a number: ", r.combo.values[k]));
-    by[*e].push_back(&r);
-    text[*e] = r.combo.values[k];
-  }
-  for (const auto& [eps, runs] : by) {
-    EpsilonChoice::Row row;
-    row.value = text[eps];
-    row.epsilon = eps;
-    row.runs = runs.size();
-    row.all_reached = true;
-    double csum = 0;
-    std::vector<double> ttg;
-    bool failed = false;
-    for (const RunResult* r : runs) {
-      if (!r->error.empty()) {
-        failed = true;
-        row.all_reached = false;
-        continue;
-      }
-      csum += r->metrics.contacts;
-      row.contacts_max = std::max(row.contacts_max, r->metrics.contacts);
-      if (r->metrics.reached_goal && r->metrics.time_to_goal)
-        ttg.push_back(*r->metrics.time_to_goal);
-      else
-        row.all_reached = false;
-    }
-    row.contacts_mean = csum / static_cast<double>(runs.size());
-    row.time_to_goal_mean = mean(ttg);
-    const std::size_t idx = c.rows.size();
-    c.rows.push_back(row);
-    if (!failed && row.contacts_max == 0) {
-      if (!c.safest) c.safest = idx;
-      if (row.all_reached &&
-          (!c.fastest || row.time_to_goal_mean < c.rows[*c.fastest].time_to_goal_mean))
-        c.fastest = idx;
-    }
-  }
-  return c;
 }
 
 void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,

@@ -1,11 +1,10 @@
 // The sweep's spec: value lists and ranges, seeds, combinations and shards.
-#include "formsim/ui/sweep.hpp"
-#include "sweep_text.hpp"
+#include "formsim/sweep.hpp"
+#include "text.hpp"
 
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
-#include "formsim/ui/plot.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,9 +19,9 @@
 #include <sstream>
 #include <thread>
 
-namespace formsim::ui {
+namespace formsim::sweep {
 
-using namespace sweep_text;
+using namespace text;
 
 namespace {
 
@@ -175,4 +174,4 @@ std::vector<std::size_t> shard_indices(std::size_t combinations, Shard shard) {
   return out;
 }
 
-}  // namespace formsim::ui
+}  // namespace formsim::sweep

@@ -1,11 +1,10 @@
 // Running a sweep over worker threads, its results CSV, manifest and merge.
-#include "formsim/ui/sweep.hpp"
-#include "sweep_text.hpp"
+#include "formsim/sweep.hpp"
+#include "text.hpp"
 
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
-#include "formsim/ui/plot.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,9 +19,9 @@
 #include <sstream>
 #include <thread>
 
-namespace formsim::ui {
+namespace formsim::sweep {
 
-using namespace sweep_text;
+using namespace text;
 
 // ------------------------------------------------------------------ running
 
@@ -330,4 +329,4 @@ std::string merge_results(const std::vector<NamedText>& files,
   return out;
 }
 
-}  // namespace formsim::ui
+}  // namespace formsim::sweep
