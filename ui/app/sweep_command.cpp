@@ -4,7 +4,9 @@
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
-#include "formsim/ui/sweep.hpp"
+#include "formsim/sweep.hpp"
+#include "formsim/ui/sweep_figures.hpp"
+#include "formsim/ui/theme.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -120,8 +122,8 @@ void make_out_dir(const std::string& dir) {
   }
 }
 
-int merge(const SweepCliOptions& o) {
-  std::vector<ui::NamedText> files;
+int merge(const SweepCliOptions& o, const ui::Theme& theme) {
+  std::vector<sweep::NamedText> files;
   std::optional<std::size_t> expected;
   std::optional<std::string> params;
   for (const auto& d : o.merge) {
@@ -151,16 +153,16 @@ int merge(const SweepCliOptions& o) {
   }
   std::string merged;
   try {
-    merged = ui::merge_results(files, expected);
-  } catch (const ui::SweepError& e) {
+    merged = sweep::merge_results(files, expected);
+  } catch (const sweep::SweepError& e) {
     print_error(e.what());
     return kExitBadInput;
   }
   make_out_dir(o.out);
   const std::string out_csv = (fs::path(o.out) / "results.csv").string();
   write_file_atomic(out_csv, merged);
-  const ui::CsvTable table = ui::parse_csv(merged);
-  ui::write_summary_png((fs::path(o.out) / "summary.png").string(), table);
+  const sweep::CsvTable table = sweep::parse_csv(merged);
+  ui::write_summary_png((fs::path(o.out) / "summary.png").string(), table, theme);
   // The merged manifest: the first shard's, as one shard of one.
   for (const auto& d : o.merge) {
     const fs::path manifest = fs::path(d) / "sweep.json";
@@ -176,52 +178,54 @@ int merge(const SweepCliOptions& o) {
 }
 
 int sweep(const SweepCliOptions& o) {
+  // Read before any run: a malformed theme file fails the sweep at once.
+  const ui::Theme theme = ui::load_default_theme();
   if (!o.merge.empty()) {
     if (!o.scene.empty() || !o.sets.empty() || !o.seeds.empty() || !o.shard.empty() ||
         o.choose_epsilon) {
       print_error("--merge takes only folders and --out (no SCENE, --set, --seeds, --shard)");
       return kExitBadInput;
     }
-    return merge(o);
+    return merge(o, theme);
   }
   if (o.scene.empty()) {
     print_error("sweep: SCENE is required (or --merge DIR...)");
     return kExitBadInput;
   }
 
-  ui::SweepSpec spec;
+  sweep::SweepSpec spec;
   spec.scene_path = resolve_scene_path(o.scene);
-  ui::Shard shard;
+  sweep::Shard shard;
   try {
     std::set<std::string> keys;
     for (const auto& s : o.sets) {
-      ui::SweepParam p = ui::parse_sweep_set(s);
+      sweep::SweepParam p = sweep::parse_sweep_set(s);
       if (!keys.insert(p.key).second)
-        throw ui::SweepError(std::string("--set: ") + p.key + " is given twice");
+        throw sweep::SweepError(std::string("--set: ") + p.key + " is given twice");
       spec.params.push_back(std::move(p));
     }
     if (!o.seeds.empty()) {
       if (keys.count("time.seed"))
-        throw ui::SweepError("--seeds and --set time.seed=... both set the seed; use one");
-      spec.seeds = ui::parse_seed_range(o.seeds);
+        throw sweep::SweepError("--seeds and --set time.seed=... both set the seed; use one");
+      spec.seeds = sweep::parse_seed_range(o.seeds);
     }
-    if (!o.shard.empty()) shard = ui::parse_shard(o.shard);
+    if (!o.shard.empty()) shard = sweep::parse_shard(o.shard);
     if (o.choose_epsilon) {
       if (shard.count != 1)
-        throw ui::SweepError("--choose-epsilon needs every run: it cannot be sharded");
+        throw sweep::SweepError("--choose-epsilon needs every run: it cannot be sharded");
       auto it = std::find_if(spec.params.begin(), spec.params.end(),
-                             [](const ui::SweepParam& p) { return p.key == "formation.epsilon"; });
-      ui::SweepParam eps;
+                             [](const sweep::SweepParam& p) { return p.key == "formation.epsilon"; });
+      sweep::SweepParam eps;
       if (it == spec.params.end()) {
-        eps = {"formation.epsilon", ui::expand_values("0.5:8:0.5")};
+        eps = {"formation.epsilon", sweep::expand_values("0.5:8:0.5")};
       } else {
         eps = *it;
         spec.params.erase(it);
       }
       spec.params.insert(spec.params.begin(), eps);
     }
-    if (spec.combinations() > 10'000'000) throw ui::SweepError("more than 10 million runs");
-  } catch (const ui::SweepError& e) {
+    if (spec.combinations() > 10'000'000) throw sweep::SweepError("more than 10 million runs");
+  } catch (const sweep::SweepError& e) {
     print_error(e.what());
     return kExitBadInput;
   }
@@ -235,7 +239,7 @@ int sweep(const SweepCliOptions& o) {
   if (::access(o.out.c_str(), W_OK) != 0)
     throw OutputError(std::string("cannot write into ") + o.out);
 
-  ui::SweepOptions so;
+  sweep::SweepOptions so;
   so.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   so.shard = shard;
   ProgressBar bar(o.quiet);
@@ -243,12 +247,12 @@ int sweep(const SweepCliOptions& o) {
   g_sweep_stop = false;
   so.stop = &g_sweep_stop;
 
-  std::vector<ui::RunResult> results;
+  std::vector<sweep::RunResult> results;
   const auto t0 = Clock::now();
   std::signal(SIGINT, on_sweep_interrupt);
   std::signal(SIGTERM, on_sweep_interrupt);
   try {
-    results = ui::run_sweep(spec, so);
+    results = sweep::run_sweep(spec, so);
   } catch (const SceneError& e) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -263,10 +267,10 @@ int sweep(const SweepCliOptions& o) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  write_file_atomic((out / "results.csv").string(), ui::results_csv(spec, results));
-  write_file_atomic((out / "sweep.json").string(), ui::sweep_manifest(spec, shard));
-  const ui::CsvTable table = ui::parse_csv(ui::results_csv(spec, results));
-  ui::write_summary_png((out / "summary.png").string(), table);
+  write_file_atomic((out / "results.csv").string(), sweep::results_csv(spec, results));
+  write_file_atomic((out / "sweep.json").string(), sweep::sweep_manifest(spec, shard));
+  const sweep::CsvTable table = sweep::parse_csv(sweep::results_csv(spec, results));
+  ui::write_summary_png((out / "summary.png").string(), table, theme);
 
   std::size_t failed = 0, with_contacts = 0, reached = 0;
   for (const auto& r : results) {
@@ -293,9 +297,10 @@ int sweep(const SweepCliOptions& o) {
   std::cout << buf << '\n';
 
   if (o.choose_epsilon) {
-    const ui::EpsilonChoice c = ui::choose_epsilon(spec, results);
+    const sweep::EpsilonChoice c = sweep::choose_epsilon(spec, results);
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
-                          results.empty() ? o.scene : results[0].metrics.scene);
+                          results.empty() ? o.scene : results[0].metrics.scene,
+                          theme);
     const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
     if (c.safest)
       std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s",

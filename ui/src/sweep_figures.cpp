@@ -1,30 +1,21 @@
-// A sweep's summary figure, and the choice of epsilon from its results.
-#include "formsim/ui/sweep.hpp"
-#include "sweep_text.hpp"
+// A sweep's summary figure, and the figure of the choice of epsilon.
+#include "formsim/ui/sweep_figures.hpp"
 
-#include "formsim/scene/scene_io.hpp"
-#include "formsim/sim/simulation.hpp"
-#include "formsim/sim/trace_recorder.hpp"
 #include "formsim/ui/plot.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <mutex>
 #include <set>
-#include <sstream>
-#include <thread>
 
 namespace formsim::ui {
 
-using namespace sweep_text;
-
-// ------------------------------------------------------------------ figures
+using sweep::CsvTable;
+using sweep::EpsilonChoice;
+using sweep::mean;
+using sweep::SweepError;
+using sweep::to_number;
 
 namespace {
 
@@ -33,16 +24,9 @@ struct Group {
   std::map<double, std::vector<std::size_t>> at;  // x -> row indices
 };
 
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
 }  // namespace
 
-void write_summary_png(const std::string& path, const CsvTable& table) {
+void write_summary_png(const std::string& path, const CsvTable& table, const Theme& theme) {
   const int seed_col = table.column("seed");
   if (seed_col < 1) throw SweepError("results table has no seed column");
   std::vector<int> params;
@@ -101,7 +85,7 @@ void write_summary_png(const std::string& path, const CsvTable& table) {
       Series s;
       s.label = groups[g].label.empty() ? std::string(seeds ? "mean over seeds" : "")
                                         : groups[g].label;
-      s.color = series_color(g);
+      s.color = theme.series_color(g).bgr();
       for (const auto& [x, rows] : groups[g].at) {
         std::vector<double> v;
         for (std::size_t i : rows) {
@@ -135,65 +119,15 @@ void write_summary_png(const std::string& path, const CsvTable& table) {
     title += " of ";
     title += table.rows[0][sc];
   }
-  write_png(path, plot_charts(title, {contacts, ttg, clr}, {1200, 1200}));
-}
-
-EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results) {
-  EpsilonChoice c;
-  std::size_t k = spec.params.size();
-  for (std::size_t i = 0; i < spec.params.size(); ++i)
-    if (spec.params[i].key == "formation.epsilon") k = i;
-  if (k == spec.params.size()) throw SweepError("the sweep does not vary formation.epsilon");
-  std::map<double, std::vector<const RunResult*>> by;
-  std::map<double, std::string> text;
-  for (const auto& r : results) {
-    const auto e = to_number(r.combo.values[k]);
-    if (!e) throw SweepError(err("formation.epsilon is not a number: ", r.combo.values[k]));
-    by[*e].push_back(&r);
-    text[*e] = r.combo.values[k];
-  }
-  for (const auto& [eps, runs] : by) {
-    EpsilonChoice::Row row;
-    row.value = text[eps];
-    row.epsilon = eps;
-    row.runs = runs.size();
-    row.all_reached = true;
-    double csum = 0;
-    std::vector<double> ttg;
-    bool failed = false;
-    for (const RunResult* r : runs) {
-      if (!r->error.empty()) {
-        failed = true;
-        row.all_reached = false;
-        continue;
-      }
-      csum += r->metrics.contacts;
-      row.contacts_max = std::max(row.contacts_max, r->metrics.contacts);
-      if (r->metrics.reached_goal && r->metrics.time_to_goal)
-        ttg.push_back(*r->metrics.time_to_goal);
-      else
-        row.all_reached = false;
-    }
-    row.contacts_mean = csum / static_cast<double>(runs.size());
-    row.time_to_goal_mean = mean(ttg);
-    const std::size_t idx = c.rows.size();
-    c.rows.push_back(row);
-    if (!failed && row.contacts_max == 0) {
-      if (!c.safest) c.safest = idx;
-      if (row.all_reached &&
-          (!c.fastest || row.time_to_goal_mean < c.rows[*c.fastest].time_to_goal_mean))
-        c.fastest = idx;
-    }
-  }
-  return c;
+  write_png(path, plot_charts(title, {contacts, ttg, clr}, theme, {1200, 1200}));
 }
 
 void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
-                       const std::string& scene_name) {
-  Series cm{"mean contacts", {}, {}, series_color(0), false, true};
-  Series cx{"max contacts", {}, {}, series_color(1), true, true};
-  Series tt{"mean (all runs reached)", {}, {}, series_color(2), false, true};
-  Series tp{"mean (not all reached)", {}, {}, series_color(4), true, true};
+                       const std::string& scene_name, const Theme& theme) {
+  Series cm{"mean contacts", {}, {}, theme.series_color(0).bgr(), false, true};
+  Series cx{"max contacts", {}, {}, theme.series_color(1).bgr(), true, true};
+  Series tt{"mean (all runs reached)", {}, {}, theme.series_color(2).bgr(), false, true};
+  Series tp{"mean (not all reached)", {}, {}, theme.series_color(4).bgr(), true, true};
   for (const auto& r : choice.rows) {
     cm.x.push_back(r.epsilon);
     cm.y.push_back(r.contacts_mean);
@@ -223,7 +157,7 @@ void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
           {tp, tt}, {}, marks2, false};
   std::string title = "choosing epsilon: ";
   title += scene_name;
-  write_png(path, plot_charts(title, {a, b}, kChartPlotSize));
+  write_png(path, plot_charts(title, {a, b}, theme, kChartPlotSize));
 }
 
 }  // namespace formsim::ui
