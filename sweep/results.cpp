@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -107,7 +108,8 @@ const char* const kMetricColumns[] = {
     "contacts_agent_agent",            "reached_goal",    "time_to_goal",
     "path_length",   "min_clearance",  "formation_error_rms",
     "formation_error_max",             "saturated_time",  "wall_time_s",
-    "omega_tv_per_s",                  "omega_sign_changes_per_s"};
+    "omega_tv_per_s",                  "omega_sign_changes_per_s",
+    "outcome",       "longest_stall"};
 
 }  // namespace
 
@@ -144,7 +146,8 @@ std::string results_csv_row(const RunResult& r) {
     row += csv_field(m.scene);
     row += ',';
     row += csv_field(m.planner);
-    for (int i = 0; i < 13; ++i) row += ',';
+    // Every metric column after status, scene and planner, left empty.
+    for (std::size_t i = 3; i < std::size(kMetricColumns); ++i) row += ',';
     row += '\n';
     return row;
   }
@@ -179,6 +182,8 @@ std::string results_csv_row(const RunResult& r) {
   num(m.wall_time_s);
   num(m.omega_tv_per_s);
   num(m.omega_sign_changes_per_s);
+  row += ',' + m.outcome;
+  num(m.longest_stall);
   row += '\n';
   return row;
 }

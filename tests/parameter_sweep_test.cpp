@@ -52,3 +52,25 @@ TEST(CsvFields, QuotedWhenNeeded) {
   EXPECT_EQ(t.rows[0][0], "a,b");
   EXPECT_EQ(t.rows[0][1], "c\"d");
 }
+
+// A run that failed has as many fields as the header, its figures empty; a
+// finished one carries its outcome and longest stall.
+TEST(CsvRows, EveryRowAsWideAsTheHeader) {
+  SweepSpec spec;
+  spec.scene_path = "s.yaml";
+  spec.params.push_back({"formation.epsilon", {"1"}});
+  const CsvTable header = parse_csv(results_csv_header(spec));
+  RunResult failed;
+  failed.combo = combination(spec, 0);
+  failed.error = "bad";
+  RunResult done = failed;
+  done.error.clear();
+  done.metrics.outcome = "timed_out";
+  done.metrics.longest_stall = 12.5;
+  const CsvTable t = parse_csv(results_csv(spec, {failed, done}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (const auto& row : t.rows) EXPECT_EQ(row.size(), header.header.size());
+  EXPECT_EQ(t.rows[1][t.column("outcome")], "timed_out");
+  EXPECT_EQ(t.rows[1][t.column("longest_stall")], "12.5");
+  EXPECT_EQ(t.rows[0][t.column("outcome")], "");
+}
