@@ -78,15 +78,17 @@ std::string fixture_name(const testing::TestParamInfo<std::string>& info) {
 // ---- shipped scenes ---------------------------------------------------------
 
 // Every shipped scene is found (a new one raises the count).
-TEST(ShippedScenes, AllTwentyAreFound) {
+TEST(ShippedScenes, AllTwentyTwoAreFound) {
   const auto files = shipped_scenes();
-  EXPECT_EQ(files.size(), 20u);
+  EXPECT_EQ(files.size(), 22u);
   const auto has = [&](const char* stem) {
     return std::any_of(files.begin(), files.end(),
                        [&](const std::string& f) { return fs::path(f).stem() == stem; });
   };
   EXPECT_TRUE(has("paper"));
   EXPECT_TRUE(has("open-field"));
+  EXPECT_TRUE(has("paper-column"));
+  EXPECT_TRUE(has("corridor-reshape"));
 }
 
 class ShippedScene : public testing::TestWithParam<std::string> {};

@@ -229,6 +229,34 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   EXPECT_EQ(m.contacts_agent_agent, 0);
 }
 
+// A corridor narrower than the triangle through a block from wall to wall:
+// as a column it passes and re-forms; rigid, the route says unreachable.
+TEST(Reshape, ColumnPassesACorridorTheRigidFormationCannot) {
+  Scene scene = registry::shipped("corridor-reshape");
+  ASSERT_EQ(scene.formation.reshape, "column");
+  const Metrics column = run(scene);
+  expect_reshaped_and_arrived(column);
+  EXPECT_EQ(column.contacts_agent_agent, 0);
+  scene.formation.reshape = "none";
+  const Metrics rigid = run(scene);
+  EXPECT_EQ(rigid.outcome, "unreachable");
+  EXPECT_EQ(rigid.contacts, 0);
+  EXPECT_EQ(rigid.reshapes, 0);
+}
+
+// The paper's scene as a column goes through a gate instead of over the
+// gates, on a shorter path than the rigid triangle, touching nothing; with
+// reshape none the same scene is the paper's, trace for trace.
+TEST(Reshape, ThePaperSceneAsAColumnTakesAShorterWay) {
+  const Scene column_scene = registry::shipped("paper-column");
+  const Metrics column = run(column_scene);
+  const Metrics rigid = run(registry::shipped("paper"));
+  expect_reshaped_and_arrived(column);
+  ASSERT_TRUE(rigid.reached_goal);
+  EXPECT_LT(column.path_length, rigid.path_length);
+  EXPECT_EQ(column.contacts, 0);
+}
+
 // The shipped diamond, line abreast and wedge through the same door as a
 // column: each falls in behind the leader and re-forms with its agents
 // never nearer each other than their disks plus epsilon / 2, so none

@@ -36,8 +36,10 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
                                           double psi, double length,
                                           const ObstacleMemory& memory) const {
   // Only from where the formation really is, with the exact test; in
-  // recovery the formation may pass nearer than the margins.
-  if (!predict_ || !agents_ || agents_->size() < 2 || leader_only_ || recovering_ || test_ != RegionTest::Exact ||
+  // recovery the formation may pass nearer than the margins. While it
+  // reshapes, its followers' targets move with the blend, which a
+  // prediction of the formation as it is would not follow.
+  if (beta_ > 0 || target_beta_ > 0 || !predict_ || !agents_ || agents_->size() < 2 || leader_only_ || recovering_ || test_ != RegionTest::Exact ||
       static_cast<int>(agents_->size()) != formation_.size())
     return length;
   const UnicycleState& leader = (*agents_)[0];

@@ -115,8 +115,13 @@ void FreeRegionPlanner::ramp_reshape(double dt) {
   if (target_beta_ > beta_) beta_ = std::min(target_beta_, beta_ + kReshapeRate * dt);
   else if (target_beta_ < beta_ && restore_allowed_) beta_ = std::max(target_beta_, beta_ - kReshapeRate * dt);
   beta_rate_ = dt > 0 ? (beta_ - before) / dt : 0.0;
-  if (std::abs(beta_ - regions_beta_) >= 0.02 || ((beta_ == 0 || beta_ == 1) && regions_beta_ != beta_))
-    build_regions(beta_);
+  // While the formation narrows, Table 1 already tests the shape it is
+  // narrowing to: the followers fall in on the way to the passage, and a
+  // region of the shape they leave would turn the leader away from it.
+  const double regions = std::max(beta_, target_beta_);
+  if (std::abs(regions - regions_beta_) >= 0.02 ||
+      ((regions == 0 || regions == 1) && regions_beta_ != regions))
+    build_regions(regions);
 }
 
 }  // namespace formsim
