@@ -201,3 +201,68 @@ TEST(FreeRegionPlanner, DrawingAidsOffChangeNothingButTheView) {
 }
 
 }  // namespace formsim
+
+namespace formsim {
+namespace {
+// The farthest a follower strays from its slot (leader frame) while the
+// leader, from rest on the slots, turns one way a quarter turn and back the
+// other way a half turn at its steering limits, then drives on for 3 s.
+double hardest_turn_swing(const Scene& scene) {
+  const Formation formation(scene);
+  const SteeringLimits lim = steering_limits(scene, formation);
+  const std::vector<Vec2>& slots = formation.slots();
+  const double v = scene.leader.speed, dt = scene.time.dt;
+  double worst = 0;
+  for (double side : {1.0, -1.0}) {
+    std::vector<UnicycleState> s(slots.size());
+    for (std::size_t i = 0; i < slots.size(); ++i) s[i].p = slots[i];
+    std::vector<char> saturated(slots.size());
+    double turned = 0, t_straight = 0;
+    int phase = 0;
+    while (phase < 3) {
+      double w = 0;
+      if (phase < 2) {
+        const double dir = phase == 0 ? side : -side;
+        w = dir * lim.turn_rate_limit(v, dir);
+        turned += std::abs(w) * dt;
+        if (turned >= (phase == 0 ? 0.5 : 1.0) * std::numbers::pi) {
+          ++phase;
+          turned = 0;
+        }
+      } else if ((t_straight += dt) >= 3.0) {
+        phase = 3;
+      }
+      s[0].v = v;
+      s[0].w = w;
+      formation.command_followers(s, saturated);
+      for (UnicycleState& a : s) {
+        const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, dt);
+        a.p = p.p;
+        a.theta = p.theta;
+      }
+      const double c = std::cos(s[0].theta), sn = std::sin(s[0].theta);
+      for (std::size_t i = 1; i < s.size(); ++i) {
+        const Vec2 d = s[i].p - s[0].p;
+        worst = std::max(worst, (Vec2(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y()) - slots[i]).norm());
+      }
+    }
+  }
+  return worst;
+}
+}  // namespace
+
+// docs/design.md §4.8: followers of the leader itself swing in its hardest
+// turns by less than the epsilon band (so the rigid region holds them and
+// the prediction is left out); a chain swings far beyond it.
+TEST(FollowerSwing, DirectFollowersStayWithinEpsilonAChainDoesNot) {
+  for (const char* name : {"paper", "formation-wedge", "formation-diamond"}) {
+    const Scene scene = registry::shipped(name);
+    const double swing = hardest_turn_swing(scene);
+    EXPECT_GT(swing, 0.5) << name;
+    EXPECT_LT(swing, scene.formation.epsilon) << name;
+  }
+  const Scene column = registry::shipped("formation-column");
+  EXPECT_GT(hardest_turn_swing(column), 3 * column.formation.epsilon);
+}
+
+}  // namespace formsim

@@ -21,16 +21,41 @@ namespace {
 // by half the way moved since the last.
 constexpr double kPredictDt = 0.05;
 constexpr int kStepsPerTest = 4;
+// How far beyond the free region a follower may swing, at most, for the
+// test of whether anything is near at all.
+constexpr double kSwingReach = 20.0;
 
-bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory) {
-  bool met = false;
-  region_overlap::disk_overlaps(c, radius, memory, ShapeFilter{}, [&](const b2Fixture*) {
-    met = true;
-    return false;
-  });
-  return met;
+// Does the disk meet any of the shapes `near` (indices into the memory)?
+// As region_overlap::disk_overlaps, over a list gathered once per prediction.
+bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory,
+                 const std::vector<int>& near) {
+  using namespace region_overlap;
+  b2CircleShape disk;
+  disk.m_p = to_b2(c);
+  disk.m_radius = radius;
+  const Vec2 centre = to_vec(disk.m_p);
+  for (const int index : near) {
+    const KnownShape& k = memory.shape(index);
+    if (boxes_apart(centre, centre, radius, k.exact)) continue;
+    Verdict v = classify(centre, radius, k.exact);
+    if (v == Verdict::Unsure) v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
+    if (v == Verdict::Overlap) return true;
+  }
+  return false;
 }
 }  // namespace
+
+bool FreeRegionPlanner::off_slot(double tolerance) const {
+  const UnicycleState& leader = (*agents_)[0];
+  const double c = std::cos(leader.theta), sn = std::sin(leader.theta);
+  const std::vector<Vec2>& slots = formation_.slots();
+  for (std::size_t i = 1; i < agents_->size() && i < slots.size(); ++i) {
+    const Vec2 d = (*agents_)[i].p - leader.p;
+    const Vec2 local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+    if ((local - slots[i]).squaredNorm() > tolerance * tolerance) return true;
+  }
+  return false;
+}
 
 double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleState& from,
                                           double psi, double length,
@@ -44,10 +69,25 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
     return length;
   const UnicycleState& leader = (*agents_)[0];
   if ((leader.p - from.p).squaredNorm() > 1e-12 || leader.theta != from.theta) return length;
+  // A follower of the leader itself, on its slot, swings in a turn by less
+  // than the epsilon band the region keeps around it (docs/design.md §4.8):
+  // the region holds it. A chain, or a follower off its slot by half the
+  // band, is predicted.
+  if (!chained_ && !off_slot(0.5 * epsilon_)) return length;
+  // Nothing within reach of the path and the followers' swing: nothing to meet.
+  if (nothing_near(from.p, length + kSwingReach, memory)) return length;
   // v = 0 is the turn in place toward psi (plan()), followed while the
   // followers settle; `length` is then returned unless a follower meets a shape.
   const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
   const double w_in_place = limits_.in_place_turn_rate();
+
+  // The shapes any follower could reach on this path, gathered once.
+  const double reach = length + kSwingReach + reach_;
+  b2AABB box;
+  box.lowerBound.Set(static_cast<float>(from.p.x() - reach), static_cast<float>(from.p.y() - reach));
+  box.upperBound.Set(static_cast<float>(from.p.x() + reach), static_cast<float>(from.p.y() + reach));
+  // (Not shapes_near: its cache serves the swept paths' queries.)
+  memory.shapes_in(box, near_followers_);
 
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);
@@ -57,7 +97,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   follower_radius_.assign(predicted_.size(), 0.0f);
   const float body = static_cast<float>(body_grow_);
   for (std::size_t i = 1; i < predicted_.size(); ++i)
-    if (!meets_shape(predicted_[i].p, body, memory)) follower_radius_[i] = body;
+    if (!meets_shape(predicted_[i].p, body, memory, near_followers_)) follower_radius_[i] = body;
 
   const TurnRates rates = rates_at(v);
   const double horizon =
@@ -89,7 +129,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
       const Vec2 mid = 0.5 * (predicted_[i].p + tested[i]);
       const double half = 0.5 * (predicted_[i].p - tested[i]).norm();
       tested[i] = predicted_[i].p;
-      if (meets_shape(mid, follower_radius_[i] + static_cast<float>(half), memory))
+      if (meets_shape(mid, follower_radius_[i] + static_cast<float>(half), memory, near_followers_))
         return std::max(0.0, v * (t - kStepsPerTest * kPredictDt));
     }
   }

@@ -153,6 +153,19 @@ void ObstacleMemory::query(const b2AABB& box, std::vector<const b2Fixture*>& out
   world_->QueryAABB(&cb, box);
 }
 
+void ObstacleMemory::shapes_in(const b2AABB& box, std::vector<int>& out) const {
+  struct Cb : b2QueryCallback {
+    std::vector<int>* out;
+    bool ReportFixture(b2Fixture* f) override {
+      out->push_back(static_cast<int>(f->GetUserData().pointer));
+      return true;
+    }
+  } cb;
+  cb.out = &out;
+  out.clear();
+  world_->QueryAABB(&cb, box);
+}
+
 const std::vector<int>& ObstacleMemory::shapes_near(const b2AABB& box, float slack) const {
   const bool inside = near_valid_ && box.lowerBound.x >= near_box_[0] &&
                       box.lowerBound.y >= near_box_[1] && box.upperBound.x <= near_box_[2] &&
@@ -161,16 +174,7 @@ const std::vector<int>& ObstacleMemory::shapes_near(const b2AABB& box, float sla
     b2AABB grown = box;
     grown.lowerBound -= b2Vec2(slack, slack);
     grown.upperBound += b2Vec2(slack, slack);
-    struct Cb : b2QueryCallback {
-      std::vector<int>* out;
-      bool ReportFixture(b2Fixture* f) override {
-        out->push_back(static_cast<int>(f->GetUserData().pointer));
-        return true;
-      }
-    } cb;
-    cb.out = &near_;
-    near_.clear();
-    world_->QueryAABB(&cb, grown);
+    shapes_in(grown, near_);
     near_box_[0] = grown.lowerBound.x;
     near_box_[1] = grown.lowerBound.y;
     near_box_[2] = grown.upperBound.x;

@@ -138,6 +138,8 @@ class FreeRegionPlanner : public Planner {
   // plus a hair); `length` when none would.
   double followers_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
                          double length, const ObstacleMemory& memory) const;
+  // Is any follower farther than `tolerance` from its slot (leader frame)?
+  bool off_slot(double tolerance) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
@@ -246,6 +248,7 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<UnicycleState> predicted_;
   mutable std::vector<char> predicted_saturated_;
   mutable std::vector<float> follower_radius_;
+  mutable std::vector<int> near_followers_;  // the known shapes within their reach
 };
 
 }  // namespace formsim

@@ -89,6 +89,9 @@ class ObstacleMemory {
   // together, so one query over `box` grown by `slack` answers every later
   // box inside it, until a new shape is recorded. Valid until the next call.
   const std::vector<int>& shapes_near(const b2AABB& box, float slack) const;
+  // The same indices for `box` alone, into `out`, leaving shapes_near's
+  // answer as it is.
+  void shapes_in(const b2AABB& box, std::vector<int>& out) const;
   // Changes whenever the set of known shapes (or of predicted sweeps) does:
   // an answer about the shapes computed at one version holds until the next.
   // Versions are unique across memories, so no two memories ever share one.
