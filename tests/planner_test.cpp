@@ -2,6 +2,7 @@
 // ways out of tight spots: slowing down when the goal lies inside the turning
 // circle, and turning in place when nothing else is free.
 #include "formsim/control/formation.hpp"
+#include "formsim/generator.hpp"
 #include "formsim/planning/planner.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/sim/simulation.hpp"
@@ -149,6 +150,26 @@ TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
   EXPECT_TRUE(o.metrics.reached_goal);
   EXPECT_GT(o.turning_in_place, 0);
   EXPECT_LE(o.stops, 25);
+}
+
+TEST(FreeRegionPlanner, ATurnInPlaceKeepsItsSide) {
+  // In a U-shaped pocket the clear headings lie on both sides, about 90
+  // degrees off the goal's direction. Chosen afresh at every scan from the
+  // swinging heading, the turn in place went one way, then the other, a
+  // dozen times over 20 s; a turn under way keeps its heading while it stays open.
+  Simulation sim(registry::pockets_scene(503));
+  int reversals = 0, last_side = 0;
+  while (!sim.finished()) {
+    sim.step();
+    const AgentFrame& lead = sim.frame().agents.front();
+    if (lead.v != 0 || std::abs(lead.w) < 0.05) continue;
+    const int side = lead.w > 0 ? 1 : -1;
+    if (last_side != 0 && side != last_side) ++reversals;
+    last_side = side;
+  }
+  EXPECT_TRUE(sim.metrics().reached_goal);
+  EXPECT_EQ(sim.metrics().contacts, 0);
+  EXPECT_LE(reversals, 2);
 }
 
 TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {

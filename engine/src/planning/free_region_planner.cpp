@@ -274,17 +274,28 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // following the boundary; it gets the formation out of corners and pockets).
   if (!found) {
     const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
-    each_heading([&](double psi, int k, double sgn) {
-      if (k == 0 || std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg) return false;
+    auto can_turn_to = [&](double psi, int* hint) {
       UnicycleState turned = at.in.leader;
       turned.theta = psi;
-      if (verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint_for(3, k, sgn)) < l ||
-          !rotation_clear(at.here, psi, at.memory))
-        return false;
+      return verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint) >= l &&
+             rotation_clear(at.here, psi, at.memory);
+    };
+    // Hysteresis: a turn in place already under way keeps its heading while
+    // that stays open; choosing afresh from the swinging heading flipped
+    // between the two sides at every scan.
+    if (rotation_held_ && can_turn_to(chosen_, nullptr)) {
       rotating_ = true;
-      best_psi = psi;
-      return true;
-    });
+      best_psi = chosen_;
+    } else {
+      each_heading([&](double psi, int k, double sgn) {
+        if (k == 0 || std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg ||
+            !can_turn_to(psi, hint_for(3, k, sgn)))
+          return false;
+        rotating_ = true;
+        best_psi = psi;
+        return true;
+      });
+    }
   }
   // Or else follow the boundary: the heading that stays clear the longest.
   if (!found && !rotating_)
@@ -337,6 +348,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     if (!reshaped_.empty()) choose_reshape(at);
   }
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
+  rotation_held_ = was_rotating;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
   if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_) recovering_ = false;

@@ -237,6 +237,7 @@ class FreeRegionPlanner : public Planner {
   double goal_clear_since_ = -1;
   bool avoiding_ = false;
   bool rotating_ = false;      // turning in place toward chosen_
+  bool rotation_held_ = false; // it was at the start of this decision
   double stopped_since_ = -1;  // stopped with nothing clear since then (-1: moving)
   bool recovering_ = false;
   Vec2 recover_from_{0, 0};
