@@ -14,7 +14,7 @@ void BM_ScalingStep(benchmark::State& state) {
   const int obstacles = static_cast<int>(state.range(1));
   const Scene& scene = scaling(agents, obstacles);
   // Headless: no drawing aids (SimOptions::overlays), as a sweep runs it.
-  const SimOptions headless{"", false};
+  const SimOptions headless{{}, false};
   auto sim = std::make_unique<Simulation>(scene, headless);
   std::int64_t steps = 0;
   for (auto _ : state) {

@@ -41,7 +41,7 @@ namespace {
 // `formsim run --metrics` steps it: without the drawing aids (arg 0), and with
 // them as a video run computes them (arg 1).
 void BM_PaperStep(benchmark::State& state) {
-  const SimOptions options{"", state.range(0) != 0};
+  const SimOptions options{{}, state.range(0) != 0};
   auto sim = std::make_unique<Simulation>(paper(), options);
   std::int64_t steps = 0;
   std::uint64_t allocations = 0;
@@ -131,7 +131,7 @@ void BM_PaperStepOverBare(benchmark::State& state) {
   constexpr int kChunk = 100;
   const Scene& scene = paper();
   const double dt = scene.time.dt;
-  const SimOptions options{"", false};
+  const SimOptions options{{}, false};
   auto sim = std::make_unique<Simulation>(scene, options);
   auto world = std::make_unique<PhysicsWorld>(scene);
   auto drive = [&] {
@@ -179,7 +179,7 @@ BENCHMARK(BM_PaperStepOverBare);
 void BM_PaperRun(benchmark::State& state) {
   std::int64_t steps = 0;
   for (auto _ : state) {
-    Simulation sim(paper(), SimOptions{"", false});
+    Simulation sim(paper(), SimOptions{{}, false});
     sim.run();
     steps += static_cast<std::int64_t>(sim.frame().step);
   }

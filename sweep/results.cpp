@@ -41,7 +41,7 @@ std::vector<RunResult> run_sweep(const SweepSpec& spec, const SweepOptions& opti
     results[k].combo = combination(spec, indices[k]);
     scenes[k] = load_scene_string(text, spec.scene_path, results[k].combo.overrides(spec)).scene;
     results[k].metrics.scene = scenes[k].name;
-    results[k].metrics.planner = scenes[k].leader.planner;
+    results[k].metrics.planner = to_string(scenes[k].leader.planner);
     results[k].metrics.seed = scenes[k].time.seed;
   }
 
@@ -56,7 +56,7 @@ std::vector<RunResult> run_sweep(const SweepSpec& spec, const SweepOptions& opti
       RunResult& r = results[k];
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        Simulation sim(std::move(scenes[k]), SimOptions{"", false});  // metrics only
+        Simulation sim(std::move(scenes[k]), SimOptions{{}, false});  // metrics only
         while (!sim.finished()) {
           sim.step();
           if (options.stop && (sim.frame().step & 255u) == 0 && options.stop->load()) return;

@@ -137,7 +137,7 @@ TEST(Formations, RunReportsEveryFormation) {
 TEST(Formations, ContactsBetweenFormationsCountForBoth) {
   // Straight planners on the head-on line: the formations drive into each other.
   Scene s = registry::shipped("multi-head-on");
-  Simulation sim(s, {"straight"});
+  Simulation sim(s, {PlannerKind::Straight});
   sim.run();
   const Metrics m = sim.metrics();
   ASSERT_GT(m.contacts_agent_agent, 0);

@@ -228,10 +228,10 @@ TEST(MovingObstacles, ShippedScenesHaveMovers) {
 // its returns alone the leader waits and crosses that line behind the disk;
 // the oracle, which knows the disk's velocity at once, crosses ahead of it.
 // Returns (leader's y) - (disk's y) as the leader first passes x = 130.
-double crossing_lead(const std::string& model) {
+double crossing_lead(SensorModel model) {
   Scene scene = registry::shipped("moving-crossing");
   scene.leader.sensor.model = model;
-  Simulation sim(scene, SimOptions{"", false});
+  Simulation sim(scene, SimOptions{{}, false});
   while (!sim.finished()) {
     sim.step();
     const AgentFrame& lead = sim.frame().agents.front();
@@ -242,8 +242,8 @@ double crossing_lead(const std::string& model) {
 
 TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
   const double clear = 6 + 1.8;  // the disk's radius and the leader's
-  EXPECT_LT(crossing_lead("points"), -clear);
-  EXPECT_GT(crossing_lead("oracle"), clear);
+  EXPECT_LT(crossing_lead(SensorModel::Points), -clear);
+  EXPECT_GT(crossing_lead(SensorModel::Oracle), clear);
 }
 
 }  // namespace

@@ -91,7 +91,7 @@ Scene walled(double x, double theta_deg, Vec2 goal) {
   place(s.agents[1], -17.3, 10);
   place(s.agents[2], -17.3, -10);
   s.leader.goal = goal;
-  s.leader.planner = "free_region";
+  s.leader.planner = PlannerKind::FreeRegion;
   return s;
 }
 
@@ -143,7 +143,7 @@ TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
   // turn commitment, 10 with it, under the oracle sensor model). A turn,
   // once nearly done, is finished.
   Scene scene = registry::shipped("cluttered");
-  scene.leader.sensor.model = "oracle";
+  scene.leader.sensor.model = SensorModel::Oracle;
   const Outcome o = run(scene);
   EXPECT_EQ(o.metrics.contacts, 0);
   EXPECT_TRUE(o.metrics.reached_goal);
@@ -173,7 +173,7 @@ TEST(FreeRegionPlanner, DrawingAidsOffChangeNothingButTheView) {
   // must hold none of the regions, points or sweeps.
   for (const char* name : {"paper", "moving-crossing"}) {
     const Scene scene = registry::shipped(name);
-    Simulation drawn(scene), headless(scene, SimOptions{"", false});
+    Simulation drawn(scene), headless(scene, SimOptions{{}, false});
     bool any_drawn = false, any_sweep = false;
     while (!drawn.finished()) {
       drawn.step();

@@ -34,7 +34,7 @@ Metrics run_to_end(const Scene& scene) {
 
 TEST(SensorNoise, ChangesThePointsModelsTraceAndTheRunStaysClean) {
   const Scene calm = registry::shipped("paper");
-  ASSERT_EQ(calm.leader.sensor.model, "points");
+  ASSERT_EQ(calm.leader.sensor.model, SensorModel::Points);
   for (const char* key : {"noise", "bearing_noise_deg", "dropout"}) {
     Scene noisy = calm;
     if (std::string(key) == "noise") noisy.leader.sensor.noise = 0.5;

@@ -259,10 +259,10 @@ TEST(LoadString, DefaultsFillOptionalKeys) {
   EXPECT_EQ(s.time.seed, 1u);
   EXPECT_FALSE(s.bounds);
   EXPECT_EQ(s.formation.epsilon, FormationSpec{}.epsilon);
-  EXPECT_EQ(s.leader.planner, "free_region");
+  EXPECT_EQ(s.leader.planner, PlannerKind::FreeRegion);
   EXPECT_EQ(s.leader.sensor.rate_hz, 10);
-  EXPECT_EQ(s.leader.free_region_test, "exact");
-  EXPECT_EQ(s.leader.free_region_shape, "rectangle");
+  EXPECT_EQ(s.leader.free_region_test, RegionTest::Exact);
+  EXPECT_EQ(s.leader.free_region_shape, RegionShape::Rectangle);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_FALSE(s.expect);
 }
@@ -384,7 +384,7 @@ TEST(Overrides, ReplaceExistingScalar) {
   const Scene s = load_scene_file(paper, {"formation.epsilon=5", "leader.planner=straight",
                                           "time.seed=7", "agents[1].leader=A1"}).scene;
   EXPECT_EQ(s.formation.epsilon, 5);
-  EXPECT_EQ(s.leader.planner, "straight");
+  EXPECT_EQ(s.leader.planner, PlannerKind::Straight);
   EXPECT_EQ(s.time.seed, 7u);
 }
 
@@ -413,6 +413,51 @@ TEST(SceneFormatDoc, NamesEveryKey) {
   }
 }
 
+// Each vocabulary's names, as its table lists them, are the values the
+// format's page gives for its key.
+template <class E>
+void expect_documented(const std::string& doc, const std::string& key) {
+  std::string row = "| `" + key + "` | ";
+  for (const auto& entry : vocabulary(E{}))
+    row.append(row.back() == ' ' ? "`" : ", `").append(entry.name).append("`");
+  EXPECT_NE(doc.find(row + " |"), std::string::npos) << row;
+}
+
+TEST(SceneFormatDoc, ListsEveryVocabularysNames) {
+  std::ifstream in(std::string(FORMSIM_SCENES_DIR) + "/../docs/scene-format.md");
+  ASSERT_TRUE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  expect_documented<PlannerKind>(doc, "leader.planner");
+  expect_documented<RegionTest>(doc, "leader.free_region_test");
+  expect_documented<RegionShape>(doc, "leader.free_region_shape");
+  expect_documented<SensorModel>(doc, "leader.sensor.model");
+  expect_documented<RouteKind>(doc, "leader.route");
+  expect_documented<ReshapeKind>(doc, "formation.reshape");
+}
+
+// A name reads back as its value, and an unknown one is refused with the
+// table's names.
+template <class E>
+void expect_round_trip() {
+  for (const auto& entry : vocabulary(E{})) {
+    EXPECT_STREQ(to_string(entry.value), entry.name);
+    EXPECT_EQ(from_string<E>(entry.name), entry.value);
+    EXPECT_NE(std::string(entry.help), "");
+  }
+  EXPECT_FALSE(from_string<E>("no_such_name").has_value());
+}
+
+TEST(Vocabulary, NamesRoundTrip) {
+  expect_round_trip<PlannerKind>();
+  expect_round_trip<RegionTest>();
+  expect_round_trip<RegionShape>();
+  expect_round_trip<SensorModel>();
+  expect_round_trip<RouteKind>();
+  expect_round_trip<ReshapeKind>();
+  EXPECT_EQ(vocabulary_names<PlannerKind>(), "free_region, leader_only, straight");
+  EXPECT_EQ(vocabulary_names<PlannerKind>(", ", " or "), "free_region, leader_only or straight");
+}
+
 // The route, recovery, reshape and outcome keys, absent from the file, can
 // all be set, and land in the model.
 TEST(Overrides, RouteReshapeAndOutcomeKeys) {
@@ -430,9 +475,9 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
   // And it is saved, so that the scene loads back the same.
   EXPECT_NE(save_scene_string(s).find("predict_followers: false"), std::string::npos);
   EXPECT_FALSE(load_scene_string(save_scene_string(s), "saved").scene.leader.predict_followers);
-  EXPECT_EQ(s.leader.route, "grid");
+  EXPECT_EQ(s.leader.route, RouteKind::Grid);
   EXPECT_EQ(s.leader.stall_time, 4);
-  EXPECT_EQ(s.formation.reshape, "scale");
+  EXPECT_EQ(s.formation.reshape, ReshapeKind::Scale);
   EXPECT_EQ(s.formation.min_spacing, 8);
   EXPECT_EQ(s.formation.reshape_gain, 0.5);
   ASSERT_TRUE(s.expect);

@@ -22,7 +22,7 @@ namespace {
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-Metrics run(const Scene& scene, const std::string& planner = "") {
+Metrics run(const Scene& scene, std::optional<PlannerKind> planner = {}) {
   Simulation sim(scene, {planner});
   sim.run();
   return sim.metrics();
@@ -57,7 +57,7 @@ TEST_P(SceneRun, MeetsItsExpectations) {
 // arrived, unless the scene expects the goal to be found unreachable.
 TEST_P(SceneRun, NoContactsUnderFreeRegion) {
   const Scene scene = load_scene_file(GetParam()).scene;
-  const Metrics m = run(scene, "free_region");
+  const Metrics m = run(scene, PlannerKind::FreeRegion);
   EXPECT_EQ(m.contacts, 0);
   EXPECT_GT(m.min_clearance, 0.0);
   EXPECT_GT(m.path_length, 20.0);
@@ -74,9 +74,9 @@ enum class Variant { PaperTest, CircleRegion, RouteGrid };
 void expect_clean_under(const std::string& file, Variant variant) {
   Scene scene = load_scene_file(file).scene;
   auto apply = [&](LeaderSpec& l) {
-    if (variant == Variant::PaperTest) l.free_region_test = "paper";
-    else if (variant == Variant::CircleRegion) l.free_region_shape = "circle";
-    else l.route = "grid";
+    if (variant == Variant::PaperTest) l.free_region_test = RegionTest::Paper;
+    else if (variant == Variant::CircleRegion) l.free_region_shape = RegionShape::Circle;
+    else l.route = RouteKind::Grid;
   };
   if (scene.formations.empty()) apply(scene.leader);
   for (FormationEntry& f : scene.formations) apply(f.leader);
@@ -109,11 +109,11 @@ INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun,
 // Figures 5 and 6 under both sensor models. Leader-only keeps its plan: its
 // path is nearly the straight line (the points model's map of the gate posts
 // is a little fatter than the posts, so the leader strays a little more).
-void expect_figures_5_and_6(const std::string& model, double straightness) {
+void expect_figures_5_and_6(SensorModel model, double straightness) {
   Scene scene = registry::shipped("paper");
   scene.leader.sensor.model = model;
-  const Metrics alone = run(scene, "leader_only");
-  const Metrics formation = run(scene, "free_region");
+  const Metrics alone = run(scene, PlannerKind::LeaderOnly);
+  const Metrics formation = run(scene, PlannerKind::FreeRegion);
   EXPECT_GT(alone.contacts, 0);
   EXPECT_EQ(formation.contacts, 0);
   ASSERT_TRUE(formation.reached_goal);
@@ -124,9 +124,9 @@ void expect_figures_5_and_6(const std::string& model, double straightness) {
   EXPECT_GT(formation.path_length, 1.05 * straight);
 }
 
-TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) { expect_figures_5_and_6("points", 1.04); }
+TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) { expect_figures_5_and_6(SensorModel::Points, 1.04); }
 TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNotUnderTheOracle) {
-  expect_figures_5_and_6("oracle", 1.02);
+  expect_figures_5_and_6(SensorModel::Oracle, 1.02);
 }
 
 // Random solvable scenes: zero contacts in every one, the goal
@@ -142,7 +142,7 @@ int reached_cleanly(int first, int count, double noise, double bearing_deg, doub
     scene.leader.sensor.noise = noise;
     scene.leader.sensor.bearing_noise_deg = bearing_deg;
     scene.leader.sensor.dropout = dropout;
-    const Metrics m = run(scene, "free_region");
+    const Metrics m = run(scene, PlannerKind::FreeRegion);
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     reached += m.reached_goal ? 1 : 0;
@@ -169,8 +169,8 @@ TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     Scene scene = registry::traps_scene(seed);
     EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
-    scene.leader.route = "grid";
-    const Metrics m = run(scene, "free_region");
+    scene.leader.route = RouteKind::Grid;
+    const Metrics m = run(scene, PlannerKind::FreeRegion);
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     EXPECT_NE(m.outcome, "unreachable") << scene.name;  // each is solvable by construction
@@ -185,7 +185,7 @@ TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
 TEST(RouteLayer, GoesRoundAWallSoonerThanTable1Alone) {
   Scene scene = registry::shipped("wall-door");
   const Metrics with_route = run(scene);
-  scene.leader.route = "none";
+  scene.leader.route = RouteKind::None;
   const Metrics alone = run(scene);
   ASSERT_TRUE(with_route.time_to_goal && alone.time_to_goal);
   EXPECT_EQ(with_route.contacts, 0);
@@ -210,7 +210,7 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
   const Metrics scaled = run(scene);
   expect_reshaped_and_arrived(scaled);
   EXPECT_LE(scaled.formation_error_rms, 0.05);
-  scene.formation.reshape = "none";
+  scene.formation.reshape = ReshapeKind::None;
   const Metrics rigid = run(scene);
   EXPECT_FALSE(rigid.reached_goal);
   EXPECT_EQ(rigid.outcome, "unreachable");  // once the wall is seen end to end
@@ -223,7 +223,7 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
 // the order they stand, pass, and re-form; nobody touches anyone.
 TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   Scene scene = registry::shipped("door-reshape");
-  scene.formation.reshape = "column";
+  scene.formation.reshape = ReshapeKind::Column;
   const Metrics m = run(scene);
   expect_reshaped_and_arrived(m);
   EXPECT_EQ(m.contacts_agent_agent, 0);
@@ -239,7 +239,7 @@ TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
     const Scene shape = registry::shipped(name);
     Scene scene = door;
     scene.formation.spacing = shape.formation.spacing;
-    scene.formation.reshape = "column";
+    scene.formation.reshape = ReshapeKind::Column;
     scene.agents = shape.agents;
     double rear = scene.agents[0].x;
     for (const AgentSpec& a : scene.agents) rear = std::min(rear, a.x);
@@ -269,7 +269,7 @@ TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
 // followers' closer together than the scene's spacing; none before or after.
 TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
   const Scene scene = registry::shipped("door-reshape");
-  Simulation sim(scene, SimOptions{"", true});
+  Simulation sim(scene, SimOptions{{}, true});
   EXPECT_TRUE(sim.frame().planner.commanded_slots.empty());
   double closest = scene.formation.spacing;
   int shown = 0;
@@ -304,12 +304,12 @@ TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
 // route leads round without a stop.
 TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
   const Scene routed = registry::shipped("wall-door");
-  ASSERT_EQ(routed.leader.route, "grid");
+  ASSERT_EQ(routed.leader.route, RouteKind::Grid);
   const Metrics m = run(routed);
   ASSERT_TRUE(m.reached_goal);
   EXPECT_LT(m.longest_stall, 5.0);
   Scene local = routed;
-  local.leader.route = "none";
+  local.leader.route = RouteKind::None;
   const Metrics stood = run(local);
   EXPECT_GT(stood.longest_stall, 10.0);
   EXPECT_LT(stood.longest_stall, stood.sim_time);
@@ -406,7 +406,7 @@ TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
 // Pockets on the way, default settings: every run clean and arrived.
 TEST(GeneratedFamilies, PocketsAreLeftCleanly) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const Metrics m = run(registry::pockets_scene(seed), "free_region");
+    const Metrics m = run(registry::pockets_scene(seed), PlannerKind::FreeRegion);
     EXPECT_EQ(m.contacts, 0) << seed;
     EXPECT_TRUE(m.reached_goal) << seed;
   }

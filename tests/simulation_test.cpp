@@ -31,7 +31,7 @@ Scene open_field() {
   s.leader.speed = 5;
   s.leader.goal = Vec2(120, 280);
   s.leader.goal_tolerance = 2;
-  s.leader.planner = "straight";
+  s.leader.planner = PlannerKind::Straight;
   return s;
 }
 
@@ -229,7 +229,7 @@ TEST(Simulation, TurnRateMetricsOfOneTurn) {
 // Posts on alternate sides of the open field's way, for the free-region planner.
 Scene weave() {
   Scene s = open_field();
-  s.leader.planner = "free_region";
+  s.leader.planner = PlannerKind::FreeRegion;
   s.leader.goal = Vec2(280, 110);
   for (int k = 0; k < 4; ++k) {
     Obstacle o;
@@ -287,13 +287,12 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
   EXPECT_LT(m.omega_tv_per_s, free_run.metrics().omega_tv_per_s);
 }
 
-TEST(Simulation, UnknownPlannerThrows) {
-  EXPECT_THROW(Simulation(open_field(), SimOptions{"no_such_planner"}), std::invalid_argument);
+TEST(Simulation, PlannerOptionOverridesTheScenes) {
   Scene s = open_field();
-  s.leader.planner = "bogus";
-  EXPECT_THROW(Simulation{s}, std::invalid_argument);
+  s.leader.planner = PlannerKind::LeaderOnly;
+  EXPECT_EQ(Simulation(s).planner_name(), "leader_only");
   // --planner overrides the scene's.
-  Simulation ok(s, SimOptions{"straight"});
+  Simulation ok(s, SimOptions{PlannerKind::Straight});
   EXPECT_EQ(ok.planner_name(), "straight");
 }
 

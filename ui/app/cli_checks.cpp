@@ -22,6 +22,12 @@ VideoSize parse_video_size(const std::string& text) {
   return {w, h};
 }
 
+PlannerKind parse_planner(const std::string& option, const std::string& name) {
+  if (const std::optional<PlannerKind> kind = from_string<PlannerKind>(name)) return *kind;
+  throw BadInput{option + ": unknown planner '" + name + "' (expected " +
+                 vocabulary_names<PlannerKind>(", ", " or ") + ")"};
+}
+
 void check_writable(const std::string& target) {
   namespace fs = std::filesystem;
   std::error_code ec;

@@ -55,6 +55,9 @@ struct VideoSize {
 };
 VideoSize parse_video_size(const std::string& text);
 
+// A planner named by --planner or --planners (`option`). Throws BadInput.
+PlannerKind parse_planner(const std::string& option, const std::string& name);
+
 // Fails early, before a long run, when an output cannot be written: a
 // folder, a device node or FIFO (the rename of the finished temporary file
 // would replace it), a missing or read-only folder. Throws OutputError.

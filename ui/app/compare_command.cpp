@@ -99,13 +99,10 @@ int compare(const CompareOptions& o) {
   std::vector<std::unique_ptr<Simulation>> sims;
   for (const auto& p : planners) {
     try {
-      sims.push_back(std::make_unique<Simulation>(loaded.scene,
-                                                  SimOptions{p, !o.video.empty() || !o.plot.empty()}));
-    } catch (const std::invalid_argument&) {
-      std::string msg = "--planners: unknown planner '";
-      msg += p;
-      msg += "' (expected free_region, leader_only or straight)";
-      print_error(msg);
+      sims.push_back(std::make_unique<Simulation>(
+          loaded.scene, SimOptions{parse_planner("--planners", p), !o.video.empty() || !o.plot.empty()}));
+    } catch (const BadInput& e) {
+      print_error(e.message);
       return kExitBadInput;
     }
   }

@@ -125,20 +125,16 @@ int run(const RunOptions& o) {
     for (const std::string& w : scene_warnings(loaded.scene))
       std::cerr << o.scene << ": warning: " << w << '\n';
 
-  std::unique_ptr<Simulation> sim;
+  std::optional<PlannerKind> planner;
   try {
-    // Only a video or a plot draws the planner's regions.
-    sim = std::make_unique<Simulation>(loaded.scene,
-                                       SimOptions{o.planner, !o.video.empty() || !o.plot.empty()});
-  } catch (const std::invalid_argument& e) {
-    if (o.planner.empty()) {
-      print_error(o.scene + ": " + e.what());
-    } else {
-      print_error("--planner: unknown planner '" + o.planner +
-                  "' (expected free_region, leader_only or straight)");
-    }
+    if (!o.planner.empty()) planner = parse_planner("--planner", o.planner);
+  } catch (const BadInput& e) {
+    print_error(e.message);
     return kExitBadInput;
   }
+  // Only a video or a plot draws the planner's regions.
+  auto sim = std::make_unique<Simulation>(loaded.scene,
+                                          SimOptions{planner, !o.video.empty() || !o.plot.empty()});
 
   try {
     // Ctrl-C stops the run; unfinished outputs are discarded on the way out.
@@ -236,7 +232,7 @@ Command add_run_command(CLI::App& app) {
                   "and time series")
       ->type_name("OUT.png");
   sub->add_option("--planner", o->planner,
-                  "Override leader.planner (free_region, leader_only, straight)")
+                  "Override leader.planner (" + vocabulary_names<PlannerKind>() + ")")
       ->type_name("NAME");
   sub->add_option("--size", o->size, "Video size in pixels")->type_name("WxH")->capture_default_str();
   sub->add_option("--set", o->sets, "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")

@@ -263,15 +263,13 @@ int run_editor(const EditorOptions& options) {
   try {
     loaded = load_scene_file(options.scene_path, options.overrides);
     if (!options.planner.empty()) {
-      const std::vector<std::string>& names = planner_names();
-      if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
-        std::string known;
-        for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      const std::optional<PlannerKind> kind = from_string<PlannerKind>(options.planner);
+      if (!kind) {
         std::cerr << "formsim: --planner: unknown planner '" << options.planner << "' (expected one of "
-                  << known << ")\n";
+                  << vocabulary_names<PlannerKind>() << ")\n";
         return kExitBadInput;
       }
-      loaded.scene.leader.planner = options.planner;
+      loaded.scene.leader.planner = *kind;
       validate_scene(loaded.scene, options.scene_path, loaded.lines);
     }
   } catch (const SceneError& e) {

@@ -4,6 +4,8 @@
 
 #include "editor_x11.hpp"
 
+#include "formsim/scene/vocabulary.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <string>
@@ -30,6 +32,8 @@ bool display_available() {
 // ----------------------------------------------------------------- controls
 
 const std::vector<ControlHelp>& editor_controls() {
+  static const std::string cycle_planner =
+      "cycle the planner (" + vocabulary_names<PlannerKind>() + ") and restart";
   static const std::vector<ControlHelp> rows = {
       {"space", "play / pause"},
       {"n", "single step (pauses)"},
@@ -43,7 +47,7 @@ const std::vector<ControlHelp>& editor_controls() {
       {"middle-drag, arrows", "pan"},
       {"f", "fit the scene in the window"},
       {", / .", "simulation speed slower / faster (x0.25 .. x8)"},
-      {"p", "cycle the planner (free_region, leader_only, straight) and restart"},
+      {"p", cycle_planner.c_str()},
       {"v", "start / stop recording a video next to the scene"},
       {"s", "save the scene"},
       {"h", "show / hide this help"},

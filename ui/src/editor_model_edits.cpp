@@ -7,15 +7,12 @@
 #include "formsim/scene/scene_io.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
 namespace formsim::ui {
 
 namespace {
-
-constexpr std::array<const char*, 3> kPlanners{"free_region", "leader_only", "straight"};
 
 // Edited coordinates are kept to 0.01 scene units (1 mm), so saved files stay
 // readable: round(x * 100) / 100 is the double nearest to k / 100.
@@ -297,13 +294,14 @@ bool EditorModel::rotate_selected(double deg) {
 }
 
 std::string EditorModel::cycle_planner() {
+  const auto planners = vocabulary(PlannerKind{});
   std::size_t next = 0;
-  for (std::size_t i = 0; i < kPlanners.size(); ++i)
-    if (scene_.leader.planner == kPlanners[i]) next = (i + 1) % kPlanners.size();
+  for (std::size_t i = 0; i < planners.size(); ++i)
+    if (scene_.leader.planner == planners[i].value) next = (i + 1) % planners.size();
   Scene s = scene_;
-  s.leader.planner = kPlanners[next];
-  apply(s, std::string("planner ") + kPlanners[next]);
-  return scene_.leader.planner;
+  s.leader.planner = planners[next].value;
+  apply(s, std::string("planner ") + planners[next].name);
+  return to_string(scene_.leader.planner);
 }
 
 }  // namespace formsim::ui

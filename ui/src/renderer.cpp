@@ -26,7 +26,7 @@ Renderer::Renderer(const Scene& scene, cv::Size size, const Theme& theme)
 
 void Renderer::set_scene(const Scene& scene) {
   scene_ = scene;
-  planner_name_ = scene.leader.planner;
+  planner_name_ = to_string(scene.leader.planner);
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < scene_.agents.size(); ++i)
     index[scene_.agents[i].id] = static_cast<int>(i);

@@ -44,15 +44,15 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
-  shape_ = leader_only_ || scene.leader.free_region_shape == "circle" ? FreeRegion::Shape::Circle
-                                                                       : FreeRegion::Shape::Rectangle;
+  shape_ = leader_only_ || scene.leader.free_region_shape == RegionShape::Circle ? RegionShape::Circle
+                                                                                : RegionShape::Rectangle;
   build_regions(0.0);
   predict_ = scene.leader.predict_followers;
   for (int i = 1; i < formation.size(); ++i) {
     const FollowerLaw& law = formation.law(i);
     chained_ = chained_ || (law.leader_i != 0 && law.leader_j != 0);
   }
-  test_ = scene.leader.free_region_test == "paper" ? RegionTest::Paper : RegionTest::Exact;
+  test_ = scene.leader.free_region_test;
   eq7_.hard = &hard_region_;
   eq7_.body = &body_region_;
   if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
@@ -62,7 +62,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   segments_.reserve(kFootprintReserve / 2);
   const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
   hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
-  if (!leader_only_ && scene.leader.route == "grid") {
+  if (!leader_only_ && scene.leader.route == RouteKind::Grid) {
     // The half-widths across the leader's path that the route keeps clear:
     // the free region's (eq. (7)'s circle under the paper test), and the bodies'.
     auto lateral = [](const FreeRegion& r) {
@@ -90,7 +90,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
     RouteParams rp;
     rp.stall_time = scene.leader.stall_time;
     rp.sensor_range = scene.leader.sensor.range;
-    if (scene.formation.reshape != "none") {
+    if (scene.formation.reshape != ReshapeKind::None) {
       reshaped_ = reshaped_slots(scene, slots_);
       std::tie(rp.min_soft, rp.min_hard) = widths(reshaped_);
       rp.reshape_gain = scene.formation.reshape_gain;

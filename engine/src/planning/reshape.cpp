@@ -64,7 +64,7 @@ double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
 std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {
   const FormationSpec& f = scene.formation;
   const double d = f.min_spacing_or_default();
-  if (f.reshape == "scale") {
+  if (f.reshape == ReshapeKind::Scale) {
     std::vector<Vec2> out = slots;
     for (Vec2& q : out) q *= std::min(1.0, d / f.spacing);
     return out;

@@ -61,7 +61,7 @@ void read_formation(YamlReader& r, const Val& v, FormationSpec& fs) {
   }
   if (auto v = f.optional("settle_time")) fs.settle_time = r.number(*v);
   if (auto v = f.optional("start_jitter")) fs.start_jitter = r.number(*v);
-  if (auto v = f.optional("reshape")) fs.reshape = r.string(*v);
+  if (auto v = f.optional("reshape")) fs.reshape = r.name<ReshapeKind>(*v);
   if (auto v = f.optional("min_spacing")) fs.min_spacing = r.number(*v);
   if (auto v = f.optional("reshape_gain")) fs.reshape_gain = r.number(*v);
   f.finish();
@@ -112,7 +112,7 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   if (auto v = l.optional("speed")) ls.speed = r.number(*v);
   ls.goal = r.vec2(l.required("goal"));
   if (auto v = l.optional("goal_tolerance")) ls.goal_tolerance = r.number(*v);
-  if (auto v = l.optional("planner")) ls.planner = r.string(*v);
+  if (auto v = l.optional("planner")) ls.planner = r.name<PlannerKind>(*v);
   if (auto sv = l.optional("sensor")) {
     MapReader sm(r, *sv);
     if (auto v = sm.optional("range")) ls.sensor.range = r.number(*v);
@@ -121,12 +121,12 @@ void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
     if (auto v = sm.optional("noise")) ls.sensor.noise = r.number(*v);
     if (auto v = sm.optional("bearing_noise_deg")) ls.sensor.bearing_noise_deg = r.number(*v);
     if (auto v = sm.optional("dropout")) ls.sensor.dropout = r.number(*v);
-    if (auto v = sm.optional("model")) ls.sensor.model = r.string(*v);
+    if (auto v = sm.optional("model")) ls.sensor.model = r.name<SensorModel>(*v);
     sm.finish();
   }
-  if (auto v = l.optional("free_region_test")) ls.free_region_test = r.string(*v);
-  if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.string(*v);
-  if (auto v = l.optional("route")) ls.route = r.string(*v);
+  if (auto v = l.optional("free_region_test")) ls.free_region_test = r.name<RegionTest>(*v);
+  if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.name<RegionShape>(*v);
+  if (auto v = l.optional("route")) ls.route = r.name<RouteKind>(*v);
   if (auto v = l.optional("stall_time")) ls.stall_time = r.number(*v);
   if (auto v = l.optional("predict_followers")) ls.predict_followers = r.boolean(*v);
   l.finish();

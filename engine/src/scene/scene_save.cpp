@@ -103,7 +103,7 @@ void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
   // Randomness keys are written only when used, so plain scenes keep the
   // docs/design.md layout.
   if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
-  if (f.reshape != FormationSpec{}.reshape) out << YAML::Key << "reshape" << YAML::Value << f.reshape;
+  if (f.reshape != FormationSpec{}.reshape) out << YAML::Key << "reshape" << YAML::Value << to_string(f.reshape);
   if (f.min_spacing) key_num(out, "min_spacing", *f.min_spacing);
   if (f.reshape_gain != FormationSpec{}.reshape_gain) key_num(out, "reshape_gain", f.reshape_gain);
   out << YAML::EndMap;
@@ -135,7 +135,7 @@ void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   key_num(out, "speed", L.speed);
   key_vec2(out, "goal", L.goal);
   key_num(out, "goal_tolerance", L.goal_tolerance);
-  out << YAML::Key << "planner" << YAML::Value << L.planner;
+  out << YAML::Key << "planner" << YAML::Value << to_string(L.planner);
   out << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
   key_num(out, "range", L.sensor.range);
   out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
@@ -143,11 +143,11 @@ void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
   if (L.sensor.bearing_noise_deg != 0) key_num(out, "bearing_noise_deg", L.sensor.bearing_noise_deg);
   if (L.sensor.dropout != 0) key_num(out, "dropout", L.sensor.dropout);
-  if (L.sensor.model != SensorSpec{}.model) out << YAML::Key << "model" << YAML::Value << L.sensor.model;
+  if (L.sensor.model != SensorSpec{}.model) out << YAML::Key << "model" << YAML::Value << to_string(L.sensor.model);
   out << YAML::EndMap;
-  out << YAML::Key << "free_region_test" << YAML::Value << L.free_region_test;
-  out << YAML::Key << "free_region_shape" << YAML::Value << L.free_region_shape;
-  if (L.route != LeaderSpec{}.route) out << YAML::Key << "route" << YAML::Value << L.route;
+  out << YAML::Key << "free_region_test" << YAML::Value << to_string(L.free_region_test);
+  out << YAML::Key << "free_region_shape" << YAML::Value << to_string(L.free_region_shape);
+  if (L.route != LeaderSpec{}.route) out << YAML::Key << "route" << YAML::Value << to_string(L.route);
   if (L.stall_time != LeaderSpec{}.stall_time) key_num(out, "stall_time", L.stall_time);
   if (L.predict_followers != LeaderSpec{}.predict_followers)
     out << YAML::Key << "predict_followers" << YAML::Value << L.predict_followers;

@@ -205,7 +205,6 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
                                          num(0.25 * f.spacing) + ")");
 
-  c.one_of("formation.reshape", f.reshape, {"none", "scale", "column"});
   if (f.min_spacing) {
     // Shrunk that far, two neighbours' disks still keep epsilon between them.
     if (*f.min_spacing < 2 * f.agent_radius + f.epsilon)
@@ -216,7 +215,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
                                           num(*f.min_spacing));
   }
   c.non_negative("formation.reshape_gain", f.reshape_gain);
-  if (f.reshape != "none" && s.leader.route != "grid" && s.formations.empty())
+  if (f.reshape != ReshapeKind::None && s.leader.route != RouteKind::Grid && s.formations.empty())
     c.fail("formation.reshape", "needs leader.route: grid (the route finds the passages to reshape for)");
 
   // Box2D moves a body at most b2_maxTranslation per step and turns it at most
@@ -293,7 +292,6 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   c.finite("leader.goal", L.goal.x());
   c.finite("leader.goal", L.goal.y());
   c.positive("leader.goal_tolerance", L.goal_tolerance);
-  c.one_of("leader.planner", L.planner, {"free_region", "leader_only", "straight"});
   c.positive("leader.sensor.range", L.sensor.range);
   if (L.sensor.rays <= 0) c.fail("leader.sensor.rays", "must be > 0, got " + std::to_string(L.sensor.rays));
   if (L.sensor.rays > 100000) c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
@@ -305,10 +303,6 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   c.non_negative("leader.sensor.dropout", L.sensor.dropout);
   if (L.sensor.dropout >= 1)
     c.fail("leader.sensor.dropout", "a probability below 1, got " + num(L.sensor.dropout));
-  c.one_of("leader.sensor.model", L.sensor.model, {"points", "oracle"});
-  c.one_of("leader.free_region_test", L.free_region_test, {"exact", "paper"});
-  c.one_of("leader.free_region_shape", L.free_region_shape, {"rectangle", "circle"});
-  c.one_of("leader.route", L.route, {"none", "grid"});
   c.positive("leader.stall_time", L.stall_time);
 
   // obstacles

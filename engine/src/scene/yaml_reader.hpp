@@ -52,6 +52,13 @@ class YamlReader {
   int int32(const Val& v);
   bool boolean(const Val& v);
   std::string string(const Val& v);
+  // One of E's names (scene/vocabulary.hpp).
+  template <Vocabulary E>
+  E name(const Val& v) {
+    const std::string s = string(v);
+    if (const std::optional<E> e = from_string<E>(s)) return *e;
+    fail(v, "unknown value '" + s + "' (expected one of: " + vocabulary_names<E>() + ")");
+  }
   std::vector<Val> list(const Val& v, const std::string& what);
   // A list of exactly n numbers; `shape` describes it, e.g. "[x, y, theta_deg]".
   std::vector<double> numbers(const Val& v, std::size_t n, const std::string& shape);

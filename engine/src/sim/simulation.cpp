@@ -87,12 +87,12 @@ struct FormationRun {
   bool unreachable = false;              // the planner found no route to the goal
   const PhysicsWorld* physics_;
 
-  FormationRun(Scene view, int first_agent, const std::string& planner_name, std::size_t k,
+  FormationRun(Scene view, int first_agent, PlannerKind planner_kind, std::size_t k,
                const PhysicsWorld& physics, PlannerView& view_out)
       : scene(std::move(view)),
         first(first_agent),
         formation(scene),
-        planner(make_planner(planner_name, scene, formation)),
+        planner(make_planner(planner_kind, scene, formation)),
         metrics(scene, formation, physics, first_agent),
         physics_(&physics) {
     if (planner->uses_sensor()) {
@@ -101,7 +101,7 @@ struct FormationRun {
       sensor->set_own_agents(first, static_cast<int>(scene.agents.size()));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
-      if (scene.leader.sensor.model == "points")
+      if (scene.leader.sensor.model == SensorModel::Points)
         point_map = std::make_unique<PointMap>(*memory, scene.leader.sensor.noise);
       // The frame's copies of the scan and of the memory, sized once.
       view_out.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
@@ -208,16 +208,16 @@ struct Simulation::Impl {
 
   Impl(const Scene& s, const SimOptions& opt)
       : scene(combined_view(s)),
-        planner_name(opt.planner.empty() ? scene.leader.planner : opt.planner),
+        planner_name(to_string(opt.planner.value_or(scene.leader.planner))),
         overlays(opt.overlays),
         physics(world_scene(s)) {
     const std::size_t n_formations = formation_count(s);
     frame.other_planners.resize(n_formations - 1);
     for (std::size_t k = 0; k < n_formations; ++k) {
       Scene view = formation_view(s, k);
-      const std::string name = opt.planner.empty() ? view.leader.planner : opt.planner;
+      const PlannerKind kind = opt.planner.value_or(view.leader.planner);
       runs.push_back(std::make_unique<FormationRun>(std::move(view), static_cast<int>(first_agent(s, k)),
-                                                    name, k, physics, view_of(k)));
+                                                    kind, k, physics, view_of(k)));
     }
     frame.agents.resize(static_cast<std::size_t>(physics.agent_count()));
     read_poses();

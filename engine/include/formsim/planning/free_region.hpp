@@ -19,7 +19,7 @@ namespace formsim {
 class ObstacleMemory;
 
 struct FreeRegion {
-  enum class Shape { Rectangle, Circle };
+  using Shape = RegionShape;  // leader.free_region_shape
   Shape shape = Shape::Rectangle;
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;  // rectangle, leader frame
   Vec2 centre{0, 0};                              // circle centre, leader frame
@@ -35,12 +35,6 @@ struct FreeRegion {
 };
 
 FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeRegion::Shape shape);
-
-// How a region placement is checked against the leader's memory.
-enum class RegionTest {
-  Exact,  // region (swept between two poses) against the map's shapes, with Box2D
-  Paper   // eq. (7): every sensed point outside circles about centres along the region
-};
 
 // Which known shapes a sweep is tested against: all but `list`, or only `list`.
 struct ShapeFilter {

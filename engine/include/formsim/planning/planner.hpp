@@ -44,11 +44,8 @@ class Planner {
   virtual double reshape_rate() const { return 0.0; }
 };
 
-// The planner names a scene or --planner may use.
-const std::vector<std::string>& planner_names();
-// Throws std::invalid_argument for an unknown name.
-std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
-                                      const Formation& formation);
+// The planner of each PlannerKind (the names are in scene/vocabulary.hpp).
+std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, const Formation& formation);
 
 // Leader steering shared by the planners: turn toward `desired` heading at
 // `speed`. The turn rate is limited so that no follower's slot has to move

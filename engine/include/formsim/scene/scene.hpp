@@ -3,6 +3,8 @@
 // load/save round trip is byte-identical; the engine converts to radians.
 #pragma once
 
+#include "formsim/scene/vocabulary.hpp"
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -45,7 +47,7 @@ struct FormationSpec {
   // scale: for a passage the route finds too narrow for the formation, it
   // shrinks uniformly (down to min_spacing) and grows back after; none: it
   // stays rigid, as in the paper. Needs leader.route: grid.
-  std::string reshape = "none";       // none | scale | column
+  ReshapeKind reshape = ReshapeKind::None;
   std::optional<double> min_spacing;  // default: 2 agent_radius + epsilon
   double reshape_gain = 0.2;          // reshape only when going round is longer by more than this share
   double min_spacing_or_default() const { return min_spacing.value_or(2 * agent_radius + epsilon); }
@@ -71,20 +73,20 @@ struct SensorSpec {
   // points: the leader maps the world from its rays' returns alone;
   // oracle: a ray's hit reveals the whole obstacle and its true motion
   // (the idealised comparison, docs/design.md).
-  std::string model = "points";  // points | oracle
+  SensorModel model = SensorModel::Points;
 };
 
 struct LeaderSpec {
   double speed = 5;
   Vec2 goal{0, 0};
   double goal_tolerance = 2;
-  std::string planner = "free_region";       // free_region | leader_only | straight
+  PlannerKind planner = PlannerKind::FreeRegion;
   SensorSpec sensor;
-  std::string free_region_test = "exact";    // exact | paper (eq. 7)
-  std::string free_region_shape = "rectangle";  // rectangle | circle
+  RegionTest free_region_test = RegionTest::Exact;
+  RegionShape free_region_shape = RegionShape::Rectangle;
   // grid: Table 1 steers at the next waypoint of a route on the leader's own
   // map (route.hpp); none: straight at the goal, as in the paper.
-  std::string route = "none";  // none | grid
+  RouteKind route = RouteKind::None;
   double stall_time = 10;      // s without progress before the route recovers (grid)
   // The free-region planner also predicts each follower by its own law from
   // where it stands and tests its disk (docs/design.md §4.8); false: the

@@ -7,6 +7,7 @@
 #include "formsim/sim/metrics.hpp"
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ class StepObserver {
 };
 
 struct SimOptions {
-  std::string planner;  // empty: the scene's leader.planner
+  std::optional<PlannerKind> planner;  // none: the scene's leader.planner
   // Fill the frame's drawing aids: the planners' free and swept regions, the
   // sensed points and the predicted sweeps of what moves. A run that draws
   // nothing (metrics, trace, sweeps) turns them off and skips their cost.
@@ -33,8 +34,7 @@ struct SimOptions {
 
 class Simulation {
  public:
-  // The scene must be valid (validate_scene). Throws std::invalid_argument
-  // for an unknown planner name.
+  // The scene must be valid (validate_scene).
   explicit Simulation(Scene scene, SimOptions options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;

@@ -1,0 +1,105 @@
+// The scene format's closed vocabularies: each enum has one table of
+// {value, name, help}, and everything that names its values (the reader and
+// writer, --planner, the editor's planner cycling, the messages that list the
+// valid names) takes them from that table, so a value is added in one row.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace formsim {
+
+template <class E>
+struct VocabularyEntry {
+  E value;
+  const char* name;  // as written in a scene file and on the command line
+  const char* help;  // one line, for help texts and docs
+};
+
+// The leader's planner (planning/planner.hpp makes one from its kind).
+enum class PlannerKind { FreeRegion, LeaderOnly, Straight };
+inline constexpr VocabularyEntry<PlannerKind> kPlannerKinds[] = {
+    {PlannerKind::FreeRegion, "free_region", "Table 1: the formation's free region steers the leader"},
+    {PlannerKind::LeaderOnly, "leader_only", "Table 1 with the region shrunk to the leader (Figure 5)"},
+    {PlannerKind::Straight, "straight", "straight at the goal, no avoidance"},
+};
+
+// How a free-region placement is checked against the leader's memory.
+enum class RegionTest { Exact, Paper };
+inline constexpr VocabularyEntry<RegionTest> kRegionTests[] = {
+    {RegionTest::Exact, "exact", "the region, swept between two poses, against the map's shapes"},
+    {RegionTest::Paper, "paper", "eq. (7): every sensed point outside circles along the region"},
+};
+
+// The free region's shape (planning/free_region.hpp).
+enum class RegionShape { Rectangle, Circle };
+inline constexpr VocabularyEntry<RegionShape> kRegionShapes[] = {
+    {RegionShape::Rectangle, "rectangle", "the slots' bounding box grown by r + epsilon"},
+    {RegionShape::Circle, "circle", "the slots' bounding circle grown by r + epsilon"},
+};
+
+// What a ray's hit tells the leader's map.
+enum class SensorModel { Points, Oracle };
+inline constexpr VocabularyEntry<SensorModel> kSensorModels[] = {
+    {SensorModel::Points, "points", "the map is built from the rays' returns alone"},
+    {SensorModel::Oracle, "oracle", "a hit reveals the whole obstacle and its true motion"},
+};
+
+// What Table 1 steers at.
+enum class RouteKind { None, Grid };
+inline constexpr VocabularyEntry<RouteKind> kRouteKinds[] = {
+    {RouteKind::None, "none", "straight at the goal, as in the paper"},
+    {RouteKind::Grid, "grid", "the next waypoint of a route on the leader's own map"},
+};
+
+// How the formation meets a passage too narrow for it. The order is the one
+// the messages have always listed.
+enum class ReshapeKind { None, Scale, Column };
+inline constexpr VocabularyEntry<ReshapeKind> kReshapeKinds[] = {
+    {ReshapeKind::None, "none", "the formation stays rigid, as in the paper"},
+    {ReshapeKind::Scale, "scale", "shrink uniformly down to min_spacing, grow back after"},
+    {ReshapeKind::Column, "column", "each follower min_spacing behind the one ahead, back after"},
+};
+
+// Each enum's table, found by argument-dependent lookup.
+constexpr std::span<const VocabularyEntry<PlannerKind>> vocabulary(PlannerKind) { return kPlannerKinds; }
+constexpr std::span<const VocabularyEntry<RegionTest>> vocabulary(RegionTest) { return kRegionTests; }
+constexpr std::span<const VocabularyEntry<RegionShape>> vocabulary(RegionShape) { return kRegionShapes; }
+constexpr std::span<const VocabularyEntry<SensorModel>> vocabulary(SensorModel) { return kSensorModels; }
+constexpr std::span<const VocabularyEntry<RouteKind>> vocabulary(RouteKind) { return kRouteKinds; }
+constexpr std::span<const VocabularyEntry<ReshapeKind>> vocabulary(ReshapeKind) { return kReshapeKinds; }
+
+template <class E>
+concept Vocabulary = requires(E e) { vocabulary(e); };
+
+template <Vocabulary E>
+const char* to_string(E value) {
+  for (const auto& entry : vocabulary(E{}))
+    if (entry.value == value) return entry.name;
+  return "?";
+}
+
+// nullopt for a name not in E's table.
+template <Vocabulary E>
+std::optional<E> from_string(std::string_view name) {
+  for (const auto& entry : vocabulary(E{}))
+    if (name == entry.name) return entry.value;
+  return std::nullopt;
+}
+
+// E's names in table order, joined: "a, b, c" with separator ", ", or
+// "a, b or c" with last_separator " or ".
+template <Vocabulary E>
+std::string vocabulary_names(std::string_view separator = ", ", std::string_view last_separator = ", ") {
+  const auto table = vocabulary(E{});
+  std::string out;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (i > 0) out += i + 1 == table.size() ? last_separator : separator;
+    out += table[i].name;
+  }
+  return out;
+}
+
+}  // namespace formsim
