@@ -6,6 +6,7 @@
 // about a value that came from an override, are reported with the file name
 // "--set" and line 0, e.g. "--set:0: formation.epsilon: must be >= 0 (got -1)".
 #include "formsim/scene/scene_io.hpp"
+#include "scene_keys.hpp"
 #include "scene_overrides.hpp"
 #include "yaml_reader.hpp"
 
@@ -37,33 +38,13 @@ using detail::YamlReader;
 
 void read_time(YamlReader& r, MapReader& top, Scene& s) {
   MapReader t(r, top.required("time"));
-  s.time.dt = r.number(t.required("dt"));
-  s.time.duration = r.number(t.required("duration"));
-  if (auto v = t.optional("seed")) s.time.seed = r.unsigned_integer(*v);
+  detail::read_keys(r, t, s.time);
   t.finish();
 }
 
 void read_formation(YamlReader& r, const Val& v, FormationSpec& fs) {
   MapReader f(r, v);
-  fs.spacing = r.number(f.required("spacing"));
-  if (auto v = f.optional("epsilon")) fs.epsilon = r.number(*v);
-  if (auto v = f.optional("offset")) fs.offset = r.number(*v);
-  if (auto v = f.optional("agent_radius")) fs.agent_radius = r.number(*v);
-  if (auto v = f.optional("max_speed")) fs.max_speed = r.number(*v);
-  if (auto v = f.optional("max_turn_rate_deg")) fs.max_turn_rate_deg = r.number(*v);
-  if (auto v = f.optional("max_turn_accel_deg")) fs.max_turn_accel_deg = r.number(*v);
-  if (auto v = f.optional("max_accel")) fs.max_accel = r.number(*v);
-  if (auto g = f.optional("gains")) {
-    MapReader gm(r, *g);
-    if (auto v = gm.optional("k1")) fs.gains.k1 = r.number(*v);
-    if (auto v = gm.optional("k2")) fs.gains.k2 = r.number(*v);
-    gm.finish();
-  }
-  if (auto v = f.optional("settle_time")) fs.settle_time = r.number(*v);
-  if (auto v = f.optional("start_jitter")) fs.start_jitter = r.number(*v);
-  if (auto v = f.optional("reshape")) fs.reshape = r.name<ReshapeKind>(*v);
-  if (auto v = f.optional("min_spacing")) fs.min_spacing = r.number(*v);
-  if (auto v = f.optional("reshape_gain")) fs.reshape_gain = r.number(*v);
+  detail::read_keys(r, f, fs);
   f.finish();
 }
 
@@ -109,26 +90,7 @@ void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) 
 
 void read_leader(YamlReader& r, MapReader& top, LeaderSpec& ls) {
   MapReader l(r, top.required("leader"));
-  if (auto v = l.optional("speed")) ls.speed = r.number(*v);
-  ls.goal = r.vec2(l.required("goal"));
-  if (auto v = l.optional("goal_tolerance")) ls.goal_tolerance = r.number(*v);
-  if (auto v = l.optional("planner")) ls.planner = r.name<PlannerKind>(*v);
-  if (auto sv = l.optional("sensor")) {
-    MapReader sm(r, *sv);
-    if (auto v = sm.optional("range")) ls.sensor.range = r.number(*v);
-    if (auto v = sm.optional("rays")) ls.sensor.rays = r.int32(*v);
-    if (auto v = sm.optional("rate_hz")) ls.sensor.rate_hz = r.number(*v);
-    if (auto v = sm.optional("noise")) ls.sensor.noise = r.number(*v);
-    if (auto v = sm.optional("bearing_noise_deg")) ls.sensor.bearing_noise_deg = r.number(*v);
-    if (auto v = sm.optional("dropout")) ls.sensor.dropout = r.number(*v);
-    if (auto v = sm.optional("model")) ls.sensor.model = r.name<SensorModel>(*v);
-    sm.finish();
-  }
-  if (auto v = l.optional("free_region_test")) ls.free_region_test = r.name<RegionTest>(*v);
-  if (auto v = l.optional("free_region_shape")) ls.free_region_shape = r.name<RegionShape>(*v);
-  if (auto v = l.optional("route")) ls.route = r.name<RouteKind>(*v);
-  if (auto v = l.optional("stall_time")) ls.stall_time = r.number(*v);
-  if (auto v = l.optional("predict_followers")) ls.predict_followers = r.boolean(*v);
+  detail::read_keys(r, l, ls);
   l.finish();
 }
 
@@ -248,18 +210,12 @@ void read_expect(YamlReader& r, MapReader& top, Scene& s) {
   if (!ev) return;
   MapReader m(r, *ev);
   Expect ex;
-  if (auto v = m.optional("contacts")) ex.contacts = r.int32(*v);
-  if (auto v = m.optional("reached_goal")) ex.reached_goal = r.boolean(*v);
-  if (auto v = m.optional("max_formation_error_rms")) ex.max_formation_error_rms = r.number(*v);
-  if (auto v = m.optional("max_time_to_goal")) ex.max_time_to_goal = r.number(*v);
-  if (auto v = m.optional("outcome")) ex.outcome = r.string(*v);
+  detail::read_keys(r, m, ex);
   for (const ExpectVariant& variant : kExpectVariants) {
     const auto uv = m.optional(variant.key);
     if (!uv) continue;
-    ExpectUnder& under = ex.*variant.under;
     MapReader u(r, *uv);
-    if (auto v = u.optional("reached_goal")) under.reached_goal = r.boolean(*v);
-    if (auto v = u.optional("reason")) under.reason = r.string(*v);
+    detail::read_keys(r, u, ex.*variant.under);
     u.finish();
   }
   m.finish();

@@ -2,6 +2,7 @@
 // read, and the keys they may set. Errors in an override itself are
 // reported with the file name "--set" and line 0.
 #include "formsim/scene/scene_io.hpp"
+#include "scene_keys.hpp"
 #include "scene_overrides.hpp"
 #include "yaml_reader.hpp"
 
@@ -24,54 +25,44 @@ using detail::line_of;
 
 // Scalar keys that may be set even when absent from the file, by the path of
 // their map (list indices written as []), and the optional maps that may be
-// created on the way.
-const std::map<std::string, std::set<std::string>>& known_scalars() {
-  static const std::map<std::string, std::set<std::string>> k = [] {
-    std::map<std::string, std::set<std::string>> m = {
+// created on the way: the key tables' (scene_keys.hpp), and those of the
+// blocks read by hand.
+struct KnownKeys {
+  std::map<std::string, std::set<std::string>> scalars;
+  std::set<std::string> maps;
+};
+const KnownKeys& known_keys() {
+  static const KnownKeys k = [] {
+    KnownKeys k;
+    k.scalars = {
         {"", {"version", "name"}},
-        {"time", {"dt", "duration", "seed"}},
-        {"formation",
-         {"spacing", "epsilon", "offset", "agent_radius", "max_speed", "max_turn_rate_deg",
-          "max_turn_accel_deg", "max_accel", "settle_time", "start_jitter", "reshape", "min_spacing",
-          "reshape_gain"}},
-        {"formation.gains", {"k1", "k2"}},
         {"agents[]", {"id", "role", "leader"}},
-        {"leader",
-         {"speed", "goal_tolerance", "planner", "free_region_test", "free_region_shape", "route",
-          "stall_time", "predict_followers"}},
-        {"leader.sensor",
-         {"range", "rays", "rate_hz", "noise", "bearing_noise_deg", "dropout", "model"}},
         {"obstacles[].circle", {"radius"}},
         {"obstacles[].box", {"angle_deg"}},
         {"obstacles[].motion", {"speed", "loop"}},
-        {"expect",
-         {"contacts", "reached_goal", "max_formation_error_rms", "max_time_to_goal", "outcome"}},
     };
-    for (const ExpectVariant& variant : kExpectVariants)
-      m["expect." + std::string(variant.key)] = {"reached_goal", "reason"};
+    // A formations entry must have its agents and leader, and may have a formation.
+    k.maps = {"time", "formation", "leader", "expect", "formations[].formation"};
+    using detail::Block;
+    detail::add_scalar_keys(Block::Time, "time", k.scalars, k.maps);
     // Each entry of `formations` has the same blocks as a single-formation scene.
-    for (const char* block : {"formation", "formation.gains", "agents[]", "leader", "leader.sensor"})
-      m["formations[]." + std::string(block)] = m.at(block);
-    return m;
+    for (const std::string prefix : {"", "formations[]."}) {
+      detail::add_scalar_keys(Block::Formation, prefix + "formation", k.scalars, k.maps);
+      detail::add_scalar_keys(Block::Leader, prefix + "leader", k.scalars, k.maps);
+    }
+    k.scalars["formations[].agents[]"] = k.scalars.at("agents[]");
+    detail::add_scalar_keys(Block::Expect, "expect", k.scalars, k.maps);
+    for (const ExpectVariant& variant : kExpectVariants) {
+      const std::string path = "expect." + std::string(variant.key);
+      detail::add_scalar_keys(Block::ExpectUnder, path, k.scalars, k.maps);
+      k.maps.insert(path);
+    }
+    return k;
   }();
   return k;
 }
-const std::set<std::string>& known_maps() {
-  static const std::set<std::string> k = [] {
-    std::set<std::string> m = {"time",
-                               "formation",
-                               "formation.gains",
-                               "leader",
-                               "leader.sensor",
-                               "expect",
-                               "formations[].formation",
-                               "formations[].formation.gains",
-                               "formations[].leader.sensor"};
-    for (const ExpectVariant& variant : kExpectVariants) m.insert("expect." + std::string(variant.key));
-    return m;
-  }();
-  return k;
-}
+const std::map<std::string, std::set<std::string>>& known_scalars() { return known_keys().scalars; }
+const std::set<std::string>& known_maps() { return known_keys().maps; }
 
 struct Segment {
   std::string key;
@@ -157,7 +148,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
       if (*seg.index >= child.size())
         set_fail(path, "index " + std::to_string(*seg.index) + " is past the end of '" + walked +
                            "' (" + std::to_string(child.size()) + " entries)");
-      walked += "[" + std::to_string(*seg.index) + "]";
+      // Appended, not "[" + ...: GCC 12 warns falsely (-Wstringop-overflow) on "literal" + std::string.
+      walked.append("[").append(std::to_string(*seg.index)).append("]");
       schema += "[]";
       if (i + 1 == segs.size()) {
         YAML::Node elem = child[*seg.index];

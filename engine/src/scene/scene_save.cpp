@@ -4,10 +4,10 @@
 // save(s) byte for byte.
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "scene_keys.hpp"
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 
 namespace formsim {
 
@@ -22,12 +22,8 @@ const char* to_string(Role role) {
 
 namespace {
 
-// Shortest text that parses back to exactly `v`; emitted as a plain scalar.
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using detail::emit_keys;
+std::string num(double v) { return detail::number_text(v); }
 
 void key_num(YAML::Emitter& out, const char* key, double v) {
   out << YAML::Key << key << YAML::Value << num(v);
@@ -87,25 +83,7 @@ void emit_obstacle(YAML::Emitter& out, const Obstacle& o) {
 
 void emit_formation(YAML::Emitter& out, const FormationSpec& f) {
   out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap;
-  key_num(out, "spacing", f.spacing);
-  key_num(out, "epsilon", f.epsilon);
-  key_num(out, "offset", f.offset);
-  key_num(out, "agent_radius", f.agent_radius);
-  key_num(out, "max_speed", f.max_speed);
-  key_num(out, "max_turn_rate_deg", f.max_turn_rate_deg);
-  if (f.max_turn_accel_deg) key_num(out, "max_turn_accel_deg", *f.max_turn_accel_deg);
-  if (f.max_accel) key_num(out, "max_accel", *f.max_accel);
-  out << YAML::Key << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(out, "k1", f.gains.k1);
-  key_num(out, "k2", f.gains.k2);
-  out << YAML::EndMap;
-  key_num(out, "settle_time", f.settle_time);
-  // Randomness keys are written only when used, so plain scenes keep the
-  // docs/design.md layout.
-  if (f.start_jitter != 0) key_num(out, "start_jitter", f.start_jitter);
-  if (f.reshape != FormationSpec{}.reshape) out << YAML::Key << "reshape" << YAML::Value << to_string(f.reshape);
-  if (f.min_spacing) key_num(out, "min_spacing", *f.min_spacing);
-  if (f.reshape_gain != FormationSpec{}.reshape_gain) key_num(out, "reshape_gain", f.reshape_gain);
+  emit_keys(out, f);
   out << YAML::EndMap;
 }
 
@@ -132,25 +110,7 @@ void emit_agents(YAML::Emitter& out, const std::vector<AgentSpec>& agents) {
 
 void emit_leader(YAML::Emitter& out, const LeaderSpec& L) {
   out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
-  key_num(out, "speed", L.speed);
-  key_vec2(out, "goal", L.goal);
-  key_num(out, "goal_tolerance", L.goal_tolerance);
-  out << YAML::Key << "planner" << YAML::Value << to_string(L.planner);
-  out << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(out, "range", L.sensor.range);
-  out << YAML::Key << "rays" << YAML::Value << L.sensor.rays;
-  key_num(out, "rate_hz", L.sensor.rate_hz);
-  if (L.sensor.noise != 0) key_num(out, "noise", L.sensor.noise);
-  if (L.sensor.bearing_noise_deg != 0) key_num(out, "bearing_noise_deg", L.sensor.bearing_noise_deg);
-  if (L.sensor.dropout != 0) key_num(out, "dropout", L.sensor.dropout);
-  if (L.sensor.model != SensorSpec{}.model) out << YAML::Key << "model" << YAML::Value << to_string(L.sensor.model);
-  out << YAML::EndMap;
-  out << YAML::Key << "free_region_test" << YAML::Value << to_string(L.free_region_test);
-  out << YAML::Key << "free_region_shape" << YAML::Value << to_string(L.free_region_shape);
-  if (L.route != LeaderSpec{}.route) out << YAML::Key << "route" << YAML::Value << to_string(L.route);
-  if (L.stall_time != LeaderSpec{}.stall_time) key_num(out, "stall_time", L.stall_time);
-  if (L.predict_followers != LeaderSpec{}.predict_followers)
-    out << YAML::Key << "predict_followers" << YAML::Value << L.predict_followers;
+  emit_keys(out, L);
   out << YAML::EndMap;
 }
 
@@ -164,9 +124,7 @@ std::string save_scene_string(const Scene& s) {
   out << YAML::Key << "name" << YAML::Value << s.name;
 
   out << YAML::Key << "time" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  key_num(out, "dt", s.time.dt);
-  key_num(out, "duration", s.time.duration);
-  out << YAML::Key << "seed" << YAML::Value << static_cast<unsigned long long>(s.time.seed);
+  emit_keys(out, s.time);
   out << YAML::EndMap;
 
   if (s.bounds) {
@@ -202,17 +160,12 @@ std::string save_scene_string(const Scene& s) {
   if (s.expect) {
     const Expect& e = *s.expect;
     out << YAML::Key << "expect" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    if (e.contacts) out << YAML::Key << "contacts" << YAML::Value << *e.contacts;
-    if (e.reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *e.reached_goal;
-    if (e.max_formation_error_rms) key_num(out, "max_formation_error_rms", *e.max_formation_error_rms);
-    if (e.max_time_to_goal) key_num(out, "max_time_to_goal", *e.max_time_to_goal);
-    if (e.outcome) out << YAML::Key << "outcome" << YAML::Value << *e.outcome;
+    emit_keys(out, e);
     for (const ExpectVariant& variant : kExpectVariants) {
       const ExpectUnder& under = e.*variant.under;
       if (!under.reached_goal && under.reason.empty()) continue;
       out << YAML::Key << variant.key << YAML::Value << YAML::BeginMap;
-      if (under.reached_goal) out << YAML::Key << "reached_goal" << YAML::Value << *under.reached_goal;
-      if (!under.reason.empty()) out << YAML::Key << "reason" << YAML::Value << under.reason;
+      emit_keys(out, under);
       out << YAML::EndMap;
     }
     out << YAML::EndMap;

@@ -1,0 +1,265 @@
+// The key tables of scene_keys.hpp. A row names the key, the member it
+// fills (its type says how it is read and written, its initialiser is the
+// default) and when it is saved; the order of the rows is the order keys are
+// read, and so which of two bad keys is reported, and the order they are saved.
+#include "scene_keys.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <type_traits>
+
+namespace formsim::detail {
+
+std::string number_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+namespace {
+
+using KeyMap = std::map<std::string, std::set<std::string>>;
+
+// How a value of type T is read from and written to YAML.
+template <class T>
+struct Codec;
+template <>
+struct Codec<double> {
+  static double read(YamlReader& r, const Val& v) { return r.number(v); }
+  static void emit(YAML::Emitter& out, double x) { out << number_text(x); }
+};
+template <>
+struct Codec<int> {
+  static int read(YamlReader& r, const Val& v) { return r.int32(v); }
+  static void emit(YAML::Emitter& out, int x) { out << x; }
+};
+template <>
+struct Codec<std::uint64_t> {
+  static std::uint64_t read(YamlReader& r, const Val& v) { return r.unsigned_integer(v); }
+  static void emit(YAML::Emitter& out, std::uint64_t x) { out << static_cast<unsigned long long>(x); }
+};
+template <>
+struct Codec<bool> {
+  static bool read(YamlReader& r, const Val& v) { return r.boolean(v); }
+  static void emit(YAML::Emitter& out, bool x) { out << x; }
+};
+template <>
+struct Codec<std::string> {
+  static std::string read(YamlReader& r, const Val& v) { return r.string(v); }
+  static void emit(YAML::Emitter& out, const std::string& x) { out << x; }
+};
+template <>
+struct Codec<Vec2> {
+  static Vec2 read(YamlReader& r, const Val& v) { return r.vec2(v); }
+  static void emit(YAML::Emitter& out, const Vec2& x) {
+    out << YAML::Flow << YAML::BeginSeq << number_text(x.x()) << number_text(x.y()) << YAML::EndSeq;
+  }
+};
+template <Vocabulary E>
+struct Codec<E> {
+  static E read(YamlReader& r, const Val& v) { return r.name<E>(v); }
+  static void emit(YAML::Emitter& out, E x) { out << to_string(x); }
+};
+template <class T>
+struct Codec<std::optional<T>> {
+  static std::optional<T> read(YamlReader& r, const Val& v) { return Codec<T>::read(r, v); }
+  static void emit(YAML::Emitter& out, const std::optional<T>& x) { Codec<T>::emit(out, *x); }
+};
+
+template <class S>
+struct Field {
+  const char* key;
+  bool required;
+  bool scalar;  // --set may set it; a list (leader.goal) it may not
+  void (*read)(YamlReader&, const Val&, S&);
+  bool (*saved)(const S&);
+  void (*emit)(YAML::Emitter&, const S&);  // the value
+  // A nested block: its keys under `path`.
+  void (*nested)(const std::string& path, KeyMap&, std::set<std::string>&) = nullptr;
+};
+
+template <auto M>
+struct MemberOf;
+template <class S, class T, T S::*M>
+struct MemberOf<M> {
+  using Owner = S;
+  using Type = T;
+};
+
+enum class Save { Always, IfSet, IfChanged };
+
+template <auto M, Save save, bool required = false>
+constexpr Field<typename MemberOf<M>::Owner> row(const char* key) {
+  using S = typename MemberOf<M>::Owner;
+  using T = typename MemberOf<M>::Type;
+  return {key, required, !std::is_same_v<T, Vec2>,
+          [](YamlReader& r, const Val& v, S& s) { s.*M = Codec<T>::read(r, v); },
+          [](const S& s) {
+            if constexpr (save == Save::IfSet) return (s.*M).has_value();
+            else if constexpr (save == Save::IfChanged) return s.*M != S{}.*M;
+            else return true;
+          },
+          [](YAML::Emitter& out, const S& s) { Codec<T>::emit(out, s.*M); }};
+}
+// Read when present (else the default), always saved.
+template <auto M>
+constexpr auto always(const char* key) { return row<M, Save::Always>(key); }
+// Must be in the file; always saved.
+template <auto M>
+constexpr auto required(const char* key) { return row<M, Save::Always, true>(key); }
+// An optional member: saved when set.
+template <auto M>
+constexpr auto if_set(const char* key) { return row<M, Save::IfSet>(key); }
+// Saved only when it differs from the default, so that scenes not using it
+// keep the docs/design.md layout.
+template <auto M>
+constexpr auto if_changed(const char* key) { return row<M, Save::IfChanged>(key); }
+
+template <class S>
+void read_table(YamlReader& r, MapReader& m, std::span<const Field<S>> fields, S& s) {
+  for (const Field<S>& f : fields) {
+    if (f.required) f.read(r, m.required(f.key), s);
+    else if (const auto v = m.optional(f.key)) f.read(r, *v, s);
+  }
+}
+
+template <class S>
+void emit_table(YAML::Emitter& out, std::span<const Field<S>> fields, const S& s) {
+  for (const Field<S>& f : fields) {
+    if (!f.saved(s)) continue;
+    out << YAML::Key << f.key << YAML::Value;
+    f.emit(out, s);
+  }
+}
+
+template <class S>
+void add_table(std::span<const Field<S>> fields, const std::string& path, KeyMap& keys,
+               std::set<std::string>& maps) {
+  std::set<std::string>& here = keys[path];
+  for (const Field<S>& f : fields) {
+    if (f.nested) f.nested(path + "." + f.key, keys, maps);
+    else if (f.scalar) here.insert(f.key);
+  }
+}
+
+// A nested block, optional in the file, saved always as a flow map.
+template <auto M, const auto& Table>
+constexpr Field<typename MemberOf<M>::Owner> block(const char* key) {
+  using S = typename MemberOf<M>::Owner;
+  using Sub = typename MemberOf<M>::Type;
+  return {key, false, false,
+          [](YamlReader& r, const Val& v, S& s) {
+            MapReader m(r, v);
+            read_table<Sub>(r, m, Table, s.*M);
+            m.finish();
+          },
+          [](const S&) { return true; },
+          [](YAML::Emitter& out, const S& s) {
+            out << YAML::Flow << YAML::BeginMap;
+            emit_table<Sub>(out, Table, s.*M);
+            out << YAML::EndMap;
+          },
+          [](const std::string& path, KeyMap& keys, std::set<std::string>& maps) {
+            maps.insert(path);
+            add_table<Sub>(Table, path, keys, maps);
+          }};
+}
+
+constexpr Field<TimeSpec> kTimeKeys[] = {
+    required<&TimeSpec::dt>("dt"),
+    required<&TimeSpec::duration>("duration"),
+    always<&TimeSpec::seed>("seed"),
+};
+
+constexpr Field<Gains> kGainsKeys[] = {
+    always<&Gains::k1>("k1"),
+    always<&Gains::k2>("k2"),
+};
+
+constexpr Field<FormationSpec> kFormationKeys[] = {
+    required<&FormationSpec::spacing>("spacing"),
+    always<&FormationSpec::epsilon>("epsilon"),
+    always<&FormationSpec::offset>("offset"),
+    always<&FormationSpec::agent_radius>("agent_radius"),
+    always<&FormationSpec::max_speed>("max_speed"),
+    always<&FormationSpec::max_turn_rate_deg>("max_turn_rate_deg"),
+    if_set<&FormationSpec::max_turn_accel_deg>("max_turn_accel_deg"),
+    if_set<&FormationSpec::max_accel>("max_accel"),
+    block<&FormationSpec::gains, kGainsKeys>("gains"),
+    always<&FormationSpec::settle_time>("settle_time"),
+    if_changed<&FormationSpec::start_jitter>("start_jitter"),
+    if_changed<&FormationSpec::reshape>("reshape"),
+    if_set<&FormationSpec::min_spacing>("min_spacing"),
+    if_changed<&FormationSpec::reshape_gain>("reshape_gain"),
+};
+
+constexpr Field<SensorSpec> kSensorKeys[] = {
+    always<&SensorSpec::range>("range"),
+    always<&SensorSpec::rays>("rays"),
+    always<&SensorSpec::rate_hz>("rate_hz"),
+    if_changed<&SensorSpec::noise>("noise"),
+    if_changed<&SensorSpec::bearing_noise_deg>("bearing_noise_deg"),
+    if_changed<&SensorSpec::dropout>("dropout"),
+    if_changed<&SensorSpec::model>("model"),
+};
+
+constexpr Field<LeaderSpec> kLeaderKeys[] = {
+    always<&LeaderSpec::speed>("speed"),
+    required<&LeaderSpec::goal>("goal"),
+    always<&LeaderSpec::goal_tolerance>("goal_tolerance"),
+    always<&LeaderSpec::planner>("planner"),
+    block<&LeaderSpec::sensor, kSensorKeys>("sensor"),
+    always<&LeaderSpec::free_region_test>("free_region_test"),
+    always<&LeaderSpec::free_region_shape>("free_region_shape"),
+    if_changed<&LeaderSpec::route>("route"),
+    if_changed<&LeaderSpec::stall_time>("stall_time"),
+    if_changed<&LeaderSpec::predict_followers>("predict_followers"),
+};
+
+// The variant blocks (kExpectVariants) follow these.
+constexpr Field<Expect> kExpectKeys[] = {
+    if_set<&Expect::contacts>("contacts"),
+    if_set<&Expect::reached_goal>("reached_goal"),
+    if_set<&Expect::max_formation_error_rms>("max_formation_error_rms"),
+    if_set<&Expect::max_time_to_goal>("max_time_to_goal"),
+    if_set<&Expect::outcome>("outcome"),
+};
+
+constexpr Field<ExpectUnder> kExpectUnderKeys[] = {
+    if_set<&ExpectUnder::reached_goal>("reached_goal"),
+    if_changed<&ExpectUnder::reason>("reason"),
+};
+
+}  // namespace
+
+void read_keys(YamlReader& r, MapReader& m, TimeSpec& out) { read_table<TimeSpec>(r, m, kTimeKeys, out); }
+void read_keys(YamlReader& r, MapReader& m, FormationSpec& out) {
+  read_table<FormationSpec>(r, m, kFormationKeys, out);
+}
+void read_keys(YamlReader& r, MapReader& m, LeaderSpec& out) { read_table<LeaderSpec>(r, m, kLeaderKeys, out); }
+void read_keys(YamlReader& r, MapReader& m, Expect& out) { read_table<Expect>(r, m, kExpectKeys, out); }
+void read_keys(YamlReader& r, MapReader& m, ExpectUnder& out) {
+  read_table<ExpectUnder>(r, m, kExpectUnderKeys, out);
+}
+
+void emit_keys(YAML::Emitter& out, const TimeSpec& v) { emit_table<TimeSpec>(out, kTimeKeys, v); }
+void emit_keys(YAML::Emitter& out, const FormationSpec& v) { emit_table<FormationSpec>(out, kFormationKeys, v); }
+void emit_keys(YAML::Emitter& out, const LeaderSpec& v) { emit_table<LeaderSpec>(out, kLeaderKeys, v); }
+void emit_keys(YAML::Emitter& out, const Expect& v) { emit_table<Expect>(out, kExpectKeys, v); }
+void emit_keys(YAML::Emitter& out, const ExpectUnder& v) { emit_table<ExpectUnder>(out, kExpectUnderKeys, v); }
+
+void add_scalar_keys(Block block, const std::string& path, KeyMap& keys, std::set<std::string>& maps) {
+  switch (block) {
+    case Block::Time: return add_table<TimeSpec>(kTimeKeys, path, keys, maps);
+    case Block::Formation: return add_table<FormationSpec>(kFormationKeys, path, keys, maps);
+    case Block::Leader: return add_table<LeaderSpec>(kLeaderKeys, path, keys, maps);
+    case Block::Expect: return add_table<Expect>(kExpectKeys, path, keys, maps);
+    case Block::ExpectUnder: return add_table<ExpectUnder>(kExpectUnderKeys, path, keys, maps);
+  }
+}
+
+}  // namespace formsim::detail
