@@ -233,11 +233,11 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
 // as a column it passes and re-forms; rigid, the route says unreachable.
 TEST(Reshape, ColumnPassesACorridorTheRigidFormationCannot) {
   Scene scene = registry::shipped("corridor-reshape");
-  ASSERT_EQ(scene.formation.reshape, "column");
+  ASSERT_EQ(scene.formation.reshape, ReshapeKind::Column);
   const Metrics column = run(scene);
   expect_reshaped_and_arrived(column);
   EXPECT_EQ(column.contacts_agent_agent, 0);
-  scene.formation.reshape = "none";
+  scene.formation.reshape = ReshapeKind::None;
   const Metrics rigid = run(scene);
   EXPECT_EQ(rigid.outcome, "unreachable");
   EXPECT_EQ(rigid.contacts, 0);
