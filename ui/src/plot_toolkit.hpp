@@ -142,7 +142,9 @@ inline Range data_range(const std::vector<double>& v, bool from_zero, double pad
     lo = std::min(lo, 0.0);
     hi = std::max(hi, 0.0);
   }
-  if (hi - lo < 1e-12) {
+  // A span below a millionth (a formation that never moved has errors of
+  // float rounding) has nothing to show: ticks over it would all read 0.000000.
+  if (hi - lo < 1e-6 * std::max(1.0, std::abs(hi))) {
     const double w = std::max(1.0, std::abs(hi) * 0.5);
     return {from_zero && lo >= 0 ? 0.0 : lo - w, hi + w};
   }
