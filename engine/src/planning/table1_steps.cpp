@@ -1,0 +1,194 @@
+// FreeRegionPlanner: Table 1's steps (docs/design.md §4), one function a
+// step: detect (Step 1), look for a free region (Step 2), avoid (Step 3),
+// go to the destination (Step 4), and the watch for a standstill that
+// starts the recovery. decide() in free_region_planner.cpp calls them at
+// each sensor update; the swept paths they test are in swept_paths.cpp.
+#include "formsim/planning/free_region_planner.hpp"
+
+#include "free_region_margins.hpp"
+
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace formsim {
+
+namespace {
+using namespace margins;
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+bool FreeRegionPlanner::heading_clear(const Situation& at, double psi, double length, bool held,
+                                      double speed, int* hint) const {
+  // A new heading must be clear a little further than the one being held, so
+  // that the choice does not flicker at the edge of an obstacle.
+  const SweepSpec spec{held ? &region_ : &switch_region_, speed};
+  return verdict(spec, at.in.leader, psi, length, at.look, at.memory, false, hint) >= length;
+}
+
+bool FreeRegionPlanner::detect(const Situation& at) {
+  const bool goal_clear =
+      heading_clear(at, at.goal_dir, at.look, !avoiding_, speed_, hint_for(0, 0, 1));
+  if (!goal_clear) {
+    goal_clear_since_ = -1;
+  } else if (goal_clear_since_ < 0) {
+    goal_clear_since_ = at.in.time;
+  }
+  return goal_clear;
+}
+
+bool FreeRegionPlanner::finishing_turn(const Situation& at, bool was_rotating) const {
+  // Re-deciding at every scan flickers between turning and driving a little
+  // (hysteresis). A long turn stays open to a better heading, and so does
+  // every turn while something moves: what was blocked may clear.
+  return was_rotating && at.memory.motion().tracks().empty() &&
+         std::abs(wrap_angle(chosen_ - at.in.leader.theta)) <= params_.commit_turn_deg * kDeg &&
+         rotation_clear(at.here, chosen_, at.memory);
+}
+
+void FreeRegionPlanner::go_to_destination(const Situation& at) {
+  // Step 4 (or plain Step 1 when nothing was ever in the way).
+  step_ = avoiding_ || std::abs(wrap_angle(at.goal_dir - at.in.leader.theta)) > 5 * kDeg
+              ? TableStep::GoToDestination
+              : TableStep::Detect;
+  avoiding_ = false;
+  chosen_ = at.goal_dir;
+  command_speed_ = speed_;
+  if (goal_reachable(at.in.leader, speed_)) return;
+  // The goal lies inside the turning circle: at full speed the leader would
+  // orbit it. Slow down to turn tighter, or else turn in place to face it.
+  const double slow = params_.slow_factor * speed_;
+  UnicycleState turned = at.in.leader;
+  turned.theta = at.goal_dir;
+  if (goal_reachable(at.in.leader, slow) && heading_clear(at, at.goal_dir, at.look, true, slow)) {
+    command_speed_ = slow;
+  } else if (verdict({&region_, slow}, turned, at.goal_dir, at.look, at.look, at.memory, false) >=
+                 at.look &&
+             rotation_clear(at.here, at.goal_dir, at.memory)) {
+    rotating_ = true;
+    command_speed_ = 0;
+  }
+}
+
+void FreeRegionPlanner::look_for_free_region(const Situation& at) {
+  // Smallest deviation from the goal direction first, on the side already
+  // taken when both are free. If none is clear over the whole look-ahead,
+  // widen the search to shorter look-aheads at lower speed.
+  const double goal_dir = at.goal_dir, look = at.look;
+  const double slow = params_.slow_factor * speed_;
+  const double side = wrap_angle(chosen_ - goal_dir) >= 0 ? 1.0 : -1.0;
+  const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
+  double best_len = -1, best_psi = chosen_;
+  bool found = false;
+  double found_look = look;
+  // Candidates by growing deviation k steps from the goal direction, the side
+  // already taken first; f(psi, k, sgn) returns true to stop.
+  auto each_heading = [&](auto&& f) {
+    for (int k = 0; k <= n; ++k)
+      for (double sgn : {side, -side})
+        if (!(k == 0 && sgn != side) &&
+            f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k, sgn))
+          return;
+  };
+  int phase = 0;
+  for (double scale : {1.0, 0.6, 0.35}) {
+    const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
+    // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
+    const double v = scale == 1.0 ? speed_ : slow;
+    each_heading([&](double psi, int k, double sgn) {
+      const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
+      if (!heading_clear(at, psi, l, held, v, hint_for(phase, k, sgn))) return false;
+      best_psi = psi;
+      found = true;
+      found_look = l;
+      return true;
+    });
+    if (found) break;
+    ++phase;
+  }
+  // Still nothing: turn in place toward the clear heading nearest the goal
+  // direction, when the region can swing round there (the last resort before
+  // following the boundary; it gets the formation out of corners and pockets).
+  if (!found) {
+    const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
+    auto can_turn_to = [&](double psi, int* hint) {
+      UnicycleState turned = at.in.leader;
+      turned.theta = psi;
+      return verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint) >= l &&
+             rotation_clear(at.here, psi, at.memory);
+    };
+    // Hysteresis: a turn in place already under way keeps its heading while
+    // that stays open; choosing afresh from the swinging heading flipped
+    // between the two sides at every scan. While something moves, what was
+    // blocked may clear, so the turn stays open to a better heading.
+    if (rotation_held_ && at.memory.motion().tracks().empty() && can_turn_to(chosen_, nullptr)) {
+      rotating_ = true;
+      best_psi = chosen_;
+    } else {
+      each_heading([&](double psi, int k, double sgn) {
+        if (k == 0 || std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg ||
+            !can_turn_to(psi, hint_for(3, k, sgn)))
+          return false;
+        rotating_ = true;
+        best_psi = psi;
+        return true;
+      });
+    }
+  }
+  // Or else follow the boundary: the heading that stays clear the longest.
+  if (!found && !rotating_)
+    each_heading([&](double psi, int, double) {
+      const double len = verdict({&region_, slow}, at.in.leader, psi, look, look, at.memory, true);
+      if (len > best_len) {
+        best_len = len;
+        best_psi = psi;
+      }
+      return false;
+    });
+  avoiding_ = true;
+  chosen_ = best_psi;
+  if (rotating_) {
+    step_ = TableStep::LookForFreeRegion;
+    command_speed_ = 0;
+  } else if (found) {
+    step_ = TableStep::Avoid;
+    command_speed_ = found_look >= look ? speed_ : slow;
+  } else {
+    // No free region: follow the longest clear heading slowly, or stop and keep looking.
+    step_ = TableStep::LookForFreeRegion;
+    command_speed_ = best_len > 0.5 * region_length_ ? slow : 0.0;
+  }
+}
+
+void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
+  steer_heading_ = desired_with_repulsion(at.in, chosen_);
+  view.chosen_heading = chosen_;
+  if (at.in.overlays) {
+    const double v = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
+    clear_length({&region_, v}, at.in.leader, chosen_, at.look, at.memory, &view.swept_region);
+  }
+}
+
+void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
+  // Table 1 found nothing clear and stopped. While something moves, that is
+  // waiting for it to pass; with nothing moving, it would wait forever. The
+  // recovery then holds everything within reach to the inner regions (as a
+  // navigation stack's recovery clears its inflation): the formation may
+  // pass nearer than epsilon, never through a body, until it has moved on.
+  const bool stopped = command_speed_ == 0 && !rotating_ && at.memory.motion().tracks().empty();
+  if (!stopped) {
+    stopped_since_ = -1;
+    return;
+  }
+  if (stopped_since_ < 0) stopped_since_ = at.in.time;
+  if (!recovering_ && at.in.time - stopped_since_ >= params_.recover_after) {
+    recovering_ = true;
+    ++recoveries_;
+    recover_from_ = at.in.leader.p;
+    stopped_since_ = -1;
+  }
+}
+
+}  // namespace formsim
