@@ -1,4 +1,4 @@
-#include "formsim/physics/contact_log.hpp"
+#include "formsim/sim/contact_event.hpp"
 #include "formsim/sim/frame.hpp"
 
 namespace formsim {

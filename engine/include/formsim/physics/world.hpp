@@ -5,9 +5,9 @@
 #pragma once
 
 #include "formsim/control/unicycle.hpp"
-#include "formsim/physics/contact_log.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene.hpp"
+#include "formsim/sim/contact_event.hpp"
 
 #include <memory>
 #include <vector>

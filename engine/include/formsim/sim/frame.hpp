@@ -2,9 +2,9 @@
 // the recorder and the editor read frames; none of them touches Box2D.
 #pragma once
 
-#include "formsim/physics/contact_log.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene.hpp"
+#include "formsim/sim/contact_event.hpp"
 
 #include <array>
 #include <cstdint>

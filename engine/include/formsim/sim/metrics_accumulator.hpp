@@ -2,8 +2,8 @@
 #pragma once
 
 #include "formsim/control/formation.hpp"
-#include "formsim/physics/contact_log.hpp"
 #include "formsim/physics/world.hpp"
+#include "formsim/sim/contact_event.hpp"
 #include "formsim/sim/metrics.hpp"
 
 #include <vector>

@@ -1,4 +1,5 @@
-// Every contact that begins touching, agent-obstacle and agent-agent.
+// Every contact that begins touching, agent-obstacle and agent-agent. The
+// physics logs them; frames and observers hand them out, so the type is public.
 #pragma once
 
 #include "formsim/scene/scene.hpp"
