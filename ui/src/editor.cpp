@@ -13,8 +13,8 @@
 
 #include "editor_window.hpp"
 
-#include "formsim/planning/planner.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/simulation.hpp"
 #include "formsim/ui/exit_codes.hpp"
 
 #include <opencv2/highgui.hpp>

@@ -1,6 +1,7 @@
 #include "formsim/planning/planner.hpp"
 #include "formsim/planning/free_region_planner.hpp"
 #include "formsim/planning/straight_planner.hpp"
+#include "formsim/sim/simulation.hpp"
 
 #include <stdexcept>
 

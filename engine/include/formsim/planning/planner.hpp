@@ -44,8 +44,6 @@ class Planner {
   virtual double reshape_rate() const { return 0.0; }
 };
 
-// The planner names a scene or --planner may use.
-const std::vector<std::string>& planner_names();
 // Throws std::invalid_argument for an unknown name.
 std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
                                       const Formation& formation);

@@ -31,6 +31,9 @@ struct SimOptions {
   bool overlays = true;
 };
 
+// The planner names SimOptions::planner and a scene's leader.planner may take.
+const std::vector<std::string>& planner_names();
+
 class Simulation {
  public:
   // The scene must be valid (validate_scene). Throws std::invalid_argument
