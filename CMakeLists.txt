@@ -45,6 +45,9 @@ endif()
 # Shipped scenes are found through this path by the CLI, tests and benchmarks.
 set(FORMSIM_SCENES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 set(FORMSIM_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+# The engine's own headers (physics, control, sensing, planning): tests and
+# benchmarks add this root as a private include; nothing else may.
+set(FORMSIM_ENGINE_INTERNAL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/engine/internal")
 
 add_subdirectory(engine)
 add_subdirectory(scenes)

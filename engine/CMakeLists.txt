@@ -3,8 +3,10 @@
 # never OpenCV.
 file(GLOB_RECURSE FORMSIM_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(formsim_engine STATIC ${FORMSIM_ENGINE_SOURCES})
+# include/ is the API (scene, its io, the simulation, frames, metrics);
+# internal/ holds the headers shared across the engine's own modules.
 target_include_directories(formsim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+                                          PRIVATE ${FORMSIM_ENGINE_INTERNAL_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(formsim_engine
   PUBLIC box2d::box2d Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)

@@ -80,7 +80,7 @@ TEST(SensorNoise, DropoutLosesReturns) {
 // The sensing-to-map interface is what a real range sensor gives: no Box2D
 // type may appear in it.
 TEST(PointMap, ItsInterfaceCarriesNoBox2D) {
-  const test::fs::path dir = test::fs::path(FORMSIM_TEST_DIR) / ".." / "engine" / "include" / "formsim" / "sensing";
+  const test::fs::path dir = test::fs::path(FORMSIM_TEST_DIR) / ".." / "engine" / "internal" / "formsim" / "sensing";
   for (const char* header : {"scan.hpp", "point_map.hpp", "point_tracker.hpp", "point_grid.hpp"}) {
     const std::string text = test::slurp(dir / header);
     ASSERT_FALSE(text.empty()) << header;
