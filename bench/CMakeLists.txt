@@ -6,9 +6,10 @@ if(FORMSIM_UI)
 endif()
 foreach(name IN LISTS FORMSIM_BENCHES)
   add_executable(formsim_bench_${name} ${name}_bench.cpp)
-  # The engine's parts are timed through their private headers.
+  # The engine's parts are timed through their private headers (which
+  # include Box2D).
   target_include_directories(formsim_bench_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FORMSIM_ENGINE_INTERNAL_DIR})
-  target_link_libraries(formsim_bench_${name} PRIVATE formsim_scenes formsim_engine benchmark::benchmark)
+  target_link_libraries(formsim_bench_${name} PRIVATE formsim_scenes formsim_engine box2d::box2d benchmark::benchmark)
 endforeach()
 if(FORMSIM_UI)
   target_link_libraries(formsim_bench_render PRIVATE formsim_ui opencv_videoio)

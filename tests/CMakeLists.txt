@@ -15,8 +15,10 @@ endforeach()
 # -O0 in the sanitizer build (the engine is -O1 there). GoogleTest's and
 # Eigen's headers cost about 5 s of parsing in each file: precompiled once.
 function(formsim_test_target target)
-  # The suite tests the engine's parts too, through their private headers.
+  # The suite tests the engine's parts too, through their private headers
+  # (which include Box2D).
   target_include_directories(${target} PRIVATE ${FORMSIM_ENGINE_INTERNAL_DIR})
+  target_link_libraries(${target} PRIVATE box2d::box2d)
   target_compile_definitions(${target} PRIVATE
     FORMSIM_SCENES_DIR="${FORMSIM_SCENES_DIR}"
     FORMSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
