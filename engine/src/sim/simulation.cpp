@@ -1,4 +1,8 @@
+// Simulation: the step loop over the physics world and every formation's
+// run (formation_run.hpp), the frame it publishes and the run's metrics.
 #include "formsim/sim/simulation.hpp"
+
+#include "formation_run.hpp"
 
 #include "formsim/control/formation.hpp"
 #include "formsim/physics/world.hpp"
@@ -58,141 +62,7 @@ Scene world_scene(const Scene& scene) {
   return w;
 }
 
-// The predicted sweeps of what moves, for the overlays.
-void copy_sweeps(const ObstacleMemory& memory, std::vector<std::vector<Vec2>>& out) {
-  const auto& tracks = memory.motion().tracks();
-  out.resize(tracks.size());
-  for (std::size_t i = 0; i < tracks.size(); ++i) out[i] = tracks[i].outline;
-}
-
 }  // namespace
-
-// One formation: its own controllers, planner, sensor, memory and metrics,
-// built from its single-formation view of the scene, driving the physics
-// world's agents [first, first + size).
-struct FormationRun {
-  Scene scene;
-  int first;
-  Formation formation;
-  std::unique_ptr<Planner> planner;
-  std::unique_ptr<RangeSensor> sensor;   // the leader's, for sensing planners only
-  std::unique_ptr<ObstacleMemory> memory;
-  std::unique_ptr<PointMap> point_map;   // the points sensor model's mapping
-  Scan scan;
-  std::uint64_t shown_points = ~0ull;    // the memory's point version the view holds
-  MetricsAccumulator metrics;
-  std::vector<UnicycleState> states;
-  std::vector<char> saturated;
-  std::vector<ContactEvent> contacts;    // of the last step, those of its agents
-  bool unreachable = false;              // the planner found no route to the goal
-  const PhysicsWorld* physics_;
-
-  FormationRun(Scene view, int first_agent, PlannerKind planner_kind, std::size_t k,
-               const PhysicsWorld& physics, PlannerView& view_out)
-      : scene(std::move(view)),
-        first(first_agent),
-        formation(scene),
-        planner(make_planner(planner_kind, scene, formation)),
-        metrics(scene, formation, physics, first_agent),
-        physics_(&physics) {
-    if (planner->uses_sensor()) {
-      sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt,
-                                             stream_seed(scene.time.seed, k == 0 ? 1 : 200 + k));
-      sensor->set_own_agents(first, static_cast<int>(scene.agents.size()));
-      memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
-                                                scene.bounds ? 4 : 0);
-      if (scene.leader.sensor.model == SensorModel::Points)
-        point_map = std::make_unique<PointMap>(*memory, scene.leader.sensor.noise);
-      // The frame's copies of the scan and of the memory, sized once.
-      view_out.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
-      view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
-    }
-    states.resize(scene.agents.size());
-    saturated.assign(scene.agents.size(), 0);
-  }
-
-  // The leader's command moves from the last one by at most the scene's
-  // accelerations allow (formation.max_accel, max_turn_accel_deg).
-  Command last_lead{0, 0};
-  void limit_change(Command& u, double dt) {
-    const FormationSpec& f = scene.formation;
-    if (f.max_accel) {
-      const double dv = *f.max_accel * dt;
-      u.v = std::clamp(u.v, last_lead.v - dv, last_lead.v + dv);
-    }
-    if (f.max_turn_accel_deg) {
-      const double dw = *f.max_turn_accel_deg * std::numbers::pi / 180.0 * dt;
-      u.w = std::clamp(u.w, last_lead.w - dw, last_lead.w + dw);
-    }
-    last_lead = u;
-  }
-
-  // The commanded shape at the leader's pose, while it is reshaped.
-  void show_commanded_shape(PlannerView& view) const {
-    view.commanded_slots.clear();
-    if (formation.reshape() <= 0) return;
-    const Vec2 u = heading(states[0].theta);
-    for (const Vec2& q : formation.slots())
-      view.commanded_slots.push_back(states[0].p + q.x() * u + q.y() * Vec2(-u.y(), u.x()));
-  }
-
-  bool owns(int agent) const {
-    return agent >= first && agent < first + static_cast<int>(scene.agents.size());
-  }
-
-  // Sense and plan (leader), then the followers in graph order (docs/design.md §3).
-  // An arrived formation stops where it is and waits for the others.
-  bool done() const { return unreachable || metrics.reached_goal(); }
-
-  void command(std::uint64_t step, double time, double dt, bool overlays, PlannerView& view) {
-    if (done()) {
-      for (UnicycleState& s : states) s.v = s.w = 0;
-      std::fill(saturated.begin(), saturated.end(), 0);
-      return;
-    }
-    PlannerInput in;
-    in.time = time;
-    in.dt = dt;
-    in.leader = states[0];
-    in.agents = &states;
-    if (sensor && sensor->due(step)) {
-      sensor->cast(*physics_, {states[0].p, states[0].theta}, time, scan);
-      if (point_map) {
-        point_map->integrate(scan, scene.leader.speed);
-        point_map->last_returns(view.last_scan);
-      } else {
-        sensor->reveal(*memory, view.last_scan);
-        memory->update_motion(time, states[0].p, scene.leader.speed);
-      }
-      if (overlays) {
-        copy_sweeps(*memory, view.moving_sweeps);
-        if (memory->grid().version() != shown_points) {
-          view.sensed_points = memory->points();
-          shown_points = memory->grid().version();
-        }
-      }
-      in.scanned = true;
-    }
-    in.memory = memory.get();
-    in.overlays = overlays;
-    Command lead = planner->plan(in, view);
-    if (view.unreachable) {
-      // No route: the formation stops where it is and the run ends early.
-      unreachable = true;
-      lead = {0, 0};
-    }
-    saturated[0] = saturate(lead, scene.formation.max_speed,
-                            scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
-                       ? 1
-                       : 0;
-    limit_change(lead, dt);
-    states[0].v = lead.v;
-    states[0].w = lead.w;
-    if (const std::vector<Vec2>* target = planner->reshape_target())
-      formation.set_reshape(*target, planner->reshape(), planner->reshape_rate());
-    formation.command_followers(states, saturated);
-  }
-};
 
 struct Simulation::Impl {
   Scene scene;   // combined_view: every formation's agents in one list
