@@ -56,7 +56,12 @@ void BM_PlannerDecide(benchmark::State& state) {
   state.counters["known_shapes"] = p.memory.known_shapes();
   state.counters["decisions_per_s"] = rate(static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_PlannerDecide)->ArgName("leader_x")->Arg(22)->Arg(50)->Arg(130)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlannerDecide)
+    ->ArgName("leader_x")
+    ->Arg(22)
+    ->Arg(50)
+    ->Arg(130)
+    ->Unit(benchmark::kMicrosecond);
 
 // The planner between sensor updates (9 steps in 10): steering only.
 void BM_PlannerSteer(benchmark::State& state) {

@@ -12,12 +12,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace formsim::bench {
@@ -102,7 +102,12 @@ void BM_Draw(benchmark::State& state) {
   state.counters["cpu_ms_per_frame"] = cpu.ms_per(static_cast<double>(n * state.iterations()));
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
-BENCHMARK(BM_Draw)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Draw)
+    ->ArgName("frames")
+    ->Arg(30)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // End to end, as `formsim run --video` does it: the paper scene simulated
 // with a VideoRecorder (every step accumulated, every video frame drawn and
@@ -129,7 +134,12 @@ void BM_SimDrawEncode(benchmark::State& state) {
   state.counters["cpu_ms_per_frame"] = cpu.ms_per(written);
   state.counters["frames_per_s"] = rate(written);
 }
-BENCHMARK(BM_SimDrawEncode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimDrawEncode)
+    ->ArgName("frames")
+    ->Arg(30)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Encoding the same frames, drawn beforehand.
 void BM_Encode(benchmark::State& state) {
@@ -149,7 +159,12 @@ void BM_Encode(benchmark::State& state) {
   state.counters["cpu_ms_per_frame"] = cpu.ms_per(static_cast<double>(n * state.iterations()));
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
-BENCHMARK(BM_Encode)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Encode)
+    ->ArgName("frames")
+    ->Arg(30)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // What OpenCV's other MP4 codec (mp4v, MPEG-4 part 2) costs on the same frames.
 void BM_EncodeOpenCvMp4v(benchmark::State& state) {
@@ -168,7 +183,12 @@ void BM_EncodeOpenCvMp4v(benchmark::State& state) {
   std::filesystem::remove(path);
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
-BENCHMARK(BM_EncodeOpenCvMp4v)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EncodeOpenCvMp4v)
+    ->ArgName("frames")
+    ->Arg(30)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // A peer figure, measured here: OpenCV's own H.264 writer (avc1:
 // libx264 at OpenCV's preset) at 1280x720 with trivial drawing, one disk
@@ -194,7 +214,12 @@ void BM_EncodeOpenCvH264Trivial(benchmark::State& state) {
   std::filesystem::remove(path);
   state.counters["frames_per_s"] = rate(static_cast<double>(n * state.iterations()));
 }
-BENCHMARK(BM_EncodeOpenCvH264Trivial)->ArgName("frames")->Arg(30)->Arg(300)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EncodeOpenCvH264Trivial)
+    ->ArgName("frames")
+    ->Arg(30)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Evidence for the encoder options OpenCV 4.6 cannot pass: the same frames
 // piped to the ffmpeg program's libx264 at preset medium (OpenCV's, which it
@@ -207,8 +232,8 @@ void BM_EncodeFfmpegX264(benchmark::State& state) {
   const std::string path = temp_video(preset);
   const std::string cmd =
       "ffmpeg -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s 1280x720 "
-      "-r 30 -i - -c:v libx264 -preset " + std::string(preset) +
-      " -crf 23 -pix_fmt yuv420p -movflags +faststart '" + path + "'";
+      "-r 30 -i - -c:v libx264 -preset " +
+      std::string(preset) + " -crf 23 -pix_fmt yuv420p -movflags +faststart '" + path + "'";
   if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
     state.SkipWithError("ffmpeg program not found");
     return;

@@ -7,8 +7,8 @@
 #include "formsim/sim/simulation.hpp"
 
 #include <atomic>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <new>
 
@@ -171,7 +171,8 @@ void BM_PaperStepOverBare(benchmark::State& state) {
   const double n = static_cast<double>(std::max<std::int64_t>(steps, 1));
   state.counters["full_ns"] = static_cast<double>(full_ns) / n;
   state.counters["bare_ns"] = static_cast<double>(bare_ns) / n;
-  state.counters["ratio"] = bare_ns > 0 ? static_cast<double>(full_ns) / static_cast<double>(bare_ns) : 0.0;
+  state.counters["ratio"] =
+      bare_ns > 0 ? static_cast<double>(full_ns) / static_cast<double>(bare_ns) : 0.0;
 }
 BENCHMARK(BM_PaperStepOverBare);
 

@@ -59,6 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     finding("the saved text of a valid scene does not load", std::string(e.what()) + "\n" + saved);
   }
   if (saved_again != saved)
-    finding("save(load(save(s))) != save(s)", "\n--- first save\n" + saved + "--- second save\n" + saved_again);
+    finding("save(load(save(s))) != save(s)",
+            "\n--- first save\n" + saved + "--- second save\n" + saved_again);
   return 0;
 }

@@ -37,23 +37,30 @@ struct Shape {
 // rank follows the front rank by SBC.
 const std::vector<Shape>& shapes() {
   static const std::vector<Shape> all = {
-      {"triangle", 20,
+      {"triangle",
+       20,
        {{"A2", Role::Sbc, {"A1"}, {-17.32, 10}}, {"A3", Role::Ssc, {"A1", "A2"}, {-17.32, -10}}}},
-      {"column", 12,
+      {"column",
+       12,
        {{"A2", Role::Sbc, {"A1"}, {-12, 0}},
         {"A3", Role::Sbc, {"A2"}, {-24, 0}},
         {"A4", Role::Sbc, {"A3"}, {-36, 0}}}},
-      {"line-abreast", 15, {{"A2", Role::Sbc, {"A1"}, {0, 15}}, {"A3", Role::Sbc, {"A1"}, {0, -15}}}},
-      {"diamond", 20,
+      {"line-abreast",
+       15,
+       {{"A2", Role::Sbc, {"A1"}, {0, 15}}, {"A3", Role::Sbc, {"A1"}, {0, -15}}}},
+      {"diamond",
+       20,
        {{"A2", Role::Sbc, {"A1"}, {-17.32, 10}},
         {"A3", Role::Ssc, {"A1", "A2"}, {-17.32, -10}},
         {"A4", Role::Ssc, {"A2", "A3"}, {-34.64, 0}}}},
-      {"wedge-ssc", 15,
+      {"wedge-ssc",
+       15,
        {{"A2", Role::Sbc, {"A1"}, {-12.99, 7.5}},
         {"A3", Role::Ssc, {"A1", "A2"}, {-12.99, -7.5}},
         {"A4", Role::Ssc, {"A2", "A3"}, {-25.98, 15}},
         {"A5", Role::Ssc, {"A3", "A2"}, {-25.98, -15}}}},
-      {"wedge-sbc", 15,
+      {"wedge-sbc",
+       15,
        {{"A2", Role::Sbc, {"A1"}, {-12.99, 7.5}},
         {"A3", Role::Ssc, {"A1", "A2"}, {-12.99, -7.5}},
         {"A4", Role::Sbc, {"A2"}, {-25.98, 15}},
@@ -77,8 +84,8 @@ Scene shapes_scene(std::uint64_t seed) {
   s.agents.resize(1);
   s.agents[0].x = x0;
   for (const Member& m : shape.followers)
-    s.agents.push_back({m.id, m.role, m.leaders, round1(x0 + m.slot.x()), round1(y0 + m.slot.y()), 0,
-                        std::nullopt});
+    s.agents.push_back({m.id, m.role, m.leaders, round1(x0 + m.slot.x()), round1(y0 + m.slot.y()),
+                        0, std::nullopt});
   return s;
 }
 
@@ -144,7 +151,8 @@ Scene mazes_scene(std::uint64_t seed) {
   for (int k = 0; k < walls; ++k) {
     const double x = round1(90 + (width - 160) * (k + 0.5) / walls);
     const double door = u(needs + 8, needs + 20);
-    const double centre = upper ? u(0.6 * height, height - 0.5 * door - 15) : u(0.5 * door + 15, 0.4 * height);
+    const double centre =
+        upper ? u(0.6 * height, height - 0.5 * door - 15) : u(0.5 * door + 15, 0.4 * height);
     const double lo = centre - 0.5 * door, hi = centre + 0.5 * door;
     s.obstacles.push_back(box({x, 0.5 * lo}, {4, lo}));
     s.obstacles.push_back(box({x, 0.5 * (hi + height)}, {4, height - hi}));
@@ -157,11 +165,16 @@ Scene mazes_scene(std::uint64_t seed) {
 const std::vector<Family>& families() {
   static const std::vector<Family> all = {
       {"open", "posts scattered wider apart than the formation", generated_scene},
-      {"traps", "gates, pockets and walls with doors across the way that the leader fits and the formation does not",
+      {"traps",
+       "gates, pockets and walls with doors across the way that the leader fits and the formation "
+       "does not",
        traps_scene},
       {"pockets", "U-shaped pockets open toward the start across the way", pockets_scene},
-      {"mazes", "walls across the whole field, each with one door the formation fits, zig-zagging", mazes_scene},
-      {"shapes", "the open field with a triangle, column, line abreast, diamond or wedge (SSC or SBC rear rank)",
+      {"mazes", "walls across the whole field, each with one door the formation fits, zig-zagging",
+       mazes_scene},
+      {"shapes",
+       "the open field with a triangle, column, line abreast, diamond or wedge (SSC or SBC rear "
+       "rank)",
        shapes_scene},
       {"moving", "patrols crossing the way back and forth, and scattered posts", moving_scene},
   };

@@ -104,7 +104,8 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
   // Followers in a grid behind the leader: `lanes` lanes d apart, filled
   // rank by rank from the middle lane outwards.
   const int followers = agents - 1;
-  const int lanes = followers > 0 ? std::max(2, static_cast<int>(std::ceil(std::sqrt(followers)))) : 0;
+  const int lanes =
+      followers > 0 ? std::max(2, static_cast<int>(std::ceil(std::sqrt(followers)))) : 0;
   const int ranks = lanes > 0 ? (followers + lanes - 1) / lanes : 0;
   std::vector<int> order(static_cast<std::size_t>(lanes));  // lane indices, middle first
   for (int l = 0; l < lanes; ++l) order[static_cast<std::size_t>(l)] = l;
@@ -119,8 +120,9 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
   s.agents.clear();
   s.agents.push_back({"A1", Role::Leader, {}, x0, y0, 0, std::nullopt});
   // id of the agent at (rank, lane); rank 0 is the leader's for every lane.
-  std::vector<std::vector<std::string>> id(static_cast<std::size_t>(ranks + 1),
-                                           std::vector<std::string>(static_cast<std::size_t>(lanes)));
+  std::vector<std::vector<std::string>> id(
+      static_cast<std::size_t>(ranks + 1),
+      std::vector<std::string>(static_cast<std::size_t>(lanes)));
   int next = 2;
   for (int c = 1; c <= ranks && next <= agents; ++c) {
     for (int k = 0; k < lanes && next <= agents; ++k, ++next) {
@@ -128,7 +130,9 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
       std::string name = "A";
       name.append(std::to_string(next));
       id[static_cast<std::size_t>(c)][static_cast<std::size_t>(l)] = name;
-      const std::string front = c == 1 ? std::string("A1") : id[static_cast<std::size_t>(c - 1)][static_cast<std::size_t>(l)];
+      const std::string front =
+          c == 1 ? std::string("A1")
+                 : id[static_cast<std::size_t>(c - 1)][static_cast<std::size_t>(l)];
       // The neighbour lane nearer the middle, when it is filled already.
       const double y = lane_y(l);
       const int side_lane = y > 0 ? l - 1 : y < 0 ? l + 1 : -1;

@@ -75,8 +75,8 @@ std::vector<RunResult> run_sweep(const SweepSpec& spec, const SweepOptions& opti
       }
     }
   };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(options.jobs,
-                                                        static_cast<unsigned>(indices.size())));
+  const unsigned jobs =
+      std::max(1u, std::min<unsigned>(options.jobs, static_cast<unsigned>(indices.size())));
   if (jobs <= 1) {
     worker();
   } else {
@@ -102,14 +102,26 @@ std::string csv_field(const std::string& s) {
 
 namespace {
 
-const char* const kMetricColumns[] = {
-    "status",        "scene",          "planner",         "steps",
-    "sim_time",      "contacts",       "contacts_agent_obstacle",
-    "contacts_agent_agent",            "reached_goal",    "time_to_goal",
-    "path_length",   "min_clearance",  "formation_error_rms",
-    "formation_error_max",             "saturated_time",  "wall_time_s",
-    "omega_tv_per_s",                  "omega_sign_changes_per_s",
-    "outcome",       "longest_stall"};
+const char* const kMetricColumns[] = {"status",
+                                      "scene",
+                                      "planner",
+                                      "steps",
+                                      "sim_time",
+                                      "contacts",
+                                      "contacts_agent_obstacle",
+                                      "contacts_agent_agent",
+                                      "reached_goal",
+                                      "time_to_goal",
+                                      "path_length",
+                                      "min_clearance",
+                                      "formation_error_rms",
+                                      "formation_error_max",
+                                      "saturated_time",
+                                      "wall_time_s",
+                                      "omega_tv_per_s",
+                                      "omega_sign_changes_per_s",
+                                      "outcome",
+                                      "longest_stall"};
 
 }  // namespace
 

@@ -47,8 +47,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-
-
 // A range value, printed with 12 significant digits so that 0.1 * 3 reads 0.3.
 std::string range_value(double v) {
   char buf[64];
@@ -157,7 +155,9 @@ Combination combination(const SweepSpec& spec, std::size_t index) {
 
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
-  auto bad = [&] { return SweepError(err("--shard: expected i/n with 1 <= i <= n, got '", text + "'")); };
+  auto bad = [&] {
+    return SweepError(err("--shard: expected i/n with 1 <= i <= n, got '", text + "'"));
+  };
   if (slash == std::string::npos) throw bad();
   const std::string a = trim(text.substr(0, slash)), b = trim(text.substr(slash + 1));
   for (const auto* s : {&a, &b})

@@ -37,6 +37,10 @@ formsim_test_target(formsim_engine_tests)
 add_test(NAME soak COMMAND formsim_engine_tests --gtest_filter=Soak.*)
 set_tests_properties(soak PROPERTIES LABELS soak ENVIRONMENT FORMSIM_SOAK=1 TIMEOUT 3600)
 
+# Every C++ file follows .clang-format; skipped (exit 77) without clang-format.
+add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 if(NOT FORMSIM_UI)
   return()
 endif()

@@ -8,17 +8,17 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -32,7 +32,6 @@ struct Outcome {
   std::string out, err;
   double seconds = 0;
 };
-
 
 // A scratch folder for one test.
 struct ScratchDir : formsim::test::TempDir {
@@ -75,7 +74,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 // FILE:LINE: key.path: message, or FILE:LINE: message.
 void expect_error_format(const Outcome& r, const std::string& file) {
-  const std::string key = R"([A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])*(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])*)*)";
+  const std::string key =
+      R"([A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])*(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])*)*)";
   std::string pattern = "^";
   pattern.append(regex_escape(file)).append(":[0-9]+: (").append(key).append(": )?[^ ].*$");
   const std::regex first(pattern);

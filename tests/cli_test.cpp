@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -75,12 +75,14 @@ TEST(Cli, CheckShippedScenesPrintsOk) {
   for (std::string l; std::getline(err, l);)
     EXPECT_NE(l.find(": warning: "), std::string::npos) << l;
   EXPECT_EQ(r.err.find("paper.yaml"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("formation-wedge.yaml: warning: agents[3] (A4) follows A2, A3, neither the leader"),
+  EXPECT_NE(r.err.find(
+                "formation-wedge.yaml: warning: agents[3] (A4) follows A2, A3, neither the leader"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("formation-column.yaml: warning: agents[3] (A4) follows A3, not the leader: its "
-                       "error adds to A3's (3 links from the leader)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("formation-column.yaml: warning: agents[3] (A4) follows A3, not the leader: its "
+                 "error adds to A3's (3 links from the leader)"),
+      std::string::npos)
       << r.err;
 }
 
@@ -92,10 +94,10 @@ TEST(Cli, CheckBadFileExits2WithFileLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("ok " + scene("open-field")), std::string::npos);
   EXPECT_EQ(r.out.find("ok " + bad.string()), std::string::npos);
-  EXPECT_TRUE(std::regex_search(r.err, std::regex(std::regex_replace(
-                                           bad.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"),
-                                           R"(\$&)") +
-                                       ":[0-9]+: ")))
+  EXPECT_TRUE(std::regex_search(
+      r.err,
+      std::regex(std::regex_replace(bad.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+                 ":[0-9]+: ")))
       << r.err;
   // One line per bad file.
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -105,7 +107,7 @@ TEST(Cli, RunWritesMetricsJson) {
   TempDir dir;
   const fs::path metrics = dir.path / "m.json";
   const Result r = run_formsim("run " + quote(scene("open-field")) + " --quiet --metrics " +
-                           quote(metrics.string()));
+                               quote(metrics.string()));
   ASSERT_EQ(r.code, 0) << r.err;  // the open field is clean
   const auto j = nlohmann::json::parse(slurp(metrics));
   for (const char* key : {"scene", "planner", "seed", "steps", "sim_time", "contacts",
@@ -117,7 +119,8 @@ TEST(Cli, RunWritesMetricsJson) {
   EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
   EXPECT_TRUE(j["reached_goal"].is_boolean());
   EXPECT_EQ(j["outcome"], j["reached_goal"].get<bool>() ? "reached" : "timed_out");
-  EXPECT_NE(r.out.find(", outcome " + j["outcome"].get<std::string>() + "\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", outcome " + j["outcome"].get<std::string>() + "\n"), std::string::npos)
+      << r.out;
   // One summary line on stdout, nothing on stderr with --quiet.
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_NE(r.out.find("steps"), std::string::npos);
@@ -145,8 +148,8 @@ TEST(Cli, GenerateWritesEveryFamily) {
   TempDir dir;
   std::vector<std::string> expected;
   for (const char* family : {"open", "traps", "pockets", "mazes", "shapes", "moving"}) {
-    const Result r = run_formsim(std::string("generate --family ") + family + " --seed 5 --count 2 " +
-                                 quote(dir.path.string()));
+    const Result r = run_formsim(std::string("generate --family ") + family +
+                                 " --seed 5 --count 2 " + quote(dir.path.string()));
     EXPECT_EQ(r.code, 0) << r.err;
     const std::string stem = std::string(family) == "open" ? "generated" : family;
     expected.push_back(stem + "-5.yaml");
@@ -165,8 +168,9 @@ TEST(Cli, GenerateWritesEveryFamily) {
 TEST(Cli, RunAppliesSetAndPlannerOverrides) {
   TempDir dir;
   const fs::path metrics = dir.path / "m.json";
-  const Result r = run_formsim("run --set time.duration=1.5 --planner straight " +
-                           quote(scene("open-field")) + " -q --metrics " + quote(metrics.string()));
+  const Result r =
+      run_formsim("run --set time.duration=1.5 --planner straight " + quote(scene("open-field")) +
+                  " -q --metrics " + quote(metrics.string()));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
   const auto j = nlohmann::json::parse(slurp(metrics));
   EXPECT_EQ(j["planner"], "straight");
@@ -187,7 +191,8 @@ TEST(Cli, RunBadInputExits2) {
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("/no/such/scene.yaml"), std::string::npos) << missing.err;
 
-  const Result set = run_formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
+  const Result set =
+      run_formsim("run " + quote(scene("open-field")) + " --set formation.epsilon=abc");
   EXPECT_EQ(set.code, 2);
   EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
   // A leader key set on a scene of several formations names the keys to set.
@@ -195,7 +200,8 @@ TEST(Cli, RunBadInputExits2) {
       run_formsim("run " + quote(scene("multi-head-on")) + " --set leader.free_region_test=paper");
   EXPECT_EQ(multi.code, 2);
   EXPECT_EQ(std::count(multi.err.begin(), multi.err.end(), '\n'), 1) << multi.err;
-  EXPECT_NE(multi.err.find("formations[i].leader.free_region_test"), std::string::npos) << multi.err;
+  EXPECT_NE(multi.err.find("formations[i].leader.free_region_test"), std::string::npos)
+      << multi.err;
 }
 
 TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {
@@ -203,8 +209,8 @@ TEST(Cli, UnwritableMetricsExits1AndLeavesNothing) {
   const fs::path blocker = dir.path / "file";
   std::ofstream(blocker) << "x";
   const fs::path metrics = blocker / "m.json";  // under a regular file: unwritable even for root
-  const Result r = run_formsim("run " + quote(scene("open-field")) + " -q --metrics " +
-                           quote(metrics.string()));
+  const Result r =
+      run_formsim("run " + quote(scene("open-field")) + " -q --metrics " + quote(metrics.string()));
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err.rfind("formsim: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find(metrics.string()), std::string::npos) << r.err;
@@ -216,8 +222,8 @@ TEST(Cli, RunWritesVideoAndTrace) {
   TempDir dir;
   const fs::path video = dir.path / "v.mp4", trace = dir.path / "t.csv";
   const Result r = run_formsim("run " + quote(scene("open-field")) +
-                           " -q --set time.duration=1 --size 320x180 --video " +
-                           quote(video.string()) + " --trace " + quote(trace.string()));
+                               " -q --set time.duration=1 --size 320x180 --video " +
+                               quote(video.string()) + " --trace " + quote(trace.string()));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"t.csv", "v.mp4"}));
   EXPECT_GT(fs::file_size(video), 0u);
@@ -225,7 +231,8 @@ TEST(Cli, RunWritesVideoAndTrace) {
 }
 
 TEST(Cli, EditWithoutDisplayExits1) {
-  const Result r = run_formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");
+  const Result r =
+      run_formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.err, "formsim: no display\n");
 }
@@ -255,13 +262,14 @@ TEST(Cli, MissingMp4ModuleIsOneLineExit1) {
   TempDir dir("module");
   const std::string video = dir / "v.mp4";
   const std::string env = "FORMSIM_MP4_MODULE=" + quote(dir / "none.so");
-  const Result r = run_formsim("run " + quote(scene("open-field")) +
-                                   " -q --set time.duration=1 --video " + quote(video),
-                               env);
+  const Result r = run_formsim(
+      "run " + quote(scene("open-field")) + " -q --set time.duration=1 --video " + quote(video),
+      env);
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "formsim: cannot open video writer for " + video +
-                       " (tried avc1, mp4v): the MP4 module libformsim_mp4.so is missing (looked for " +
-                       (dir / "none.so") + "; set FORMSIM_MP4_MODULE to its path)\n");
+  EXPECT_EQ(r.err,
+            "formsim: cannot open video writer for " + video +
+                " (tried avc1, mp4v): the MP4 module libformsim_mp4.so is missing (looked for " +
+                (dir / "none.so") + "; set FORMSIM_MP4_MODULE to its path)\n");
   EXPECT_TRUE(dir.entries().empty());
   const Result headless =
       run_formsim("run " + quote(scene("open-field")) + " -q --set time.duration=1", env);

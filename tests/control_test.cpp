@@ -108,8 +108,8 @@ TEST(Unicycle, NearlyStraightIsContinuous) {
 
 TEST(WrapAngle, EdgeCases) {
   EXPECT_EQ(wrap_angle(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);    // (-pi, pi]: pi stays
-  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);   // -pi maps to pi
+  EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);   // (-pi, pi]: pi stays
+  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);  // -pi maps to pi
   EXPECT_NEAR(wrap_angle(2 * kPi), 0.0, 1e-15);
   EXPECT_NEAR(wrap_angle(-2 * kPi), 0.0, 1e-15);
   EXPECT_NEAR(std::abs(wrap_angle(3 * kPi)), kPi, 1e-12);
@@ -184,9 +184,9 @@ TEST(Formation, PaperTriangleDesiredValues) {
     EXPECT_EQ(a3.role, Role::Ssc);
     EXPECT_EQ(a3.leader_i, 0);
     EXPECT_EQ(a3.leader_j, 1);
-    EXPECT_NEAR(a3.target_i.l_d, 1.8716, 5e-5);          // l13_d = l12_d
+    EXPECT_NEAR(a3.target_i.l_d, 1.8716, 5e-5);            // l13_d = l12_d
     EXPECT_NEAR(a3.target_i.psi_d / kDeg, -147.70, 5e-3);  // mirror image
-    EXPECT_NEAR(a3.target_j.l_d, 2.0056, 5e-5);          // l23_d
+    EXPECT_NEAR(a3.target_j.l_d, 2.0056, 5e-5);            // l23_d
     EXPECT_NEAR(a3.target_j.l_d, std::sqrt(delta * delta + d * d), 1e-12);
     EXPECT_NEAR(a3.target_j.psi_d, std::atan2(-d, delta), 1e-12);
 
@@ -518,8 +518,8 @@ TEST(Ssc, GuardEngagesNearCollinearityOnTheNearerLeader) {
   const SscResult r3 = ssc_command(li, lj, mid, 1.0, 1.0, fi, fj, 0.15, g);
   EXPECT_TRUE(r3.guarded);
   const Relative ri = relative(li, mid, 0.15), rj = relative(lj, mid, 0.15);
-  const Command near = ri.l <= rj.l ? sbc_command(li, mid, fi, 0.15, g)
-                                    : sbc_command(lj, mid, fj, 0.15, g);
+  const Command near =
+      ri.l <= rj.l ? sbc_command(li, mid, fi, 0.15, g) : sbc_command(lj, mid, fj, 0.15, g);
   EXPECT_DOUBLE_EQ(r3.command.v, near.v);
   EXPECT_DOUBLE_EQ(r3.command.w, near.w);
 }
@@ -542,8 +542,8 @@ TEST(Ssc, GuardThresholdAndPaperTriangle) {
   EXPECT_NEAR(r.command.v, 1.0, 1e-12);
   EXPECT_NEAR(r.command.w, 0.0, 1e-12);
   // sin(g_jk - g_ik) is about sin 60 deg here: even a guard of 0.8 is not reached...
-  EXPECT_FALSE(ssc_command(st[0], st[1], st[2], law.target_i.l_d, law.target_j.l_d,
-                           law.target_i, law.target_j, kDelta, g, 0.8)
+  EXPECT_FALSE(ssc_command(st[0], st[1], st[2], law.target_i.l_d, law.target_j.l_d, law.target_i,
+                           law.target_j, kDelta, g, 0.8)
                    .guarded);
   // ...but 0.9 is.
   EXPECT_TRUE(ssc_command(st[0], st[1], st[2], law.target_i.l_d, law.target_j.l_d, law.target_i,
@@ -634,11 +634,13 @@ TEST(FormationReshape, BlendsTheCommandedShapeTowardTheTarget) {
   for (Vec2& q : half) q *= 0.25;
   f.set_reshape(half, 2.0 / 3.0, 0.1);  // 1 - (2/3)(1 - 0.25) = 0.5 of the way
   EXPECT_DOUBLE_EQ(f.reshape(), 2.0 / 3.0);
-  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, 0.5 * before[k], 1e-12);
+  for (std::size_t k = 0; k < before.size(); ++k)
+    EXPECT_NEAR(f.pairs()[k].desired, 0.5 * before[k], 1e-12);
   EXPECT_LT(f.law(1).target_i.l_d_dot, 0);  // shrinking: the separation falls
   // Agents standing on the shrunk slots have no error; on the scene's, they have.
   std::vector<UnicycleState> at(3);
-  for (int i = 0; i < 3; ++i) at[static_cast<std::size_t>(i)].p = f.slots()[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 3; ++i)
+    at[static_cast<std::size_t>(i)].p = f.slots()[static_cast<std::size_t>(i)];
   double max_err = 1, sum_sq = 1;
   f.error(at, max_err, sum_sq);
   EXPECT_NEAR(max_err, 0, 1e-12);
@@ -647,7 +649,8 @@ TEST(FormationReshape, BlendsTheCommandedShapeTowardTheTarget) {
   EXPECT_GT(max_err, 0.4);
   // Back to 1 and still: the targets are the scene's again, with no rate.
   f.set_reshape(half, 0, 0);
-  for (std::size_t k = 0; k < before.size(); ++k) EXPECT_NEAR(f.pairs()[k].desired, before[k], 1e-12);
+  for (std::size_t k = 0; k < before.size(); ++k)
+    EXPECT_NEAR(f.pairs()[k].desired, before[k], 1e-12);
   EXPECT_EQ(f.law(1).target_i.l_d_dot, 0);
 }
 

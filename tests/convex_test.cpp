@@ -1,8 +1,8 @@
 // The planner's double-precision convex tests (planning/convex.hpp) against
 // Box2D's own b2Distance and b2TestOverlap, on random convex polygons.
 #include "formsim/planning/convex.hpp"
-#include "formsim/sim/rng.hpp"
 #include "box2d_reference.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <box2d/box2d.h>
 
@@ -82,8 +82,8 @@ TEST(Convex, PolygonDistanceMatchesBox2D) {
   int apart = 0, overlapping = 0;
   for (int t = 0; t < 3000; ++t) {
     const convex::Polygon a = random_polygon(rng, Vec2(100, 100), rng.uniform(0.5, 8));
-    const convex::Polygon b =
-        random_polygon(rng, Vec2(100 + rng.uniform(-12, 12), 100 + rng.uniform(-12, 12)), rng.uniform(0.5, 8));
+    const convex::Polygon b = random_polygon(
+        rng, Vec2(100 + rng.uniform(-12, 12), 100 + rng.uniform(-12, 12)), rng.uniform(0.5, 8));
     if (!usable(a) || !usable(b)) continue;
     const b2PolygonShape sa = to_box2d(a), sb = to_box2d(b);
     const double exact = convex::signed_distance(a, b, std::numeric_limits<double>::infinity());
@@ -121,7 +121,8 @@ TEST(Convex, PointDistanceMatchesBox2D) {
   for (int t = 0; t < 3000; ++t) {
     const convex::Polygon a = random_polygon(rng, Vec2(50, -20), rng.uniform(0.5, 8));
     if (!usable(a)) continue;
-    const Vec2 q(static_cast<float>(50 + rng.uniform(-10, 10)), static_cast<float>(-20 + rng.uniform(-10, 10)));
+    const Vec2 q(static_cast<float>(50 + rng.uniform(-10, 10)),
+                 static_cast<float>(-20 + rng.uniform(-10, 10)));
     b2CircleShape point;
     point.m_p.Set(static_cast<float>(q.x()), static_cast<float>(q.y()));
     point.m_radius = 0;
@@ -143,7 +144,8 @@ TEST(Convex, BoxGapIsALowerBound) {
   Rng rng(1);  // seeded: every run tests the same shapes
   for (int t = 0; t < 1000; ++t) {
     const convex::Polygon a = random_polygon(rng, Vec2(0, 0), rng.uniform(0.5, 5));
-    const convex::Polygon b = random_polygon(rng, Vec2(rng.uniform(-10, 10), rng.uniform(-10, 10)), 3);
+    const convex::Polygon b =
+        random_polygon(rng, Vec2(rng.uniform(-10, 10), rng.uniform(-10, 10)), 3);
     if (a.count == 0 || b.count == 0) continue;
     const double exact = convex::signed_distance(a, b, std::numeric_limits<double>::infinity());
     EXPECT_LE(convex::box_gap(a.lo, a.hi, b.lo, b.hi), std::max(exact, 0.0) + 1e-12);

@@ -8,13 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -23,12 +23,11 @@ namespace {
 using formsim::test::quote;
 using formsim::test::slurp;
 
-
-
 }  // namespace
 
 TEST(Determinism, PaperTraceIsByteIdenticalAcrossRuns) {
-  const fs::path dir = fs::temp_directory_path() / ("formsim-determinism-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("formsim-determinism-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scene = (fs::path(FORMSIM_SCENES_DIR) / "paper.yaml").string();
@@ -39,7 +38,10 @@ TEST(Determinism, PaperTraceIsByteIdenticalAcrossRuns) {
     const fs::path trace = dir / std::string("t").append(n).append(".csv");
     const fs::path m = dir / std::string("m").append(n).append(".json");
     std::string cmd = quote(FORMSIM_BINARY);
-    cmd.append(" run ").append(quote(scene)).append(" --quiet --trace ").append(quote(trace.string()));
+    cmd.append(" run ")
+        .append(quote(scene))
+        .append(" --quiet --trace ")
+        .append(quote(trace.string()));
     cmd.append(" --metrics ").append(quote(m.string())).append(" >/dev/null");
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status)) << cmd;
@@ -50,7 +52,7 @@ TEST(Determinism, PaperTraceIsByteIdenticalAcrossRuns) {
   }
   fs::remove_all(dir);
   ASSERT_GT(traces[0].size(), 1000u);
-  EXPECT_TRUE(traces[0] == traces[1]) << "traces differ (" << traces[0].size() << " vs "
-                                      << traces[1].size() << " bytes)";
+  EXPECT_TRUE(traces[0] == traces[1])
+      << "traces differ (" << traces[0].size() << " vs " << traces[1].size() << " bytes)";
   EXPECT_EQ(metrics[0], metrics[1]);
 }

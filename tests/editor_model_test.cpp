@@ -1,18 +1,18 @@
 // The editor's window-free model: hit testing, edits (with refusal of
 // invalid ones), camera, pacing and saving.
+#include "formsim/ui/editor_model.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/editor.hpp"
-#include "formsim/ui/editor_model.hpp"
 
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace formsim;
@@ -351,7 +351,8 @@ TEST(EditorControls, HelpTextListsEveryControl) {
     keys.push_back(k);
     EXPECT_NE(line.substr(24).find_first_not_of(' '), std::string::npos) << line;
   }
-  EXPECT_EQ(keys, (std::vector<std::string>{"space", "n", "r", "left-drag", "right-click, Delete", "c / b",
-                                            "+ / -", "[ / ]", "wheel, z / x", "middle-drag, arrows", "f",
-                                            ", / .", "p", "v", "s", "h", "q, Esc"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"space", "n", "r", "left-drag", "right-click, Delete",
+                                            "c / b", "+ / -", "[ / ]", "wheel, z / x",
+                                            "middle-drag, arrows", "f", ", / .", "p", "v", "s", "h",
+                                            "q, Esc"}));
 }

@@ -26,11 +26,11 @@ struct ShapeCase {
 };
 
 const ShapeCase kShapes[] = {
-    {"formation-line-abreast", {0, 0, -15, 15}},         // three abreast, 15 apart
-    {"formation-wedge", {-25.98, 0, -15, 15}},           // two ranks of sqrt(3)/2 * 15
-    {"formation-diamond", {-34.64, 0, -10, 10}},         // two triangles of side 20
-    {"formation-hexagon", {-24, 0, -10.392, 10.392}},    // side 12, leader at a vertex
-    {"formation-column", {-36, 0, 0, 0}},                // four, 12 apart
+    {"formation-line-abreast", {0, 0, -15, 15}},       // three abreast, 15 apart
+    {"formation-wedge", {-25.98, 0, -15, 15}},         // two ranks of sqrt(3)/2 * 15
+    {"formation-diamond", {-34.64, 0, -10, 10}},       // two triangles of side 20
+    {"formation-hexagon", {-24, 0, -10.392, 10.392}},  // side 12, leader at a vertex
+    {"formation-column", {-36, 0, 0, 0}},              // four, 12 apart
 };
 
 class ShapeScene : public testing::TestWithParam<ShapeCase> {};
@@ -67,13 +67,12 @@ TEST_P(ShapeScene, EverySscFollowerIsWellConditioned) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, ShapeScene, testing::ValuesIn(kShapes),
-                         [](const auto& info) {
-                           std::string s = info.param.stem;
-                           for (char& ch : s)
-                             if (ch == '-') ch = '_';
-                           return s;
-                         });
+INSTANTIATE_TEST_SUITE_P(Shipped, ShapeScene, testing::ValuesIn(kShapes), [](const auto& info) {
+  std::string s = info.param.stem;
+  for (char& ch : s)
+    if (ch == '-') ch = '_';
+  return s;
+});
 
 // The column's gap is narrower than the paper triangle's free region but
 // wider than the column's own: only the column can thread it in formation.
@@ -94,15 +93,15 @@ TEST(ColumnScene, GapFitsTheColumnButNotTheTriangle) {
 TEST(SscConditioning, PaperTriangleIsSixtyDegrees) {
   const double d = 20, h = std::sqrt(3.0) / 2 * d;
   // Without the offset point it is the triangle's own angle at A3.
-  EXPECT_NEAR(std::abs(ssc_conditioning({0, 0}, {-h, d / 2}, {-h, -d / 2}, 0)),
-              std::sin(M_PI / 3), 1e-12);
+  EXPECT_NEAR(std::abs(ssc_conditioning({0, 0}, {-h, d / 2}, {-h, -d / 2}, 0)), std::sin(M_PI / 3),
+              1e-12);
   EXPECT_GT(std::abs(ssc_conditioning({0, 0}, {-h, d / 2}, {-h, -d / 2}, 1)), kSscGuard);
 }
 
 TEST(SscConditioning, ZeroWhenCollinearOrCoinciding) {
-  EXPECT_EQ(ssc_conditioning({0, 0}, {-10, 0}, {-20, 0}, 1), 0);   // a column
-  EXPECT_EQ(ssc_conditioning({0, 0}, {0, 0}, {-10, 5}, 1), 0);     // leaders coincide
-  EXPECT_EQ(ssc_conditioning({-9, 0}, {0, 8}, {-10, 0}, 1), 0);    // a leader at q_k
+  EXPECT_EQ(ssc_conditioning({0, 0}, {-10, 0}, {-20, 0}, 1), 0);  // a column
+  EXPECT_EQ(ssc_conditioning({0, 0}, {0, 0}, {-10, 5}, 1), 0);    // leaders coincide
+  EXPECT_EQ(ssc_conditioning({-9, 0}, {0, 8}, {-10, 0}, 1), 0);   // a leader at q_k
 }
 
 // The same line abreast, but A3 made an SSC of A1 and A2, all three on one line.

@@ -2,9 +2,9 @@
 // the single-formation views, each leader sensing only the other
 // formations' agents, the per-formation metrics, and that a
 // single-formation scene runs exactly as before.
+#include "formsim/scene/formations.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/registry.hpp"
-#include "formsim/scene/formations.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/range_sensor.hpp"
@@ -78,15 +78,20 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 TEST(Formations, LoaderRejectsCrossFormationMistakes) {
   const std::string text = save_scene_string(crossing());
   EXPECT_EQ(error_of(text), "(loaded)");
-  EXPECT_EQ(error_of(replaced(text, "id: B1", "id: A1")).rfind("formations[1].agents[0].id: ", 0), 0u);
-  EXPECT_EQ(error_of(replaced(text, "leader: B1", "leader: A1")).rfind("formations[1].agents[1].leader: ", 0), 0u)
+  EXPECT_EQ(error_of(replaced(text, "id: B1", "id: A1")).rfind("formations[1].agents[0].id: ", 0),
+            0u);
+  EXPECT_EQ(error_of(replaced(text, "leader: B1", "leader: A1"))
+                .rfind("formations[1].agents[1].leader: ", 0),
+            0u)
       << error_of(replaced(text, "leader: B1", "leader: A1"));
   EXPECT_EQ(error_of(replaced(text, "pose: [140, 22.3, 90]", "pose: [24, 201, 90]"))
                 .rfind("formations[1].agents[0].pose: ", 0),
             0u);
-  EXPECT_EQ(error_of(replaced(text, "goal: [140, 280]", "goal: [140, 400]")).rfind("formations[1].leader.goal: ", 0),
+  EXPECT_EQ(error_of(replaced(text, "goal: [140, 280]", "goal: [140, 400]"))
+                .rfind("formations[1].leader.goal: ", 0),
             0u);
-  EXPECT_EQ(error_of(replaced(text, "formations:", "agents: []\nformations:")).rfind("agents: ", 0), 0u);
+  EXPECT_EQ(error_of(replaced(text, "formations:", "agents: []\nformations:")).rfind("agents: ", 0),
+            0u);
 }
 
 TEST(Formations, EachLeaderSensesOnlyTheOtherFormations) {
@@ -161,7 +166,8 @@ TEST(Formations, SingleFormationMetricsAreItsOwn) {
     path += (f.agents[0].p - last).norm();
     last = f.agents[0].p;
     contacts += static_cast<int>(f.new_contacts.size());
-    if (arrived < 0 && (last - scene.leader.goal).norm() <= scene.leader.goal_tolerance) arrived = f.time;
+    if (arrived < 0 && (last - scene.leader.goal).norm() <= scene.leader.goal_tolerance)
+      arrived = f.time;
   }
   const Metrics m = sim.metrics();
   ASSERT_EQ(m.formations.size(), 1u);

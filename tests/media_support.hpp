@@ -6,8 +6,8 @@
 
 #include "test_support.hpp"
 
-#include <opencv2/core.hpp>
 #include <png.h>
+#include <opencv2/core.hpp>
 
 #include <cstdio>
 #include <sstream>
@@ -47,9 +47,11 @@ struct VideoFacts {
 
 // ffprobe decodes every frame (-count_frames); empty facts when it cannot.
 inline VideoFacts read_video(const fs::path& path) {
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=codec_name,width,height,r_frame_rate,nb_read_frames -of "
-                          "default=noprint_wrappers=1 " + quote(path.string()) + " 2>/dev/null";
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,width,height,r_frame_rate,nb_read_frames -of "
+      "default=noprint_wrappers=1 " +
+      quote(path.string()) + " 2>/dev/null";
   VideoFacts v;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return v;
@@ -62,10 +64,14 @@ inline VideoFacts read_video(const fs::path& path) {
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     const std::string key = line.substr(0, eq), value = line.substr(eq + 1);
-    if (key == "codec_name") v.codec = value;
-    else if (key == "width") v.width = std::stoi(value);
-    else if (key == "height") v.height = std::stoi(value);
-    else if (key == "nb_read_frames") v.frames = std::stoi(value);
+    if (key == "codec_name")
+      v.codec = value;
+    else if (key == "width")
+      v.width = std::stoi(value);
+    else if (key == "height")
+      v.height = std::stoi(value);
+    else if (key == "nb_read_frames")
+      v.frames = std::stoi(value);
     else if (key == "r_frame_rate") {
       const auto slash = value.find('/');
       const double num = std::stod(value.substr(0, slash));

@@ -54,8 +54,8 @@ TEST(ObstacleMotion, WaypointsLoopAndStop) {
   // From (0, 0) to (10, 0) to (10, 10), and back to the start when looping.
   Obstacle o = moving_circle({0, 0}, 1, waypoints({{10, 0}, {10, 10}}, 2, true));
   EXPECT_NEAR(motion_path_length(o), 20 + std::sqrt(200.0), 1e-12);
-  expect_near(motion_offset(o, 2.5), {5, 0}, 1e-12);    // on the first leg
-  expect_near(motion_offset(o, 7.5), {10, 5}, 1e-12);   // on the second
+  expect_near(motion_offset(o, 2.5), {5, 0}, 1e-12);   // on the first leg
+  expect_near(motion_offset(o, 7.5), {10, 5}, 1e-12);  // on the second
   const double lap = motion_path_length(o) / 2;
   expect_near(motion_offset(o, lap + 2.5), {5, 0}, 1e-9);  // round again
   o.motion->loop = false;
@@ -206,13 +206,18 @@ TEST(MovingObstacles, LoaderNamesTheBadKey) {
     }
     return std::string("(accepted)");
   };
-  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {velocity: [1, 0], loop: true}}\n"),
-            "obstacles[0].motion.loop");
-  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2]], speed: 0}}\n"),
-            "obstacles[0].motion.speed");
+  EXPECT_EQ(
+      key_of(
+          "  - {circle: {center: [40, 30], radius: 3}, motion: {velocity: [1, 0], loop: true}}\n"),
+      "obstacles[0].motion.loop");
+  EXPECT_EQ(
+      key_of(
+          "  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2]], speed: 0}}\n"),
+      "obstacles[0].motion.speed");
   EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {drift: 2}}\n"),
             "obstacles[0].motion.drift");
-  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2], [3]], speed: 1}}\n"),
+  EXPECT_EQ(key_of("  - {circle: {center: [40, 30], radius: 3}, motion: {waypoints: [[1, 2], [3]], "
+                   "speed: 1}}\n"),
             "obstacles[0].motion.waypoints[1]");
 }
 

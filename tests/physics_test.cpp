@@ -87,9 +87,12 @@ TEST(PhysicsWorld, TracksTheUnicycleCommandEveryStep) {
     for (int i = 0; i < 2; ++i) {
       const Pose after = w.agent_pose(i);
       const Vec2 expect = dt * c[i].v * heading(before[i].theta);
-      ASSERT_NEAR(after.p.x() - before[i].p.x(), expect.x(), 1e-6) << "agent " << i << " step " << step;
-      ASSERT_NEAR(after.p.y() - before[i].p.y(), expect.y(), 1e-6) << "agent " << i << " step " << step;
-      ASSERT_NEAR(after.theta - before[i].theta, dt * c[i].w, 1e-6) << "agent " << i << " step " << step;
+      ASSERT_NEAR(after.p.x() - before[i].p.x(), expect.x(), 1e-6)
+          << "agent " << i << " step " << step;
+      ASSERT_NEAR(after.p.y() - before[i].p.y(), expect.y(), 1e-6)
+          << "agent " << i << " step " << step;
+      ASSERT_NEAR(after.theta - before[i].theta, dt * c[i].w, 1e-6)
+          << "agent " << i << " step " << step;
     }
   }
 }
@@ -187,7 +190,8 @@ TEST(PhysicsWorld, WallsFromBounds) {
 double box_distance(const Obstacle& b, const Vec2& p) {
   const double a = b.angle_deg * kPi / 180;
   const Vec2 r = p - b.center;
-  const Vec2 local(std::cos(a) * r.x() + std::sin(a) * r.y(), -std::sin(a) * r.x() + std::cos(a) * r.y());
+  const Vec2 local(std::cos(a) * r.x() + std::sin(a) * r.y(),
+                   -std::sin(a) * r.x() + std::cos(a) * r.y());
   const Vec2 out(std::max(std::abs(local.x()) - b.size.x() / 2, 0.0),
                  std::max(std::abs(local.y()) - b.size.y() / 2, 0.0));
   return out.norm();
@@ -220,12 +224,13 @@ TEST(PhysicsWorld, ClearanceToABox) {
   const Obstacle b = box(Vec2(0, -6), Vec2(4, 2), 30);
   s.obstacles = {b};
   // Facing a long side, facing a short side, and nearest to a corner.
-  const Vec2 a = Vec2(std::cos(kPi / 6), std::sin(kPi / 6));    // box x axis
-  const Vec2 n = Vec2(-std::sin(kPi / 6), std::cos(kPi / 6));   // box y axis
+  const Vec2 a = Vec2(std::cos(kPi / 6), std::sin(kPi / 6));   // box x axis
+  const Vec2 n = Vec2(-std::sin(kPi / 6), std::cos(kPi / 6));  // box y axis
   const Vec2 pts[3] = {b.center + 0.5 * a + 4.0 * n, b.center + 5.0 * a - 0.3 * n,
                        b.center - 4.0 * a - 3.5 * n};
   for (int i = 0; i < 3; ++i)
-    s.agents.push_back(agent(std::string("P").append(std::to_string(i)), pts[i].x(), pts[i].y(), 0));
+    s.agents.push_back(
+        agent(std::string("P").append(std::to_string(i)), pts[i].x(), pts[i].y(), 0));
   PhysicsWorld w(s);
   const double expect[3] = {4.0 - 1.0 - 1.8, 5.0 - 2.0 - 1.8, std::hypot(2.0, 2.5) - 1.8};
   for (int i = 0; i < 3; ++i) {

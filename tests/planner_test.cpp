@@ -1,9 +1,9 @@
 // Tests of the leader's steering limits and of the free-region planner's
 // ways out of tight spots: slowing down when the goal lies inside the turning
 // circle, and turning in place when nothing else is free.
+#include "formsim/planning/planner.hpp"
 #include "formsim/control/formation.hpp"
 #include "formsim/generator.hpp"
-#include "formsim/planning/planner.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/sim/simulation.hpp"
 
@@ -21,8 +21,7 @@ constexpr double kDeg = std::numbers::pi / 180;
 // Every slot's speed in a steady turn at (v, w): |v e_x + w x r| in the leader's frame.
 double fastest_slot(const std::vector<Vec2>& slots, double v, double w) {
   double fastest = 0;
-  for (const Vec2& r : slots)
-    fastest = std::max(fastest, Vec2(v - w * r.y(), w * r.x()).norm());
+  for (const Vec2& r : slots) fastest = std::max(fastest, Vec2(v - w * r.y(), w * r.x()).norm());
   return fastest;
 }
 
@@ -71,7 +70,8 @@ TEST(Steering, InPlaceTurnKeepsTheOuterSlotSlow) {
   const SteeringLimits lim = steering_limits(scene, formation);
   const double w = lim.in_place_turn_rate();
   EXPECT_GT(w, 0);
-  EXPECT_LE(fastest_slot(formation.slots(), 0, w), 0.5 * lim.slot_speed_share * lim.max_speed + 1e-9);
+  EXPECT_LE(fastest_slot(formation.slots(), 0, w),
+            0.5 * lim.slot_speed_share * lim.max_speed + 1e-9);
 }
 
 // The paper's triangle in a walled field, no obstacles, free_region planner.
@@ -183,7 +183,8 @@ TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
   while (sim.frame().time < 3.0) {
     sim.step();
     ASSERT_EQ(sim.frame().agents.front().v, scene.leader.speed) << "at t = " << sim.frame().time;
-    ASSERT_NE(sim.frame().planner.step, TableStep::LookForFreeRegion) << "at t = " << sim.frame().time;
+    ASSERT_NE(sim.frame().planner.step, TableStep::LookForFreeRegion)
+        << "at t = " << sim.frame().time;
   }
 }
 
@@ -264,7 +265,8 @@ double hardest_turn_swing(const Scene& scene) {
       const double c = std::cos(s[0].theta), sn = std::sin(s[0].theta);
       for (std::size_t i = 1; i < s.size(); ++i) {
         const Vec2 d = s[i].p - s[0].p;
-        worst = std::max(worst, (Vec2(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y()) - slots[i]).norm());
+        worst = std::max(worst,
+                         (Vec2(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y()) - slots[i]).norm());
       }
     }
   }

@@ -1,10 +1,10 @@
 // The points sensor model: the map comes from the rays' returns alone, noise
 // matters, what no ray can see stays unknown, and moving things are tracked
 // from their points by a Kalman filter.
+#include "formsim/sensing/point_map.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
-#include "formsim/sensing/point_map.hpp"
 #include "formsim/sensing/range_sensor.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
@@ -80,7 +80,8 @@ TEST(SensorNoise, DropoutLosesReturns) {
 // The sensing-to-map interface is what a real range sensor gives: no Box2D
 // type may appear in it.
 TEST(PointMap, ItsInterfaceCarriesNoBox2D) {
-  const test::fs::path dir = test::fs::path(FORMSIM_TEST_DIR) / ".." / "engine" / "internal" / "formsim" / "sensing";
+  const test::fs::path dir =
+      test::fs::path(FORMSIM_TEST_DIR) / ".." / "engine" / "internal" / "formsim" / "sensing";
   for (const char* header : {"scan.hpp", "point_map.hpp", "point_tracker.hpp", "point_grid.hpp"}) {
     const std::string text = test::slurp(dir / header);
     ASSERT_FALSE(text.empty()) << header;

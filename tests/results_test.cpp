@@ -7,13 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace formsim::sweep;
@@ -31,8 +31,7 @@ std::string scene(const std::string& stem) {
 }
 
 // A short sweep of the open field: 3 epsilons x 2 seeds, 5 simulated seconds.
-const char* kSweepArgs =
-    " --set time.duration=4 --set formation.epsilon=1,2,3 --seeds 1..2 -q";
+const char* kSweepArgs = " --set time.duration=4 --set formation.epsilon=1,2,3 --seeds 1..2 -q";
 
 // The rows without the wall-time column.
 std::vector<std::vector<std::string>> rows_without_wall_time(const std::string& csv) {
@@ -65,13 +64,11 @@ std::pair<std::size_t, double> colour_stats(const cv::Mat& img) {
 
 TEST(Sweep, OneRowPerCombinationAndJobsDoNotChangeRows) {
   TempDir d;
-  const Result one =
-      run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 1 --out " +
-              quote(d / "one"));
+  const Result one = run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs +
+                                 " --jobs 1 --out " + quote(d / "one"));
   ASSERT_EQ(one.code, 0) << one.err;
-  const Result two =
-      run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 2 --out " +
-              quote(d / "two"));
+  const Result two = run_formsim(std::string("sweep ") + scene("open-field") + kSweepArgs +
+                                 " --jobs 2 --out " + quote(d / "two"));
   ASSERT_EQ(two.code, 0) << two.err;
 
   const std::string csv1 = slurp(d / "one/results.csv");
@@ -110,7 +107,8 @@ TEST(Sweep, MergedShardsEqualTheUnshardedRun) {
     EXPECT_EQ(parse_csv(slurp(out + "/results.csv")).rows.size(), i <= 2 ? 2u : 1u);
     dirs = quote(out) + " " + dirs;  // out of order on purpose
   }
-  const Result m = run_formsim(std::string("sweep --merge ") + dirs + "--out " + quote(d / "merged"));
+  const Result m =
+      run_formsim(std::string("sweep --merge ") + dirs + "--out " + quote(d / "merged"));
   ASSERT_EQ(m.code, 0) << m.err;
   const std::string all = slurp(d / "all/results.csv");
   const std::string merged = slurp(d / "merged/results.csv");
@@ -118,8 +116,8 @@ TEST(Sweep, MergedShardsEqualTheUnshardedRun) {
   EXPECT_EQ(rows_without_wall_time(all), rows_without_wall_time(merged));
 
   // A missing shard is reported, not silently merged.
-  const Result missing = run_formsim(std::string("sweep --merge ") + quote(d / "s1") + " " + quote(d / "s2") +
-                                 " --out " + quote(d / "partial"));
+  const Result missing = run_formsim(std::string("sweep --merge ") + quote(d / "s1") + " " +
+                                     quote(d / "s2") + " --out " + quote(d / "partial"));
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("missing"), std::string::npos) << missing.err;
 }
@@ -127,24 +125,24 @@ TEST(Sweep, MergedShardsEqualTheUnshardedRun) {
 TEST(Sweep, BadInputExitsTwo) {
   TempDir d;
   const Result r = run_formsim(std::string("sweep ") + scene("open-field") +
-                           " --set formation.epsilon=1:2:0 --out " + quote(d / "x"));
+                               " --set formation.epsilon=1:2:0 --out " + quote(d / "x"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("formation.epsilon"), std::string::npos) << r.err;
   const Result k = run_formsim(std::string("sweep ") + scene("open-field") +
-                           " --set formation.no_such_key=1,2 -q --out " + quote(d / "y"));
+                               " --set formation.no_such_key=1,2 -q --out " + quote(d / "y"));
   EXPECT_EQ(k.code, 2);
   EXPECT_NE(k.err.find("no_such_key"), std::string::npos) << k.err;
 }
 
 TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
   TempDir d;
-  const Result r = run_formsim(std::string("sweep ") + scene("open-field") +
-                           " --choose-epsilon --set formation.epsilon=1,3 --set time.duration=3 "
-                           "--seeds 1..2 -q --out " +
-                           quote(d / "eps"));
+  const Result r =
+      run_formsim(std::string("sweep ") + scene("open-field") +
+                  " --choose-epsilon --set formation.epsilon=1,3 --set time.duration=3 "
+                  "--seeds 1..2 -q --out " +
+                  quote(d / "eps"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1"),
-            std::string::npos)
+  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("epsilon with the least mean time to goal"), std::string::npos) << r.out;
   const cv::Mat img = formsim::test::read_png(d / "eps/epsilon.png");
@@ -154,8 +152,8 @@ TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
 
 TEST(Plot, RunPlotHasTheFigureSizeAndIsNotBlank) {
   TempDir d;
-  const Result r = run_formsim(std::string("run ") + scene("paper") + " --set time.duration=8 -q --plot " +
-                           quote(d / "fig.png"));
+  const Result r = run_formsim(std::string("run ") + scene("paper") +
+                               " --set time.duration=8 -q --plot " + quote(d / "fig.png"));
   ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
   const cv::Mat img = formsim::test::read_png(d / "fig.png");
   ASSERT_FALSE(img.empty());
@@ -174,9 +172,9 @@ TEST(Plot, RunPlotHasTheFigureSizeAndIsNotBlank) {
 TEST(Compare, TableVideoAndPlot) {
   TempDir d;
   const Result r = run_formsim(std::string("compare ") + scene("paper") +
-                           " --planners free_region,leader_only --set time.duration=3 -q "
-                           "--size 320x180 --video " +
-                           quote(d / "cmp.mp4") + " --plot " + quote(d / "cmp.png"));
+                               " --planners free_region,leader_only --set time.duration=3 -q "
+                               "--size 320x180 --video " +
+                               quote(d / "cmp.mp4") + " --plot " + quote(d / "cmp.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("free_region"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("leader_only"), std::string::npos) << r.out;
@@ -188,7 +186,8 @@ TEST(Compare, TableVideoAndPlot) {
   EXPECT_EQ(img.rows, 1500);
   EXPECT_GT(colour_stats(img).first, 100u);
 
-  const Result bad = run_formsim(std::string("compare ") + scene("paper") + " --planners free_region,nope -q");
+  const Result bad =
+      run_formsim(std::string("compare ") + scene("paper") + " --planners free_region,nope -q");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("nope"), std::string::npos);
 }

@@ -11,21 +11,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/mount.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -33,7 +33,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using formsim::test::slurp;
-
 
 // A scratch folder for one test.
 struct ScratchDir : formsim::test::TempDir {
@@ -47,7 +46,9 @@ std::string scene(const std::string& stem) {
   return (fs::path(FORMSIM_SCENES_DIR) / (stem + ".yaml")).string();
 }
 
-int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int line_count(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 bool has_temp_file(const ScratchDir& d, const fs::path& sub = {}) {
   static const std::regex temp(R"(^\..*\.tmp-.*)");
@@ -127,8 +128,8 @@ TEST(Robustness, UnwritableOutputPathExits1) {
     fs::permissions(d.path() / "ro", fs::perms::owner_all);
     std::ofstream(d.path() / "file") << "x";
     const fs::path under = d.path() / "file" / "m.json";
-    Child c2(d.path(), {"run", scene("open-field"), "--quiet", "--set", "time.duration=1", "--metrics",
-                        under.string()});
+    Child c2(d.path(), {"run", scene("open-field"), "--quiet", "--set", "time.duration=1",
+                        "--metrics", under.string()});
     expect_one_line_failure(c2, c2.wait(), under.string());
     EXPECT_EQ(d.entries(), (std::vector<std::string>{"file", "ro"}));
     return;

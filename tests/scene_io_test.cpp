@@ -1,9 +1,10 @@
 // Scene loading, validation, saving, overrides and the geometry helpers.
-#include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/scene/geometry.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -13,7 +14,6 @@
 #include <numbers>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace formsim;
@@ -42,16 +42,16 @@ std::string read_text(const std::string& path) {
 
 // A small valid scene, lines numbered from 1.
 const char* kMinimal =
-    "version: 1\n"                                                  // 1
-    "name: minimal\n"                                               // 2
-    "time: {dt: 0.01, duration: 10}\n"                              // 3
-    "formation:\n"                                                  // 4
-    "  spacing: 20\n"                                               // 5
-    "agents:\n"                                                     // 6
-    "  - {id: A1, role: leader, pose: [30, 50, 0]}\n"               // 7
-    "  - {id: A2, role: sbc, leader: A1, pose: [13, 60, 0]}\n"      // 8
-    "leader:\n"                                                     // 9
-    "  goal: [90, 50]\n";                                           // 10
+    "version: 1\n"                                              // 1
+    "name: minimal\n"                                           // 2
+    "time: {dt: 0.01, duration: 10}\n"                          // 3
+    "formation:\n"                                              // 4
+    "  spacing: 20\n"                                           // 5
+    "agents:\n"                                                 // 6
+    "  - {id: A1, role: leader, pose: [30, 50, 0]}\n"           // 7
+    "  - {id: A2, role: sbc, leader: A1, pose: [13, 60, 0]}\n"  // 8
+    "leader:\n"                                                 // 9
+    "  goal: [90, 50]\n";                                       // 10
 
 SceneError load_error(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
@@ -176,8 +176,8 @@ TEST_P(BadFixture, FailsWithExpectedLineAndPath) {
     EXPECT_EQ(e.key_path(), want_path) << what;
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(what.find('\n'), std::string::npos);
-    const std::string prefix = path + ":" + std::to_string(want_line) + ": " +
-                               (want_path.empty() ? "" : want_path + ": ");
+    const std::string prefix =
+        path + ":" + std::to_string(want_line) + ": " + (want_path.empty() ? "" : want_path + ": ");
     EXPECT_EQ(what.rfind(prefix, 0), 0u) << what;
     EXPECT_FALSE(e.message().empty());
   } catch (const std::exception& e) {
@@ -250,7 +250,8 @@ TEST(LoadString, RandomGarbageNeverEscapesAsAnythingButSceneError) {
 }
 
 TEST(LoadString, DeepNestingIsAnError) {
-  EXPECT_THROW(load_scene_string(std::string(5000, '[') + std::string(5000, ']'), "deep"), SceneError);
+  EXPECT_THROW(load_scene_string(std::string(5000, '[') + std::string(5000, ']'), "deep"),
+               SceneError);
 }
 
 // ---- defaults, lines, details -----------------------------------------------
@@ -282,7 +283,9 @@ TEST(LoadString, RecordsLinesOfKeyPaths) {
 
 TEST(LoadString, ExpectBlockAndSlot) {
   std::string text = kMinimal;
-  text += "expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.05, max_time_to_goal: 60}\n";
+  text +=
+      "expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.05, max_time_to_goal: "
+      "60}\n";
   const std::string withslot = [&] {
     std::string t = text;
     const std::string from = "pose: [13, 60, 0]}";
@@ -312,11 +315,17 @@ TEST(LoadString, MisspellingHint) {
 // ---- save -------------------------------------------------------------------
 
 TEST(Save, LooksLikeTheDesignExample) {
-  const std::string s = save_scene_string(load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/paper.yaml").scene);
+  const std::string s =
+      save_scene_string(load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/paper.yaml").scene);
   EXPECT_EQ(s.rfind("version: 1\nname: paper-figure-4\ntime: {dt: 0.01, duration: 120, seed: 1}\n"
-                    "bounds: [0, 0, 300, 220]\nformation:\n  spacing: 20\n", 0), 0u) << s;
+                    "bounds: [0, 0, 300, 220]\nformation:\n  spacing: 20\n",
+                    0),
+            0u)
+      << s;
   EXPECT_NE(s.find("  - {id: A1, role: leader, pose: [22.3, 110, 0]}\n"), std::string::npos) << s;
-  EXPECT_NE(s.find("  - {id: A3, role: ssc, leaders: [A1, A2], pose: [5, 100, 0]}\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("  - {id: A3, role: ssc, leaders: [A1, A2], pose: [5, 100, 0]}\n"),
+            std::string::npos)
+      << s;
   EXPECT_NE(s.find("  sensor: {range: 60, rays: 90, rate_hz: 10}\n"), std::string::npos) << s;
   EXPECT_NE(s.find("  gains: {k1: 1, k2: 1}\n"), std::string::npos) << s;
 }
@@ -332,8 +341,13 @@ TEST(Save, AwkwardValuesRoundTripExactly) {
   s.leader.goal = Vec2(std::nextafter(90.0, 100.0), 50);
   s.time.seed = std::numeric_limits<std::uint64_t>::max();
   s.obstacles.push_back({Obstacle::Kind::Box, Vec2(60, 20), 0, Vec2(3, 4), 33.3, {}, std::nullopt});
-  s.obstacles.push_back({Obstacle::Kind::Polygon, Vec2::Zero(), 0, Vec2::Zero(), 0,
-                         {Vec2(70, 80), Vec2(80, 80), Vec2(75, 90.1)}, std::nullopt});
+  s.obstacles.push_back({Obstacle::Kind::Polygon,
+                         Vec2::Zero(),
+                         0,
+                         Vec2::Zero(),
+                         0,
+                         {Vec2(70, 80), Vec2(80, 80), Vec2(75, 90.1)},
+                         std::nullopt});
   validate_scene(s);
   const std::string a = save_scene_string(s);
   const Scene t = load_scene_string(a, "a").scene;
@@ -360,7 +374,8 @@ TEST(Save, NamesThatLookLikeOtherTypesStayStrings) {
 }
 
 TEST(Save, FileIsAtomicAndLoadsBack) {
-  const fs::path dir = fs::temp_directory_path() / ("formsim_scene_io_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("formsim_scene_io_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string path = (dir / "out.yaml").string();
   const Scene s = load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/paper.yaml").scene;
@@ -384,15 +399,18 @@ TEST(Roles, ToAndFromString) {
 TEST(Overrides, ReplaceExistingScalar) {
   const std::string paper = std::string(FORMSIM_SCENES_DIR) + "/paper.yaml";
   const Scene s = load_scene_file(paper, {"formation.epsilon=5", "leader.planner=straight",
-                                          "time.seed=7", "agents[1].leader=A1"}).scene;
+                                          "time.seed=7", "agents[1].leader=A1"})
+                      .scene;
   EXPECT_EQ(s.formation.epsilon, 5);
   EXPECT_EQ(s.leader.planner, PlannerKind::Straight);
   EXPECT_EQ(s.time.seed, 7u);
 }
 
 TEST(Overrides, AddMissingOptionalKeys) {
-  const Scene s = load_scene_string(kMinimal, "m", {"formation.epsilon=4.5", "leader.sensor.rays=12",
-                                                    "formation.gains.k2=2", "expect.contacts=0"}).scene;
+  const Scene s = load_scene_string(kMinimal, "m",
+                                    {"formation.epsilon=4.5", "leader.sensor.rays=12",
+                                     "formation.gains.k2=2", "expect.contacts=0"})
+                      .scene;
   EXPECT_EQ(s.formation.epsilon, 4.5);
   EXPECT_EQ(s.leader.sensor.rays, 12);
   EXPECT_EQ(s.formation.gains.k2, 2);
@@ -463,15 +481,14 @@ TEST(Vocabulary, NamesRoundTrip) {
 // The route, recovery, reshape and outcome keys, absent from the file, can
 // all be set, and land in the model.
 TEST(Overrides, RouteReshapeAndOutcomeKeys) {
-  const Scene s = load_scene_string(kMinimal, "m",
-                                    {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
-                                     "formation.min_spacing=8", "formation.reshape_gain=0.5",
-                                     "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
-                                     "expect.route_grid.reason=walled in",
-                                     "expect.paper_test.reached_goal=false",
-                                     "expect.paper_test.reason=too wide",
-                                     "formation.max_turn_accel_deg=40", "formation.max_accel=3",
-                                     "leader.predict_followers=false"})
+  const Scene s = load_scene_string(
+                      kMinimal, "m",
+                      {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
+                       "formation.min_spacing=8", "formation.reshape_gain=0.5",
+                       "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
+                       "expect.route_grid.reason=walled in", "expect.paper_test.reached_goal=false",
+                       "expect.paper_test.reason=too wide", "formation.max_turn_accel_deg=40",
+                       "formation.max_accel=3", "leader.predict_followers=false"})
                       .scene;
   EXPECT_FALSE(s.leader.predict_followers);
   // And it is saved, so that the scene loads back the same.
@@ -500,7 +517,8 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
 
 TEST(Overrides, LastOneWins) {
   EXPECT_EQ(load_scene_string(kMinimal, "m", {"formation.epsilon=1", "formation.epsilon=2"})
-                .scene.formation.epsilon, 2);
+                .scene.formation.epsilon,
+            2);
 }
 
 TEST(Overrides, BadOverridesFailWithSetAsFile) {
@@ -508,22 +526,17 @@ TEST(Overrides, BadOverridesFailWithSetAsFile) {
     const char* set;
     const char* path;
   };
-  for (const Case& c : {Case{"formation.epsilon=-1", "formation.epsilon"},
-                        Case{"formation.epsilon=abc", "formation.epsilon"},
-                        Case{"formation.epsilon=.nan", "formation.epsilon"},
-                        Case{"formation.epsilon=[1, 2]", "formation.epsilon"},
-                        Case{"formation.gains=1", "formation.gains"},
-                        Case{"formation.nope=1", "formation.nope"},
-                        Case{"nope.x=1", "nope.x"},
-                        Case{"agents=3", "agents"},
-                        Case{"agents[7].id=x", "agents[7].id"},
-                        Case{"agents[x].id=x", "agents[x].id"},
-                        Case{"time.dt=5", "time.dt"},
-                        Case{"version=2", "version"},
-                        Case{"leader.planner=teleport", "leader.planner"},
-                        Case{"no_equals_sign", "no_equals_sign"},
-                        Case{"=5", "=5"},
-                        Case{"formation..epsilon=1", "formation..epsilon"}}) {
+  for (const Case& c :
+       {Case{"formation.epsilon=-1", "formation.epsilon"},
+        Case{"formation.epsilon=abc", "formation.epsilon"},
+        Case{"formation.epsilon=.nan", "formation.epsilon"},
+        Case{"formation.epsilon=[1, 2]", "formation.epsilon"},
+        Case{"formation.gains=1", "formation.gains"}, Case{"formation.nope=1", "formation.nope"},
+        Case{"nope.x=1", "nope.x"}, Case{"agents=3", "agents"},
+        Case{"agents[7].id=x", "agents[7].id"}, Case{"agents[x].id=x", "agents[x].id"},
+        Case{"time.dt=5", "time.dt"}, Case{"version=2", "version"},
+        Case{"leader.planner=teleport", "leader.planner"}, Case{"no_equals_sign", "no_equals_sign"},
+        Case{"=5", "=5"}, Case{"formation..epsilon=1", "formation..epsilon"}}) {
     const SceneError e = load_error(kMinimal, {c.set});
     EXPECT_EQ(e.file(), "--set") << c.set << " -> " << e.what();
     EXPECT_EQ(e.line(), 0) << c.set;
@@ -559,7 +572,8 @@ TEST(Validate, CodeBuiltModel) {
     EXPECT_EQ(e.key_path(), "formation.spacing");
   }
   bad = s;
-  bad.obstacles.push_back({Obstacle::Kind::Circle, Vec2(30, 52), 1, Vec2::Zero(), 0, {}, std::nullopt});
+  bad.obstacles.push_back(
+      {Obstacle::Kind::Circle, Vec2(30, 52), 1, Vec2::Zero(), 0, {}, std::nullopt});
   try {
     validate_scene(bad);
     FAIL();
@@ -610,17 +624,24 @@ TEST(Geometry, AreaAndWinding) {
 TEST(Geometry, PolygonDefects) {
   EXPECT_NE(geom::polygon_defect({{0, 0}, {1, 0}}).find("at least 3"), std::string::npos);
   std::vector<Vec2> nine;
-  for (int i = 0; i < 9; ++i) nine.emplace_back(std::cos(i * 2 * std::numbers::pi / 9), std::sin(i * 2 * std::numbers::pi / 9));
+  for (int i = 0; i < 9; ++i)
+    nine.emplace_back(std::cos(i * 2 * std::numbers::pi / 9),
+                      std::sin(i * 2 * std::numbers::pi / 9));
   EXPECT_NE(geom::polygon_defect(nine).find("at most 8"), std::string::npos);
   nine.pop_back();
   EXPECT_TRUE(geom::polygon_defect(nine).empty());
   EXPECT_NE(geom::polygon_defect({{0, 0}, {1, 1}, {2, 2}}).find("degenerate"), std::string::npos);
-  EXPECT_NE(geom::polygon_defect({{0, 0}, {2, 2}, {2, 0}, {0, 2}}).find("self-intersecting"), std::string::npos);
-  EXPECT_NE(geom::polygon_defect({{0, 0}, {4, 0}, {4, 4}, {2, 1}, {0, 4}}).find("not convex"), std::string::npos);
-  EXPECT_NE(geom::polygon_defect({{0, 0}, {1, 0}, {1, 0}, {0, 1}}).find("coincide"), std::string::npos);
+  EXPECT_NE(geom::polygon_defect({{0, 0}, {2, 2}, {2, 0}, {0, 2}}).find("self-intersecting"),
+            std::string::npos);
+  EXPECT_NE(geom::polygon_defect({{0, 0}, {4, 0}, {4, 4}, {2, 1}, {0, 4}}).find("not convex"),
+            std::string::npos);
+  EXPECT_NE(geom::polygon_defect({{0, 0}, {1, 0}, {1, 0}, {0, 1}}).find("coincide"),
+            std::string::npos);
   // Pentagram: turns one way everywhere but crosses itself.
   std::vector<Vec2> star;
-  for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(i * 4 * std::numbers::pi / 5), std::sin(i * 4 * std::numbers::pi / 5));
+  for (int i = 0; i < 5; ++i)
+    star.emplace_back(std::cos(i * 4 * std::numbers::pi / 5),
+                      std::sin(i * 4 * std::numbers::pi / 5));
   EXPECT_FALSE(geom::polygon_is_simple(star));
   EXPECT_FALSE(geom::polygon_defect(star).empty());
   // Collinear extra vertex on an edge is fine (Box2D drops it).
@@ -675,9 +696,10 @@ TEST(Geometry, DiskVersusObstacle) {
   EXPECT_TRUE(geom::disk_overlaps_obstacle({7, 0}, 1.0, circle));  // touching counts
   EXPECT_FALSE(geom::disk_overlaps_obstacle({6, 0}, 1.5, circle));
   const Obstacle box{Obstacle::Kind::Box, Vec2(0, 0), 0, Vec2(2, 2), 45, {}, std::nullopt};
-  EXPECT_TRUE(geom::disk_overlaps_obstacle({1.6, 0}, 0.3, box));   // corner at sqrt 2
+  EXPECT_TRUE(geom::disk_overlaps_obstacle({1.6, 0}, 0.3, box));  // corner at sqrt 2
   EXPECT_FALSE(geom::disk_overlaps_obstacle({1.6, 0}, 0.1, box));
-  const Obstacle poly{Obstacle::Kind::Polygon, Vec2::Zero(), 0, Vec2::Zero(), 0, {{0, 0}, {4, 0}, {0, 4}}, std::nullopt};
+  const Obstacle poly{Obstacle::Kind::Polygon,  Vec2::Zero(), 0, Vec2::Zero(), 0,
+                      {{0, 0}, {4, 0}, {0, 4}}, std::nullopt};
   EXPECT_TRUE(geom::point_in_obstacle({1, 1}, poly));
   EXPECT_FALSE(geom::disk_overlaps_obstacle({3, 3}, 1.0, poly));
   EXPECT_TRUE(geom::disk_overlaps_obstacle({3, 3}, 1.5, poly));

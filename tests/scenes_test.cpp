@@ -13,8 +13,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <set>
 
 namespace formsim {
@@ -74,9 +74,12 @@ enum class Variant { PaperTest, CircleRegion, RouteGrid };
 void expect_clean_under(const std::string& file, Variant variant) {
   Scene scene = load_scene_file(file).scene;
   auto apply = [&](LeaderSpec& l) {
-    if (variant == Variant::PaperTest) l.free_region_test = RegionTest::Paper;
-    else if (variant == Variant::CircleRegion) l.free_region_shape = RegionShape::Circle;
-    else l.route = RouteKind::Grid;
+    if (variant == Variant::PaperTest)
+      l.free_region_test = RegionTest::Paper;
+    else if (variant == Variant::CircleRegion)
+      l.free_region_shape = RegionShape::Circle;
+    else
+      l.route = RouteKind::Grid;
   };
   if (scene.formations.empty()) apply(scene.leader);
   for (FormationEntry& f : scene.formations) apply(f.leader);
@@ -87,16 +90,18 @@ void expect_clean_under(const std::string& file, Variant variant) {
   const Metrics m = run(scene);
   EXPECT_EQ(m.contacts, 0);
   // A scene whose goal cannot be reached says so in its expect block.
-  const bool reachable = !scene.expect || scene.expect->outcome.value_or("reached") != "unreachable";
+  const bool reachable =
+      !scene.expect || scene.expect->outcome.value_or("reached") != "unreachable";
   EXPECT_EQ(m.reached_goal, under.reached_goal.value_or(reachable)) << under.reason;
 }
 
 TEST_P(SceneRun, CleanUnderThePaperTest) { expect_clean_under(GetParam(), Variant::PaperTest); }
-TEST_P(SceneRun, CleanUnderTheCircleRegion) { expect_clean_under(GetParam(), Variant::CircleRegion); }
+TEST_P(SceneRun, CleanUnderTheCircleRegion) {
+  expect_clean_under(GetParam(), Variant::CircleRegion);
+}
 TEST_P(SceneRun, CleanUnderTheRoute) { expect_clean_under(GetParam(), Variant::RouteGrid); }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun,
-                         ::testing::ValuesIn(registry::shipped_scene_files()),
+INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun, ::testing::ValuesIn(registry::shipped_scene_files()),
                          [](const auto& info) {
                            std::string name = stem_of(info.param);
                            for (char& c : name)
@@ -124,7 +129,9 @@ void expect_figures_5_and_6(SensorModel model, double straightness) {
   EXPECT_GT(formation.path_length, 1.05 * straight);
 }
 
-TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) { expect_figures_5_and_6(SensorModel::Points, 1.04); }
+TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNot) {
+  expect_figures_5_and_6(SensorModel::Points, 1.04);
+}
 TEST(PaperFigures, LeaderOnlyTouchesFreeRegionDoesNotUnderTheOracle) {
   expect_figures_5_and_6(SensorModel::Oracle, 1.02);
 }
@@ -398,7 +405,8 @@ TEST(ReadmeScene, TheExampleLoadsAndArrivesWithoutContact) {
 // same for the same seed, another for the next.
 TEST(GeneratedFamilies, ValidRepeatableAndNamedForTheirFamily) {
   for (const registry::Family& f : registry::families()) {
-    const std::string prefix = std::string(f.name) == "open" ? "generated-" : std::string(f.name) + "-";
+    const std::string prefix =
+        std::string(f.name) == "open" ? "generated-" : std::string(f.name) + "-";
     for (std::uint64_t seed = 1; seed <= 12; ++seed) {
       const Scene s = f.make(seed);
       EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
@@ -413,7 +421,8 @@ TEST(GeneratedFamilies, ValidRepeatableAndNamedForTheirFamily) {
 // mazes: walls from edge to edge.
 TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
   std::set<std::size_t> sizes;
-  for (std::uint64_t seed = 0; seed < 6; ++seed) sizes.insert(registry::shapes_scene(seed).agents.size());
+  for (std::uint64_t seed = 0; seed < 6; ++seed)
+    sizes.insert(registry::shapes_scene(seed).agents.size());
   EXPECT_EQ(sizes, (std::set<std::size_t>{3, 4, 5}));
   EXPECT_EQ(registry::shapes_scene(4).agents[3].role, Role::Ssc);  // wedge, SSC rear rank
   EXPECT_EQ(registry::shapes_scene(5).agents[3].role, Role::Sbc);  // wedge, SBC rear rank

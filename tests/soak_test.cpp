@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,7 +17,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/resource.h>
 
 namespace {
 

@@ -3,10 +3,10 @@
 // cases to Box2D. Here every verdict is checked against Box2D alone: the
 // sweep as b2PolygonShape::Set of the corners and b2TestOverlap, on random
 // circles, boxes and polygons.
+#include "box2d_reference.hpp"
 #include "formsim/planning/free_region.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sim/rng.hpp"
-#include "box2d_reference.hpp"
 
 #include <box2d/box2d.h>
 
@@ -30,7 +30,8 @@ struct Field {
 
   explicit Field(Rng& rng, int n) {
     for (int i = 0; i < n; ++i) {
-      const b2Vec2 c(static_cast<float>(rng.uniform(0, kSide)), static_cast<float>(rng.uniform(0, kSide)));
+      const b2Vec2 c(static_cast<float>(rng.uniform(0, kSide)),
+                     static_cast<float>(rng.uniform(0, kSide)));
       const double kind = rng.uniform();
       if (kind < 0.35) {
         auto s = std::make_unique<b2CircleShape>();
@@ -39,13 +40,15 @@ struct Field {
         shapes.push_back(std::move(s));
       } else if (kind < 0.7) {
         auto s = std::make_unique<b2PolygonShape>();
-        s->SetAsBox(static_cast<float>(rng.uniform(0.3, 5)), static_cast<float>(rng.uniform(0.3, 5)), c,
+        s->SetAsBox(static_cast<float>(rng.uniform(0.3, 5)),
+                    static_cast<float>(rng.uniform(0.3, 5)), c,
                     static_cast<float>(rng.uniform(0, std::numbers::pi)));
         shapes.push_back(std::move(s));
       } else {
         b2Vec2 v[3];
         for (b2Vec2& q : v)
-          q = c + b2Vec2(static_cast<float>(rng.uniform(-4, 4)), static_cast<float>(rng.uniform(-4, 4)));
+          q = c + b2Vec2(static_cast<float>(rng.uniform(-4, 4)),
+                         static_cast<float>(rng.uniform(-4, 4)));
         // Box2D's Set needs a proper triangle (2.4.1 substitutes a box otherwise).
         if (std::abs(b2Cross(v[1] - v[0], v[2] - v[0])) < 1.0f) continue;
         auto s = std::make_unique<b2PolygonShape>();
@@ -153,8 +156,7 @@ TEST(SweepClear, CircleSweepAgreesWithBox2D) {
     }
     if (ref.margin < 0.05) continue;
     ++checked;
-    EXPECT_EQ(sweep_clear(region, a, b, *field.memory), ref.clear)
-        << "case " << t;
+    EXPECT_EQ(sweep_clear(region, a, b, *field.memory), ref.clear) << "case " << t;
   }
   EXPECT_GT(checked, 1000);
 }

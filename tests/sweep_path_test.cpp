@@ -2,11 +2,11 @@
 // closed form (one arc of eq. 1 per stretch of constant turn rate). Here the
 // drawn footprint is checked against the steering law integrated finely.
 #include "formsim/control/formation.hpp"
-#include "formsim/planning/free_region_planner.hpp"
 #include "formsim/physics/world.hpp"
+#include "formsim/planning/free_region_planner.hpp"
 #include "formsim/registry.hpp"
-#include "formsim/sensing/range_sensor.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
+#include "formsim/sensing/range_sensor.hpp"
 
 #include <gtest/gtest.h>
 

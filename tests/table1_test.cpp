@@ -32,12 +32,12 @@ TEST(Eq7, LawOfCosinesByHand) {
 // The paper's triangle as a free region (r + eps = 4.8), and a memory
 // holding one sensed point.
 struct OnePoint {
-  FreeRegion region = make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 4.8,
-                                       FreeRegion::Shape::Rectangle);
-  FreeRegion hard = make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 2.8,
-                                     FreeRegion::Shape::Rectangle);
-  FreeRegion body = make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 1.9,
-                                     FreeRegion::Shape::Rectangle);
+  FreeRegion region =
+      make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 4.8, FreeRegion::Shape::Rectangle);
+  FreeRegion hard =
+      make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 2.8, FreeRegion::Shape::Rectangle);
+  FreeRegion body =
+      make_free_region({{0, 0}, {-17.32, 10}, {-17.32, -10}}, 1.9, FreeRegion::Shape::Rectangle);
   ObstacleMemory memory{0, 0};
   explicit OnePoint(const Vec2& p) { memory.grid().add(p, 3); }
 };

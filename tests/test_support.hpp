@@ -3,17 +3,17 @@
 // captured, through the shell or as a child process of its own (no shell).
 #pragma once
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 namespace formsim::test {
@@ -58,8 +58,10 @@ class ScopedEnv {
     ::setenv(name, value, 1);
   }
   ~ScopedEnv() {
-    if (old_) ::setenv(name_.c_str(), old_->c_str(), 1);
-    else ::unsetenv(name_.c_str());
+    if (old_)
+      ::setenv(name_.c_str(), old_->c_str(), 1);
+    else
+      ::unsetenv(name_.c_str());
   }
   ScopedEnv(const ScopedEnv&) = delete;
   ScopedEnv& operator=(const ScopedEnv&) = delete;
@@ -111,7 +113,8 @@ inline Result run_formsim(const std::string& args, const std::string& env = "") 
 // A formsim child process, stdout and stderr to files in `dir`.
 class Child {
  public:
-  Child(const fs::path& dir, std::vector<std::string> args) : out_(dir / ".stdout"), err_(dir / ".stderr") {
+  Child(const fs::path& dir, std::vector<std::string> args)
+      : out_(dir / ".stdout"), err_(dir / ".stderr") {
     std::string bin = FORMSIM_BINARY;
     std::vector<char*> argv{bin.data()};
     for (std::string& a : args) argv.push_back(a.data());

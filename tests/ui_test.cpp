@@ -13,12 +13,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <sys/resource.h>
+#include <unistd.h>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sys/resource.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace formsim;
@@ -72,7 +72,8 @@ cv::Point pixel(const Camera& cam, const Vec2& w) {
 }
 
 bool near_color(const cv::Vec3b& px, const Color& c, int tol = 12) {
-  return std::abs(px[0] - c.b) <= tol && std::abs(px[1] - c.g) <= tol && std::abs(px[2] - c.r) <= tol;
+  return std::abs(px[0] - c.b) <= tol && std::abs(px[1] - c.g) <= tol &&
+         std::abs(px[2] - c.r) <= tol;
 }
 
 using test::read_video;
@@ -277,7 +278,7 @@ TEST(VideoSink, WritesMp4WithFrameCountAndSizeAndNoTempFile) {
     }
     EXPECT_EQ(sink.frames_written(), 45);
     EXPECT_EQ(sink.fourcc(), "avc1");  // libx264 is in Debian's libavcodec
-    EXPECT_FALSE(fs::exists(out));  // nothing at the target until finish()
+    EXPECT_FALSE(fs::exists(out));     // nothing at the target until finish()
     sink.finish();
   }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"});
@@ -294,7 +295,8 @@ TEST(VideoSink, WithoutX264FallsBackToMp4v) {
     VideoSink sink(out, cv::Size(160, 120), 25);
     EXPECT_EQ(sink.fourcc(), "mp4v");
     EXPECT_EQ(sink.encoder(), "mpeg4");
-    for (int k = 0; k < 10; ++k) sink.write(cv::Mat(cv::Size(160, 120), CV_8UC3, cv::Scalar(9 * k, 0, 0)));
+    for (int k = 0; k < 10; ++k)
+      sink.write(cv::Mat(cv::Size(160, 120), CV_8UC3, cv::Scalar(9 * k, 0, 0)));
     sink.finish();
   }
   const std::string err = testing::internal::GetCapturedStderr();
@@ -343,8 +345,8 @@ TEST(VideoSinkDeathTest, WriteErrorIsThrownByFinishAndLeavesNothing) {
     }
     return 2;
   };
-  EXPECT_EXIT(std::_Exit(child()),
-      testing::ExitedWithCode(0), "cannot write .*/clip.mp4: write failed: File too large");
+  EXPECT_EXIT(std::_Exit(child()), testing::ExitedWithCode(0),
+              "cannot write .*/clip.mp4: write failed: File too large");
 }
 
 TEST(VideoSink, WithoutFinishLeavesNothing) {

@@ -3,11 +3,11 @@
 
 #include "formsim/io/atomic_file.hpp"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <regex>
-#include <unistd.h>
 
 namespace formsim::app {
 

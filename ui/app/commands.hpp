@@ -22,7 +22,7 @@ using formsim::kExitFailure;
 using formsim::kExitOk;
 
 struct Command {
-  CLI::App* app = nullptr;    // the subcommand
+  CLI::App* app = nullptr;   // the subcommand
   std::function<int()> run;  // called when it was given
 };
 

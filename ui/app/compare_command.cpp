@@ -10,6 +10,7 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -21,7 +22,6 @@
 #include <memory>
 #include <optional>
 #include <regex>
-#include <unistd.h>
 
 namespace formsim::app {
 
@@ -100,7 +100,8 @@ int compare(const CompareOptions& o) {
   for (const auto& p : planners) {
     try {
       sims.push_back(std::make_unique<Simulation>(
-          loaded.scene, SimOptions{parse_planner("--planners", p), !o.video.empty() || !o.plot.empty()}));
+          loaded.scene,
+          SimOptions{parse_planner("--planners", p), !o.video.empty() || !o.plot.empty()}));
     } catch (const BadInput& e) {
       print_error(e.message);
       return kExitBadInput;
@@ -232,7 +233,8 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Video size in pixels (each panel W/n x H)")
       ->type_name("WxH")
       ->capture_default_str();
-  sub->add_option("--set", o->sets, "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
+  sub->add_option("--set", o->sets,
+                  "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");

@@ -37,7 +37,9 @@ Command add_generate_command(CLI::App& app) {
     names.emplace_back(f.name);
   }
   help.back() = '.';
-  sub->add_option("--family", opt->family, help)->check(CLI::IsMember(names))->capture_default_str();
+  sub->add_option("--family", opt->family, help)
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
   sub->add_option("OUTDIR", opt->out_dir, "Folder to write into (created if missing)")->required();
   return {sub, [opt]() {
             namespace fs = std::filesystem;
@@ -48,8 +50,9 @@ Command add_generate_command(CLI::App& app) {
               return kExitFailure;
             }
             const auto& all = registry::families();
-            const auto family = std::find_if(all.begin(), all.end(),
-                                             [&](const registry::Family& f) { return f.name == opt->family; });
+            const auto family =
+                std::find_if(all.begin(), all.end(),
+                             [&](const registry::Family& f) { return f.name == opt->family; });
             for (int i = 0; i < opt->count; ++i) {
               const std::uint64_t seed = opt->seed + static_cast<std::uint64_t>(i);
               const Scene scene = family->make(seed);

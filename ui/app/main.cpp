@@ -45,10 +45,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("formsim ") + FORMSIM_VERSION);
   app.require_subcommand(1);
 
-  const std::vector<Command> commands = {add_run_command(app), add_check_command(app),
-                                         add_edit_command(app), add_generate_command(app),
-                                         add_compare_command(app),
-                                         add_sweep_command(app)};
+  const std::vector<Command> commands = {add_run_command(app),     add_check_command(app),
+                                         add_edit_command(app),    add_generate_command(app),
+                                         add_compare_command(app), add_sweep_command(app)};
 
   try {
     app.parse(argc, argv);

@@ -9,8 +9,10 @@
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
 
-#include <chrono>
+#include <unistd.h>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -18,8 +20,6 @@
 #include <memory>
 #include <optional>
 #include <regex>
-#include <csignal>
-#include <unistd.h>
 
 namespace formsim::app {
 
@@ -61,9 +61,9 @@ class Progress {
     shown_ = true;
     const double pct = duration_ > 0 ? 100.0 * frame.time / duration_ : 0.0;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "formsim: t = %.1f / %.0f s (%3.0f%%), %.0f steps/s, contacts %d",
-                  frame.time, duration_, pct, static_cast<double>(steps) / wall,
-                  frame.contacts_total);
+    std::snprintf(buf, sizeof buf,
+                  "formsim: t = %.1f / %.0f s (%3.0f%%), %.0f steps/s, contacts %d", frame.time,
+                  duration_, pct, static_cast<double>(steps) / wall, frame.contacts_total);
     if (tty_)
       std::cerr << '\r' << buf << "\033[K" << std::flush;
     else
@@ -191,8 +191,8 @@ int run(const RunOptions& o) {
     if (!o.metrics.empty()) attempt([&] { write_file_atomic(o.metrics, to_json(m)); });
     if (plot)
       attempt([&] {
-        ui::write_png(o.plot, ui::plot_run(sim->scene(), plot->record(), &m,
-                                           ui::load_default_theme()));
+        ui::write_png(o.plot,
+                      ui::plot_run(sim->scene(), plot->record(), &m, ui::load_default_theme()));
       });
 
     char buf[256];
@@ -220,7 +220,8 @@ int run(const RunOptions& o) {
 
 Command add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
-  CLI::App* sub = app.add_subcommand("run", "Run a scene headless and write video, metrics and trace");
+  CLI::App* sub =
+      app.add_subcommand("run", "Run a scene headless and write video, metrics and trace");
   sub->add_option("SCENE", o->scene, "Scene file (YAML), or the name of a shipped scene")
       ->required();
   sub->add_option("--video", o->video, "Write an MP4 video (30 frames per simulated second)")
@@ -234,8 +235,11 @@ Command add_run_command(CLI::App& app) {
   sub->add_option("--planner", o->planner,
                   "Override leader.planner (" + vocabulary_names<PlannerKind>() + ")")
       ->type_name("NAME");
-  sub->add_option("--size", o->size, "Video size in pixels")->type_name("WxH")->capture_default_str();
-  sub->add_option("--set", o->sets, "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
+  sub->add_option("--size", o->size, "Video size in pixels")
+      ->type_name("WxH")
+      ->capture_default_str();
+  sub->add_option("--set", o->sets,
+                  "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");

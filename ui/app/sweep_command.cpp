@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -23,7 +24,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 namespace formsim::app {
 
@@ -140,7 +140,8 @@ int merge(const SweepCliOptions& o, const ui::Theme& theme) {
         const std::size_t n = j.at("combinations").get<std::size_t>();
         const std::string p = j.at("params").dump() + j.at("seeds").dump();
         if ((expected && *expected != n) || (params && *params != p)) {
-          print_error(std::string("--merge: ") + manifest.string() + " describes a different sweep");
+          print_error(std::string("--merge: ") + manifest.string() +
+                      " describes a different sweep");
           return kExitBadInput;
         }
         expected = n;
@@ -172,8 +173,8 @@ int merge(const SweepCliOptions& o, const ui::Theme& theme) {
     write_file_atomic((fs::path(o.out) / "sweep.json").string(), j.dump(2) + "\n");
     break;
   }
-  std::cout << "merged " << table.rows.size() << " runs from " << o.merge.size()
-            << " folders into " << out_csv << '\n';
+  std::cout << "merged " << table.rows.size() << " runs from " << o.merge.size() << " folders into "
+            << out_csv << '\n';
   return kExitOk;
 }
 
@@ -213,8 +214,9 @@ int sweep(const SweepCliOptions& o) {
     if (o.choose_epsilon) {
       if (shard.count != 1)
         throw sweep::SweepError("--choose-epsilon needs every run: it cannot be sharded");
-      auto it = std::find_if(spec.params.begin(), spec.params.end(),
-                             [](const sweep::SweepParam& p) { return p.key == "formation.epsilon"; });
+      auto it =
+          std::find_if(spec.params.begin(), spec.params.end(),
+                       [](const sweep::SweepParam& p) { return p.key == "formation.epsilon"; });
       sweep::SweepParam eps;
       if (it == spec.params.end()) {
         eps = {"formation.epsilon", sweep::expand_values("0.5:8:0.5")};
@@ -283,24 +285,24 @@ int sweep(const SweepCliOptions& o) {
     reached += r.metrics.reached_goal;
   }
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "sweep: %zu runs%s in %.2f s with %u jobs: %zu reached the goal, %zu had "
-                "contacts, %zu failed; wrote %s",
-                results.size(),
-                shard.count > 1
-                    ? (std::string(" (shard ") + std::to_string(shard.index) + "/" +
-                       std::to_string(shard.count) + ")")
-                          .c_str()
-                    : "",
-                wall, std::min<unsigned>(so.jobs, static_cast<unsigned>(std::max<std::size_t>(1, results.size()))),
-                reached, with_contacts, failed, (out / "results.csv").c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "sweep: %zu runs%s in %.2f s with %u jobs: %zu reached the goal, %zu had "
+      "contacts, %zu failed; wrote %s",
+      results.size(),
+      shard.count > 1 ? (std::string(" (shard ") + std::to_string(shard.index) + "/" +
+                         std::to_string(shard.count) + ")")
+                            .c_str()
+                      : "",
+      wall,
+      std::min<unsigned>(so.jobs, static_cast<unsigned>(std::max<std::size_t>(1, results.size()))),
+      reached, with_contacts, failed, (out / "results.csv").c_str());
   std::cout << buf << '\n';
 
   if (o.choose_epsilon) {
     const sweep::EpsilonChoice c = sweep::choose_epsilon(spec, results);
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
-                          results.empty() ? o.scene : results[0].metrics.scene,
-                          theme);
+                          results.empty() ? o.scene : results[0].metrics.scene, theme);
     const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
     if (c.safest)
       std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s",
@@ -338,8 +340,7 @@ Command add_sweep_command(CLI::App& app) {
       ->allow_extra_args(false);
   sub->add_option("--seeds", o->seeds, "Seeds to run each combination with (sets time.seed)")
       ->type_name("A..B");
-  sub->add_option("--jobs,-j", o->jobs,
-                  "Worker threads (default: the number of hardware threads)")
+  sub->add_option("--jobs,-j", o->jobs, "Worker threads (default: the number of hardware threads)")
       ->type_name("N")
       ->check(CLI::Range(1u, 1024u));
   sub->add_option("--out", o->out,

@@ -83,7 +83,7 @@ class LibavEncoder final : public Mp4Encoder {
 };
 
 LibavEncoder::LibavEncoder(const std::string& path, int width, int height, double fps,
-                       const Mp4Codec& codec)
+                           const Mp4Codec& codec)
     : path_(path), codec_(codec), width_(width), height_(height) {
   quiet_libav();
   try {

@@ -39,8 +39,14 @@ WorldRect scene_view_rect(const Scene& scene) {
         break;
     }
   }
-  if (!(r.xmax > r.xmin)) { r.xmin = -10; r.xmax = 10; }
-  if (!(r.ymax > r.ymin)) { r.ymin = -10; r.ymax = 10; }
+  if (!(r.xmax > r.xmin)) {
+    r.xmin = -10;
+    r.xmax = 10;
+  }
+  if (!(r.ymax > r.ymin)) {
+    r.ymin = -10;
+    r.ymax = 10;
+  }
   // Margin: the formation swings about d around the path; keep it in view.
   const double margin =
       std::max({0.08 * std::max(r.width(), r.height()), scene.formation.spacing, 5.0});

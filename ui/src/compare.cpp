@@ -12,8 +12,8 @@ namespace formsim::ui {
 
 using render_detail::text;
 
-SplitScreen::SplitScreen(const Scene& scene, const std::vector<std::string>& labels,
-                         cv::Size size, const Theme& theme)
+SplitScreen::SplitScreen(const Scene& scene, const std::vector<std::string>& labels, cv::Size size,
+                         const Theme& theme)
     : labels_(labels), theme_(theme) {
   const int n = std::max<int>(1, static_cast<int>(labels.size()));
   const int cols = n <= 3 ? n : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
@@ -69,7 +69,8 @@ void SplitScreen::draw_label(std::size_t i, const Frame& frame) {
   int x = bar.x + pad;
   text(image_, labels_[i], {x, y}, fs, theme_.split_label_text.bgr(), th + 1);
   x += s1.width + gap;
-  const cv::Scalar cc = (frame.contacts_total > 0 ? theme_.split_contacts : theme_.split_no_contacts).bgr();
+  const cv::Scalar cc =
+      (frame.contacts_total > 0 ? theme_.split_contacts : theme_.split_no_contacts).bgr();
   text(image_, contacts, {x, y}, fs, cc, th);
   x += s2.width;
   if (!state.empty() && x + s3.width < bar.x + bar.width)

@@ -85,8 +85,7 @@ int EditorWindow::run() {
     const auto frame_start = Clock::now();
     const double wall_dt = since(last, frame_start);
     last = frame_start;
-    fps_ = fps_ <= 0 ? 1.0 / std::max(wall_dt, 1e-3)
-                     : 0.9 * fps_ + 0.1 / std::max(wall_dt, 1e-3);
+    fps_ = fps_ <= 0 ? 1.0 / std::max(wall_dt, 1e-3) : 0.9 * fps_ + 0.1 / std::max(wall_dt, 1e-3);
 
     if (running_ && !sim_->finished()) {
       const int n = model_.steps_for(wall_dt);
@@ -212,10 +211,11 @@ void EditorWindow::step_once() {
   }
   const Frame& f = sim_->frame();
   renderer_.accumulate(f);
-  if (f.contacts_total > last_contacts_) flash_until_ = Clock::now() + std::chrono::milliseconds(900);
+  if (f.contacts_total > last_contacts_)
+    flash_until_ = Clock::now() + std::chrono::milliseconds(900);
   last_contacts_ = f.contacts_total;
   if (f.finished)
-    model_.set_status(f.reached_goal         ? "reached the goal"
+    model_.set_status(f.reached_goal          ? "reached the goal"
                       : f.planner.unreachable ? "no route to the goal: unreachable"
                                               : "time limit reached");
 }
@@ -265,8 +265,8 @@ int run_editor(const EditorOptions& options) {
     if (!options.planner.empty()) {
       const std::optional<PlannerKind> kind = from_string<PlannerKind>(options.planner);
       if (!kind) {
-        std::cerr << "formsim: --planner: unknown planner '" << options.planner << "' (expected one of "
-                  << vocabulary_names<PlannerKind>() << ")\n";
+        std::cerr << "formsim: --planner: unknown planner '" << options.planner
+                  << "' (expected one of " << vocabulary_names<PlannerKind>() << ")\n";
         return kExitBadInput;
       }
       loaded.scene.leader.planner = *kind;
@@ -278,7 +278,8 @@ int run_editor(const EditorOptions& options) {
   }
   // The editor's model holds one formation.
   if (!loaded.scene.formations.empty()) {
-    std::cerr << options.scene_path << ": formations: the editor edits single-formation scenes; "
+    std::cerr << options.scene_path
+              << ": formations: the editor edits single-formation scenes; "
                  "edit a scene with several formations in its file\n";
     return kExitBadInput;
   }

@@ -60,7 +60,9 @@ void EditorWindow::handle_key(Key key) {
   const cv::Point2d centre(0.5 * model_.image_size().width, 0.5 * model_.image_size().height);
   const Vec2 at = model_.to_world(cursor_);
   switch (key) {
-    case Key::None: case Key::Other: break;
+    case Key::None:
+    case Key::Other:
+      break;
     case Key::Space:
       running_ = !running_;
       model_.set_status(running_ ? "running" : "paused");
@@ -77,22 +79,53 @@ void EditorWindow::handle_key(Key key) {
     case Key::Delete:
       model_.delete_at(at, tolerance());
       break;
-    case Key::Circle: model_.add_circle(at); break;
-    case Key::Box: model_.add_box(at); break;
-    case Key::Bigger: model_.resize_selected(1.1); break;
-    case Key::Smaller: model_.resize_selected(1.0 / 1.1); break;
-    case Key::RotCw: model_.rotate_selected(-5); break;
-    case Key::RotCcw: model_.rotate_selected(5); break;
-    case Key::ZoomIn: model_.zoom_at(centre, 1.2); break;
-    case Key::ZoomOut: model_.zoom_at(centre, 1.0 / 1.2); break;
-    case Key::Left: model_.pan_pixels(40, 0); break;
-    case Key::Right: model_.pan_pixels(-40, 0); break;
-    case Key::Up: model_.pan_pixels(0, 40); break;
-    case Key::Down: model_.pan_pixels(0, -40); break;
-    case Key::Fit: model_.fit_view(); break;
-    case Key::Planner: model_.cycle_planner(); break;
+    case Key::Circle:
+      model_.add_circle(at);
+      break;
+    case Key::Box:
+      model_.add_box(at);
+      break;
+    case Key::Bigger:
+      model_.resize_selected(1.1);
+      break;
+    case Key::Smaller:
+      model_.resize_selected(1.0 / 1.1);
+      break;
+    case Key::RotCw:
+      model_.rotate_selected(-5);
+      break;
+    case Key::RotCcw:
+      model_.rotate_selected(5);
+      break;
+    case Key::ZoomIn:
+      model_.zoom_at(centre, 1.2);
+      break;
+    case Key::ZoomOut:
+      model_.zoom_at(centre, 1.0 / 1.2);
+      break;
+    case Key::Left:
+      model_.pan_pixels(40, 0);
+      break;
+    case Key::Right:
+      model_.pan_pixels(-40, 0);
+      break;
+    case Key::Up:
+      model_.pan_pixels(0, 40);
+      break;
+    case Key::Down:
+      model_.pan_pixels(0, -40);
+      break;
+    case Key::Fit:
+      model_.fit_view();
+      break;
+    case Key::Planner:
+      model_.cycle_planner();
+      break;
     case Key::Video:
-      if (video_) stop_recording(); else start_recording();
+      if (video_)
+        stop_recording();
+      else
+        start_recording();
       break;
     case Key::Save:
       try {
@@ -101,10 +134,20 @@ void EditorWindow::handle_key(Key key) {
         // status() says why
       }
       break;
-    case Key::Help: help_ = !help_; break;
-    case Key::Quit: quit_ = true; break;
-    case Key::Slower: model_.slower(); speed_status(); break;
-    case Key::Faster: model_.faster(); speed_status(); break;
+    case Key::Help:
+      help_ = !help_;
+      break;
+    case Key::Quit:
+      quit_ = true;
+      break;
+    case Key::Slower:
+      model_.slower();
+      speed_status();
+      break;
+    case Key::Faster:
+      model_.faster();
+      speed_status();
+      break;
   }
 }
 

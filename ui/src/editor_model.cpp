@@ -62,9 +62,8 @@ void EditorModel::set_camera(const Vec2& center, double scale) {
   scale_ = std::clamp(scale, kMinScale, kMaxScale);
   center_ = center;
   const double hw = 0.5 * image_.width / scale_, hh = 0.5 * image_.height / scale_;
-  camera_ = Camera(WorldRect{center_.x() - hw, center_.y() - hh, center_.x() + hw,
-                             center_.y() + hh},
-                   image_, 0);
+  camera_ = Camera(
+      WorldRect{center_.x() - hw, center_.y() - hh, center_.x() + hw, center_.y() + hh}, image_, 0);
 }
 
 void EditorModel::fit_view() {

@@ -103,8 +103,11 @@ bool EditorModel::begin_drag(const Vec2& p, double tolerance) {
   selection_ = hit_test(p, tolerance);
   dragging_ = selection_.kind != Selection::Kind::None;
   switch (selection_.kind) {
-    case Selection::Kind::None: break;
-    case Selection::Kind::Goal: status_ = "selected the goal"; break;
+    case Selection::Kind::None:
+      break;
+    case Selection::Kind::Goal:
+      status_ = "selected the goal";
+      break;
     case Selection::Kind::Agent:
       status_ = "selected ";
       status_ += scene_.agents[static_cast<std::size_t>(selection_.index)].id;
@@ -173,7 +176,8 @@ bool EditorModel::move_selection_to(const Vec2& delta) {
     case Selection::Kind::Waypoint: {
       const auto i = static_cast<std::size_t>(selection_.index);
       const auto k = static_cast<std::size_t>(selection_.waypoint);
-      if (i >= s.obstacles.size() || !s.obstacles[i].motion || k >= s.obstacles[i].motion->waypoints.size())
+      if (i >= s.obstacles.size() || !s.obstacles[i].motion ||
+          k >= s.obstacles[i].motion->waypoints.size())
         return false;
       Vec2& w = s.obstacles[i].motion->waypoints[k];
       w = snap(Vec2(w + delta));

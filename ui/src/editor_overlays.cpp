@@ -43,10 +43,12 @@ void EditorWindow::draw_selection() {
   const int th = std::max(2, static_cast<int>(std::lround(px(2))));
   const Scene& scene = model_.scene();
   switch (s.kind) {
-    case Selection::Kind::None: return;
+    case Selection::Kind::None:
+      return;
     case Selection::Kind::Goal: {
-      const double r = cam.to_pixels(std::max(scene.leader.goal_tolerance,
-                                              scene.formation.agent_radius)) + px(5);
+      const double r =
+          cam.to_pixels(std::max(scene.leader.goal_tolerance, scene.formation.agent_radius)) +
+          px(5);
       cv::circle(image_, cam.to_pixel(scene.leader.goal), static_cast<int>(r), c, th, cv::LINE_AA);
       return;
     }
@@ -91,8 +93,8 @@ void EditorWindow::draw_hud() {
   std::vector<std::pair<std::string, bool>> lines;  // text, highlighted
   std::snprintf(buf, sizeof buf, "t = %.2f s", f.time);
   lines.emplace_back(buf, false);
-  const char* step = (f.finished && f.reached_goal) ? to_string(TableStep::Arrived)
-                                                    : to_string(f.planner.step);
+  const char* step =
+      (f.finished && f.reached_goal) ? to_string(TableStep::Arrived) : to_string(f.planner.step);
   lines.emplace_back(step, false);
   std::snprintf(buf, sizeof buf, "contacts %d", f.contacts_total);
   lines.emplace_back(buf, flash);
@@ -107,7 +109,8 @@ void EditorWindow::draw_hud() {
   const cv::Size one = cv::getTextSize("Hg", cv::FONT_HERSHEY_SIMPLEX, fs, th, &base);
   int width = 0;
   for (const auto& l : lines)
-    width = std::max(width, cv::getTextSize(l.first, cv::FONT_HERSHEY_SIMPLEX, fs, th, &base).width);
+    width =
+        std::max(width, cv::getTextSize(l.first, cv::FONT_HERSHEY_SIMPLEX, fs, th, &base).width);
   const int pad = static_cast<int>(px(8));
   const int lh = one.height + static_cast<int>(px(7));
   panel(image_, cv::Rect(pad, pad, width + 2 * pad, static_cast<int>(lines.size()) * lh + pad),
@@ -116,13 +119,19 @@ void EditorWindow::draw_hud() {
     const cv::Point org(2 * pad, pad + static_cast<int>(i + 1) * lh);
     if (lines[i].second) {
       // New contact: the line flashes red.
-      const bool on = (std::chrono::duration_cast<std::chrono::milliseconds>(
-                           Clock::now().time_since_epoch()).count() / 150) % 2 == 0;
+      const bool on =
+          (std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch())
+               .count() /
+           150) %
+              2 ==
+          0;
       const cv::Size ts = cv::getTextSize(lines[i].first, cv::FONT_HERSHEY_SIMPLEX, fs, th, &base);
       if (on)
-        cv::rectangle(image_, cv::Rect(org.x - 3, org.y - ts.height - 3, ts.width + 6, ts.height + 7),
+        cv::rectangle(image_,
+                      cv::Rect(org.x - 3, org.y - ts.height - 3, ts.width + 6, ts.height + 7),
                       theme_.contact.bgr(), cv::FILLED);
-      text(image_, lines[i].first, org, fs, (on ? theme_.hud_flash_text : theme_.contact).bgr(), th);
+      text(image_, lines[i].first, org, fs, (on ? theme_.hud_flash_text : theme_.contact).bgr(),
+           th);
     } else {
       text(image_, lines[i].first, org, fs, theme_.hud_text.bgr(), th);
     }
@@ -154,7 +163,8 @@ void EditorWindow::draw_status() {
   const int y = image_.rows - base - static_cast<int>(px(5));
   text(image_, left, {static_cast<int>(px(10)), y}, fs, theme_.hud_text.bgr(), th);
   const int rw = cv::getTextSize(right, cv::FONT_HERSHEY_SIMPLEX, fs, th, &base).width;
-  text(image_, right, {image_.cols - rw - static_cast<int>(px(10)), y}, fs, theme_.hud_text.bgr(), th);
+  text(image_, right, {image_.cols - rw - static_cast<int>(px(10)), y}, fs, theme_.hud_text.bgr(),
+       th);
 }
 
 void EditorWindow::draw_help() {

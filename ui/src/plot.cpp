@@ -19,7 +19,6 @@ namespace formsim::ui {
 
 using namespace plot_detail;
 
-
 // ------------------------------------------------------------ run figure
 
 cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metrics,
@@ -54,15 +53,18 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     l += leader ? " path (leader)" : " path";
     legend.push_back({l, theme.agent_color(scene, i).bgr(), LegendEntry::Kind::Line});
   }
-  legend.push_back({"formation snapshot", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Disk});
+  legend.push_back(
+      {"formation snapshot", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Disk});
   legend.push_back({"free region at snapshot", theme.free_region.bgr(), LegendEntry::Kind::Fill,
                     std::max(0.18, theme.free_region.alpha())});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
   if (std::any_of(run.snapshots.begin(), run.snapshots.end(),
                   [](const PlotSnapshot& s) { return !s.commanded_slots.empty(); }))
-    legend.push_back({"reshaped slots (ring)", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Line});
+    legend.push_back(
+        {"reshaped slots (ring)", theme.agent_color(0, true).bgr(), LegendEntry::Kind::Line});
   if (max_obstacle_speed(scene) > 0)
-    legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
+    legend.push_back(
+        {"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   legend.push_back({"goal", theme.goal.bgr(), LegendEntry::Kind::Line});
   {
     char buf[64];
@@ -77,8 +79,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   for (const auto& s : run.samples) {
     t.push_back(s.t);
     ferr.push_back(s.formation_error);
-    clr.push_back(std::isfinite(s.min_clearance) && s.min_clearance < 1e6 ? s.min_clearance
-                                                                           : NAN);
+    clr.push_back(std::isfinite(s.min_clearance) && s.min_clearance < 1e6 ? s.min_clearance : NAN);
     v.push_back(s.leader_speed);
     w.push_back(s.leader_turn_rate * 180 / M_PI);
   }
@@ -102,8 +103,8 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     cv::Mat roi = img(a.area());
     for (const auto& c : run.contacts) {
       const cv::Point2d p = a.local(c.t, a.yr().lo);
-      cv::drawMarker(roi, cv::Point(static_cast<int>(p.x), static_cast<int>(p.y - st.px(8))), st.marker,
-                     cv::MARKER_TILTED_CROSS, P(11), thick(st.px(2)), cv::LINE_AA);
+      cv::drawMarker(roi, cv::Point(static_cast<int>(p.x), static_cast<int>(p.y - st.px(8))),
+                     st.marker, cv::MARKER_TILTED_CROSS, P(11), thick(st.px(2)), cv::LINE_AA);
     }
   };
   const cv::Scalar leader_c = theme.agent_color(0, true).bgr();
@@ -114,8 +115,9 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     a.vline(img, scene.formation.settle_time, st.muted, 1, true);
     a.line(img, t, ferr, blue, thick(st.px(2)));
     contact_ticks(a);
-    draw_legend(img, {{"|l - l_d| / d", blue, LegendEntry::Kind::Line},
-                      {"settle time", st.muted, LegendEntry::Kind::Dashed}},
+    draw_legend(img,
+                {{"|l - l_d| / d", blue, LegendEntry::Kind::Line},
+                 {"settle time", st.muted, LegendEntry::Kind::Dashed}},
                 {a.area().x + a.area().width - P(300), a.area().y + P(8)}, P(292), st);
   }
   {
@@ -130,8 +132,9 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
     contact_ticks(a);
     char buf[64];
     std::snprintf(buf, sizeof buf, "epsilon = %g", eps);
-    draw_legend(img, {{"min clearance", blue, LegendEntry::Kind::Line},
-                      {buf, st.marker, LegendEntry::Kind::Dashed}},
+    draw_legend(img,
+                {{"min clearance", blue, LegendEntry::Kind::Line},
+                 {buf, st.marker, LegendEntry::Kind::Dashed}},
                 {a.area().x + a.area().width - P(300), a.area().y + P(8)}, P(292), st);
   }
   {
@@ -180,8 +183,8 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
       cv::Mat roi = img(ax.area());
       const double rad = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
       for (const auto& a : r.snapshots.back().agents) {
-        cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), c,
-                   cv::FILLED, cv::LINE_AA, kShift);
+        cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), c, cv::FILLED,
+                   cv::LINE_AA, kShift);
         cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), st.ink, 1,
                    cv::LINE_AA, kShift);
       }
@@ -199,7 +202,8 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
   legend.push_back({"final formation", st.muted, LegendEntry::Kind::Disk});
   legend.push_back({"obstacle", theme.obstacle.bgr(), LegendEntry::Kind::Fill, 1.0});
   if (max_obstacle_speed(scene) > 0)
-    legend.push_back({"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
+    legend.push_back(
+        {"moving obstacle", theme.moving_obstacle.bgr(), LegendEntry::Kind::Fill, 0.75});
   {
     char buf[64];
     std::snprintf(buf, sizeof buf, "contact (%zu, any planner)", total_contacts);
@@ -251,13 +255,16 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
       }
       const cv::Point2d p0 = a.local(x - half, std::max(yr2.lo, 0.0));
       const cv::Point2d p1 = a.local(x + half, vals[k]);
-      cv::rectangle(roi, fx(p0), fx(p1), theme.series_color(k).bgr(), cv::FILLED, cv::LINE_AA, kShift);
+      cv::rectangle(roi, fx(p0), fx(p1), theme.series_color(k).bgr(), cv::FILLED, cv::LINE_AA,
+                    kShift);
       const bool whole = std::abs(vals[k] - std::round(vals[k])) < 1e-9;
       const std::string s = (whole || std::abs(vals[k]) >= 100) ? fmt("%.0f", vals[k])
-                            : std::abs(vals[k]) >= 10 ? fmt("%.1f", vals[k])
-                                                      : fmt("%.3g", vals[k]);
+                            : std::abs(vals[k]) >= 10           ? fmt("%.1f", vals[k])
+                                                                : fmt("%.3g", vals[k]);
       const double ytext = std::min(p0.y, p1.y) - st.px(6);
-      text(roi, s, {static_cast<int>(p1.x - (p1.x - p0.x) / 2), static_cast<int>(std::max(ytext, st.px(14)))},
+      text(roi, s,
+           {static_cast<int>(p1.x - (p1.x - p0.x) / 2),
+            static_cast<int>(std::max(ytext, st.px(14)))},
            st.tick_font(), st.ink, st.text_thick(), Align::Center);
     }
   }
@@ -301,12 +308,12 @@ void draw_chart(cv::Mat& img, cv::Rect area, const Chart& chart, const Theme& th
       cv::Mat roi = img(a.area());
       for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          cv::circle(roi, fx(a.local(s.x[i], s.y[i])), static_cast<int>(st.px(4) * kOne),
-                     s.color, cv::FILLED, cv::LINE_AA, kShift);
+          cv::circle(roi, fx(a.local(s.x[i], s.y[i])), static_cast<int>(st.px(4) * kOne), s.color,
+                     cv::FILLED, cv::LINE_AA, kShift);
     }
     if (!s.label.empty())
-      legend.push_back({s.label, s.color,
-                        s.dashed ? LegendEntry::Kind::Dashed : LegendEntry::Kind::Marker});
+      legend.push_back(
+          {s.label, s.color, s.dashed ? LegendEntry::Kind::Dashed : LegendEntry::Kind::Marker});
   }
   if (legend.size() > 12) legend.resize(12);
   draw_legend(img, legend, {plot.x + plot.width + P(12), plot.y}, legend_w - P(12), st, false);

@@ -39,7 +39,7 @@ inline std::vector<cv::Point> to_fx(const Axes& ax, const std::vector<Vec2>& pts
 // The region a trajectory figure shows: the scene's bounds, widened to hold
 // every path point.
 inline std::pair<Range, Range> trajectory_ranges(const Scene& scene,
-                                          const std::vector<const RunRecord*>& runs) {
+                                                 const std::vector<const RunRecord*>& runs) {
   const WorldRect v = scene_view_rect(scene);
   double x0 = v.xmin, x1 = v.xmax, y0 = v.ymin, y1 = v.ymax;
   for (const RunRecord* r : runs)
@@ -56,15 +56,16 @@ inline std::pair<Range, Range> trajectory_ranges(const Scene& scene,
 // The way a moving obstacle's reference point goes: its waypoint path, or
 // for a constant velocity the line it covers in `duration`.
 inline void draw_motion_path(cv::Mat& roi, const Axes& ax, const Obstacle& o, double duration,
-                      const Theme& th, const Style& st) {
+                             const Theme& th, const Style& st) {
   std::vector<Vec2> path = motion_path(o);
-  if (path.empty()) path = {obstacle_reference(o), obstacle_reference(o) + motion_offset(o, duration)};
+  if (path.empty())
+    path = {obstacle_reference(o), obstacle_reference(o) + motion_offset(o, duration)};
   cv::polylines(roi, std::vector<std::vector<cv::Point>>{to_fx(ax, path)}, false,
                 th.motion_path.bgr(), thick(st.px(1.5)), cv::LINE_AA, kShift);
 }
 
 inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const Theme& th,
-                const Style& st) {
+                       const Style& st) {
   cv::Mat roi = img(ax.area());
   roi.setTo(th.background.bgr());
   if (scene.bounds) {
@@ -88,8 +89,8 @@ inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const T
     const LeaderSpec& L = leader_of(scene, k);
     const cv::Point2d g = ax.local(L.goal);
     const double gr = std::max(st.px(5), ax.scale_x() * L.goal_tolerance);
-    cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(),
-               thick(st.px(2)), cv::LINE_AA, kShift);
+    cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(), thick(st.px(2)),
+               cv::LINE_AA, kShift);
     cv::drawMarker(roi, cv::Point(static_cast<int>(g.x), static_cast<int>(g.y)), th.goal.bgr(),
                    cv::MARKER_STAR, static_cast<int>(st.px(16)), thick(st.px(2)), cv::LINE_AA);
   }
@@ -107,13 +108,13 @@ inline std::vector<std::vector<int>> leader_indices(const Scene& scene) {
 }
 
 inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, const PlotSnapshot& s,
-                   const Theme& th, const Style& st, bool label) {
+                          const Theme& th, const Style& st, bool label) {
   cv::Mat roi = img(ax.area());
   if (s.free_region.size() >= 3) {
     const auto pts = to_fx(ax, s.free_region);
     fill_blend(roi, pts, th.free_region.bgr(), std::max(0.18, th.free_region.alpha()));
-    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true,
-                  th.swept_region.bgr(), thick(st.px(1)), cv::LINE_AA, kShift);
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, th.swept_region.bgr(),
+                  thick(st.px(1)), cv::LINE_AA, kShift);
   }
   // The other formations' free regions, in their leaders' colours.
   for (std::size_t k = 0; k < s.other_free_regions.size() && k + 1 < scene.formations.size(); ++k) {
@@ -121,7 +122,8 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     const auto pts = to_fx(ax, s.other_free_regions[k]);
     const cv::Scalar c = th.agent_color(scene, first_agent(scene, k + 1)).bgr();
     fill_blend(roi, pts, c, std::max(0.18, th.free_region.alpha()));
-    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, c, thick(st.px(1)), cv::LINE_AA, kShift);
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{pts}, true, c, thick(st.px(1)),
+                  cv::LINE_AA, kShift);
   }
   for (const ObstacleShift& m : s.obstacle_shifts) {
     if (m.obstacle < 0 || static_cast<std::size_t>(m.obstacle) >= scene.obstacles.size()) continue;
@@ -143,11 +145,12 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
                th.agent_color(scene, i).bgr(), thick(st.px(1.2)), cv::LINE_AA, kShift);
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const cv::Point2d c = ax.local(s.agents[i].p);
-    cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)),
-               th.agent_color(scene, i).bgr(), cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)), th.agent_color(scene, i).bgr(),
+               cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(roi, fx(c), static_cast<int>(std::lround(r * kOne)), th.agent_outline.bgr(), 1,
                cv::LINE_AA, kShift);
-    const cv::Point2d h = c + cv::Point2d(std::cos(s.agents[i].theta), -std::sin(s.agents[i].theta)) * r;
+    const cv::Point2d h =
+        c + cv::Point2d(std::cos(s.agents[i].theta), -std::sin(s.agents[i].theta)) * r;
     cv::line(roi, fx(c), fx(h), th.heading.bgr(), thick(st.px(1.5)), cv::LINE_AA, kShift);
   }
   if (label && !s.agents.empty()) {
@@ -155,15 +158,17 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
     char buf[32];
     std::snprintf(buf, sizeof buf, "%gs", std::round(s.t * 10) / 10);
     const double f = st.tick_font() * 0.9;
-    text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
-         f, st.background, st.text_thick() + thick(st.px(2.5)));
-    text(roi, buf, cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))),
-         f, st.ink, st.text_thick());
+    text(roi, buf,
+         cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))), f,
+         st.background, st.text_thick() + thick(st.px(2.5)));
+    text(roi, buf,
+         cv::Point(static_cast<int>(c.x + r + st.px(3)), static_cast<int>(c.y - r - st.px(3))), f,
+         st.ink, st.text_thick());
   }
 }
 
-inline void draw_path(cv::Mat& img, const Axes& ax, const std::vector<Vec2>& path, const cv::Scalar& c,
-               int thick, bool dashed = false) {
+inline void draw_path(cv::Mat& img, const Axes& ax, const std::vector<Vec2>& path,
+                      const cv::Scalar& c, int thick, bool dashed = false) {
   std::vector<double> xs, ys;
   xs.reserve(path.size());
   ys.reserve(path.size());
@@ -175,13 +180,14 @@ inline void draw_path(cv::Mat& img, const Axes& ax, const std::vector<Vec2>& pat
 }
 
 inline void draw_contacts(cv::Mat& img, const Axes& ax, const std::vector<PlotContact>& contacts,
-                   const Style& st) {
+                          const Style& st) {
   cv::Mat roi = img(ax.area());
   for (const auto& c : contacts) {
     const cv::Point2d p = ax.local(c.point);
-    cv::drawMarker(roi, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
-                   st.marker, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), thick(st.px(2.4)),
-                   cv::LINE_AA);
+    cv::drawMarker(
+        roi, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
+        st.marker, cv::MARKER_TILTED_CROSS, static_cast<int>(st.px(14)), thick(st.px(2.4)),
+        cv::LINE_AA);
   }
 }
 
@@ -204,8 +210,10 @@ inline std::vector<const PlotSnapshot*> pick_snapshots(const RunRecord& run) {
   // The final state always, unless it crowds the one before.
   const PlotSnapshot* last = &run.snapshots.back();
   if (out.back() != last) {
-    if (last->t - out.back()->t < 0.4 * every) out.back() = last;
-    else out.push_back(last);
+    if (last->t - out.back()->t < 0.4 * every)
+      out.back() = last;
+    else
+      out.push_back(last);
   }
   return out;
 }

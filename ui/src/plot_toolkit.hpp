@@ -51,7 +51,7 @@ struct Style {
 
 // Text rotated 90 degrees counter-clockwise, centred on `center`.
 inline void text_vertical(cv::Mat& img, const std::string& s, cv::Point center, double scale,
-                   const cv::Scalar& c, int thick) {
+                          const cv::Scalar& c, int thick) {
   int base = 0;
   const cv::Size sz = cv::getTextSize(s, kFont, scale, thick, &base);
   cv::Mat mask(sz.height + base + 4, sz.width + 4, CV_8U, cv::Scalar(0));
@@ -73,7 +73,8 @@ inline void text_vertical(cv::Mat& img, const std::string& s, cv::Point center, 
 
 // Fills an obstacle, or a polygon (sub-pixel points), blended at `alpha`:
 // drawn on a copy of its pixel box, which is then weighed in.
-inline void fill_blend(cv::Mat& img, const ObstacleShape& shape, const cv::Scalar& c, double alpha) {
+inline void fill_blend(cv::Mat& img, const ObstacleShape& shape, const cv::Scalar& c,
+                       double alpha) {
   if (!shape.circle && shape.corners.size() < 3) return;
   const cv::Rect box = render_detail::pixel_box(shape, 0) & cv::Rect(0, 0, img.cols, img.rows);
   if (box.empty()) return;
@@ -85,15 +86,15 @@ inline void fill_blend(cv::Mat& img, const ObstacleShape& shape, const cv::Scala
 }
 
 inline void fill_blend(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c,
-                double alpha) {
+                       double alpha) {
   ObstacleShape polygon;
   polygon.corners = pts;
   fill_blend(img, polygon, c, alpha);
 }
 
 // A polyline with optional dashes, in image pixels.
-inline void polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Scalar& c, int thick,
-              bool dashed, double dash = 9, double gap = 6) {
+inline void polyline(cv::Mat& img, const std::vector<cv::Point2d>& pts, const cv::Scalar& c,
+                     int thick, bool dashed, double dash = 9, double gap = 6) {
   if (pts.size() < 2) return;
   if (!dashed) {
     std::vector<cv::Point> q;
@@ -164,8 +165,7 @@ inline Ticks nice_ticks(Range r, int target) {
   const double f = raw / mag;
   const double nice = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
   t.step = nice * mag;
-  for (double v = std::ceil(r.lo / t.step - 1e-9) * t.step; v <= r.hi + 1e-9 * t.step;
-       v += t.step)
+  for (double v = std::ceil(r.lo / t.step - 1e-9) * t.step; v <= r.hi + 1e-9 * t.step; v += t.step)
     t.values.push_back(std::abs(v) < 1e-9 * t.step ? 0.0 : v);
   return t;
 }
@@ -258,8 +258,8 @@ class Axes {
     const int lh = text_size("Hg", lf, tt).height;
     if (!xlabel.empty())
       text(img, xlabel,
-           {area_.x + area_.width / 2, area_.y + area_.height + tick + th + lh +
-                                            static_cast<int>(st.px(16))},
+           {area_.x + area_.width / 2,
+            area_.y + area_.height + tick + th + lh + static_cast<int>(st.px(16))},
            lf, st.ink, tt, Align::Center);
     if (!ylabel.empty())
       text_vertical(img, ylabel,
@@ -347,7 +347,7 @@ inline void draw_swatch(cv::Mat& img, const LegendEntry& e, cv::Rect sw, const S
 
 // A legend laid out in rows within `width`, its top-left at `origin`; returns its height.
 inline int draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, cv::Point origin,
-                int width, const Style& st, bool boxed = true) {
+                       int width, const Style& st, bool boxed = true) {
   if (entries.empty()) return 0;
   const double f = st.tick_font() * 1.05;
   const int tt = st.text_thick();
@@ -378,8 +378,8 @@ inline int draw_legend(cv::Mat& img, const std::vector<LegendEntry>& entries, cv
     const cv::Rect swr(p.x, p.y + (row_h - static_cast<int>(st.px(10)) - sh) / 2, sw, sh);
     draw_swatch(img, entries[i], swr, st);
     const int th = text_size("H", f, tt).height;
-    text(img, entries[i].label,
-         {p.x + sw + static_cast<int>(st.px(7)), swr.y + sh / 2 + th / 2}, f, st.ink, tt);
+    text(img, entries[i].label, {p.x + sw + static_cast<int>(st.px(7)), swr.y + sh / 2 + th / 2}, f,
+         st.ink, tt);
   }
   return height;
 }

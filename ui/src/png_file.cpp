@@ -22,7 +22,7 @@ void write_png(const std::string& path, const cv::Mat& img) {
   image.version = PNG_IMAGE_VERSION;
   image.width = static_cast<png_uint_32>(img.cols);
   image.height = static_cast<png_uint_32>(img.rows);
-  image.format = img.channels() == 1 ? PNG_FORMAT_GRAY
+  image.format = img.channels() == 1   ? PNG_FORMAT_GRAY
                  : img.channels() == 3 ? PNG_FORMAT_BGR  // OpenCV keeps BGR(A)
                                        : PNG_FORMAT_BGRA;
   const auto stride = static_cast<png_int_32>(img.step[0] / img.elemSize1());

@@ -38,8 +38,8 @@ inline cv::Size text_size(const std::string& s, double scale, int thickness) {
 enum class Align { Left, Center, Right };
 
 // `at` is the baseline point; alignment is horizontal.
-inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, const cv::Scalar& c,
-                 int thickness, Align align = Align::Left) {
+inline void text(cv::Mat& img, const std::string& s, cv::Point at, double scale,
+                 const cv::Scalar& c, int thickness, Align align = Align::Left) {
   if (align != Align::Left) {
     const cv::Size sz = text_size(s, scale, thickness);
     at.x -= align == Align::Center ? sz.width / 2 : sz.width;
@@ -61,7 +61,7 @@ inline void fill_poly(cv::Mat& img, const std::vector<cv::Point>& fxpts, const c
 }
 
 inline void poly_line(cv::Mat& img, const std::vector<cv::Point>& fxpts, bool closed,
-               const cv::Scalar& color, int thickness) {
+                      const cv::Scalar& color, int thickness) {
   const cv::Point* pts = fxpts.data();
   const int n = static_cast<int>(fxpts.size());
   cv::polylines(img, &pts, &n, 1, closed, color, thickness, cv::LINE_AA, kShift);
@@ -85,7 +85,8 @@ inline unsigned div255(unsigned x) {
 // what drawing on a copy and cv::addWeighted gave, without the copy or two
 // float passes over the whole box (a trail's box is most of the image, its
 // line a few pixels of it).
-inline void blend_coverage(cv::Mat img, const cv::Mat& mask, const cv::Scalar& color, double alpha) {
+inline void blend_coverage(cv::Mat img, const cv::Mat& mask, const cv::Scalar& color,
+                           double alpha) {
   const unsigned a = static_cast<unsigned>(std::lround(std::clamp(alpha, 0.0, 1.0) * 255));
   const unsigned c[3] = {static_cast<unsigned>(color[0]), static_cast<unsigned>(color[1]),
                          static_cast<unsigned>(color[2])};
@@ -139,8 +140,8 @@ inline void blend_solid(cv::Mat& img, cv::Rect box, const cv::Scalar& color, dou
 // image when opaque, else as coverage into `mask` (a reused image-sized
 // 8-bit buffer) that is then blended in.
 template <class F>
-inline void blend_draw(cv::Mat& img, cv::Mat& mask, cv::Rect box, const cv::Scalar& color, double alpha,
-                F&& draw) {
+inline void blend_draw(cv::Mat& img, cv::Mat& mask, cv::Rect box, const cv::Scalar& color,
+                       double alpha, F&& draw) {
   box &= cv::Rect(0, 0, img.cols, img.rows);
   if (box.empty() || alpha <= 0) return;
   if (alpha >= 1.0) {
@@ -155,7 +156,7 @@ inline void blend_draw(cv::Mat& img, cv::Mat& mask, cv::Rect box, const cv::Scal
 
 // Fills a polygon with `color` at its alpha.
 inline void blend_fill(cv::Mat& img, cv::Mat& mask, const std::vector<cv::Point>& fxpts,
-                const Color& color) {
+                       const Color& color) {
   if (fxpts.size() < 3 || color.a == 0) return;
   blend_draw(img, mask, pixel_box(fxpts, 0), color.bgr(), color.alpha(),
              [&](cv::Mat& m, const cv::Scalar& c) { fill_poly(m, fxpts, c); });
@@ -232,7 +233,7 @@ inline void draw_obstacle_shape(cv::Mat& img, const ObstacleShape& s, const cv::
 }
 
 inline void arrow(cv::Mat& img, const cv::Point2d& from, const cv::Point2d& to, const cv::Scalar& c,
-           int thickness) {
+                  int thickness) {
   const double len = std::hypot(to.x - from.x, to.y - from.y);
   if (len < 1) return;
   cv::arrowedLine(img, fx(from), fx(to), c, thickness, cv::LINE_AA, kShift,

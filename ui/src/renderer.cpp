@@ -200,8 +200,8 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   if (options_.planner_overlays) {
     for (std::size_t k = 0; k < planners; ++k) {
       const PlannerView& view = planner_of(frame, k);
-      const bool has_planner = !view.free_region.empty() || !view.swept_region.empty() ||
-                               !view.sensed_points.empty();
+      const bool has_planner =
+          !view.free_region.empty() || !view.swept_region.empty() || !view.sensed_points.empty();
       if (has_planner) draw_planner(view, frame, out, first_agent(scene_, k));
     }
   }
@@ -231,7 +231,8 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
       const std::size_t first = first_agent(scene_, k);
       const int r = static_cast<int>(std::lround(r_px * kOne));
       for (std::size_t i = 0; i < slots.size(); ++i)
-        cv::circle(out, fx(camera_.to_pixel(slots[i])), r, theme_.agent_color(scene_, first + i).bgr(),
+        cv::circle(out, fx(camera_.to_pixel(slots[i])), r,
+                   theme_.agent_color(scene_, first + i).bgr(),
                    thick(px(theme_.agent_outline_width)) + 1, cv::LINE_AA, kShift);
     }
 
@@ -241,15 +242,14 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     if (!a.p.allFinite()) continue;
     const cv::Point2d c = camera_.to_pixel(a.p);
     const int r = static_cast<int>(std::lround(r_px * kOne));
-    cv::circle(out, fx(c), r, theme_.agent_color(scene_, i).bgr(), cv::FILLED, cv::LINE_AA,
-               kShift);
+    cv::circle(out, fx(c), r, theme_.agent_color(scene_, i).bgr(), cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(out, fx(c), r, theme_.agent_outline.bgr(), thick(px(theme_.agent_outline_width)),
                cv::LINE_AA, kShift);
     const cv::Point2d e(std::cos(a.theta), -std::sin(a.theta));
     const cv::Point2d t0 = c + e * (0.35 * r_px);
     const cv::Point2d t1 = c + e * (r_px + std::max(3.0, 0.6 * r_px));
-    cv::line(out, fx(t0), fx(t1), theme_.agent_outline.bgr(),
-             thick(px(theme_.heading_width)) + 1, cv::LINE_AA, kShift);
+    cv::line(out, fx(t0), fx(t1), theme_.agent_outline.bgr(), thick(px(theme_.heading_width)) + 1,
+             cv::LINE_AA, kShift);
     cv::line(out, fx(t0), fx(c + e * r_px), theme_.heading.bgr(), thick(px(theme_.heading_width)),
              cv::LINE_AA, kShift);
   }
@@ -258,9 +258,10 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     const int size = static_cast<int>(std::lround(px(theme_.contact_size)));
     for (const auto& p : contacts_) {
       const cv::Point2d q = camera_.to_pixel(p);
-      cv::drawMarker(out, cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))),
-                     theme_.contact.bgr(), cv::MARKER_TILTED_CROSS, size,
-                     thick(px(theme_.contact_width)), cv::LINE_AA);
+      cv::drawMarker(
+          out, cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))),
+          theme_.contact.bgr(), cv::MARKER_TILTED_CROSS, size, thick(px(theme_.contact_width)),
+          cv::LINE_AA);
     }
   }
 

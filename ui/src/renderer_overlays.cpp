@@ -38,12 +38,14 @@ void Renderer::draw_motion_path(const Obstacle& o, cv::Mat& img) const {
   std::vector<cv::Point> pts;
   to_fx(camera_, path, pts);
   cv::Mat mask;  // drawn once, into the cached background
-  blend_draw(img, mask, pixel_box(pts, 6), c.bgr(), c.alpha(), [&](cv::Mat& m, const cv::Scalar& col) {
-    poly_line(m, pts, false, col, w);
-    // The waypoints as small rings: the handles the editor drags.
-    const int r = static_cast<int>(std::lround(px(3.5) * kOne));
-    for (std::size_t i = 1; i < pts.size(); ++i) cv::circle(m, pts[i], r, col, w, cv::LINE_AA, kShift);
-  });
+  blend_draw(img, mask, pixel_box(pts, 6), c.bgr(), c.alpha(),
+             [&](cv::Mat& m, const cv::Scalar& col) {
+               poly_line(m, pts, false, col, w);
+               // The waypoints as small rings: the handles the editor drags.
+               const int r = static_cast<int>(std::lround(px(3.5) * kOne));
+               for (std::size_t i = 1; i < pts.size(); ++i)
+                 cv::circle(m, pts[i], r, col, w, cv::LINE_AA, kShift);
+             });
 }
 
 void Renderer::draw_moving(const Frame& frame, cv::Mat& img) const {
@@ -89,8 +91,9 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
   // The Table 1 step beside the leader.
   const double fs = theme_.font_scale * px(1.0) * 0.9;
   const char* label = to_string(view.step);
-  const cv::Point org(static_cast<int>(from.x + camera_.to_pixels(scene_.formation.agent_radius) + px(6)),
-                      static_cast<int>(from.y - px(8)));
+  const cv::Point org(
+      static_cast<int>(from.x + camera_.to_pixels(scene_.formation.agent_radius) + px(6)),
+      static_cast<int>(from.y - px(8)));
   stamp_text(img, text_stamp(5, label, fs, thick(px(3))), org, theme_.background.bgr());
   stamp_text(img, text_stamp(6, label, fs, thick(px(1))), org, theme_.hud_text.bgr());
 }

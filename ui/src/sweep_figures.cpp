@@ -83,8 +83,8 @@ void write_summary_png(const std::string& path, const CsvTable& table, const The
     std::vector<Series> out;
     for (std::size_t g = 0; g < groups.size(); ++g) {
       Series s;
-      s.label = groups[g].label.empty() ? std::string(seeds ? "mean over seeds" : "")
-                                        : groups[g].label;
+      s.label =
+          groups[g].label.empty() ? std::string(seeds ? "mean over seeds" : "") : groups[g].label;
       s.color = theme.series_color(g).bgr();
       for (const auto& [x, rows] : groups[g].at) {
         std::vector<double> v;
@@ -106,11 +106,28 @@ void write_summary_png(const std::string& path, const CsvTable& table, const The
       xticks.emplace_back(static_cast<double>(i), categories[i]);
   const std::string xl = table.header[xcol];
   const std::string per = seeds ? " (mean over seeds)" : "";
-  Chart contacts{std::string("contacts") + per, xl, "contacts", series_of("contacts", false), xticks, {}, true};
-  Chart ttg{std::string("time to goal") + (seeds ? std::string(" (mean over seeds that reached)") : ""), xl,
-            "time to goal (s)", series_of("time_to_goal", true), xticks, {}, false};
-  Chart clr{std::string("minimum clearance") + per, xl, "clearance (units)", series_of("min_clearance", false),
-            xticks, {}, true};
+  Chart contacts{std::string("contacts") + per,
+                 xl,
+                 "contacts",
+                 series_of("contacts", false),
+                 xticks,
+                 {},
+                 true};
+  Chart ttg{
+      std::string("time to goal") + (seeds ? std::string(" (mean over seeds that reached)") : ""),
+      xl,
+      "time to goal (s)",
+      series_of("time_to_goal", true),
+      xticks,
+      {},
+      false};
+  Chart clr{std::string("minimum clearance") + per,
+            xl,
+            "clearance (units)",
+            series_of("min_clearance", false),
+            xticks,
+            {},
+            true};
   std::string title = "sweep summary: ";
   title += std::to_string(table.rows.size());
   title += " runs";
@@ -150,11 +167,22 @@ void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
     marks2.emplace_back(choice.rows[*choice.fastest].epsilon, s);
   }
   std::size_t runs = choice.rows.empty() ? 0 : choice.rows[0].runs;
-  std::string per = runs > 1 ? std::string(" over ") + std::to_string(runs) + " runs per epsilon" : "";
-  Chart a{std::string("contacts vs epsilon") + per, "formation.epsilon (scene units)", "contacts",
-          {cm, cx}, {}, marks1, true};
-  Chart b{std::string("time to goal vs epsilon") + per + " (gaps: no run reached)", "formation.epsilon (scene units)", "time to goal (s)",
-          {tp, tt}, {}, marks2, false};
+  std::string per =
+      runs > 1 ? std::string(" over ") + std::to_string(runs) + " runs per epsilon" : "";
+  Chart a{std::string("contacts vs epsilon") + per,
+          "formation.epsilon (scene units)",
+          "contacts",
+          {cm, cx},
+          {},
+          marks1,
+          true};
+  Chart b{std::string("time to goal vs epsilon") + per + " (gaps: no run reached)",
+          "formation.epsilon (scene units)",
+          "time to goal (s)",
+          {tp, tt},
+          {},
+          marks2,
+          false};
   std::string title = "choosing epsilon: ";
   title += scene_name;
   write_png(path, plot_charts(title, {a, b}, theme, kChartPlotSize));

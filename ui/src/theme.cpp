@@ -142,12 +142,14 @@ Theme load_theme_file(const std::string& path) {
       if (!palette.IsSequence() || palette.size() == 0)
         throw ThemeError("each palette is a non-empty list of colours [leader, follower, ...]");
       t.other_formations.emplace_back();
-      for (const auto& c : palette) t.other_formations.back().push_back(parse_color(c.as<std::string>()));
+      for (const auto& c : palette)
+        t.other_formations.back().push_back(parse_color(c.as<std::string>()));
     }
   };
   auto color_list = [&](const char* key, std::vector<Color>& slot) {
     colors[key] = [&slot](const YAML::Node& n) {
-      if (!n.IsSequence() || n.size() == 0) throw ThemeError("expected a non-empty list of colours");
+      if (!n.IsSequence() || n.size() == 0)
+        throw ThemeError("expected a non-empty list of colours");
       slot.clear();
       for (const auto& c : n) slot.push_back(parse_color(c.as<std::string>()));
     };

@@ -83,7 +83,8 @@ void Formation::set_targets(const std::vector<Vec2>* target, double rate) {
 void Formation::set_reshape(const std::vector<Vec2>& target, double beta, double rate) {
   if (beta == beta_ && rate == 0 && !moving_) return;
   beta_ = beta;
-  for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k] = (1 - beta) * base_slots_[k] + beta * target[k];
+  for (std::size_t k = 0; k < slots_.size(); ++k)
+    slots_[k] = (1 - beta) * base_slots_[k] + beta * target[k];
   set_targets(&target, rate);
 }
 

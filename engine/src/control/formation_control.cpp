@@ -9,8 +9,8 @@ namespace {
 
 // relative() with the two headings' unit vectors given: a follower with two
 // leaders computes its own once.
-Relative relative_to(const UnicycleState& leader, const Vec2& e_leader, const UnicycleState& follower,
-                     const Vec2& e_follower, double delta) {
+Relative relative_to(const UnicycleState& leader, const Vec2& e_leader,
+                     const UnicycleState& follower, const Vec2& e_follower, double delta) {
   const Vec2 r = follower.p + delta * e_follower - leader.p;
   Relative rel;
   rel.l = r.norm();
@@ -23,8 +23,8 @@ Relative relative_to(const UnicycleState& leader, const Vec2& e_leader, const Un
   return rel;
 }
 
-Command sbc_with(const UnicycleState& leader, const Relative& rel, const SbcTarget& t,
-                 double delta, const Gains& gains) {
+Command sbc_with(const UnicycleState& leader, const Relative& rel, const SbcTarget& t, double delta,
+                 const Gains& gains) {
   const double cg = rel.cos_gamma, sg = rel.sin_gamma;
   // docs/design.md §3: b1 makes l' = k1 (l_d - l) + l_d'; b2 makes psi' = k2 e_psi + psi_d'.
   const double b1 = gains.k1 * (t.l_d - rel.l) + t.l_d_dot + leader.v * rel.cos_psi;
@@ -40,8 +40,8 @@ Relative relative(const UnicycleState& leader, const UnicycleState& follower, do
   return relative_to(leader, heading(leader.theta), follower, heading(follower.theta), delta);
 }
 
-Command sbc_command(const UnicycleState& leader, const UnicycleState& follower,
-                    const SbcTarget& t, double delta, const Gains& gains) {
+Command sbc_command(const UnicycleState& leader, const UnicycleState& follower, const SbcTarget& t,
+                    double delta, const Gains& gains) {
   return sbc_command(leader, heading(leader.theta), follower, heading(follower.theta), t, delta,
                      gains);
 }
@@ -53,10 +53,9 @@ Command sbc_command(const UnicycleState& leader, const Vec2& e_leader,
                   gains);
 }
 
-SscResult ssc_command(const UnicycleState& li, const UnicycleState& lj,
-                      const UnicycleState& f, double l_ik_d, double l_jk_d,
-                      const SbcTarget& fallback_i, const SbcTarget& fallback_j, double delta,
-                      const Gains& gains, double guard) {
+SscResult ssc_command(const UnicycleState& li, const UnicycleState& lj, const UnicycleState& f,
+                      double l_ik_d, double l_jk_d, const SbcTarget& fallback_i,
+                      const SbcTarget& fallback_j, double delta, const Gains& gains, double guard) {
   return ssc_command(li, heading(li.theta), lj, heading(lj.theta), f, heading(f.theta), l_ik_d,
                      l_jk_d, fallback_i, fallback_j, delta, gains, guard);
 }

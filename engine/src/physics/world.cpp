@@ -75,7 +75,8 @@ void add_walls(b2Body* body, const Bounds& b) {
                              {static_cast<float>(b.xmax) + t / 2, cy},
                              {cx, static_cast<float>(b.ymax) + t / 2},
                              {static_cast<float>(b.xmin) - t / 2, cy}};
-  const b2Vec2 halves[4] = {{w / 2 + t, t / 2}, {t / 2, h / 2 + t}, {w / 2 + t, t / 2}, {t / 2, h / 2 + t}};
+  const b2Vec2 halves[4] = {
+      {w / 2 + t, t / 2}, {t / 2, h / 2 + t}, {w / 2 + t, t / 2}, {t / 2, h / 2 + t}};
   for (int i = 0; i < 4; ++i) {
     b2PolygonShape p;
     p.SetAsBox(halves[i].x, halves[i].y, centers[i], 0.0f);
@@ -113,8 +114,8 @@ class PhysicsWorld::ContactRecorder : public b2ContactListener {
     if (b.kind == FixtureTag::Kind::Agent && b.index < a.index) std::swap(ev.agent, ev.other);
     b2WorldManifold wm;
     contact->GetWorldManifold(&wm);
-    ev.point = contact->GetManifold()->pointCount > 0 ? Vec2(wm.points[0].x, wm.points[0].y)
-                                                      : Vec2(0, 0);
+    ev.point =
+        contact->GetManifold()->pointCount > 0 ? Vec2(wm.points[0].x, wm.points[0].y) : Vec2(0, 0);
     out_.push_back(ev);
   }
 
@@ -132,7 +133,8 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
   static_body_ = world_->CreateBody(&sdef);
   // Moving obstacles are kinematic bodies of their own (moving_obstacles.cpp).
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i)
-    if (!scene.obstacles[i].motion) add_obstacle(static_body_, scene.obstacles[i], static_cast<int>(i));
+    if (!scene.obstacles[i].motion)
+      add_obstacle(static_body_, scene.obstacles[i], static_cast<int>(i));
   moving_ = std::make_unique<MovingObstacles>(*world_, scene);
   if (scene.bounds) add_walls(static_body_, *scene.bounds);
 

@@ -38,7 +38,8 @@ bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory,
     const KnownShape& k = memory.shape(index);
     if (boxes_apart(centre, centre, radius, k.exact)) continue;
     Verdict v = classify(centre, radius, k.exact);
-    if (v == Verdict::Unsure) v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
+    if (v == Verdict::Unsure)
+      v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
     if (v == Verdict::Overlap) return true;
   }
   return false;
@@ -64,7 +65,8 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // recovery the formation may pass nearer than the margins. While it
   // reshapes, its followers' targets move with the blend, which a
   // prediction of the formation as it is would not follow.
-  if (beta_ > 0 || target_beta_ > 0 || !predict_ || !agents_ || agents_->size() < 2 || leader_only_ || recovering_ || test_ != RegionTest::Exact ||
+  if (beta_ > 0 || target_beta_ > 0 || !predict_ || !agents_ || agents_->size() < 2 ||
+      leader_only_ || recovering_ || test_ != RegionTest::Exact ||
       static_cast<int>(agents_->size()) != formation_.size())
     return length;
   const UnicycleState& leader = (*agents_)[0];
@@ -84,8 +86,10 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // The shapes any follower could reach on this path, gathered once.
   const double reach = length + kSwingReach + reach_;
   b2AABB box;
-  box.lowerBound.Set(static_cast<float>(from.p.x() - reach), static_cast<float>(from.p.y() - reach));
-  box.upperBound.Set(static_cast<float>(from.p.x() + reach), static_cast<float>(from.p.y() + reach));
+  box.lowerBound.Set(static_cast<float>(from.p.x() - reach),
+                     static_cast<float>(from.p.y() - reach));
+  box.upperBound.Set(static_cast<float>(from.p.x() + reach),
+                     static_cast<float>(from.p.y() + reach));
   // (Not shapes_near: its cache serves the swept paths' queries.)
   memory.shapes_in(box, near_followers_);
 
@@ -101,7 +105,8 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
 
   const TurnRates rates = rates_at(v);
   const double horizon =
-      v > 0 ? length / v : std::abs(wrap_angle(psi - from.theta)) / std::max(w_in_place, 1e-9) + 2.0;
+      v > 0 ? length / v
+            : std::abs(wrap_angle(psi - from.theta)) / std::max(w_in_place, 1e-9) + 2.0;
   std::vector<Vec2> tested(predicted_.size());
   for (std::size_t i = 0; i < predicted_.size(); ++i) tested[i] = predicted_[i].p;
   double last_w = from.w;

@@ -45,8 +45,9 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
-  shape_ = leader_only_ || scene.leader.free_region_shape == RegionShape::Circle ? RegionShape::Circle
-                                                                                : RegionShape::Rectangle;
+  shape_ = leader_only_ || scene.leader.free_region_shape == RegionShape::Circle
+               ? RegionShape::Circle
+               : RegionShape::Rectangle;
   build_regions(0.0);
   predict_ = scene.leader.predict_followers;
   for (int i = 1; i < formation.size(); ++i) {
@@ -98,7 +99,8 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
       // The slots' widest lateral reach, whole and reshaped: in between, the
       // free region's half-width is their blend plus r + eps.
       for (const Vec2& q : slots_) lateral_whole_ = std::max(lateral_whole_, std::abs(q.y()));
-      for (const Vec2& q : reshaped_) lateral_reshaped_ = std::max(lateral_reshaped_, std::abs(q.y()));
+      for (const Vec2& q : reshaped_)
+        lateral_reshaped_ = std::max(lateral_reshaped_, std::abs(q.y()));
     }
     route_.emplace(scene, soft, hard, speed_ * params_.horizon + region_length_, rp);
   }
@@ -107,14 +109,12 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   command_speed_ = speed_;
 }
 
-
-
-
 bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
   // Steering at the goal with turn radius R, the leader passes within the goal
   // tolerance unless the goal lies inside its turning circle.
   const Vec2 to_goal = goal_ - from.p;
-  const double side = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - from.theta) >= 0 ? 1.0 : -1.0;
+  const double side =
+      wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - from.theta) >= 0 ? 1.0 : -1.0;
   const double w = limits_.turn_rate_limit(v, side);
   if (w <= 0) return false;
   const double r = v / w;
@@ -187,9 +187,12 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
   // With a route, the goal direction is its next waypoint's.
-  const Vec2 target = route_ ? route_->target(in.leader.p, in.leader.theta, in.time, in.memory->grid()) : goal_;
+  const Vec2 target =
+      route_ ? route_->target(in.leader.p, in.leader.theta, in.time, in.memory->grid()) : goal_;
   const Vec2 to_target = target - in.leader.p;
-  const Situation at{in, *in.memory, {in.leader.p, in.leader.theta},
+  const Situation at{in,
+                     *in.memory,
+                     {in.leader.p, in.leader.theta},
                      std::atan2(to_target.y(), to_target.x()),
                      std::max(std::min(full, to_goal.norm()), params_.segment)};
   view.goal_heading = at.goal_dir;
@@ -202,7 +205,8 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   rotation_held_ = was_rotating;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
-  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_) recovering_ = false;
+  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
+    recovering_ = false;
   // Eq. (7) holds the points already within its threshold here instead.
   eq7_.here = at.here;
   eq7_.hold = recovering_ ? paper_threshold_ + kRecoverReach : 0;

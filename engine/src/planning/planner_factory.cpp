@@ -1,15 +1,19 @@
-#include "formsim/planning/planner.hpp"
 #include "formsim/planning/free_region_planner.hpp"
+#include "formsim/planning/planner.hpp"
 #include "formsim/planning/straight_planner.hpp"
 #include "formsim/sim/simulation.hpp"
 
 namespace formsim {
 
-std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, const Formation& formation) {
+std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene,
+                                      const Formation& formation) {
   switch (kind) {
-    case PlannerKind::FreeRegion: return std::make_unique<FreeRegionPlanner>(scene, formation, false);
-    case PlannerKind::LeaderOnly: return std::make_unique<FreeRegionPlanner>(scene, formation, true);
-    case PlannerKind::Straight: return std::make_unique<StraightPlanner>(scene, formation);
+    case PlannerKind::FreeRegion:
+      return std::make_unique<FreeRegionPlanner>(scene, formation, false);
+    case PlannerKind::LeaderOnly:
+      return std::make_unique<FreeRegionPlanner>(scene, formation, true);
+    case PlannerKind::Straight:
+      return std::make_unique<StraightPlanner>(scene, formation);
   }
   return std::make_unique<FreeRegionPlanner>(scene, formation, false);
 }

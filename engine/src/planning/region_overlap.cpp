@@ -220,8 +220,8 @@ Verdict RectSweep::classify(const convex::Shape& s) {
   if (circle) {
     for (const Rect& r : r_) {
       const Vec2 q = s.centre - r.p;
-      const Vec2 near = r.p + std::clamp(q.dot(r.e1), x0_, x1_) * r.e1 +
-                        std::clamp(q.dot(r.e2), y0_, y1_) * r.e2;
+      const Vec2 near =
+          r.p + std::clamp(q.dot(r.e1), x0_, x1_) * r.e1 + std::clamp(q.dot(r.e2), y0_, y1_) * r.e2;
       const Vec2 dir = s.centre - near;
       const double len = dir.norm();
       if (len <= 0) continue;

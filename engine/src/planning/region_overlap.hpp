@@ -178,7 +178,8 @@ void disk_overlaps(const Vec2& centre, float radius, const ObstacleMemory& memor
     const KnownShape& k = memory.shape(index);
     if (boxes_apart(c, c, radius, k.exact) || !filter.admits(k.fixture)) continue;
     Verdict v = classify(c, radius, k.exact);
-    if (v == Verdict::Unsure) v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
+    if (v == Verdict::Unsure)
+      v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
     if (v == Verdict::Overlap && !on(k.fixture)) return;
   }
 }

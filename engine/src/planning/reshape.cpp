@@ -31,7 +31,8 @@ void FreeRegionPlanner::build_regions(double beta) {
   switch_region_ = grown(grow_ + kSwitchMargin);
   recover_region_ = grown(grow_ + kRecoverReach);
   slot_disks_.clear();
-  for (const Vec2& s : pts) slot_disks_.push_back(make_free_region({s}, body_grow_, FreeRegion::Shape::Circle));
+  for (const Vec2& s : pts)
+    slot_disks_.push_back(make_free_region({s}, body_grow_, FreeRegion::Shape::Circle));
   // The farthest any tested region reaches from the leader (the switch region
   // is the largest), plus the margin Box2D's fat AABBs already give.
   std::vector<Vec2> corners;
@@ -39,8 +40,8 @@ void FreeRegionPlanner::build_regions(double beta) {
   reach_ = 0;
   for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
   reach_ += 0.5;
-  region_length_ = region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius
-                                                              : region_.xmax - region_.xmin;
+  region_length_ =
+      region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius : region_.xmax - region_.xmin;
   paper_threshold_ = eq7_threshold(region_);
   paper_switch_threshold_ = paper_threshold_ + kSwitchMargin;
   eq7_.threshold = paper_threshold_;
@@ -58,10 +59,12 @@ double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
   // A disk's straight sweep is a capsule, held by the two ends' disks grown
   // to its corners.
   const Eq7Circles c = eq7_circles(r, params_.segment);
-  return r.shape == FreeRegion::Shape::Circle ? std::hypot(c.radius, 0.5 * params_.segment) : c.radius;
+  return r.shape == FreeRegion::Shape::Circle ? std::hypot(c.radius, 0.5 * params_.segment)
+                                              : c.radius;
 }
 
-std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots) {
+std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene,
+                                                    const std::vector<Vec2>& slots) {
   const FormationSpec& f = scene.formation;
   const double d = f.min_spacing_or_default();
   if (f.reshape == ReshapeKind::Scale) {
@@ -78,14 +81,16 @@ std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene, const st
     return slots[a].x() != slots[b].x() ? slots[a].x() > slots[b].x() : slots[a].y() > slots[b].y();
   });
   std::vector<Vec2> out(slots.size(), Vec2(0, 0));
-  for (std::size_t k = 0; k < order.size(); ++k) out[order[k]] = Vec2(-d * static_cast<double>(k + 1), 0);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    out[order[k]] = Vec2(-d * static_cast<double>(k + 1), 0);
   return out;
 }
 
 std::vector<Vec2> FreeRegionPlanner::slots_at(double beta) const {
   std::vector<Vec2> pts = slots_;
   if (beta > 0)
-    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = (1 - beta) * slots_[i] + beta * reshaped_[i];
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      pts[i] = (1 - beta) * slots_[i] + beta * reshaped_[i];
   return pts;
 }
 
@@ -112,8 +117,10 @@ void FreeRegionPlanner::choose_reshape(const Situation& at) {
 void FreeRegionPlanner::ramp_reshape(double dt) {
   // The commanded shape moves toward the chosen blend at kReshapeRate.
   const double before = beta_;
-  if (target_beta_ > beta_) beta_ = std::min(target_beta_, beta_ + kReshapeRate * dt);
-  else if (target_beta_ < beta_ && restore_allowed_) beta_ = std::max(target_beta_, beta_ - kReshapeRate * dt);
+  if (target_beta_ > beta_)
+    beta_ = std::min(target_beta_, beta_ + kReshapeRate * dt);
+  else if (target_beta_ < beta_ && restore_allowed_)
+    beta_ = std::max(target_beta_, beta_ - kReshapeRate * dt);
   beta_rate_ = dt > 0 ? (beta_ - before) / dt : 0.0;
   // While the formation narrows, Table 1 already tests the shape it is
   // narrowing to: the followers fall in on the way to the passage, and a

@@ -56,7 +56,8 @@ void dt_1d(float* f, int n, int stride, std::vector<float>& d, std::vector<int>&
   for (int q = 0; q < n; ++q) {
     while (z[static_cast<std::size_t>(j) + 1] < static_cast<float>(q)) ++j;
     const int p = v[static_cast<std::size_t>(j)];
-    d[static_cast<std::size_t>(q)] = static_cast<float>(q - p) * static_cast<float>(q - p) + f[p * stride];
+    d[static_cast<std::size_t>(q)] =
+        static_cast<float>(q - p) * static_cast<float>(q - p) + f[p * stride];
   }
   for (int q = 0; q < n; ++q) f[q * stride] = d[static_cast<std::size_t>(q)];
 }
@@ -145,12 +146,14 @@ void Route::distance_transform(const PointGrid& map) {
     for (const Vec2& p : t.pts) {
       const Vec2 q = (p - lo_) / cell_;
       if (q.x() < 0 || q.y() < 0 || q.x() >= nx_ || q.y() >= ny_) continue;
-      clearance_[static_cast<std::size_t>(static_cast<int>(q.y()) * nx_ + static_cast<int>(q.x()))] = 0;
+      clearance_[static_cast<std::size_t>(static_cast<int>(q.y()) * nx_ +
+                                          static_cast<int>(q.x()))] = 0;
     }
   std::vector<float> d, z;
   std::vector<int> v;
   for (int x = 0; x < nx_; ++x) dt_1d(clearance_.data() + x, ny_, nx_, d, v, z);
-  for (int y = 0; y < ny_; ++y) dt_1d(clearance_.data() + static_cast<std::ptrdiff_t>(y) * nx_, nx_, 1, d, v, z);
+  for (int y = 0; y < ny_; ++y)
+    dt_1d(clearance_.data() + static_cast<std::ptrdiff_t>(y) * nx_, nx_, 1, d, v, z);
   for (float& c : clearance_) c = c == kInf ? kInf : static_cast<float>(std::sqrt(c) * cell_);
 }
 
@@ -206,8 +209,8 @@ bool Route::search(const Vec2& from, double heading, double hard, double soft, d
   // Passable: the bodies fit (optimistically: the cell's best case), or the
   // leader's or the goal's own surroundings, to leave and to arrive.
   auto passable = [&](int c) {
-    return clearance_[static_cast<std::size_t>(c)] + slack * cell_ >= hard ||
-           near(c, from, soft) || near(c, goal_, soft);
+    return clearance_[static_cast<std::size_t>(c)] + slack * cell_ >= hard || near(c, from, soft) ||
+           near(c, goal_, soft);
   };
   // Near the start, going against the leader's heading costs a turn the
   // formation makes slowly: of two ways round, the one ahead.

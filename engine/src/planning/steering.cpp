@@ -8,7 +8,6 @@
 
 namespace formsim {
 
-
 SteeringLimits steering_limits(const Scene& scene, const Formation& formation) {
   SteeringLimits s;
   s.max_speed = scene.formation.max_speed;

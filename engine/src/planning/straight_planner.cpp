@@ -7,7 +7,9 @@
 namespace formsim {
 
 StraightPlanner::StraightPlanner(const Scene& scene, const Formation& formation)
-    : goal_(scene.leader.goal), speed_(scene.leader.speed), limits_(steering_limits(scene, formation)) {}
+    : goal_(scene.leader.goal),
+      speed_(scene.leader.speed),
+      limits_(steering_limits(scene, formation)) {}
 
 Command StraightPlanner::plan(const PlannerInput& in, PlannerView& view) {
   const Vec2 to_goal = goal_ - in.leader.p;

@@ -43,7 +43,8 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
   // from the leader, every way out from one end): the answers are kept until
   // the known shapes change.
   for (const NearAnswer& a : near_answers_)
-    if (a.memory == &memory && a.version == memory.shapes_version() && a.c == c && a.length == length)
+    if (a.memory == &memory && a.version == memory.shapes_version() && a.c == c &&
+        a.length == length)
       return a.nothing;
   const double r = length + reach_;
   b2AABB box;
@@ -70,8 +71,7 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
     if (switching) t.threshold = paper_switch_threshold_;
     return points_clear(region_, a, b, memory, t);
   }
-  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false}))
-    return false;
+  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false})) return false;
   // A shape the switch margin already meets here cannot be blamed on the new
   // heading; it is held to the touch region, so a switch never brings it nearer.
   if (switching && !switch_band_.empty() &&
@@ -97,7 +97,8 @@ double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, do
 double FreeRegionPlanner::clear_length(const SweepSpec& spec, const UnicycleState& from, double psi,
                                        double length, const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
-  if (!footprint) return sweep_path(spec, from, psi, length, memory, nullptr, nullptr, nullptr, true);
+  if (!footprint)
+    return sweep_path(spec, from, psi, length, memory, nullptr, nullptr, nullptr, true);
   left_.clear();
   right_.clear();
   const double len = sweep_path(spec, from, psi, length, memory, &left_, &right_, nullptr, true);
@@ -107,10 +108,9 @@ double FreeRegionPlanner::clear_length(const SweepSpec& spec, const UnicycleStat
 }
 
 double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi,
-                                     double length,
-                                     const ObstacleMemory& memory, std::vector<Vec2>* left,
-                                     std::vector<Vec2>* right, Pose* end_pose, bool measure,
-                                     int* hint) const {
+                                     double length, const ObstacleMemory& memory,
+                                     std::vector<Vec2>* left, std::vector<Vec2>* right,
+                                     Pose* end_pose, bool measure, int* hint) const {
   const bool open = !left && nothing_near(from.p, length, memory);
   const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
   const TurnRates rates = rates_at(v);
@@ -126,7 +126,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   double last_w = from.w;
   auto steer = [&](const UnicycleState& at) {
     Command u = steer_towards(at, psi, v, rates, limits_.heading_gain);
-    if (turn_accel_ > 0) u.w = std::clamp(u.w, last_w - turn_accel_ * dt, last_w + turn_accel_ * dt);
+    if (turn_accel_ > 0)
+      u.w = std::clamp(u.w, last_w - turn_accel_ * dt, last_w + turn_accel_ * dt);
     return u;
   };
   const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
@@ -150,7 +151,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       // Only a saturated rate can hold for the next step: a proportional one
       // changes with the heading error at every step.
       const bool saturated = u.w == rates.left || u.w == -rates.right;
-      while (saturated && u.v > 0 && since_test < ds_max && travelled < length && continues(theta)) {
+      while (saturated && u.v > 0 && since_test < ds_max && travelled < length &&
+             continues(theta)) {
         s.theta = theta;
         if (steer(s).w != u.w) break;
         theta += u.w * dt;
@@ -163,7 +165,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       } else {
         // integrate_unicycle's chord, its mid-step heading written from psi.
         const double half = 0.5 * u.w * dt;
-        pose.p += tail_step(psi, cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
+        pose.p += tail_step(psi, cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half,
+                            u.v * dt * sinc(half));
       }
       pose.theta = theta;
       s.p = pose.p;
@@ -185,7 +188,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       // Eq. (7) looks at the region's centre: sample it along the way.
       const int n = std::max(1, static_cast<int>(std::ceil(rest / ds_max)));
       for (int i = 1; i <= n; ++i) {
-        const Pose p = i == n ? end : Pose{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
+        const Pose p =
+            i == n ? end : Pose{pose.p + (rest * i / n) * heading(pose.theta), pose.theta};
         segments_.push_back({p, pose, travelled + rest * (i - 1) / n, 0, i == n, false});
       }
     } else {
@@ -199,7 +203,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   };
   const Pose start{from.p, from.theta};
   auto clear = [&](std::size_t i) {
-    return open || sweep_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
+    return open ||
+           sweep_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
   };
   // A blocked segment's length, or for the straight run when measuring, how
   // far it is clear, by halving.
@@ -250,9 +255,10 @@ bool FreeRegionPlanner::has_exit(const SweepSpec& spec, const Pose& end, double 
   UnicycleState s;
   s.p = end.p;
   s.theta = end.theta;
-  for (double dev : {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
-    if (sweep_path(spec, s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr, false) >=
-        exit_len)
+  for (double dev :
+       {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
+    if (sweep_path(spec, s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr,
+                   false) >= exit_len)
       return true;
   return false;
 }
@@ -283,14 +289,16 @@ double FreeRegionPlanner::verdict(const SweepSpec& spec, const UnicycleState& fr
                                   double look, double full_look, const ObstacleMemory& memory,
                                   bool measure, int* hint) const {
   Pose end;
-  const double len = sweep_path(spec, from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
+  const double len =
+      sweep_path(spec, from, psi, look, memory, nullptr, nullptr, &end, measure, hint);
   if (len < look) return len;
   const double followers = followers_clear(spec, from, psi, look, memory);
   if (followers < look) return followers;
   // A path that ends at the goal, or whose look-ahead reaches it, needs no way out.
   if ((end.p - goal_).norm() <= std::max(tolerance_, params_.segment)) return look;
   // The way out must reach as far as a full look-ahead would have, plus a turn.
-  const double exit_len = std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
+  const double exit_len =
+      std::max(full_look - look, 0.0) + limits_.min_turn_radius + region_length_;
   return has_exit(spec, end, exit_len, memory) ? look : 0.99 * look;
 }
 

@@ -20,7 +20,8 @@ Scene formation_view(const Scene& scene, std::size_t k) {
 std::vector<AgentSpec> all_agents(const Scene& scene) {
   if (scene.formations.empty()) return scene.agents;
   std::vector<AgentSpec> out;
-  for (const FormationEntry& e : scene.formations) out.insert(out.end(), e.agents.begin(), e.agents.end());
+  for (const FormationEntry& e : scene.formations)
+    out.insert(out.end(), e.agents.begin(), e.agents.end());
   return out;
 }
 
@@ -30,7 +31,8 @@ const LeaderSpec& leader_of(const Scene& scene, std::size_t k) {
 
 std::size_t first_agent(const Scene& scene, std::size_t k) {
   std::size_t n = 0;
-  for (std::size_t j = 0; j < k && j < scene.formations.size(); ++j) n += scene.formations[j].agents.size();
+  for (std::size_t j = 0; j < k && j < scene.formations.size(); ++j)
+    n += scene.formations[j].agents.size();
   return n;
 }
 

@@ -111,8 +111,7 @@ bool polygon_is_convex(const std::vector<Vec2>& pts) {
 
 std::string polygon_defect(const std::vector<Vec2>& pts) {
   const std::size_t n = pts.size();
-  if (n < 3)
-    return "has " + std::to_string(n) + " vertices; a polygon needs at least 3";
+  if (n < 3) return "has " + std::to_string(n) + " vertices; a polygon needs at least 3";
   if (n > static_cast<std::size_t>(b2_maxPolygonVertices))
     return "has " + std::to_string(n) + " vertices; Box2D polygons have at most " +
            std::to_string(b2_maxPolygonVertices) + " (split it into several obstacles)";
@@ -135,10 +134,10 @@ std::string polygon_defect(const std::vector<Vec2>& pts) {
     if (off <= 1e-6 * (pts[far] - pts[0]).norm())
       return "is degenerate: its area is ~0 (all vertices on one line)";
   }
-  if (!polygon_is_simple(pts)) return "is self-intersecting (its edges cross); list the vertices in order around the shape";
+  if (!polygon_is_simple(pts))
+    return "is self-intersecting (its edges cross); list the vertices in order around the shape";
   const double area = std::abs(signed_area(pts));
-  if (area <= std::max(1e-6 * diag2(pts), 1e-12))
-    return "is degenerate: its area is ~0";
+  if (area <= std::max(1e-6 * diag2(pts), 1e-12)) return "is degenerate: its area is ~0";
   if (!polygon_is_convex(pts))
     return "is not convex; Box2D needs convex polygons (split it into convex pieces)";
   return {};
@@ -204,15 +203,19 @@ double signed_distance_to_polygon(const Vec2& p, const std::vector<Vec2>& pts) {
   if (n == 0) return std::numeric_limits<double>::infinity();
   if (n == 1) return (p - pts[0]).norm();
   double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) d = std::min(d, distance_to_segment(p, pts[i], pts[(i + 1) % n]));
+  for (std::size_t i = 0; i < n; ++i)
+    d = std::min(d, distance_to_segment(p, pts[i], pts[(i + 1) % n]));
   return point_in_polygon(p, pts) ? -d : d;
 }
 
 double signed_distance(const Vec2& p, const Obstacle& o) {
   switch (o.kind) {
-    case Obstacle::Kind::Circle: return signed_distance_to_circle(p, o.center, o.radius);
-    case Obstacle::Kind::Box: return signed_distance_to_box(p, o.center, o.size, o.angle_deg);
-    case Obstacle::Kind::Polygon: return signed_distance_to_polygon(p, o.points);
+    case Obstacle::Kind::Circle:
+      return signed_distance_to_circle(p, o.center, o.radius);
+    case Obstacle::Kind::Box:
+      return signed_distance_to_box(p, o.center, o.size, o.angle_deg);
+    case Obstacle::Kind::Polygon:
+      return signed_distance_to_polygon(p, o.points);
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -232,13 +235,19 @@ std::array<Vec2, 2> obstacle_aabb(const Obstacle& o) {
     case Obstacle::Kind::Box: {
       const auto c = box_corners(o.center, o.size, o.angle_deg);
       Vec2 lo = c[0], hi = c[0];
-      for (const Vec2& p : c) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+      for (const Vec2& p : c) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
       return {lo, hi};
     }
     case Obstacle::Kind::Polygon: {
       if (o.points.empty()) return {Vec2::Zero(), Vec2::Zero()};
       Vec2 lo = o.points[0], hi = o.points[0];
-      for (const Vec2& p : o.points) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+      for (const Vec2& p : o.points) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
       return {lo, hi};
     }
   }
@@ -247,9 +256,12 @@ std::array<Vec2, 2> obstacle_aabb(const Obstacle& o) {
 
 const char* to_string(Obstacle::Kind kind) {
   switch (kind) {
-    case Obstacle::Kind::Circle: return "circle";
-    case Obstacle::Kind::Box: return "box";
-    case Obstacle::Kind::Polygon: return "polygon";
+    case Obstacle::Kind::Circle:
+      return "circle";
+    case Obstacle::Kind::Box:
+      return "box";
+    case Obstacle::Kind::Polygon:
+      return "polygon";
   }
   return "?";
 }
@@ -281,7 +293,8 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
   return h;
 }
 
-void convex_hull(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std::vector<Vec2>& hull) {
+void convex_hull(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch,
+                 std::vector<Vec2>& hull) {
   scratch.assign(pts.begin(), pts.end());
   monotone_chain(scratch, hull);
 }

@@ -47,7 +47,8 @@ Vec2 motion_offset(const Obstacle& o, double t) {
 
 double motion_speed(const Obstacle& o) {
   if (!o.motion) return 0;
-  return o.motion->kind == ObstacleMotion::Kind::Velocity ? o.motion->velocity.norm() : o.motion->speed;
+  return o.motion->kind == ObstacleMotion::Kind::Velocity ? o.motion->velocity.norm()
+                                                          : o.motion->speed;
 }
 
 double max_obstacle_speed(const Scene& scene) {

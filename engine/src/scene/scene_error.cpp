@@ -16,11 +16,16 @@ std::string format(const std::string& file, int line, const std::string& key_pat
     static const char* hex = "0123456789abcdef";
     for (char c : key_path) {
       const auto u = static_cast<unsigned char>(c);
-      if (c == '\n') out += "\\n";
-      else if (c == '\r') out += "\\r";
-      else if (c == '\t') out += "\\t";
-      else if (u < 0x20 || u == 0x7f) out.append("\\x").append(1, hex[u >> 4]).append(1, hex[u & 15]);
-      else out += c;
+      if (c == '\n')
+        out += "\\n";
+      else if (c == '\r')
+        out += "\\r";
+      else if (c == '\t')
+        out += "\\t";
+      else if (u < 0x20 || u == 0x7f)
+        out.append("\\x").append(1, hex[u >> 4]).append(1, hex[u & 15]);
+      else
+        out += c;
     }
     out += ": ";
   }

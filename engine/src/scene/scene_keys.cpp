@@ -40,7 +40,9 @@ struct Codec<int> {
 template <>
 struct Codec<std::uint64_t> {
   static std::uint64_t read(YamlReader& r, const Val& v) { return r.unsigned_integer(v); }
-  static void emit(YAML::Emitter& out, std::uint64_t x) { out << static_cast<unsigned long long>(x); }
+  static void emit(YAML::Emitter& out, std::uint64_t x) {
+    out << static_cast<unsigned long long>(x);
+  }
 };
 template <>
 struct Codec<bool> {
@@ -96,34 +98,49 @@ template <auto M, Save save, bool required = false>
 constexpr Field<typename MemberOf<M>::Owner> row(const char* key) {
   using S = typename MemberOf<M>::Owner;
   using T = typename MemberOf<M>::Type;
-  return {key, required, !std::is_same_v<T, Vec2>,
+  return {key,
+          required,
+          !std::is_same_v<T, Vec2>,
           [](YamlReader& r, const Val& v, S& s) { s.*M = Codec<T>::read(r, v); },
           [](const S& s) {
-            if constexpr (save == Save::IfSet) return (s.*M).has_value();
-            else if constexpr (save == Save::IfChanged) return s.*M != S{}.*M;
-            else return true;
+            if constexpr (save == Save::IfSet)
+              return (s.*M).has_value();
+            else if constexpr (save == Save::IfChanged)
+              return s.*M != S{}.*M;
+            else
+              return true;
           },
           [](YAML::Emitter& out, const S& s) { Codec<T>::emit(out, s.*M); }};
 }
 // Read when present (else the default), always saved.
 template <auto M>
-constexpr auto always(const char* key) { return row<M, Save::Always>(key); }
+constexpr auto always(const char* key) {
+  return row<M, Save::Always>(key);
+}
 // Must be in the file; always saved.
 template <auto M>
-constexpr auto required(const char* key) { return row<M, Save::Always, true>(key); }
+constexpr auto required(const char* key) {
+  return row<M, Save::Always, true>(key);
+}
 // An optional member: saved when set.
 template <auto M>
-constexpr auto if_set(const char* key) { return row<M, Save::IfSet>(key); }
+constexpr auto if_set(const char* key) {
+  return row<M, Save::IfSet>(key);
+}
 // Saved only when it differs from the default, so that scenes not using it
 // keep the docs/design.md layout.
 template <auto M>
-constexpr auto if_changed(const char* key) { return row<M, Save::IfChanged>(key); }
+constexpr auto if_changed(const char* key) {
+  return row<M, Save::IfChanged>(key);
+}
 
 template <class S>
 void read_table(YamlReader& r, MapReader& m, std::span<const Field<S>> fields, S& s) {
   for (const Field<S>& f : fields) {
-    if (f.required) f.read(r, m.required(f.key), s);
-    else if (const auto v = m.optional(f.key)) f.read(r, *v, s);
+    if (f.required)
+      f.read(r, m.required(f.key), s);
+    else if (const auto v = m.optional(f.key))
+      f.read(r, *v, s);
   }
 }
 
@@ -141,8 +158,10 @@ void add_table(std::span<const Field<S>> fields, const std::string& path, KeyMap
                std::set<std::string>& maps) {
   std::set<std::string>& here = keys[path];
   for (const Field<S>& f : fields) {
-    if (f.nested) f.nested(path + "." + f.key, keys, maps);
-    else if (f.scalar) here.insert(f.key);
+    if (f.nested)
+      f.nested(path + "." + f.key, keys, maps);
+    else if (f.scalar)
+      here.insert(f.key);
   }
 }
 
@@ -151,7 +170,9 @@ template <auto M, const auto& Table>
 constexpr Field<typename MemberOf<M>::Owner> block(const char* key) {
   using S = typename MemberOf<M>::Owner;
   using Sub = typename MemberOf<M>::Type;
-  return {key, false, false,
+  return {key,
+          false,
+          false,
           [](YamlReader& r, const Val& v, S& s) {
             MapReader m(r, v);
             read_table<Sub>(r, m, Table, s.*M);
@@ -236,29 +257,47 @@ constexpr Field<ExpectUnder> kExpectUnderKeys[] = {
 
 }  // namespace
 
-void read_keys(YamlReader& r, MapReader& m, TimeSpec& out) { read_table<TimeSpec>(r, m, kTimeKeys, out); }
+void read_keys(YamlReader& r, MapReader& m, TimeSpec& out) {
+  read_table<TimeSpec>(r, m, kTimeKeys, out);
+}
 void read_keys(YamlReader& r, MapReader& m, FormationSpec& out) {
   read_table<FormationSpec>(r, m, kFormationKeys, out);
 }
-void read_keys(YamlReader& r, MapReader& m, LeaderSpec& out) { read_table<LeaderSpec>(r, m, kLeaderKeys, out); }
-void read_keys(YamlReader& r, MapReader& m, Expect& out) { read_table<Expect>(r, m, kExpectKeys, out); }
+void read_keys(YamlReader& r, MapReader& m, LeaderSpec& out) {
+  read_table<LeaderSpec>(r, m, kLeaderKeys, out);
+}
+void read_keys(YamlReader& r, MapReader& m, Expect& out) {
+  read_table<Expect>(r, m, kExpectKeys, out);
+}
 void read_keys(YamlReader& r, MapReader& m, ExpectUnder& out) {
   read_table<ExpectUnder>(r, m, kExpectUnderKeys, out);
 }
 
 void emit_keys(YAML::Emitter& out, const TimeSpec& v) { emit_table<TimeSpec>(out, kTimeKeys, v); }
-void emit_keys(YAML::Emitter& out, const FormationSpec& v) { emit_table<FormationSpec>(out, kFormationKeys, v); }
-void emit_keys(YAML::Emitter& out, const LeaderSpec& v) { emit_table<LeaderSpec>(out, kLeaderKeys, v); }
+void emit_keys(YAML::Emitter& out, const FormationSpec& v) {
+  emit_table<FormationSpec>(out, kFormationKeys, v);
+}
+void emit_keys(YAML::Emitter& out, const LeaderSpec& v) {
+  emit_table<LeaderSpec>(out, kLeaderKeys, v);
+}
 void emit_keys(YAML::Emitter& out, const Expect& v) { emit_table<Expect>(out, kExpectKeys, v); }
-void emit_keys(YAML::Emitter& out, const ExpectUnder& v) { emit_table<ExpectUnder>(out, kExpectUnderKeys, v); }
+void emit_keys(YAML::Emitter& out, const ExpectUnder& v) {
+  emit_table<ExpectUnder>(out, kExpectUnderKeys, v);
+}
 
-void add_scalar_keys(Block block, const std::string& path, KeyMap& keys, std::set<std::string>& maps) {
+void add_scalar_keys(Block block, const std::string& path, KeyMap& keys,
+                     std::set<std::string>& maps) {
   switch (block) {
-    case Block::Time: return add_table<TimeSpec>(kTimeKeys, path, keys, maps);
-    case Block::Formation: return add_table<FormationSpec>(kFormationKeys, path, keys, maps);
-    case Block::Leader: return add_table<LeaderSpec>(kLeaderKeys, path, keys, maps);
-    case Block::Expect: return add_table<Expect>(kExpectKeys, path, keys, maps);
-    case Block::ExpectUnder: return add_table<ExpectUnder>(kExpectUnderKeys, path, keys, maps);
+    case Block::Time:
+      return add_table<TimeSpec>(kTimeKeys, path, keys, maps);
+    case Block::Formation:
+      return add_table<FormationSpec>(kFormationKeys, path, keys, maps);
+    case Block::Leader:
+      return add_table<LeaderSpec>(kLeaderKeys, path, keys, maps);
+    case Block::Expect:
+      return add_table<Expect>(kExpectKeys, path, keys, maps);
+    case Block::ExpectUnder:
+      return add_table<ExpectUnder>(kExpectUnderKeys, path, keys, maps);
   }
 }
 

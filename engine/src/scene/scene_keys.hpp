@@ -32,7 +32,8 @@ void emit_keys(YAML::Emitter& out, const ExpectUnder& v);
 // The tables' scalar keys by the path of their map (`prefix` + block, nested
 // blocks below it), and their nested maps, which --set may create.
 enum class Block { Time, Formation, Leader, Expect, ExpectUnder };
-void add_scalar_keys(Block block, const std::string& path, std::map<std::string, std::set<std::string>>& keys,
+void add_scalar_keys(Block block, const std::string& path,
+                     std::map<std::string, std::set<std::string>>& keys,
                      std::set<std::string>& maps);
 
 // Shortest text that parses back to exactly `v`; emitted as a plain scalar.

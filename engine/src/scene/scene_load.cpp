@@ -28,7 +28,6 @@
 
 namespace formsim {
 
-
 namespace {
 
 using detail::line_of;
@@ -62,7 +61,8 @@ void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) 
     switch (ag.role) {
       case Role::Leader:
         if (auto v = a.optional("leader")) r.fail(*v, "the leader follows no one; remove this key");
-        if (auto v = a.optional("leaders")) r.fail(*v, "the leader follows no one; remove this key");
+        if (auto v = a.optional("leaders"))
+          r.fail(*v, "the leader follows no one; remove this key");
         break;
       case Role::Sbc: {
         if (auto v = a.optional("leaders"))
@@ -108,7 +108,8 @@ void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
       r.fail(*v, std::string("a scene with formations lists each formation's ") + key +
                      " inside its entry; remove the top-level " + key);
     }
-  const std::vector<Val> entries = r.list(fv, "a list of formations, each {agents: [...], leader: {...}}");
+  const std::vector<Val> entries =
+      r.list(fv, "a list of formations, each {agents: [...], leader: {...}}");
   if (entries.empty()) r.fail(fv, "must list at least one formation");
   for (const Val& e : entries) {
     MapReader m(r, e);
@@ -137,7 +138,8 @@ ObstacleMotion read_motion(YamlReader& r, const Val& v) {
     out.velocity = r.vec2(*velocity, "[vx, vy]");
     for (const char* key : {"speed", "loop"})
       if (auto extra = m.optional(key))
-        r.fail(*extra, "belongs to a waypoints motion; a velocity motion is just velocity: [vx, vy]");
+        r.fail(*extra,
+               "belongs to a waypoints motion; a velocity motion is just velocity: [vx, vy]");
   } else if (waypoints) {
     out.kind = ObstacleMotion::Kind::Waypoints;
     for (const Val& p : r.list(*waypoints, "a list of [x, y] waypoints"))
@@ -159,14 +161,19 @@ void read_obstacles(YamlReader& r, MapReader& top, Scene& s) {
   static const char* const kShapes[] = {"circle", "box", "polygon"};
   for (const Val& e : r.list(*ov, "a list of obstacles")) {
     if (!e.node.IsMap())
-      r.fail(e, "an obstacle is a mapping with one shape, circle: {...}, box: {...} or polygon: {...}, "
-                "and optionally motion: {...}; got " + detail::describe(e.node));
+      r.fail(
+          e,
+          "an obstacle is a mapping with one shape, circle: {...}, box: {...} or polygon: {...}, "
+          "and optionally motion: {...}; got " +
+              detail::describe(e.node));
     MapReader one(r, e);
     int shapes = 0;
     for (const char* k : kShapes) shapes += one.has(k) ? 1 : 0;
     if (shapes > 1 || (shapes == 0 && e.node.size() > 1 && !one.has("motion")))
-      r.fail(e, "an obstacle has exactly one shape (circle, box or polygon), and optionally motion; got " +
-                    std::to_string(e.node.size()) + " keys");
+      r.fail(e,
+             "an obstacle has exactly one shape (circle, box or polygon), and optionally motion; "
+             "got " +
+                 std::to_string(e.node.size()) + " keys");
     Obstacle o;
     std::optional<Val> body;
     if ((body = one.optional("circle"))) {
@@ -196,7 +203,9 @@ void read_obstacles(YamlReader& r, MapReader& top, Scene& s) {
           break;
         }
       if (k == "?")
-        r.fail(e, "a moving obstacle needs its shape too: circle: {...}, box: {...} or polygon: {...}");
+        r.fail(
+            e,
+            "a moving obstacle needs its shape too: circle: {...}, box: {...} or polygon: {...}");
       r.fail(e.path + "." + k, e.line, "unknown obstacle kind (expected circle, box or polygon)");
     }
     if (auto mv = one.optional("motion")) o.motion = read_motion(r, *mv);
@@ -228,8 +237,10 @@ LoadedScene read_scene(const YAML::Node& root, const std::string& file,
   YamlReader r(file, out.lines, overridden);
   Val rv{root, "", std::max(1, line_of(root))};
   if (!root.IsMap())
-    r.fail(rv, "a scene file is a mapping of keys (version, name, time, formation, agents, "
-               "leader, ...); got " + detail::describe(root) + " at the top level");
+    r.fail(rv,
+           "a scene file is a mapping of keys (version, name, time, formation, agents, "
+           "leader, ...); got " +
+               detail::describe(root) + " at the top level");
   MapReader top(r, rv);
   Scene& s = out.scene;
   const Val vv = top.required("version");
@@ -257,7 +268,8 @@ LoadedScene read_scene(const YAML::Node& root, const std::string& file,
 }
 
 std::size_t count_lines_before(const std::string& text, std::size_t pos) {
-  return static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+  return static_cast<std::size_t>(
+      std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
 // Records where each document starts; ignores everything else.
@@ -268,7 +280,8 @@ class DocumentStarts : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
                        YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
@@ -294,8 +307,9 @@ void check_single_document(const std::string& text, const std::string& name) {
   const YAML::Mark& b = h.starts[1];
   const int line = b.is_null() ? 0 : b.line + 1;
   if (a.pos == b.pos)
-    throw SceneError(name, line, "",
-                     "YAML syntax error: unexpected token (column " + std::to_string(b.column + 1) + ")");
+    throw SceneError(
+        name, line, "",
+        "YAML syntax error: unexpected token (column " + std::to_string(b.column + 1) + ")");
   throw SceneError(name, line, "", "a second YAML document starts here; a scene file holds one");
 }
 
@@ -316,8 +330,10 @@ constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
 
 SceneError too_large(const std::string& name, const std::string& size) {
   std::string msg = "the scene file is ";
-  msg.append(size).append(" bytes; scene files are limited to 4 MiB (")
-      .append(std::to_string(kMaxSceneBytes)).append(" bytes)");
+  msg.append(size)
+      .append(" bytes; scene files are limited to 4 MiB (")
+      .append(std::to_string(kMaxSceneBytes))
+      .append(" bytes)");
   return SceneError(name, 0, "", msg);
 }
 }  // namespace
@@ -333,10 +349,13 @@ LoadedScene load_scene_string(const std::string& text, const std::string& name,
     check_single_document(text, name);
     YAML::Node root = YAML::Load(text);
     if (!root.IsDefined() || root.IsNull())
-      throw SceneError(name, 1, "", "the scene file is empty (expected a mapping with version, name, time, ...)");
+      throw SceneError(
+          name, 1, "",
+          "the scene file is empty (expected a mapping with version, name, time, ...)");
     std::set<std::string> overridden;
     if (!overrides.empty() && !root.IsMap())
-      throw SceneError(name, std::max(1, line_of(root)), "", "top level is not a mapping; cannot apply --set");
+      throw SceneError(name, std::max(1, line_of(root)), "",
+                       "top level is not a mapping; cannot apply --set");
     for (const std::string& o : overrides) overridden.insert(detail::apply_scene_override(root, o));
     LoadedScene out = read_scene(root, name, overridden);
     try {
@@ -350,9 +369,10 @@ LoadedScene load_scene_string(const std::string& text, const std::string& name,
   } catch (const SceneError&) {
     throw;
   } catch (const YAML::ParserException& e) {
-    throw SceneError(name, e.mark.is_null() ? 0 : e.mark.line + 1, "",
-                     "YAML syntax error: " + e.msg +
-                         (e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")"));
+    throw SceneError(
+        name, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+        "YAML syntax error: " + e.msg +
+            (e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")"));
   } catch (const YAML::Exception& e) {
     throw SceneError(name, e.mark.is_null() ? 0 : e.mark.line + 1, "", "YAML error: " + e.msg);
   } catch (const std::exception& e) {
@@ -383,6 +403,5 @@ LoadedScene load_scene_file(const std::string& path, const std::vector<std::stri
   if (in.bad()) throw SceneError(path, 0, "", std::string("cannot read: ") + std::strerror(errno));
   return load_scene_string(text, path, overrides);
 }
-
 
 }  // namespace formsim

@@ -1,9 +1,9 @@
 // Overrides (--set key.path=value) applied to the YAML tree before it is
 // read, and the keys they may set. Errors in an override itself are
 // reported with the file name "--set" and line 0.
+#include "scene_overrides.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "scene_keys.hpp"
-#include "scene_overrides.hpp"
 #include "yaml_reader.hpp"
 
 #include <algorithm>
@@ -21,7 +21,6 @@ namespace formsim {
 namespace {
 
 using detail::line_of;
-
 
 // Scalar keys that may be set even when absent from the file, by the path of
 // their map (list indices written as []), and the optional maps that may be
@@ -84,7 +83,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
   std::size_t start = 0;
   while (true) {
     const auto dot = path.find('.', start);
-    std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     Segment seg;
     const auto br = part.find('[');
     if (br != std::string::npos) {
@@ -121,7 +121,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
     const bool last = i + 1 == segs.size() && !seg.index;
     const std::string here = walked.empty() ? seg.key : walked + "." + seg.key;
     const std::string here_schema = schema.empty() ? seg.key : schema + "." + seg.key;
-    if (!node.IsMap()) set_fail(path, "'" + walked + "' is " + detail::describe(node) + ", not a mapping");
+    if (!node.IsMap())
+      set_fail(path, "'" + walked + "' is " + detail::describe(node) + ", not a mapping");
     YAML::Node child = node[seg.key];  // node is a map: non-const [] on a map is safe
     if (!child.IsDefined()) {
       node.remove(seg.key);  // undo any zombie
@@ -144,17 +145,20 @@ std::string apply_override(YAML::Node root, const std::string& text) {
     walked = here;
     schema = here_schema;
     if (seg.index) {
-      if (!child.IsSequence()) set_fail(path, "'" + walked + "' is " + detail::describe(child) + ", not a list");
+      if (!child.IsSequence())
+        set_fail(path, "'" + walked + "' is " + detail::describe(child) + ", not a list");
       if (*seg.index >= child.size())
         set_fail(path, "index " + std::to_string(*seg.index) + " is past the end of '" + walked +
                            "' (" + std::to_string(child.size()) + " entries)");
-      // Appended, not "[" + ...: GCC 12 warns falsely (-Wstringop-overflow) on "literal" + std::string.
+      // Appended, not "[" + ...: GCC 12 warns falsely (-Wstringop-overflow) on "literal" +
+      // std::string.
       walked.append("[").append(std::to_string(*seg.index)).append("]");
       schema += "[]";
       if (i + 1 == segs.size()) {
         YAML::Node elem = child[*seg.index];
         if (elem.IsMap() || elem.IsSequence())
-          set_fail(path, "'" + walked + "' is " + detail::describe(elem) + "; --set changes scalars only");
+          set_fail(path, "'" + walked + "' is " + detail::describe(elem) +
+                             "; --set changes scalars only");
         child[*seg.index] = parsed;
         return walked;
       }

@@ -8,14 +8,16 @@
 
 #include <yaml-cpp/yaml.h>
 
-
 namespace formsim {
 
 const char* to_string(Role role) {
   switch (role) {
-    case Role::Leader: return "leader";
-    case Role::Sbc: return "sbc";
-    case Role::Ssc: return "ssc";
+    case Role::Leader:
+      return "leader";
+    case Role::Sbc:
+      return "sbc";
+    case Role::Ssc:
+      return "ssc";
   }
   return "?";
 }

@@ -112,7 +112,9 @@ void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
       std::snprintf(sin_text, sizeof sin_text, "%.3f", std::abs(sin_g));
       msg.append("' are (nearly) collinear, |sin(g_jk - g_ik)| = ").append(sin_text);
       msg.append(" < ").append(num(kSscGuard)).append("; make '").append(a.id);
-      msg.append("' an sbc follower of one of them (role: sbc, leader: ").append(a.leaders[0]).append(")");
+      msg.append("' an sbc follower of one of them (role: sbc, leader: ")
+          .append(a.leaders[0])
+          .append(")");
       c.fail(p + ".leaders", msg);
     }
   }
@@ -126,7 +128,8 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
   auto not_too_fast = [&](const std::string& path, double speed) {
     if (speed * dt > max_translation)
       c.fail(path, "is too fast for the step: " + num(speed) + " * dt = " + num(speed * dt) +
-                       " units per step exceeds Box2D's b2_maxTranslation (" + num(max_translation) + ")");
+                       " units per step exceeds Box2D's b2_maxTranslation (" +
+                       num(max_translation) + ")");
   };
   if (m.kind == ObstacleMotion::Kind::Velocity) {
     if (!m.velocity.allFinite()) c.fail(p + ".velocity", "must be finite");
@@ -138,7 +141,8 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
   constexpr double kFar = 1e6;
   for (std::size_t k = 0; k < m.waypoints.size(); ++k)
     if (!(m.waypoints[k].cwiseAbs().maxCoeff() <= kFar))
-      c.fail(p + ".waypoints[" + std::to_string(k) + "]", "must be finite and within " + num(kFar) + " of the origin");
+      c.fail(p + ".waypoints[" + std::to_string(k) + "]",
+             "must be finite and within " + num(kFar) + " of the origin");
   c.positive(p + ".speed", m.speed);
   not_too_fast(p + ".speed", m.speed);
   if (!(motion_path_length(o) > 1e-9))
@@ -165,7 +169,8 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   const Checker c(file, lines);
 
   if (s.version != 1)
-    c.fail("version", "unsupported version " + std::to_string(s.version) + "; this formsim reads version 1");
+    c.fail("version",
+           "unsupported version " + std::to_string(s.version) + "; this formsim reads version 1");
   if (s.name.empty()) c.fail("name", "must not be empty");
   c.printable("name", s.name);
 
@@ -182,8 +187,12 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     c.finite("bounds", b.ymin);
     c.finite("bounds", b.xmax);
     c.finite("bounds", b.ymax);
-    if (!(b.xmax > b.xmin)) c.fail("bounds", "xmax (" + num(b.xmax) + ") must be greater than xmin (" + num(b.xmin) + ")");
-    if (!(b.ymax > b.ymin)) c.fail("bounds", "ymax (" + num(b.ymax) + ") must be greater than ymin (" + num(b.ymin) + ")");
+    if (!(b.xmax > b.xmin))
+      c.fail("bounds",
+             "xmax (" + num(b.xmax) + ") must be greater than xmin (" + num(b.xmin) + ")");
+    if (!(b.ymax > b.ymin))
+      c.fail("bounds",
+             "ymax (" + num(b.ymax) + ") must be greater than ymin (" + num(b.ymin) + ")");
   }
 
   // formation
@@ -202,34 +211,39 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   c.non_negative("formation.start_jitter", f.start_jitter);
   // Jitter is noise on the start, not a different formation.
   if (f.start_jitter > 0.25 * f.spacing)
-    c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
-                                         num(0.25 * f.spacing) + ")");
+    c.fail("formation.start_jitter",
+           "must be at most a quarter of formation.spacing (" + num(0.25 * f.spacing) + ")");
 
   if (f.min_spacing) {
     // Shrunk that far, two neighbours' disks still keep epsilon between them.
     if (*f.min_spacing < 2 * f.agent_radius + f.epsilon)
       c.fail("formation.min_spacing", "must be at least 2 agent_radius + epsilon (" +
-                                          num(2 * f.agent_radius + f.epsilon) + "), got " + num(*f.min_spacing));
-    else if (*f.min_spacing > f.spacing)
-      c.fail("formation.min_spacing", "must be at most formation.spacing (" + num(f.spacing) + "), got " +
+                                          num(2 * f.agent_radius + f.epsilon) + "), got " +
                                           num(*f.min_spacing));
+    else if (*f.min_spacing > f.spacing)
+      c.fail("formation.min_spacing", "must be at most formation.spacing (" + num(f.spacing) +
+                                          "), got " + num(*f.min_spacing));
   }
   c.non_negative("formation.reshape_gain", f.reshape_gain);
   if (f.reshape != ReshapeKind::None && s.leader.route != RouteKind::Grid && s.formations.empty())
-    c.fail("formation.reshape", "needs leader.route: grid (the route finds the passages to reshape for)");
+    c.fail("formation.reshape",
+           "needs leader.route: grid (the route finds the passages to reshape for)");
 
   // Box2D moves a body at most b2_maxTranslation per step and turns it at most
   // b2_maxRotation; faster bodies are silently clamped.
   const double max_translation = static_cast<double>(b2_maxTranslation);
   if (f.max_speed * s.time.dt > max_translation)
-    c.fail("time.dt", "is too large: max_speed * dt = " + num(f.max_speed) + " * " + num(s.time.dt) +
-                          " = " + num(f.max_speed * s.time.dt) +
-                          " units per step exceeds Box2D's b2_maxTranslation (" + num(max_translation) +
+    c.fail("time.dt", "is too large: max_speed * dt = " + num(f.max_speed) + " * " +
+                          num(s.time.dt) + " = " + num(f.max_speed * s.time.dt) +
+                          " units per step exceeds Box2D's b2_maxTranslation (" +
+                          num(max_translation) +
                           "); use dt <= " + num(max_translation / f.max_speed));
-  const double max_rotation_deg = static_cast<double>(b2_maxRotation) * 180.0 / 3.14159265358979323846;
+  const double max_rotation_deg =
+      static_cast<double>(b2_maxRotation) * 180.0 / 3.14159265358979323846;
   if (f.max_turn_rate_deg * s.time.dt > max_rotation_deg)
-    c.fail("time.dt", "is too large: max_turn_rate_deg * dt = " + num(f.max_turn_rate_deg * s.time.dt) +
-                          " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
+    c.fail("time.dt",
+           "is too large: max_turn_rate_deg * dt = " + num(f.max_turn_rate_deg * s.time.dt) +
+               " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
 
   // agents
   if (s.agents.empty()) c.fail("agents", "must list at least the leader");
@@ -248,33 +262,40 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     switch (a.role) {
       case Role::Leader:
         ++leaders;
-        if (leaders > 1) c.fail(p + ".role", "a second leader; a formation has exactly one agent with role leader");
+        if (leaders > 1)
+          c.fail(p + ".role",
+                 "a second leader; a formation has exactly one agent with role leader");
         if (i != 0) c.fail(p + ".role", "the leader must be listed first in agents");
         if (!a.leaders.empty()) c.fail(p + ".leader", "the leader follows no one");
         if (a.slot) c.fail(p + ".slot", "the leader has no slot (slots are in the leader's frame)");
         break;
       case Role::Sbc:
         if (a.leaders.size() != 1)
-          c.fail(p + ".leader", "an sbc follower has exactly one leader, got " + std::to_string(a.leaders.size()));
+          c.fail(p + ".leader",
+                 "an sbc follower has exactly one leader, got " + std::to_string(a.leaders.size()));
         break;
       case Role::Ssc:
         if (a.leaders.size() != 2)
-          c.fail(p + ".leaders", "an ssc follower has exactly two leaders, got " + std::to_string(a.leaders.size()));
+          c.fail(p + ".leaders", "an ssc follower has exactly two leaders, got " +
+                                     std::to_string(a.leaders.size()));
         if (a.leaders[0] == a.leaders[1])
           c.fail(p + ".leaders", "the two leaders must differ, got '" + a.leaders[0] + "' twice");
         break;
     }
     if (i == 0 && a.role != Role::Leader)
-      c.fail(p + ".role", "the first agent must be the leader (role leader), got " + std::string(to_string(a.role)));
+      c.fail(p + ".role", "the first agent must be the leader (role leader), got " +
+                              std::string(to_string(a.role)));
     for (std::size_t k = 0; k < a.leaders.size(); ++k) {
       const std::string& l = a.leaders[k];
-      const std::string lp = a.role == Role::Sbc ? p + ".leader" : p + ".leaders[" + std::to_string(k) + "]";
+      const std::string lp =
+          a.role == Role::Sbc ? p + ".leader" : p + ".leaders[" + std::to_string(k) + "]";
       if (l == a.id) c.fail(lp, "agent '" + a.id + "' cannot follow itself");
       if (!ids.count(l)) {
         const bool later = std::any_of(s.agents.begin() + static_cast<long>(i) + 1, s.agents.end(),
                                        [&](const AgentSpec& b) { return b.id == l; });
         if (later)
-          c.fail(lp, "'" + a.id + "' follows '" + l + "', which is listed later; list leaders before their followers");
+          c.fail(lp, "'" + a.id + "' follows '" + l +
+                         "', which is listed later; list leaders before their followers");
         std::string known;
         for (const auto& id : ids) known += (known.empty() ? "" : ", ") + id;
         c.fail(lp, "unknown agent id '" + l + "' (earlier agents: " + known + ")");
@@ -288,13 +309,16 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   const LeaderSpec& L = s.leader;
   c.positive("leader.speed", L.speed);
   if (L.speed > f.max_speed)
-    c.fail("leader.speed", num(L.speed) + " exceeds formation.max_speed (" + num(f.max_speed) + ")");
+    c.fail("leader.speed",
+           num(L.speed) + " exceeds formation.max_speed (" + num(f.max_speed) + ")");
   c.finite("leader.goal", L.goal.x());
   c.finite("leader.goal", L.goal.y());
   c.positive("leader.goal_tolerance", L.goal_tolerance);
   c.positive("leader.sensor.range", L.sensor.range);
-  if (L.sensor.rays <= 0) c.fail("leader.sensor.rays", "must be > 0, got " + std::to_string(L.sensor.rays));
-  if (L.sensor.rays > 100000) c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
+  if (L.sensor.rays <= 0)
+    c.fail("leader.sensor.rays", "must be > 0, got " + std::to_string(L.sensor.rays));
+  if (L.sensor.rays > 100000)
+    c.fail("leader.sensor.rays", "at most 100000, got " + std::to_string(L.sensor.rays));
   c.positive("leader.sensor.rate_hz", L.sensor.rate_hz);
   c.non_negative("leader.sensor.noise", L.sensor.noise);
   c.non_negative("leader.sensor.bearing_noise_deg", L.sensor.bearing_noise_deg);
@@ -338,8 +362,8 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
       const Bounds& b = *s.bounds;
       if (a.x - r <= b.xmin || a.x + r >= b.xmax || a.y - r <= b.ymin || a.y + r >= b.ymax)
         c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " with radius " + num(r) +
-                      " is outside or touching the bounds walls [" + num(b.xmin) + ", " + num(b.ymin) +
-                      ", " + num(b.xmax) + ", " + num(b.ymax) + "]");
+                      " is outside or touching the bounds walls [" + num(b.xmin) + ", " +
+                      num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) + "]");
     }
     for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
       const Obstacle& o = s.obstacles[j];
@@ -360,16 +384,18 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     const Bounds& b = *s.bounds;
     const Vec2 g = L.goal;
     if (g.x() < b.xmin + r || g.x() > b.xmax - r || g.y() < b.ymin + r || g.y() > b.ymax - r)
-      c.fail("leader.goal", "goal " + pt(g.x(), g.y()) + " is outside the bounds [" + num(b.xmin) + ", " +
-                                num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) +
+      c.fail("leader.goal", "goal " + pt(g.x(), g.y()) + " is outside the bounds [" + num(b.xmin) +
+                                ", " + num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) +
                                 "] (or closer than agent_radius to a wall)");
   }
 
   // expect
   if (s.expect) {
     const Expect& e = *s.expect;
-    if (e.contacts && *e.contacts < 0) c.fail("expect.contacts", "must be >= 0, got " + std::to_string(*e.contacts));
-    if (e.max_formation_error_rms) c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
+    if (e.contacts && *e.contacts < 0)
+      c.fail("expect.contacts", "must be >= 0, got " + std::to_string(*e.contacts));
+    if (e.max_formation_error_rms)
+      c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
     if (e.outcome) c.one_of("expect.outcome", *e.outcome, {"reached", "unreachable", "timed_out"});
     for (const ExpectVariant& variant : kExpectVariants)

@@ -45,7 +45,8 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
   for (std::size_t k = 0; k < s.formations.size(); ++k) {
     const auto& agents = s.formations[k].agents;
     for (std::size_t i = 0; i < agents.size(); ++i) {
-      const std::string p = "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]";
+      const std::string p =
+          "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]";
       const auto [it, fresh] = owner.emplace(agents[i].id, k);
       if (!fresh && it->second != k)
         fail(p + ".id", "agent id '" + agents[i].id + "' is already used in formations[" +
@@ -58,10 +59,12 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
       for (std::size_t j = 0; j < agents[i].leaders.size(); ++j) {
         const auto it = owner.find(agents[i].leaders[j]);
         if (it == owner.end() || it->second == k) continue;
-        const std::string p = "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]" +
-                              (agents[i].role == Role::Sbc ? ".leader" : ".leaders[" + std::to_string(j) + "]");
+        const std::string p =
+            "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]" +
+            (agents[i].role == Role::Sbc ? ".leader" : ".leaders[" + std::to_string(j) + "]");
         fail(p, "'" + agents[i].id + "' follows '" + agents[i].leaders[j] + "' of formations[" +
-                    std::to_string(it->second) + "]; a follower's leaders are in its own formation");
+                    std::to_string(it->second) +
+                    "]; a follower's leaders are in its own formation");
       }
   }
 

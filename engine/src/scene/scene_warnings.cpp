@@ -29,12 +29,13 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
       if (nearest < 1 || nearest >= (1 << 20)) continue;
       std::string refs;
       for (const std::string& l : a.leaders) refs += (refs.empty() ? "" : ", ") + l;
-      const std::string path = scene.formations.empty()
-                                   ? "agents[" + std::to_string(i) + "]"
-                                   : "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]";
+      const std::string path = scene.formations.empty() ? "agents[" + std::to_string(i) + "]"
+                                                        : "formations[" + std::to_string(k) +
+                                                              "].agents[" + std::to_string(i) + "]";
       const bool one = a.leaders.size() == 1;
-      out.push_back(path + " (" + a.id + ") follows " + refs + (one ? ", not the leader" : ", neither the leader") +
-                    ": its error adds to " + (one ? refs + "'s" : "theirs") + " (" + std::to_string(nearest + 1) +
+      out.push_back(path + " (" + a.id + ") follows " + refs +
+                    (one ? ", not the leader" : ", neither the leader") + ": its error adds to " +
+                    (one ? refs + "'s" : "theirs") + " (" + std::to_string(nearest + 1) +
                     " links from the leader), and it swings wide in turns");
     }
   }

@@ -1,7 +1,7 @@
 // The strict YAML readers behind the scene loader (yaml_reader.hpp): typed
 // scalars with one-line errors, and maps that reject keys never read.
-#include "formsim/scene/scene_io.hpp"
 #include "yaml_reader.hpp"
+#include "formsim/scene/scene_io.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -72,8 +72,8 @@ double YamlReader::number(const Val& v) {
   std::string lower = t;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (lower == ".nan" || lower == ".inf" || lower == "-.inf" || lower == "nan" ||
-      lower == "inf" || lower == "-inf" || lower == "infinity" || lower == "-infinity")
+  if (lower == ".nan" || lower == ".inf" || lower == "-.inf" || lower == "nan" || lower == "inf" ||
+      lower == "-inf" || lower == "infinity" || lower == "-infinity")
     fail(v, "must be a finite number, got " + clip(s));
   double d = 0;
   const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), d);
@@ -122,7 +122,8 @@ std::uint64_t YamlReader::unsigned_integer(const Val& v) {
 
 int YamlReader::int32(const Val& v) {
   const long long x = integer(v);
-  if (x < -2147483647LL || x > 2147483647LL) fail(v, "integer " + std::to_string(x) + " is out of range");
+  if (x < -2147483647LL || x > 2147483647LL)
+    fail(v, "integer " + std::to_string(x) + " is out of range");
   return static_cast<int>(x);
 }
 
@@ -186,13 +187,15 @@ MapReader::MapReader(YamlReader& reader, const Val& v) : reader_(reader), self_(
     const std::string k = key.Scalar();
     for (const Entry& e : entries_)
       if (e.key == k)
-        reader_.fail(child(k), line, "duplicate key (first on line " + std::to_string(e.line) + ")");
+        reader_.fail(child(k), line,
+                     "duplicate key (first on line " + std::to_string(e.line) + ")");
     entries_.push_back({k, it->second, line});
   }
 }
 
 bool MapReader::has(const std::string& key) const {
-  return std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == key; });
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const Entry& e) { return e.key == key; });
 }
 
 std::optional<Val> MapReader::optional(const std::string& key) {

@@ -52,8 +52,10 @@ MotionParams default_motion_params() {
   return p;
 }
 
-void MotionTracker::observe(int key, const b2Shape& shape, const b2Transform& xf, const Vec2& point) {
-  auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
+void MotionTracker::observe(int key, const b2Shape& shape, const b2Transform& xf,
+                            const Vec2& point) {
+  auto it =
+      std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
   if (it == tracks_.end()) {
     Track t;
     t.key = key;
@@ -78,7 +80,8 @@ void MotionTracker::observe(int key, const b2Shape& shape, const b2Transform& xf
 void MotionTracker::estimate(int key, double radius, const Vec2& position, const Vec2& velocity,
                              double sigma_pos, double sigma_vel, double time,
                              const std::vector<Vec2>& hits) {
-  auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
+  auto it =
+      std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
   if (it == tracks_.end()) {
     tracks_.emplace_back();
     it = tracks_.end() - 1;
@@ -98,7 +101,8 @@ void MotionTracker::estimate(int key, double radius, const Vec2& position, const
 }
 
 void MotionTracker::forget(int key, b2Body& body) {
-  auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
+  auto it =
+      std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.key == key; });
   if (it == tracks_.end()) return;
   for (b2Fixture* f : it->fixtures) body.DestroyFixture(f);
   tracks_.erase(it);
@@ -168,7 +172,8 @@ void MotionTracker::rebuild(Track& t, double time, const Vec2& leader, double le
       // The estimate's uncertainty at the end of the stretch widens the
       // sweep: two standard deviations of the predicted position, capped so
       // that a track just begun does not wall off the whole view.
-      const double sigma = std::sqrt(t.sigma_pos * t.sigma_pos + t.sigma_vel * t.sigma_vel * to * to);
+      const double sigma =
+          std::sqrt(t.sigma_pos * t.sigma_pos + t.sigma_vel * t.sigma_vel * to * to);
       a.m_radius += static_cast<float>(std::min(2 * sigma, params_.max_growth));
     }
     add_sensor(body, a, t.fixtures);

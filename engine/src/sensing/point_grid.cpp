@@ -16,7 +16,8 @@ std::int64_t floor_index(double x) {
 
 PointGrid::PointGrid(double cell, double tile) : cell_(cell), tile_(tile) {
   const double ratio = tile / cell;
-  if (ratio == std::floor(ratio) && ratio >= 1 && ratio * ratio <= 4096) side_ = static_cast<int>(ratio);
+  if (ratio == std::floor(ratio) && ratio >= 1 && ratio * ratio <= 4096)
+    side_ = static_cast<int>(ratio);
   auto power_of_two = [](double v) {
     int e = 0;
     return v > 0 && std::frexp(v, &e) == 0.5;
@@ -56,9 +57,8 @@ int PointGrid::add(const Vec2& p, std::uint8_t cap) {
   const std::int64_t cell = pack(cx, cy);
   // With power-of-two sizes both divisions are exact, and the tile's index
   // is the cell's floored by the cells a side.
-  const std::int64_t key =
-      exact_ ? pack(cx >> side_shift_, cy >> side_shift_)
-             : pack(floor_index(p.x() / tile_), floor_index(p.y() / tile_));
+  const std::int64_t key = exact_ ? pack(cx >> side_shift_, cy >> side_shift_)
+                                  : pack(floor_index(p.x() / tile_), floor_index(p.y() / tile_));
   // Consecutive points mostly fall in the same tile: spare the hash lookup.
   bool fresh = false;
   if (key != last_key_ || last_index_ < 0) {

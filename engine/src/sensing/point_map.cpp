@@ -25,8 +25,10 @@ constexpr double kRough = 1e-3;
   const double mx = std::max(ax, ay);
   if (mx == 0) return 0;
   const double t = std::min(ax, ay) / mx, t2 = t * t;
-  double a = t * (0.99997726 + t2 * (-0.33262347 + t2 * (0.19354346 +
-             t2 * (-0.11643287 + t2 * (0.05265332 - 0.01172120 * t2)))));
+  double a =
+      t * (0.99997726 +
+           t2 * (-0.33262347 +
+                 t2 * (0.19354346 + t2 * (-0.11643287 + t2 * (0.05265332 - 0.01172120 * t2)))));
   if (ay > ax) a = 0.5 * std::numbers::pi - a;
   if (x < 0) a = std::numbers::pi - a;
   return y < 0 ? -a : a;
@@ -34,8 +36,8 @@ constexpr double kRough = 1e-3;
 
 // The smallest rectangle around `pts` over the directions of their hull's
 // edges (which holds the smallest of all): centre, axis, half extents.
-void enclosing_box(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch, std::vector<Vec2>& hull,
-                   Vec2& c, Vec2& u, double& hx, double& hy) {
+void enclosing_box(const std::vector<Vec2>& pts, std::vector<Vec2>& scratch,
+                   std::vector<Vec2>& hull, Vec2& c, Vec2& u, double& hx, double& hy) {
   geom::convex_hull(pts, scratch, hull);
   u = Vec2(1, 0);
   if (hull.size() == 1) {
@@ -85,7 +87,8 @@ double pairs_reach(const Scan& s, int lo, int hi) {
     int a = j;
     while (a >= n) a -= n;
     const int b = a + 1 == n ? 0 : a + 1;
-    reach = std::max(reach, std::min(s.ranges[static_cast<std::size_t>(a)], s.ranges[static_cast<std::size_t>(b)]));
+    reach = std::max(reach, std::min(s.ranges[static_cast<std::size_t>(a)],
+                                     s.ranges[static_cast<std::size_t>(b)]));
   }
   return reach;
 }
@@ -132,8 +135,8 @@ double PointMap::reach_over(const Scan& s, const Vec2& lo, const Vec2& hi) const
   // tangents (tan a >= a for a below a right angle; a 4-unit tile seen
   // from a unit beyond its half-diagonal is within 50 degrees).
   double a0 = 0, a1 = 0;
-  for (const Vec2& q : {Vec2(lo.x(), lo.y()), Vec2(hi.x(), lo.y()), Vec2(lo.x(), hi.y()),
-                        Vec2(hi.x(), hi.y())}) {
+  for (const Vec2& q :
+       {Vec2(lo.x(), lo.y()), Vec2(hi.x(), lo.y()), Vec2(lo.x(), hi.y()), Vec2(hi.x(), hi.y())}) {
     const Vec2 r = q - s.origin;
     const double along = c.dot(r);
     if (along <= 0) return kAll;

@@ -54,7 +54,8 @@ int PointTracker::match(const Cluster& c) const {
   return best;
 }
 
-void PointTracker::update(double time, const std::vector<Cluster>& movers, std::vector<Vec2>& settled) {
+void PointTracker::update(double time, const std::vector<Cluster>& movers,
+                          std::vector<Vec2>& settled) {
   std::vector<char>& used = used_;
   used.assign(tracks_.size(), 0);
   for (const Cluster& c : movers) {
@@ -135,7 +136,8 @@ void PointTracker::publish(ObstacleMemory& memory, double time, const Vec2& lead
     // Until its speed is told from zero, a track is a disk where it stands:
     // noise alone must not sweep a static thing over the formation's way.
     if (t.confirmed)
-      memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), t.x.tail<2>(), sp, sv, time, t.hits);
+      memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), t.x.tail<2>(), sp, sv, time,
+                                t.hits);
     else
       memory.tracker().estimate(t.key, t.radius, t.x.head<2>(), Vec2(0, 0), sp, 0, time, t.hits);
   }

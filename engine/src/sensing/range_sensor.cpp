@@ -11,9 +11,7 @@
 
 namespace formsim {
 
-int moving_key(const FixtureTag& tag) {
-  return tag.index * 4 + static_cast<int>(tag.kind);
-}
+int moving_key(const FixtureTag& tag) { return tag.index * 4 + static_cast<int>(tag.kind); }
 
 RangeSensor::RangeSensor(const SensorSpec& spec, double dt, std::uint64_t seed)
     : spec_(spec), rng_(seed) {

@@ -33,16 +33,16 @@ struct FormationRun {
   int first;
   Formation formation;
   std::unique_ptr<Planner> planner;
-  std::unique_ptr<RangeSensor> sensor;   // the leader's, for sensing planners only
+  std::unique_ptr<RangeSensor> sensor;  // the leader's, for sensing planners only
   std::unique_ptr<ObstacleMemory> memory;
-  std::unique_ptr<PointMap> point_map;   // the points sensor model's mapping
+  std::unique_ptr<PointMap> point_map;  // the points sensor model's mapping
   Scan scan;
-  std::uint64_t shown_points = ~0ull;    // the memory's point version the view holds
+  std::uint64_t shown_points = ~0ull;  // the memory's point version the view holds
   MetricsAccumulator metrics;
   std::vector<UnicycleState> states;
   std::vector<char> saturated;
-  std::vector<ContactEvent> contacts;    // of the last step, those of its agents
-  bool unreachable = false;              // the planner found no route to the goal
+  std::vector<ContactEvent> contacts;  // of the last step, those of its agents
+  bool unreachable = false;            // the planner found no route to the goal
   const PhysicsWorld* physics_;
 
   FormationRun(Scene view, int first_agent, PlannerKind planner_kind, std::size_t k,

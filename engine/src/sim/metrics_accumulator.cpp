@@ -26,7 +26,8 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
       slack_(0.25 * scene.formation.spacing),
       // A margin over the nominal speed: the kinematic bodies' velocity
       // corrections (moving_obstacles.cpp) may exceed it by float rounding.
-      obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01 : 0.0) {
+      obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01
+                                                    : 0.0) {
   const int n = static_cast<int>(scene.agents.size());
   clearance_bound_.assign(n, -kInf);
   clearance_from_.assign(n, Vec2(0, 0));
@@ -48,8 +49,8 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& form
 void MetricsAccumulator::update_clearance(double time, const std::vector<UnicycleState>& states) {
   for (std::size_t i = 0; i < states.size(); ++i) {
     // Both the agent and the obstacles may have come closer.
-    const double moved = (states[i].p - clearance_from_[i]).norm() +
-                         obstacle_speed_ * (time - clearance_time_[i]);
+    const double moved =
+        (states[i].p - clearance_from_[i]).norm() + obstacle_speed_ * (time - clearance_time_[i]);
     if (clearance_bound_[i] - moved > m_.min_clearance) continue;
     // Looking `slack` beyond the minimum so far keeps the bound above it for
     // a while: an agent with nothing that close is not asked again every step

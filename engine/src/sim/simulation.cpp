@@ -7,13 +7,13 @@
 #include "formsim/control/formation.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/planning/planner.hpp"
+#include "formsim/scene/formations.hpp"
+#include "formsim/scene/geometry.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/point_map.hpp"
 #include "formsim/sensing/range_sensor.hpp"
-#include "formsim/scene/formations.hpp"
-#include "formsim/scene/geometry.hpp"
-#include "formsim/sim/rng.hpp"
 #include "formsim/sim/metrics_accumulator.hpp"
+#include "formsim/sim/rng.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -65,7 +65,7 @@ Scene world_scene(const Scene& scene) {
 }  // namespace
 
 struct Simulation::Impl {
-  Scene scene;   // combined_view: every formation's agents in one list
+  Scene scene;  // combined_view: every formation's agents in one list
   std::string planner_name;
   bool overlays;
   PhysicsWorld physics;
@@ -86,15 +86,17 @@ struct Simulation::Impl {
     for (std::size_t k = 0; k < n_formations; ++k) {
       Scene view = formation_view(s, k);
       const PlannerKind kind = opt.planner.value_or(view.leader.planner);
-      runs.push_back(std::make_unique<FormationRun>(std::move(view), static_cast<int>(first_agent(s, k)),
-                                                    kind, k, physics, view_of(k)));
+      runs.push_back(std::make_unique<FormationRun>(
+          std::move(view), static_cast<int>(first_agent(s, k)), kind, k, physics, view_of(k)));
     }
     frame.agents.resize(static_cast<std::size_t>(physics.agent_count()));
     read_poses();
     publish(0, 0.0);
   }
 
-  PlannerView& view_of(std::size_t k) { return k == 0 ? frame.planner : frame.other_planners[k - 1]; }
+  PlannerView& view_of(std::size_t k) {
+    return k == 0 ? frame.planner : frame.other_planners[k - 1];
+  }
 
   void read_poses() {
     for (auto& run : runs)
@@ -106,7 +108,8 @@ struct Simulation::Impl {
   }
 
   bool all_arrived() const {
-    return std::all_of(runs.begin(), runs.end(), [](const auto& r) { return r->metrics.reached_goal(); });
+    return std::all_of(runs.begin(), runs.end(),
+                       [](const auto& r) { return r->metrics.reached_goal(); });
   }
 
   void publish(std::uint64_t step, double time) {
@@ -126,7 +129,8 @@ struct Simulation::Impl {
         a.w = st.w;
         a.saturated = run->saturated[i] != 0;
       }
-      frame.formation_error = std::max(frame.formation_error, run->metrics.current_formation_error());
+      frame.formation_error =
+          std::max(frame.formation_error, run->metrics.current_formation_error());
       frame.min_clearance = std::min(frame.min_clearance, run->metrics.min_clearance());
     }
     frame.new_contacts = physics.new_contacts();
@@ -142,8 +146,8 @@ struct Simulation::Impl {
         const UnicycleState& s = run->states[i];
         if (!std::isfinite(s.p.x()) || !std::isfinite(s.p.y()) || !std::isfinite(s.theta) ||
             !std::isfinite(s.v) || !std::isfinite(s.w))
-          throw NumericalError("agent " + run->scene.agents[i].id + " has a non-finite state at step " +
-                               std::to_string(step));
+          throw NumericalError("agent " + run->scene.agents[i].id +
+                               " has a non-finite state at step " + std::to_string(step));
       }
   }
 
@@ -160,7 +164,8 @@ struct Simulation::Impl {
     for (auto& run : runs) {
       run->contacts.clear();
       for (const ContactEvent& ev : physics.new_contacts())
-        if (run->owns(ev.agent) || (ev.other_kind == ContactEvent::Other::Agent && run->owns(ev.other)))
+        if (run->owns(ev.agent) ||
+            (ev.other_kind == ContactEvent::Other::Agent && run->owns(ev.other)))
           run->contacts.push_back(ev);
     }
   }
@@ -257,11 +262,13 @@ Metrics Simulation::metrics() const {
     out.reshaped_time = std::max(out.reshaped_time, r.reshaped_time);
     out.reshapes += r.reshapes;
     out.omega_tv_per_s = std::max(out.omega_tv_per_s, r.omega_tv_per_s);
-    out.omega_sign_changes_per_s = std::max(out.omega_sign_changes_per_s, r.omega_sign_changes_per_s);
+    out.omega_sign_changes_per_s =
+        std::max(out.omega_sign_changes_per_s, r.omega_sign_changes_per_s);
     out.longest_stall = std::max(out.longest_stall, r.longest_stall);
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
-    if (out.time_to_goal && r.time_to_goal) out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);
+    if (out.time_to_goal && r.time_to_goal)
+      out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);
   }
   if (m.runs.size() > 1) {
     out.reached_goal = m.all_arrived();

@@ -39,7 +39,7 @@ std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text
 
 struct SweepSpec {
   std::string scene_path;
-  std::vector<SweepParam> params;  // first varies slowest
+  std::vector<SweepParam> params;                                // first varies slowest
   std::optional<std::pair<std::uint64_t, std::uint64_t>> seeds;  // fastest; sets time.seed
 
   std::size_t combinations() const;
@@ -48,8 +48,8 @@ struct SweepSpec {
 // One run of a sweep: the combination index and its values.
 struct Combination {
   std::size_t index = 0;
-  std::vector<std::string> values;     // one per param
-  std::optional<std::uint64_t> seed;   // when the spec has seeds
+  std::vector<std::string> values;    // one per param
+  std::optional<std::uint64_t> seed;  // when the spec has seeds
   // The --set overrides for the scene loader.
   std::vector<std::string> overrides(const SweepSpec& spec) const;
 };
@@ -108,8 +108,7 @@ struct NamedText {
   std::string name;  // for messages: the file it came from
   std::string text;
 };
-std::string merge_results(const std::vector<NamedText>& files,
-                          std::optional<std::size_t> expected);
+std::string merge_results(const std::vector<NamedText>& files, std::optional<std::size_t> expected);
 
 // A CSV field or swept value as a number; none unless all of it is a finite number.
 std::optional<double> to_number(const std::string& s);
@@ -127,9 +126,9 @@ struct EpsilonChoice {
     bool all_reached = false;
     double time_to_goal_mean = 0;  // over runs that reached; NaN if none
   };
-  std::vector<Row> rows;                   // by epsilon
-  std::optional<std::size_t> safest;       // smallest epsilon with zero contacts in all runs
-  std::optional<std::size_t> fastest;      // min mean time to goal among zero-contact, all-reached
+  std::vector<Row> rows;               // by epsilon
+  std::optional<std::size_t> safest;   // smallest epsilon with zero contacts in all runs
+  std::optional<std::size_t> fastest;  // min mean time to goal among zero-contact, all-reached
 };
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results);
 

@@ -16,8 +16,8 @@ namespace formsim {
 using Vec2 = Eigen::Vector2d;
 
 struct TimeSpec {
-  double dt = 0.01;        // fixed physics step, s
-  double duration = 120;   // time limit, s
+  double dt = 0.01;       // fixed physics step, s
+  double duration = 120;  // time limit, s
   std::uint64_t seed = 1;
 };
 
@@ -31,9 +31,9 @@ struct Gains {
 };
 
 struct FormationSpec {
-  double spacing = 20;        // d, the paper's side length
-  double epsilon = 3;         // clearance from an agent's surface
-  double offset = 1.0;        // delta, the followers' control point
+  double spacing = 20;  // d, the paper's side length
+  double epsilon = 3;   // clearance from an agent's surface
+  double offset = 1.0;  // delta, the followers' control point
   double agent_radius = 1.8;
   double max_speed = 10;
   double max_turn_rate_deg = 300;
@@ -42,14 +42,14 @@ struct FormationSpec {
   std::optional<double> max_turn_accel_deg;
   std::optional<double> max_accel;
   Gains gains;
-  double settle_time = 5;     // formation error is measured after this
-  double start_jitter = 0;    // followers start up to this far off their poses (seeded)
+  double settle_time = 5;   // formation error is measured after this
+  double start_jitter = 0;  // followers start up to this far off their poses (seeded)
   // scale: for a passage the route finds too narrow for the formation, it
   // shrinks uniformly (down to min_spacing) and grows back after; none: it
   // stays rigid, as in the paper. Needs leader.route: grid.
   ReshapeKind reshape = ReshapeKind::None;
   std::optional<double> min_spacing;  // default: 2 agent_radius + epsilon
-  double reshape_gain = 0.2;          // reshape only when going round is longer by more than this share
+  double reshape_gain = 0.2;  // reshape only when going round is longer by more than this share
   double min_spacing_or_default() const { return min_spacing.value_or(2 * agent_radius + epsilon); }
 };
 
@@ -60,7 +60,7 @@ struct AgentSpec {
   Role role = Role::Leader;
   std::vector<std::string> leaders;  // sbc: one, ssc: two
   double x = 0, y = 0, theta_deg = 0;
-  std::optional<Vec2> slot;          // in the leader's frame; default: start pose
+  std::optional<Vec2> slot;  // in the leader's frame; default: start pose
 };
 
 struct SensorSpec {
@@ -87,7 +87,7 @@ struct LeaderSpec {
   // grid: Table 1 steers at the next waypoint of a route on the leader's own
   // map (route.hpp); none: straight at the goal, as in the paper.
   RouteKind route = RouteKind::None;
-  double stall_time = 10;      // s without progress before the route recovers (grid)
+  double stall_time = 10;  // s without progress before the route recovers (grid)
   // The free-region planner also predicts each follower by its own law from
   // where it stands and tests its disk (docs/design.md §4.8); false: the
   // rigid free region alone, as in the paper.
@@ -111,11 +111,11 @@ struct ObstacleMotion {
 struct Obstacle {
   enum class Kind { Circle, Box, Polygon };
   Kind kind = Kind::Circle;
-  Vec2 center{0, 0};            // circle, box
-  double radius = 0;            // circle
-  Vec2 size{0, 0};              // box: full width, height
-  double angle_deg = 0;         // box
-  std::vector<Vec2> points;     // polygon, counter-clockwise or not
+  Vec2 center{0, 0};                     // circle, box
+  double radius = 0;                     // circle
+  Vec2 size{0, 0};                       // box: full width, height
+  double angle_deg = 0;                  // box
+  std::vector<Vec2> points;              // polygon, counter-clockwise or not
   std::optional<ObstacleMotion> motion;  // none: static
 };
 
@@ -133,9 +133,9 @@ struct Expect {
   std::optional<double> max_formation_error_rms;
   std::optional<double> max_time_to_goal;
   std::optional<std::string> outcome;  // reached | unreachable | timed_out
-  ExpectUnder paper_test;     // leader.free_region_test: paper
-  ExpectUnder circle_region;  // leader.free_region_shape: circle
-  ExpectUnder route_grid;     // leader.route: grid
+  ExpectUnder paper_test;              // leader.free_region_test: paper
+  ExpectUnder circle_region;           // leader.free_region_shape: circle
+  ExpectUnder route_grid;              // leader.route: grid
 };
 
 // The variant blocks of `expect`, by their key, for the reader, the writer
@@ -162,8 +162,8 @@ struct Scene {
   TimeSpec time;
   std::optional<Bounds> bounds;
   FormationSpec formation;
-  std::vector<AgentSpec> agents;   // one formation: its agents; several: empty
-  LeaderSpec leader;               // one formation: its leader; several: unused
+  std::vector<AgentSpec> agents;  // one formation: its agents; several: empty
+  LeaderSpec leader;              // one formation: its leader; several: unused
   // Several formations: non-empty instead of agents/leader.
   // formsim/scene/formations.hpp gives each as a single-formation view.
   std::vector<FormationEntry> formations;

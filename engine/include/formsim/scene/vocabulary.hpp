@@ -21,8 +21,10 @@ struct VocabularyEntry {
 // The leader's planner (planning/planner.hpp makes one from its kind).
 enum class PlannerKind { FreeRegion, LeaderOnly, Straight };
 inline constexpr VocabularyEntry<PlannerKind> kPlannerKinds[] = {
-    {PlannerKind::FreeRegion, "free_region", "Table 1: the formation's free region steers the leader"},
-    {PlannerKind::LeaderOnly, "leader_only", "Table 1 with the region shrunk to the leader (Figure 5)"},
+    {PlannerKind::FreeRegion, "free_region",
+     "Table 1: the formation's free region steers the leader"},
+    {PlannerKind::LeaderOnly, "leader_only",
+     "Table 1 with the region shrunk to the leader (Figure 5)"},
     {PlannerKind::Straight, "straight", "straight at the goal, no avoidance"},
 };
 
@@ -64,15 +66,27 @@ inline constexpr VocabularyEntry<ReshapeKind> kReshapeKinds[] = {
 };
 
 // Each enum's table, found by argument-dependent lookup.
-constexpr std::span<const VocabularyEntry<PlannerKind>> vocabulary(PlannerKind) { return kPlannerKinds; }
-constexpr std::span<const VocabularyEntry<RegionTest>> vocabulary(RegionTest) { return kRegionTests; }
-constexpr std::span<const VocabularyEntry<RegionShape>> vocabulary(RegionShape) { return kRegionShapes; }
-constexpr std::span<const VocabularyEntry<SensorModel>> vocabulary(SensorModel) { return kSensorModels; }
+constexpr std::span<const VocabularyEntry<PlannerKind>> vocabulary(PlannerKind) {
+  return kPlannerKinds;
+}
+constexpr std::span<const VocabularyEntry<RegionTest>> vocabulary(RegionTest) {
+  return kRegionTests;
+}
+constexpr std::span<const VocabularyEntry<RegionShape>> vocabulary(RegionShape) {
+  return kRegionShapes;
+}
+constexpr std::span<const VocabularyEntry<SensorModel>> vocabulary(SensorModel) {
+  return kSensorModels;
+}
 constexpr std::span<const VocabularyEntry<RouteKind>> vocabulary(RouteKind) { return kRouteKinds; }
-constexpr std::span<const VocabularyEntry<ReshapeKind>> vocabulary(ReshapeKind) { return kReshapeKinds; }
+constexpr std::span<const VocabularyEntry<ReshapeKind>> vocabulary(ReshapeKind) {
+  return kReshapeKinds;
+}
 
 template <class E>
-concept Vocabulary = requires(E e) { vocabulary(e); };
+concept Vocabulary = requires(E e) {
+  vocabulary(e);
+};
 
 template <Vocabulary E>
 const char* to_string(E value) {
@@ -92,7 +106,8 @@ std::optional<E> from_string(std::string_view name) {
 // E's names in table order, joined: "a, b, c" with separator ", ", or
 // "a, b or c" with last_separator " or ".
 template <Vocabulary E>
-std::string vocabulary_names(std::string_view separator = ", ", std::string_view last_separator = ", ") {
+std::string vocabulary_names(std::string_view separator = ", ",
+                             std::string_view last_separator = ", ") {
   const auto table = vocabulary(E{});
   std::string out;
   for (std::size_t i = 0; i < table.size(); ++i) {

@@ -18,21 +18,21 @@ const char* to_string(TableStep step);
 
 struct AgentFrame {
   Vec2 p{0, 0};
-  double theta = 0;     // rad
-  double v = 0;         // commanded forward speed
-  double w = 0;         // commanded turn rate, rad/s
+  double theta = 0;  // rad
+  double v = 0;      // commanded forward speed
+  double w = 0;      // commanded turn rate, rad/s
   bool saturated = false;
 };
 
 // The planner's reasoning, for the overlays. Empty when the planner has none.
 struct PlannerView {
   TableStep step = TableStep::GoToDestination;
-  std::vector<Vec2> free_region;   // world polygon (rectangle corners or circle samples)
-  std::vector<Vec2> swept_region;  // world polygon: the region swept over the look-ahead
-  double goal_heading = 0;         // rad
-  double chosen_heading = 0;       // rad
-  std::vector<Vec2> sensed_points; // the leader's obstacle memory
-  std::vector<Vec2> last_scan;     // hits of the latest sensor update
+  std::vector<Vec2> free_region;    // world polygon (rectangle corners or circle samples)
+  std::vector<Vec2> swept_region;   // world polygon: the region swept over the look-ahead
+  double goal_heading = 0;          // rad
+  double chosen_heading = 0;        // rad
+  std::vector<Vec2> sensed_points;  // the leader's obstacle memory
+  std::vector<Vec2> last_scan;      // hits of the latest sensor update
   // What moves, as the leader predicts it: each tracked body swept over the
   // prediction horizon (world outlines), as the planner sees it.
   std::vector<std::vector<Vec2>> moving_sweeps;
@@ -49,18 +49,18 @@ struct PlannerView {
 struct Frame {
   std::uint64_t step = 0;
   double time = 0;
-  std::vector<AgentFrame> agents;        // same order as Scene::agents
+  std::vector<AgentFrame> agents;  // same order as Scene::agents
   int contacts_total = 0;
-  std::vector<ContactEvent> new_contacts;  // begun during the last step
+  std::vector<ContactEvent> new_contacts;      // begun during the last step
   std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles are
-  double formation_error = 0;            // max over pairs |l - l_d| / d, now
-  double min_clearance = 0;              // smallest surface distance so far in the run
-  PlannerView planner;                   // the (first) formation's leader
+  double formation_error = 0;                  // max over pairs |l - l_d| / d, now
+  double min_clearance = 0;                    // smallest surface distance so far in the run
+  PlannerView planner;                         // the (first) formation's leader
   // With several formations, the planners of the second and later
   // ones: formation k's is planner_of(frame, k).
   std::vector<PlannerView> other_planners;
   bool finished = false;
-  bool reached_goal = false;             // every leader reached its goal
+  bool reached_goal = false;  // every leader reached its goal
 };
 
 inline const PlannerView& planner_of(const Frame& frame, std::size_t k) {

@@ -11,7 +11,7 @@ namespace formsim {
 // One formation's share of a run: the figures of Metrics that
 // belong to a formation, its contacts being those its agents took part in.
 struct FormationMetrics {
-  std::string leader;               // the leader's id, naming the formation
+  std::string leader;  // the leader's id, naming the formation
   bool reached_goal = false;
   std::string outcome = "timed_out";  // as Metrics::outcome
   std::optional<double> time_to_goal;
@@ -30,7 +30,7 @@ struct Metrics {
   std::uint64_t seed = 0;
   std::uint64_t steps = 0;
   double sim_time = 0;
-  int contacts = 0;                 // agent-obstacle plus agent-agent, begun
+  int contacts = 0;  // agent-obstacle plus agent-agent, begun
   int contacts_agent_obstacle = 0;
   int contacts_agent_agent = 0;
   bool reached_goal = false;
@@ -38,13 +38,13 @@ struct Metrics {
   // formation, and the run ended early); or timed_out (duration ran out).
   std::string outcome = "timed_out";
   std::optional<double> time_to_goal;
-  double path_length = 0;           // leader
-  double min_clearance = 0;         // agent surface to obstacle surface
-  double formation_error_rms = 0;   // over pairs, / d, after settle_time
+  double path_length = 0;          // leader
+  double min_clearance = 0;        // agent surface to obstacle surface
+  double formation_error_rms = 0;  // over pairs, / d, after settle_time
   double formation_error_max = 0;
-  double saturated_time = 0;        // s during which any agent's command was clipped
-  double reshaped_time = 0;         // s the commanded shape was shrunk (formation.reshape)
-  int reshapes = 0;                 // times it began to shrink
+  double saturated_time = 0;  // s during which any agent's command was clipped
+  double reshaped_time = 0;   // s the commanded shape was shrunk (formation.reshape)
+  int reshapes = 0;           // times it began to shrink
   // How smooth the leader's commanded turn rate is: its total variation
   // (sum of |w_k - w_k-1|, rad/s) per simulated second, and how often per
   // second it turns the other way (beyond +-0.5 deg/s either side). With

@@ -49,8 +49,8 @@ class Simulation {
 
   const Scene& scene() const;
   const std::string& planner_name() const;
-  const Frame& frame() const;   // state after the last step (or the start)
-  Metrics metrics() const;      // wall_time_s is the caller's to fill
+  const Frame& frame() const;  // state after the last step (or the start)
+  Metrics metrics() const;     // wall_time_s is the caller's to fill
   // Smallest agent-surface to obstacle-surface distance right now (a
   // broadphase query per agent: for observers that sample it, not per step).
   double clearance_now() const;

@@ -14,10 +14,10 @@ namespace formsim {
 
 struct FollowerLaw {
   Role role = Role::Leader;
-  int leader_i = -1;    // sbc: the leader; ssc: the first leader
-  int leader_j = -1;    // ssc: the second leader
-  SbcTarget target_i;   // desired (l, psi) from leader_i (also the SSC fallback)
-  SbcTarget target_j;   // ssc: desired (l, psi) from leader_j
+  int leader_i = -1;   // sbc: the leader; ssc: the first leader
+  int leader_j = -1;   // ssc: the second leader
+  SbcTarget target_i;  // desired (l, psi) from leader_i (also the SSC fallback)
+  SbcTarget target_j;  // ssc: desired (l, psi) from leader_j
 };
 
 class Formation {
@@ -64,7 +64,7 @@ class Formation {
   bool moving_ = false;  // the targets carry a rate
   std::vector<FollowerLaw> laws_;
   std::vector<Pair> pairs_;
-  Eigen::ArrayXd desired_;            // pairs_[k].desired, in the same order
+  Eigen::ArrayXd desired_;                // pairs_[k].desired, in the same order
   mutable Eigen::ArrayXd xs_, ys_, row_;  // error()'s scratch
   mutable std::vector<Vec2> headings_;    // command_followers()'s: heading(theta) per agent
   double spacing_;

@@ -52,13 +52,13 @@ SscResult ssc_command(const UnicycleState& leader_i, const UnicycleState& leader
 // given: a formation computes every agent's once per step, however many
 // laws read it, instead of once per law.
 Command sbc_command(const UnicycleState& leader, const Vec2& e_leader,
-                    const UnicycleState& follower, const Vec2& e_follower,
-                    const SbcTarget& target, double delta, const Gains& gains);
-SscResult ssc_command(const UnicycleState& leader_i, const Vec2& e_i,
-                      const UnicycleState& leader_j, const Vec2& e_j,
-                      const UnicycleState& follower, const Vec2& e_follower, double l_ik_d,
-                      double l_jk_d, const SbcTarget& fallback_i, const SbcTarget& fallback_j,
-                      double delta, const Gains& gains, double guard = kSscGuard);
+                    const UnicycleState& follower, const Vec2& e_follower, const SbcTarget& target,
+                    double delta, const Gains& gains);
+SscResult ssc_command(const UnicycleState& leader_i, const Vec2& e_i, const UnicycleState& leader_j,
+                      const Vec2& e_j, const UnicycleState& follower, const Vec2& e_follower,
+                      double l_ik_d, double l_jk_d, const SbcTarget& fallback_i,
+                      const SbcTarget& fallback_j, double delta, const Gains& gains,
+                      double guard = kSscGuard);
 
 // Clips v to [-max_v, max_v] and w to [-max_w, max_w]; says whether it clipped.
 bool saturate(Command& u, double max_v, double max_w);

@@ -32,16 +32,18 @@ struct FreeRegionParams {
   double hold_time = 1.0;          // s the goal direction must stay clear to return
   double segment = 6.0;            // path sampling for the swept region, scene units
   double slow_factor = 0.5;        // speed while following the boundary
-  double commit_turn_deg = 30;     // a turn in place this close to its end is finished (25 flickers)
-  double repulsion_gain = 2.0;     // potential field, measured to the free region
-  double recover_after = 3.0;      // s stopped with nothing clear (and nothing moving) before recovery
+  double commit_turn_deg = 30;  // a turn in place this close to its end is finished (25 flickers)
+  double repulsion_gain = 2.0;  // potential field, measured to the free region
+  double recover_after = 3.0;   // s stopped with nothing clear (and nothing moving) before recovery
 };
 
 class FreeRegionPlanner : public Planner {
  public:
   FreeRegionPlanner(const Scene& scene, const Formation& formation, bool leader_only,
                     FreeRegionParams params = {});
-  const char* name() const override { return to_string(leader_only_ ? PlannerKind::LeaderOnly : PlannerKind::FreeRegion); }
+  const char* name() const override {
+    return to_string(leader_only_ ? PlannerKind::LeaderOnly : PlannerKind::FreeRegion);
+  }
   bool uses_sensor() const override { return true; }
   Command plan(const PlannerInput& in, PlannerView& view) override;
   const std::vector<Vec2>* reshape_target() const override {
@@ -117,9 +119,8 @@ class FreeRegionPlanner : public Planner {
   // candidate last time (-1: none), tested first when only a yes-or-no
   // verdict is wanted (not `measure`); it is updated on return.
   double sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
-                    const ObstacleMemory& memory, std::vector<Vec2>* left,
-                    std::vector<Vec2>* right, Pose* end_pose,
-                    bool measure, int* hint = nullptr) const;
+                    const ObstacleMemory& memory, std::vector<Vec2>* left, std::vector<Vec2>* right,
+                    Pose* end_pose, bool measure, int* hint = nullptr) const;
   // Does steering at the goal at speed v pass within its tolerance?
   bool goal_reachable(const UnicycleState& from, double v) const;
   // Can the region swing about the leader from `from` to heading psi?
@@ -167,10 +168,10 @@ class FreeRegionPlanner : public Planner {
   bool restore_allowed_ = false;
   double lateral_whole_ = 0, lateral_reshaped_ = 0;
   FreeRegion region_;
-  FreeRegion hard_region_;   // bodies plus a third of epsilon
-  FreeRegion body_region_;   // bodies plus a hair
-  FreeRegion touch_region_;  // the free region plus a touching margin
-  FreeRegion switch_region_; // what a heading not yet held must clear
+  FreeRegion hard_region_;     // bodies plus a third of epsilon
+  FreeRegion body_region_;     // bodies plus a hair
+  FreeRegion touch_region_;    // the free region plus a touching margin
+  FreeRegion switch_region_;   // what a heading not yet held must clear
   FreeRegion recover_region_;  // in recovery, the shapes it meets are held
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
@@ -232,17 +233,17 @@ class FreeRegionPlanner : public Planner {
   std::optional<Route> route_;
 
   TableStep step_ = TableStep::Detect;
-  double chosen_ = 0;          // heading being followed, world frame
+  double chosen_ = 0;  // heading being followed, world frame
   double command_speed_ = 0;
   double goal_clear_since_ = -1;
   bool avoiding_ = false;
-  bool rotating_ = false;      // turning in place toward chosen_
-  bool rotation_held_ = false; // it was at the start of this decision
-  double stopped_since_ = -1;  // stopped with nothing clear since then (-1: moving)
+  bool rotating_ = false;       // turning in place toward chosen_
+  bool rotation_held_ = false;  // it was at the start of this decision
+  double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
   bool recovering_ = false;
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
-  double steer_heading_ = 0;   // chosen_ with the repulsion applied
+  double steer_heading_ = 0;  // chosen_ with the repulsion applied
   // The agents at this decision (PlannerInput::agents), and followers_clear's
   // scratch copy of them.
   const std::vector<UnicycleState>* agents_ = nullptr;

@@ -20,13 +20,13 @@ class ObstacleMemory;
 struct PlannerInput {
   double time = 0;
   double dt = 0;
-  UnicycleState leader;                   // pose and last command
+  UnicycleState leader;  // pose and last command
   // The formation's agents as they are (leader first), when the caller has
   // them: the free-region planner predicts the followers from here.
   const std::vector<UnicycleState>* agents = nullptr;
   const ObstacleMemory* memory = nullptr;  // what the leader has sensed (sensing planners)
-  bool scanned = false;                   // the memory was updated by a scan this tick
-  bool overlays = true;                   // fill the view's regions for drawing
+  bool scanned = false;                    // the memory was updated by a scan this tick
+  bool overlays = true;                    // fill the view's regions for drawing
 };
 
 class Planner {
@@ -45,7 +45,8 @@ class Planner {
 };
 
 // The planner of each PlannerKind (the names are in scene/vocabulary.hpp).
-std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, const Formation& formation);
+std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene,
+                                      const Formation& formation);
 
 // Leader steering shared by the planners: turn toward `desired` heading at
 // `speed`. The turn rate is limited so that no follower's slot has to move
@@ -54,10 +55,10 @@ std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, cons
 // internal dynamics (docs/design.md §3) stay calm.
 struct SteeringLimits {
   double max_speed = 10;
-  double max_turn_rate = 5;      // rad/s, the robot's limit
-  double min_turn_radius = 15;   // scene units
-  double heading_gain = 2.0;     // 1/s
-  double slot_speed_share = 0.8; // of max_speed, for the fastest slot in a turn
+  double max_turn_rate = 5;       // rad/s, the robot's limit
+  double min_turn_radius = 15;    // scene units
+  double heading_gain = 2.0;      // 1/s
+  double slot_speed_share = 0.8;  // of max_speed, for the fastest slot in a turn
   // The slots' convex hull in the leader's frame: the fastest slot in a turn
   // is one of its corners.
   std::vector<Vec2> slot_hull;
@@ -75,8 +76,8 @@ TurnRates turn_rates(const SteeringLimits& limits, double speed);
 // Inline: the planner's sweeps steer at every integration step.
 inline Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
                              const TurnRates& rates, double heading_gain) {
-  return {speed, std::clamp(heading_gain * wrap_angle(desired_heading - leader.theta),
-                            -rates.right, rates.left)};
+  return {speed, std::clamp(heading_gain * wrap_angle(desired_heading - leader.theta), -rates.right,
+                            rates.left)};
 }
 Command steer_towards(const UnicycleState& leader, double desired_heading, double speed,
                       const SteeringLimits& limits);

@@ -99,10 +99,10 @@ class Route {
   std::size_t along_ = 0;         // the route's cell nearest the leader
   std::vector<Penalty> penalties_;
   double next_check_ = -1e9;
-  Vec2 anchor_{0, 0};             // where the leader was when it last made progress
+  Vec2 anchor_{0, 0};  // where the leader was when it last made progress
   double anchor_time_ = 0;
   bool anchored_ = false;
-  double failing_since_ = -1;     // no route since then (-1: there is one)
+  double failing_since_ = -1;  // no route since then (-1: there is one)
   bool goal_seen_ = false;
   bool unreachable_ = false;
   int plans_ = 0, recoveries_ = 0;

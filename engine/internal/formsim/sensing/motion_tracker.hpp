@@ -62,14 +62,14 @@ class MotionTracker {
   struct Track {
     int key = 0;
     bool circle = true;
-    b2CircleShape disk;       // in the body's frame
-    b2PolygonShape polygon;   // in the body's frame
+    b2CircleShape disk;                           // in the body's frame
+    b2PolygonShape polygon;                       // in the body's frame
     b2Transform seen{b2Vec2(0, 0), b2Rot(0)};     // pose at the last finished scan that saw it
     b2Transform pending{b2Vec2(0, 0), b2Rot(0)};  // pose seen by the scan in progress
     double seen_time = 0;
     bool moving_known = false;  // seen on two scans: the velocity is an estimate
     Vec2 velocity{0, 0};
-    std::vector<Vec2> hits;     // world points of the last sighting
+    std::vector<Vec2> hits;  // world points of the last sighting
     bool seen_this_scan = false;
     std::vector<b2Fixture*> fixtures;  // the sweep, in the memory's world
     std::vector<Vec2> outline;         // the sweep's outline, for drawing

@@ -10,8 +10,8 @@
 
 #include "formsim/planning/convex.hpp"
 #include "formsim/scene/scene.hpp"
-#include "formsim/sensing/point_grid.hpp"
 #include "formsim/sensing/motion_tracker.hpp"
+#include "formsim/sensing/point_grid.hpp"
 
 #include <cstdint>
 #include <memory>

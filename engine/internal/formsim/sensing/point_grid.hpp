@@ -59,20 +59,22 @@ class PointGrid {
   std::uint64_t version() const { return version_; }
 
  private:
-  static std::int64_t pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
+  static std::int64_t pack(std::int64_t x, std::int64_t y) {
+    return (x << 32) ^ (y & 0xffffffffLL);
+  }
   void bound(Tile& t);
   // The index of `cell` within its tile's `slot`, or -1 when the tile is not
   // a whole number of cells (then the cells are searched).
   int slot_of(const Tile& t, std::int64_t cx, std::int64_t cy) const;
   void reslot(Tile& t) const;
   double cell_, tile_;
-  int side_ = 0;  // cells along a tile's side, 0 when not whole
-  bool exact_ = false;  // cell and tile are powers of two: a tile index from the cell's
+  int side_ = 0;         // cells along a tile's side, 0 when not whole
+  bool exact_ = false;   // cell and tile are powers of two: a tile index from the cell's
   double inv_cell_ = 0;  // 1 / cell, when exact_
-  int side_shift_ = 0;    // log2(side_), when exact_
+  int side_shift_ = 0;   // log2(side_), when exact_
   std::vector<Tile> tiles_;
   std::unordered_map<std::int64_t, int> index_;  // tile key -> tiles_ index
-  std::int64_t last_key_ = 0;                     // add()'s last tile, and its index
+  std::int64_t last_key_ = 0;                    // add()'s last tile, and its index
   int last_index_ = -1;
   std::size_t count_ = 0;
   std::uint64_t version_ = 0;

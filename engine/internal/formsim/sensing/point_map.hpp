@@ -31,13 +31,13 @@ namespace formsim {
 class ObstacleMemory;
 
 struct PointMapParams {
-  double link = 3.0;            // consecutive static returns closer than this are one surface
-  double shadow = 0.5;          // assumed depth behind every return
-  double skin = 0.25;           // around each tile's rectangle
-  double lag = 0.5;             // s: how old the scan is that free space is read from
-  double erase_period = 0.0;    // s between see-through passes
-  double max_hidden = 5.0;      // two rays farther apart than this at a point may hide something there
-  double max_mover = 20.0;      // a cluster wider than this is never a moving thing
+  double link = 3.0;          // consecutive static returns closer than this are one surface
+  double shadow = 0.5;        // assumed depth behind every return
+  double skin = 0.25;         // around each tile's rectangle
+  double lag = 0.5;           // s: how old the scan is that free space is read from
+  double erase_period = 0.0;  // s between see-through passes
+  double max_hidden = 5.0;  // two rays farther apart than this at a point may hide something there
+  double max_mover = 20.0;  // a cluster wider than this is never a moving thing
 };
 
 class PointMap {

@@ -21,7 +21,7 @@ struct Cluster {
   Vec2 centre{0, 0};  // the estimated centre of what was hit
   double radius = 0;  // its estimated radius
   std::vector<Vec2> pts;
-  int fresh = 0;      // returns where the sensor had seen free space a moment before
+  int fresh = 0;  // returns where the sensor had seen free space a moment before
 };
 
 struct TrackerParams {
@@ -57,11 +57,11 @@ class PointTracker {
     Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
     double radius = 0;
     double sigma_meas = 0.5;
-    double time = 0;       // of x
+    double time = 0;  // of x
     double last_seen = 0;
     int updates = 0;
-    Vec2 first{0, 0};      // where it was first seen
-    double born = 0;       // when
+    Vec2 first{0, 0};        // where it was first seen
+    double born = 0;         // when
     bool confirmed = false;  // its speed has been told from zero
     int fresh_scans = 0;     // later scans that saw it come where space was free
     std::vector<Vec2> hits;

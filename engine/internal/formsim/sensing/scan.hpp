@@ -13,10 +13,10 @@
 namespace formsim {
 
 struct Scan {
-  double time = 0;           // s
-  Vec2 origin{0, 0};         // the sensor, world frame
-  double max_range = 0;      // a ray without return saw free space up to here
-  double heading = 0;        // ray k points at heading + k 2 pi / size() (before bearing noise)
+  double time = 0;               // s
+  Vec2 origin{0, 0};             // the sensor, world frame
+  double max_range = 0;          // a ray without return saw free space up to here
+  double heading = 0;            // ray k points at heading + k 2 pi / size() (before bearing noise)
   std::vector<double> bearings;  // world frame, rad, as reported (with bearing noise)
   std::vector<double> ranges;    // the return's range; max_range without one
   std::vector<char> hit;         // 1 when the ray returned

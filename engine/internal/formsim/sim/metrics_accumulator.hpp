@@ -46,9 +46,9 @@ class MetricsAccumulator {
   int w_side_ = 0;       // the side it last turned to beyond the band: -1, 0 or 1
   double w_tv_ = 0;
   int w_sign_changes_ = 0;
-  Vec2 stall_from_;          // where the leader last made progress
-  double stall_since_ = 0;   // and when
-  double time_ = 0;      // of the last step
+  Vec2 stall_from_;         // where the leader last made progress
+  double stall_since_ = 0;  // and when
+  double time_ = 0;         // of the last step
   double current_error_ = 0;
   double error_sum_sq_ = 0;
   std::uint64_t error_samples_ = 0;

@@ -96,8 +96,8 @@ class EditorModel {
   // --- camera -------------------------------------------------------------
   const Camera& camera() const { return camera_; }
   cv::Size image_size() const { return image_; }
-  void fit_view();                                  // whole scene in view
-  void pan_pixels(double dx, double dy);            // content moves by (dx, dy) px
+  void fit_view();                                        // whole scene in view
+  void pan_pixels(double dx, double dy);                  // content moves by (dx, dy) px
   void zoom_at(const cv::Point2d& pixel, double factor);  // keeps `pixel` fixed
   Vec2 to_world(const cv::Point2d& pixel) const { return camera_.to_world(pixel); }
   double pixels_to_world(double px) const { return px / camera_.scale(); }

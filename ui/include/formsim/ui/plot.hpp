@@ -38,7 +38,7 @@ struct PlotSnapshot {
   // With several formations: the second and later ones' free regions.
   std::vector<std::vector<Vec2>> other_free_regions;
   std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles were
-  std::vector<Vec2> commanded_slots;  // the reshaped shape commanded then (PlannerView)
+  std::vector<Vec2> commanded_slots;           // the reshaped shape commanded then (PlannerView)
 };
 
 struct PlotContact {

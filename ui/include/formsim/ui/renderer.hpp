@@ -57,7 +57,8 @@ class Renderer {
   void draw_background(cv::Mat& img) const;
   void draw_obstacle(const Obstacle& o, const Color& fill, cv::Mat& img) const;
   void draw_motion_path(const Obstacle& o, cv::Mat& img) const;
-  void draw_moving(const Frame& frame, cv::Mat& img) const;  // the moving obstacles, where they are now
+  void draw_moving(const Frame& frame,
+                   cv::Mat& img) const;  // the moving obstacles, where they are now
   // `leader`: the index in frame.agents of the leader whose planner it is.
   void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img, std::size_t leader);
   void draw_hud(const Frame& frame, cv::Mat& img);
@@ -107,13 +108,12 @@ class Renderer {
     std::string text;
     double scale = 0;
     int thickness = 0;
-    cv::Size size;      // cv::getTextSize
-    cv::Mat coverage;   // CV_8UC1
-    cv::Point offset;   // coverage's top-left from the text origin
+    cv::Size size;     // cv::getTextSize
+    cv::Mat coverage;  // CV_8UC1
+    cv::Point offset;  // coverage's top-left from the text origin
   };
   std::array<TextStamp, 7> text_stamps_;  // HUD lines 0-4, label outline 5, label 6
-  const TextStamp& text_stamp(std::size_t slot, std::string_view text, double scale,
-                              int thickness);
+  const TextStamp& text_stamp(std::size_t slot, std::string_view text, double scale, int thickness);
   static void stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org, const cv::Scalar& color);
 
   std::vector<std::vector<Vec2>> trails_;  // world points per agent

@@ -30,9 +30,9 @@ struct Theme {
   Color bounds{90, 94, 102};
   Color obstacle{62, 66, 76};
   Color obstacle_edge{38, 40, 46};
-  Color moving_obstacle{74, 92, 130};       // obstacles with a motion
-  Color motion_path{120, 124, 134, 200};    // their waypoint paths
-  Color moving_sweep{232, 140, 30, 60};     // the leader's prediction of what moves
+  Color moving_obstacle{74, 92, 130};     // obstacles with a motion
+  Color motion_path{120, 124, 134, 200};  // their waypoint paths
+  Color moving_sweep{232, 140, 30, 60};   // the leader's prediction of what moves
   // Agents
   Color leader{214, 96, 38};
   std::vector<Color> followers{{38, 110, 190}, {46, 150, 110}, {140, 90, 180}, {200, 150, 40}};
@@ -43,38 +43,37 @@ struct Theme {
   Color agent_outline{30, 30, 34};
   Color heading{255, 255, 255};
   Color formation_edge{120, 124, 134, 200};
-  double trail_opacity = 0.55;          // trails use the agent colour at this opacity
+  double trail_opacity = 0.55;  // trails use the agent colour at this opacity
   Color goal{200, 40, 90};
   // Planner overlays
   Color free_region{70, 170, 120, 70};
   Color swept_region{70, 150, 110, 255};
   Color chosen_heading{30, 140, 80};
   Color goal_heading{200, 40, 90};
-  Color route{200, 40, 90, 150};            // the route layer's route to the goal
+  Color route{200, 40, 90, 150};  // the route layer's route to the goal
   Color sensed_point{232, 140, 30};
   Color contact{220, 30, 30};
   // HUD
   Color hud_text{35, 36, 40};
   Color hud_background{255, 255, 255, 200};
-  Color hud_flash_text{255, 255, 255};       // on the flashing new-contact line
+  Color hud_flash_text{255, 255, 255};  // on the flashing new-contact line
   // The split screen's panel labels (compare)
   Color split_label_background{35, 36, 40};  // at split_label_opacity
   Color split_label_text{255, 255, 255};     // the planner's name
   Color split_contacts{255, 80, 80};         // the contact count, once there are any
   Color split_no_contacts{150, 220, 150};
-  Color split_state{220, 220, 220};          // "reached goal at ..."
+  Color split_state{220, 220, 220};  // "reached goal at ..."
   double split_label_opacity = 0.82;
   // Figures (run, compare and sweep plots)
   Color figure_background{255, 255, 255};
-  Color figure_ink{35, 36, 40};              // text, frames, ticks, outlines
+  Color figure_ink{35, 36, 40};  // text, frames, ticks, outlines
   Color figure_grid{222, 226, 228};
-  Color figure_muted{100, 104, 110};         // reference lines, "n/a", the final formation
-  Color figure_marker{220, 30, 30};          // contacts, the epsilon line, marked values
+  Color figure_muted{100, 104, 110};  // reference lines, "n/a", the final formation
+  Color figure_marker{220, 30, 30};   // contacts, the epsilon line, marked values
   Color figure_legend_edge{182, 186, 190};
   // Chart series and bars in turn: Okabe-Ito, told apart with colour blindness.
-  std::vector<Color> figure_series{{0, 114, 178},   {230, 159, 0},  {0, 158, 115},
-                                   {204, 121, 167}, {213, 94, 0},   {86, 180, 233},
-                                   {240, 228, 66},  {60, 60, 60}};
+  std::vector<Color> figure_series{{0, 114, 178}, {230, 159, 0},  {0, 158, 115},  {204, 121, 167},
+                                   {213, 94, 0},  {86, 180, 233}, {240, 228, 66}, {60, 60, 60}};
 
   // Line widths in pixels at a 720-pixel-high image; scaled with the height.
   double bounds_width = 2;
@@ -86,11 +85,11 @@ struct Theme {
   double overlay_width = 1.5;
   double arrow_width = 2;
   double contact_width = 2;
-  double contact_size = 10;     // marker size, px
+  double contact_size = 10;  // marker size, px
   double sensed_point_radius = 1.5;
-  double grid_spacing = 20;     // scene units; 0 turns the grid off
-  double font_scale = 0.5;      // OpenCV Hershey scale at 720 px
-  int margin_px = 16;           // camera margin around the scene
+  double grid_spacing = 20;  // scene units; 0 turns the grid off
+  double font_scale = 0.5;   // OpenCV Hershey scale at 720 px
+  int margin_px = 16;        // camera margin around the scene
 
   const Color& series_color(std::size_t i) const;
   const Color& agent_color(std::size_t agent_index, bool is_leader) const;

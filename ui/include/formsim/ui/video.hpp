@@ -39,7 +39,7 @@ class VideoSink {
   void finish();
 
   int frames_written() const { return frames_; }
-  const std::string& fourcc() const { return fourcc_; }  // "avc1" or "mp4v"
+  const std::string& fourcc() const { return fourcc_; }    // "avc1" or "mp4v"
   const std::string& encoder() const { return encoder_; }  // e.g. "libx264 ultrafast"
   const std::string& target() const { return target_; }
   const std::string& temp_path() const { return temp_; }
@@ -63,8 +63,8 @@ class VideoSink {
 // construction), so a run of T simulated seconds gives about T * fps frames.
 class VideoRecorder : public StepObserver {
  public:
-  VideoRecorder(const Simulation& sim, const std::string& target, cv::Size size,
-                const Theme& theme, double fps = 30);
+  VideoRecorder(const Simulation& sim, const std::string& target, cv::Size size, const Theme& theme,
+                double fps = 30);
   void after_step(const Simulation& sim, const Frame& frame) override;
   void finish() { sink_.finish(); }
 
