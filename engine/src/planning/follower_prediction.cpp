@@ -7,7 +7,6 @@
 
 #include "formsim/sensing/obstacle_memory.hpp"
 
-#include "free_region_margins.hpp"
 #include "region_overlap.hpp"
 
 #include <algorithm>
