@@ -120,8 +120,8 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
              rotation_clear(at.here, psi, at.memory);
     };
     // Hysteresis: a turn in place already under way keeps its heading while
-    // that stays open; choosing afresh from the swinging heading flipped
-    // between the two sides at every scan. While something moves, what was
+    // that stays open; choosing afresh from the swinging heading would
+    // flip between the two sides at every scan. While something moves, what was
     // blocked may clear, so the turn stays open to a better heading.
     if (rotation_held_ && at.memory.motion().tracks().empty() && can_turn_to(chosen_, nullptr)) {
       rotating_ = true;
