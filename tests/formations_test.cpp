@@ -133,7 +133,7 @@ TEST(Formations, RunReportsEveryFormation) {
   EXPECT_GT(m.formations[1].path_length, 20);
   EXPECT_DOUBLE_EQ(m.path_length, m.formations[0].path_length + m.formations[1].path_length);
   EXPECT_EQ(sim.frame().agents.size(), 6u);
-  EXPECT_EQ(sim.frame().other_planners.size(), 1u);
+  EXPECT_EQ(sim.frame().planners.size(), 2u);
   EXPECT_FALSE(planner_of(sim.frame(), 1).free_region.empty());
   const std::string json = to_json(m);
   EXPECT_NE(json.find("\"formations\""), std::string::npos);

@@ -183,7 +183,7 @@ TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
   while (sim.frame().time < 3.0) {
     sim.step();
     ASSERT_EQ(sim.frame().agents.front().v, scene.leader.speed) << "at t = " << sim.frame().time;
-    ASSERT_NE(sim.frame().planner.step, TableStep::LookForFreeRegion)
+    ASSERT_NE(sim.frame().planners.front().step, TableStep::LookForFreeRegion)
         << "at t = " << sim.frame().time;
   }
 }
@@ -207,12 +207,14 @@ TEST(FreeRegionPlanner, DrawingAidsOffChangeNothingButTheView) {
         ASSERT_EQ(a.agents[i].p.y(), b.agents[i].p.y()) << name << " step " << a.step;
         ASSERT_EQ(a.agents[i].theta, b.agents[i].theta) << name << " step " << a.step;
       }
-      ASSERT_EQ(a.planner.step, b.planner.step);
-      EXPECT_TRUE(b.planner.free_region.empty() && b.planner.swept_region.empty() &&
-                  b.planner.sensed_points.empty() && b.planner.moving_sweeps.empty());
-      any_drawn = any_drawn || (!a.planner.free_region.empty() && !a.planner.swept_region.empty() &&
-                                !a.planner.sensed_points.empty());
-      any_sweep = any_sweep || !a.planner.moving_sweeps.empty();
+      ASSERT_EQ(a.planners.front().step, b.planners.front().step);
+      EXPECT_TRUE(
+          b.planners.front().free_region.empty() && b.planners.front().swept_region.empty() &&
+          b.planners.front().sensed_points.empty() && b.planners.front().moving_sweeps.empty());
+      any_drawn = any_drawn || (!a.planners.front().free_region.empty() &&
+                                !a.planners.front().swept_region.empty() &&
+                                !a.planners.front().sensed_points.empty());
+      any_sweep = any_sweep || !a.planners.front().moving_sweeps.empty();
     }
     EXPECT_TRUE(headless.finished());
     EXPECT_TRUE(any_drawn) << name;

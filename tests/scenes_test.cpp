@@ -305,13 +305,13 @@ TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
 TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
   const Scene scene = registry::shipped("door-reshape");
   Simulation sim(scene, SimOptions{{}, true});
-  EXPECT_TRUE(sim.frame().planner.commanded_slots.empty());
+  EXPECT_TRUE(sim.frame().planners.front().commanded_slots.empty());
   double closest = scene.formation.spacing;
   int shown = 0;
   while (!sim.finished()) {
     sim.step();
     const Frame& f = sim.frame();
-    const std::vector<Vec2>& slots = f.planner.commanded_slots;
+    const std::vector<Vec2>& slots = f.planners.front().commanded_slots;
     if (slots.empty()) continue;
     ++shown;
     ASSERT_EQ(slots.size(), scene.agents.size());
@@ -321,7 +321,7 @@ TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
   EXPECT_GT(shown, 100);
   EXPECT_LT(closest, 0.6 * scene.formation.spacing);
   EXPECT_TRUE(sim.metrics().reached_goal);
-  EXPECT_TRUE(sim.frame().planner.commanded_slots.empty());  // grown back before the goal
+  EXPECT_TRUE(sim.frame().planners.front().commanded_slots.empty());  // grown back before the goal
 }
 
 // A goal walled in: the run ends early with its verdict, well before duration.

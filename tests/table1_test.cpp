@@ -175,7 +175,7 @@ std::vector<Change> steps_of(const std::string& model) {
   std::vector<Change> seen;
   while (!sim.finished()) {
     sim.step();
-    const TableStep s = sim.frame().planner.step;
+    const TableStep s = sim.frame().planners.front().step;
     if (seen.empty() || seen.back().step != s) seen.push_back({sim.frame().time, s});
   }
   EXPECT_EQ(sim.metrics().contacts, 0);

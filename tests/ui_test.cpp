@@ -195,12 +195,12 @@ TEST(Renderer, DrawsPlannerOverlaysAndTrails) {
   const cv::Vec3b trail = img.at<cv::Vec3b>(pixel(r.camera(), {60, 110}));
   EXPECT_GT(trail[2], trail[0]) << trail;  // leader colour is warm (r > b)
 
-  f.planner.free_region = {Vec2(60, 95), Vec2(85, 95), Vec2(85, 125), Vec2(60, 125)};
-  f.planner.swept_region = {Vec2(60, 95), Vec2(140, 95), Vec2(140, 125), Vec2(60, 125)};
-  f.planner.sensed_points = {Vec2(138, 72)};
-  f.planner.step = TableStep::Avoid;
-  f.planner.goal_heading = 0;
-  f.planner.chosen_heading = 0.5;
+  f.planners.front().free_region = {Vec2(60, 95), Vec2(85, 95), Vec2(85, 125), Vec2(60, 125)};
+  f.planners.front().swept_region = {Vec2(60, 95), Vec2(140, 95), Vec2(140, 125), Vec2(60, 125)};
+  f.planners.front().sensed_points = {Vec2(138, 72)};
+  f.planners.front().step = TableStep::Avoid;
+  f.planners.front().goal_heading = 0;
+  f.planners.front().chosen_heading = 0.5;
   cv::Mat with;
   r.draw(f, with);
   cv::Mat diff;
@@ -219,7 +219,7 @@ TEST(Renderer, DrawsTheCommandedSlotsAsRings) {
   cv::Mat plain, with;
   r.draw(f, plain);
   const Vec2 slot(150, 60);  // open ground
-  f.planner.commanded_slots = {slot};
+  f.planners.front().commanded_slots = {slot};
   r.draw(f, with);
   const double ring_px = r.camera().to_pixels(s.formation.agent_radius);
   const cv::Point c = pixel(r.camera(), slot);

@@ -215,9 +215,9 @@ void EditorWindow::step_once() {
     flash_until_ = Clock::now() + std::chrono::milliseconds(900);
   last_contacts_ = f.contacts_total;
   if (f.finished)
-    model_.set_status(f.reached_goal          ? "reached the goal"
-                      : f.planner.unreachable ? "no route to the goal: unreachable"
-                                              : "time limit reached");
+    model_.set_status(f.reached_goal                   ? "reached the goal"
+                      : f.planners.front().unreachable ? "no route to the goal: unreachable"
+                                                       : "time limit reached");
 }
 
 void EditorWindow::start_recording() {

@@ -93,8 +93,8 @@ void EditorWindow::draw_hud() {
   std::vector<std::pair<std::string, bool>> lines;  // text, highlighted
   std::snprintf(buf, sizeof buf, "t = %.2f s", f.time);
   lines.emplace_back(buf, false);
-  const char* step =
-      (f.finished && f.reached_goal) ? to_string(TableStep::Arrived) : to_string(f.planner.step);
+  const char* step = (f.finished && f.reached_goal) ? to_string(TableStep::Arrived)
+                                                    : to_string(f.planners.front().step);
   lines.emplace_back(step, false);
   std::snprintf(buf, sizeof buf, "contacts %d", f.contacts_total);
   lines.emplace_back(buf, flash);

@@ -47,12 +47,12 @@ void PlotRecorder::add(const Frame& frame, double clearance) {
   PlotSnapshot& snap = last_;
   snap.t = frame.time;
   snap.agents = frame.agents;
-  snap.free_region = frame.planner.free_region;
-  snap.other_free_regions.resize(frame.other_planners.size());
-  for (std::size_t k = 0; k < frame.other_planners.size(); ++k)
-    snap.other_free_regions[k] = frame.other_planners[k].free_region;
+  snap.free_region = frame.planners.front().free_region;
+  snap.other_free_regions.resize(frame.planners.size() - 1);
+  for (std::size_t k = 1; k < frame.planners.size(); ++k)
+    snap.other_free_regions[k - 1] = frame.planners[k].free_region;
   snap.obstacle_shifts = frame.obstacle_shifts;
-  snap.commanded_slots = frame.planner.commanded_slots;
+  snap.commanded_slots = frame.planners.front().commanded_slots;
   if (frame.time + 1e-9 >= next_snapshot_) {
     rec_.snapshots.push_back(snap);
     next_snapshot_ = (std::floor(frame.time / interval_ + 1e-9) + 1) * interval_;

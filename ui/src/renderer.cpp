@@ -157,7 +157,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   // The free region goes under everything else.
   // With several formations each one's is tinted in its leader's colour.
   // (A frame from elsewhere may carry fewer planners than the scene has formations.)
-  const std::size_t planners = std::min(formation_count(scene_), 1 + frame.other_planners.size());
+  const std::size_t planners = std::min(formation_count(scene_), frame.planners.size());
   if (options_.planner_overlays)
     for (std::size_t k = 0; k < planners; ++k) {
       const PlannerView& view = planner_of(frame, k);

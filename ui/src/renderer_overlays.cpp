@@ -126,9 +126,9 @@ void Renderer::stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org,
 }
 
 void Renderer::draw_hud(const Frame& frame, cv::Mat& img) {
-  const bool has_planner = !frame.planner.free_region.empty() ||
-                           !frame.planner.swept_region.empty() ||
-                           !frame.planner.sensed_points.empty();
+  const bool has_planner = !frame.planners.front().free_region.empty() ||
+                           !frame.planners.front().swept_region.empty() ||
+                           !frame.planners.front().sensed_points.empty();
   // The lines are assigned, not rebuilt, so their buffers are reused.
   char buf[128];
   std::size_t n = 0;
@@ -142,7 +142,7 @@ void Renderer::draw_hud(const Frame& frame, cv::Mat& img) {
   if (frame.finished && frame.reached_goal)
     hud_lines_[n++].assign(to_string(TableStep::Arrived));
   else if (has_planner)
-    hud_lines_[n++].assign(to_string(frame.planner.step));
+    hud_lines_[n++].assign(to_string(frame.planners.front().step));
   const double fs = theme_.font_scale * px(1.0);
   const int th = thick(px(1));
   int base = 0;

@@ -82,7 +82,7 @@ struct Simulation::Impl {
         overlays(opt.overlays),
         physics(world_scene(s)) {
     const std::size_t n_formations = formation_count(s);
-    frame.other_planners.resize(n_formations - 1);
+    frame.planners.resize(n_formations);
     for (std::size_t k = 0; k < n_formations; ++k) {
       Scene view = formation_view(s, k);
       const PlannerKind kind = opt.planner.value_or(view.leader.planner);
@@ -94,9 +94,7 @@ struct Simulation::Impl {
     publish(0, 0.0);
   }
 
-  PlannerView& view_of(std::size_t k) {
-    return k == 0 ? frame.planner : frame.other_planners[k - 1];
-  }
+  PlannerView& view_of(std::size_t k) { return frame.planners[k]; }
 
   void read_poses() {
     for (auto& run : runs)

@@ -55,16 +55,15 @@ struct Frame {
   std::vector<ObstacleShift> obstacle_shifts;  // where the moving obstacles are
   double formation_error = 0;                  // max over pairs |l - l_d| / d, now
   double min_clearance = 0;                    // smallest surface distance so far in the run
-  PlannerView planner;                         // the (first) formation's leader
-  // With several formations, the planners of the second and later
-  // ones: formation k's is planner_of(frame, k).
-  std::vector<PlannerView> other_planners;
+  // Each formation's leader's planner, in scene order: formation k's is
+  // planners[k] (planner_of(frame, k)). A single formation has one.
+  std::vector<PlannerView> planners = std::vector<PlannerView>(1);
   bool finished = false;
   bool reached_goal = false;  // every leader reached its goal
 };
 
 inline const PlannerView& planner_of(const Frame& frame, std::size_t k) {
-  return k == 0 ? frame.planner : frame.other_planners.at(k - 1);
+  return frame.planners.at(k);
 }
 
 }  // namespace formsim
