@@ -234,13 +234,17 @@ double Simulation::clearance_now() const {
 
 Metrics Simulation::metrics() const {
   const Impl& m = *impl_;
-  // A single formation's figures are its accumulator's as they are.
-  Metrics out = m.runs[0]->metrics.result();
+  // Each formation's figures, and the run's over them all: sums of the
+  // leaders' paths and reshapes, the worst of the rest, contacts and
+  // saturation as the world counted them (once each), and the formation
+  // error's rms over every formation's pairs.
+  Metrics out;
+  out.min_clearance = std::numeric_limits<double>::infinity();
   double sum_sq = 0;
   std::uint64_t samples = 0;
-  for (std::size_t k = 0; k < m.runs.size(); ++k) {
-    const FormationRun& run = *m.runs[k];
-    const Metrics r = k == 0 ? out : run.metrics.result();
+  for (const auto& run_ptr : m.runs) {
+    const FormationRun& run = *run_ptr;
+    const Metrics r = run.metrics.result();
     FormationMetrics f;
     f.leader = run.scene.agents[0].id;
     f.reached_goal = r.reached_goal;
@@ -255,7 +259,6 @@ Metrics Simulation::metrics() const {
     out.formations.push_back(f);
     sum_sq += run.metrics.error_sum_sq();
     samples += run.metrics.error_samples();
-    if (k == 0) continue;
     out.path_length += r.path_length;
     out.reshaped_time = std::max(out.reshaped_time, r.reshaped_time);
     out.reshapes += r.reshapes;
@@ -265,18 +268,16 @@ Metrics Simulation::metrics() const {
     out.longest_stall = std::max(out.longest_stall, r.longest_stall);
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
-    if (out.time_to_goal && r.time_to_goal)
-      out.time_to_goal = std::max(*out.time_to_goal, *r.time_to_goal);
+    if (r.time_to_goal)
+      out.time_to_goal = std::max(out.time_to_goal.value_or(*r.time_to_goal), *r.time_to_goal);
   }
-  if (m.runs.size() > 1) {
-    out.reached_goal = m.all_arrived();
-    if (!out.reached_goal) out.time_to_goal.reset();
-    out.formation_error_rms = samples ? std::sqrt(sum_sq / static_cast<double>(samples)) : 0.0;
-    out.contacts = m.contacts;
-    out.contacts_agent_agent = m.contacts_agent_agent;
-    out.contacts_agent_obstacle = m.contacts_agent_obstacle;
-    out.saturated_time = m.saturated_time;
-  }
+  out.reached_goal = m.all_arrived();
+  if (!out.reached_goal) out.time_to_goal.reset();
+  out.formation_error_rms = samples ? std::sqrt(sum_sq / static_cast<double>(samples)) : 0.0;
+  out.contacts = m.contacts;
+  out.contacts_agent_agent = m.contacts_agent_agent;
+  out.contacts_agent_obstacle = m.contacts_agent_obstacle;
+  out.saturated_time = m.saturated_time;
   out.scene = m.scene.name;
   out.planner = m.planner_name;
   // One formation that cannot reach its goal makes the run's outcome so.
