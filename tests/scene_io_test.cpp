@@ -453,6 +453,8 @@ TEST(SceneFormatDoc, ListsEveryVocabularysNames) {
   expect_documented<SensorModel>(doc, "leader.sensor.model");
   expect_documented<RouteKind>(doc, "leader.route");
   expect_documented<ReshapeKind>(doc, "formation.reshape");
+  expect_documented<Role>(doc, "agents[].role");
+  expect_documented<Outcome>(doc, "expect.outcome");
 }
 
 // A name reads back as its value, and an unknown one is refused with the
@@ -474,6 +476,8 @@ TEST(Vocabulary, NamesRoundTrip) {
   expect_round_trip<SensorModel>();
   expect_round_trip<RouteKind>();
   expect_round_trip<ReshapeKind>();
+  expect_round_trip<Role>();
+  expect_round_trip<Outcome>();
   EXPECT_EQ(vocabulary_names<PlannerKind>(), "free_region, leader_only, straight");
   EXPECT_EQ(vocabulary_names<PlannerKind>(", ", " or "), "free_region, leader_only or straight");
 }

@@ -56,7 +56,9 @@ void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) 
     const Val rv = a.required("role");
     const std::string role = r.string(rv);
     const auto parsed = role_from_string(role);
-    if (!parsed) r.fail(rv, "unknown role '" + role + "' (expected leader, sbc or ssc)");
+    if (!parsed)
+      r.fail(rv,
+             "unknown role '" + role + "' (expected " + vocabulary_names<Role>(", ", " or ") + ")");
     ag.role = *parsed;
     switch (ag.role) {
       case Role::Leader:
@@ -315,12 +317,7 @@ void check_single_document(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-std::optional<Role> role_from_string(std::string_view name) {
-  if (name == "leader") return Role::Leader;
-  if (name == "sbc") return Role::Sbc;
-  if (name == "ssc") return Role::Ssc;
-  return std::nullopt;
-}
+std::optional<Role> role_from_string(std::string_view name) { return from_string<Role>(name); }
 
 namespace {
 // Scene files are a few kB (the shipped ones are under 4 kB). yaml-cpp needs

@@ -10,18 +10,6 @@
 
 namespace formsim {
 
-const char* to_string(Role role) {
-  switch (role) {
-    case Role::Leader:
-      return "leader";
-    case Role::Sbc:
-      return "sbc";
-    case Role::Ssc:
-      return "ssc";
-  }
-  return "?";
-}
-
 namespace {
 
 using detail::emit_keys;

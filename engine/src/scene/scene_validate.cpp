@@ -60,14 +60,11 @@ class Checker {
       }
     }
   }
-  void one_of(const std::string& path, const std::string& v,
-              std::initializer_list<const char*> allowed) const {
-    std::string list;
-    for (const char* a : allowed) {
-      if (v == a) return;
-      list += (list.empty() ? "" : ", ") + std::string(a);
-    }
-    fail(path, "unknown value '" + v + "' (expected one of: " + list + ")");
+  // A value of vocabulary E, named in a key the reader keeps as text.
+  template <Vocabulary E>
+  void one_of(const std::string& path, const std::string& v) const {
+    if (!from_string<E>(v))
+      fail(path, "unknown value '" + v + "' (expected one of: " + vocabulary_names<E>() + ")");
   }
 
  private:
@@ -397,7 +394,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
     if (e.max_formation_error_rms)
       c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
-    if (e.outcome) c.one_of("expect.outcome", *e.outcome, {"reached", "unreachable", "timed_out"});
+    if (e.outcome) c.one_of<Outcome>("expect.outcome", *e.outcome);
     for (const ExpectVariant& variant : kExpectVariants)
       if ((e.*variant.under).reached_goal == false && (e.*variant.under).reason.empty())
         c.fail("expect." + std::string(variant.key) + ".reason",

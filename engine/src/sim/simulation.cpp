@@ -284,12 +284,14 @@ Metrics Simulation::metrics() const {
   const bool unreachable = std::any_of(m.runs.begin(), m.runs.end(), [](const auto& r) {
     return r->unreachable && !r->metrics.reached_goal();
   });
-  out.outcome = out.reached_goal ? "reached" : unreachable ? "unreachable" : "timed_out";
+  out.outcome = to_string(out.reached_goal ? Outcome::Reached
+                          : unreachable    ? Outcome::Unreachable
+                                           : Outcome::TimedOut);
   for (std::size_t k = 0; k < m.runs.size(); ++k) {
     const FormationRun& run = *m.runs[k];
-    out.formations[k].outcome = run.metrics.reached_goal() ? "reached"
-                                : run.unreachable          ? "unreachable"
-                                                           : "timed_out";
+    out.formations[k].outcome = to_string(run.metrics.reached_goal() ? Outcome::Reached
+                                          : run.unreachable          ? Outcome::Unreachable
+                                                                     : Outcome::TimedOut);
   }
   out.seed = m.scene.time.seed;
   out.steps = m.frame.step;

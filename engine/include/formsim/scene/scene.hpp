@@ -53,8 +53,6 @@ struct FormationSpec {
   double min_spacing_or_default() const { return min_spacing.value_or(2 * agent_radius + epsilon); }
 };
 
-enum class Role { Leader, Sbc, Ssc };
-
 struct AgentSpec {
   std::string id;
   Role role = Role::Leader;
@@ -170,7 +168,5 @@ struct Scene {
   std::vector<Obstacle> obstacles;
   std::optional<Expect> expect;
 };
-
-const char* to_string(Role role);
 
 }  // namespace formsim

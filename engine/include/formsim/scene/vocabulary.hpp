@@ -65,6 +65,22 @@ inline constexpr VocabularyEntry<ReshapeKind> kReshapeKinds[] = {
     {ReshapeKind::Column, "column", "each follower min_spacing behind the one ahead, back after"},
 };
 
+// An agent's part in the formation (eqs. 2 and 3).
+enum class Role { Leader, Sbc, Ssc };
+inline constexpr VocabularyEntry<Role> kRoles[] = {
+    {Role::Leader, "leader", "the leader: it plans, the others follow"},
+    {Role::Sbc, "sbc", "separation and bearing to one leader (eq. 2)"},
+    {Role::Ssc, "ssc", "separations to two leaders (eq. 3)"},
+};
+
+// How a run ended (the metrics' `outcome`, and `expect.outcome`).
+enum class Outcome { Reached, Unreachable, TimedOut };
+inline constexpr VocabularyEntry<Outcome> kOutcomes[] = {
+    {Outcome::Reached, "reached", "every leader reached its goal"},
+    {Outcome::Unreachable, "unreachable", "the leader's map admits no route; the run ended early"},
+    {Outcome::TimedOut, "timed_out", "duration ran out first"},
+};
+
 // Each enum's table, found by argument-dependent lookup.
 constexpr std::span<const VocabularyEntry<PlannerKind>> vocabulary(PlannerKind) {
   return kPlannerKinds;
@@ -82,6 +98,8 @@ constexpr std::span<const VocabularyEntry<RouteKind>> vocabulary(RouteKind) { re
 constexpr std::span<const VocabularyEntry<ReshapeKind>> vocabulary(ReshapeKind) {
   return kReshapeKinds;
 }
+constexpr std::span<const VocabularyEntry<Role>> vocabulary(Role) { return kRoles; }
+constexpr std::span<const VocabularyEntry<Outcome>> vocabulary(Outcome) { return kOutcomes; }
 
 template <class E>
 concept Vocabulary = requires(E e) {

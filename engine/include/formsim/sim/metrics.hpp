@@ -1,6 +1,8 @@
 // Run metrics (docs/design.md §5), accumulated step by step.
 #pragma once
 
+#include "formsim/scene/vocabulary.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -13,7 +15,7 @@ namespace formsim {
 struct FormationMetrics {
   std::string leader;  // the leader's id, naming the formation
   bool reached_goal = false;
-  std::string outcome = "timed_out";  // as Metrics::outcome
+  std::string outcome = to_string(Outcome::TimedOut);  // as Metrics::outcome
   std::optional<double> time_to_goal;
   double path_length = 0;
   double formation_error_rms = 0;
@@ -36,7 +38,7 @@ struct Metrics {
   bool reached_goal = false;
   // reached; unreachable (the leader's map admits no route for the
   // formation, and the run ended early); or timed_out (duration ran out).
-  std::string outcome = "timed_out";
+  std::string outcome = to_string(Outcome::TimedOut);
   std::optional<double> time_to_goal;
   double path_length = 0;          // leader
   double min_clearance = 0;        // agent surface to obstacle surface
