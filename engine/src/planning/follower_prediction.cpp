@@ -106,8 +106,9 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   const double horizon =
       v > 0 ? length / v
             : std::abs(wrap_angle(psi - from.theta)) / std::max(w_in_place, 1e-9) + 2.0;
-  std::vector<Vec2> tested(predicted_.size());
-  for (std::size_t i = 0; i < predicted_.size(); ++i) tested[i] = predicted_[i].p;
+  // Where each follower's disk was last tested.
+  tested_.resize(predicted_.size());
+  for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
   double last_w = from.w;
   int step = 0;
   for (double t = 0; t < horizon; t += kPredictDt) {
@@ -130,9 +131,9 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
     if (++step % kStepsPerTest != 0) continue;
     for (std::size_t i = 1; i < predicted_.size(); ++i) {
       if (follower_radius_[i] <= 0) continue;
-      const Vec2 mid = 0.5 * (predicted_[i].p + tested[i]);
-      const double half = 0.5 * (predicted_[i].p - tested[i]).norm();
-      tested[i] = predicted_[i].p;
+      const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
+      const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
+      tested_[i] = predicted_[i].p;
       if (meets_shape(mid, follower_radius_[i] + static_cast<float>(half), memory, near_followers_))
         return std::max(0.0, v * (t - kStepsPerTest * kPredictDt));
     }

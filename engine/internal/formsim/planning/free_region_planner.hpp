@@ -250,6 +250,7 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<UnicycleState> predicted_;
   mutable std::vector<char> predicted_saturated_;
   mutable std::vector<float> follower_radius_;
+  mutable std::vector<Vec2> tested_;
   mutable std::vector<int> near_followers_;  // the known shapes within their reach
 };
 
