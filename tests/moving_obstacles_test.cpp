@@ -1,6 +1,7 @@
 // Moving obstacles: the motion's kinematics, the kinematic bodies
 // that follow it, the contacts they make, the loader and the saver, and the
 // leader's velocity estimate from its scans.
+#include "formsim/generator.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
@@ -249,6 +250,29 @@ TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
   const double clear = 6 + 1.8;  // the disk's radius and the leader's
   EXPECT_LT(crossing_lead(SensorModel::Points), -clear);
   EXPECT_GT(crossing_lead(SensorModel::Oracle), clear);
+}
+
+// Three patrols back and forth across the way (generate --family moving,
+// seed 524). Their swept shapes let a follower cross a lane behind the
+// leader as a patrol comes down it, and the formation wait where one
+// arrives; leader.predict_movers tests every agent against each patrol at
+// the time it is there (docs/design.md §4.9).
+TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
+  Scene scene = registry::moving_scene(524);
+  scene.time.seed = 1;
+  ASSERT_FALSE(scene.leader.predict_movers);  // off unless asked for
+  auto run = [&](bool predict) {
+    Scene s = scene;
+    s.leader.predict_movers = predict;
+    Simulation sim(s, SimOptions{{}, false});
+    sim.run();
+    return sim.metrics();
+  };
+  const Metrics off = run(false), on = run(true);
+  EXPECT_GT(off.contacts, 0);
+  EXPECT_EQ(on.contacts, 0);
+  EXPECT_TRUE(on.reached_goal);
+  EXPECT_LT(on.longest_stall, 10.0);
 }
 
 }  // namespace

@@ -485,16 +485,18 @@ TEST(Vocabulary, NamesRoundTrip) {
 // The route, recovery, reshape and outcome keys, absent from the file, can
 // all be set, and land in the model.
 TEST(Overrides, RouteReshapeAndOutcomeKeys) {
-  const Scene s = load_scene_string(
-                      kMinimal, "m",
-                      {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
-                       "formation.min_spacing=8", "formation.reshape_gain=0.5",
-                       "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
-                       "expect.route_grid.reason=walled in", "expect.paper_test.reached_goal=false",
-                       "expect.paper_test.reason=too wide", "formation.max_turn_accel_deg=40",
-                       "formation.max_accel=3", "leader.predict_followers=false"})
-                      .scene;
+  const Scene s =
+      load_scene_string(
+          kMinimal, "m",
+          {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
+           "formation.min_spacing=8", "formation.reshape_gain=0.5", "expect.outcome=unreachable",
+           "expect.route_grid.reached_goal=false", "expect.route_grid.reason=walled in",
+           "expect.paper_test.reached_goal=false", "expect.paper_test.reason=too wide",
+           "formation.max_turn_accel_deg=40", "formation.max_accel=3",
+           "leader.predict_followers=false", "leader.predict_movers=true"})
+          .scene;
   EXPECT_FALSE(s.leader.predict_followers);
+  EXPECT_TRUE(s.leader.predict_movers);
   // And it is saved, so that the scene loads back the same.
   EXPECT_NE(save_scene_string(s).find("predict_followers: false"), std::string::npos);
   EXPECT_FALSE(load_scene_string(save_scene_string(s), "saved").scene.leader.predict_followers);

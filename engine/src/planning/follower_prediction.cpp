@@ -23,6 +23,11 @@ constexpr int kStepsPerTest = 4;
 // How far beyond the free region a follower may swing, at most, for the
 // test of whether anything is near at all.
 constexpr double kSwingReach = 20.0;
+// Standing still is tested this far ahead, in these steps; movers faster
+// than kMaxMoverSpeed from further away are not considered.
+constexpr double kStandHorizon = 8.0;
+constexpr double kStandStep = 0.25;
+constexpr double kMaxMoverSpeed = 15.0;
 
 // Does the disk meet any of the shapes `near` (indices into the memory)?
 // As region_overlap::disk_overlaps, over a list gathered once per prediction.
@@ -44,6 +49,63 @@ bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory,
   return false;
 }
 }  // namespace
+
+void FreeRegionPlanner::gather_movers(const Vec2& c, double reach,
+                                      const ObstacleMemory& memory) const {
+  movers_.clear();
+  if (!predict_movers_) return;
+  for (const MotionTracker::Track& t : memory.motion().tracks()) {
+    if (!t.moving_known || t.velocity.squaredNorm() < 1e-6) continue;
+    Mover m;
+    const Vec2 seen_shift = t.velocity * (now_ - t.seen_time);
+    if (t.circle) {
+      m.c = region_overlap::to_vec(b2Mul(t.seen, t.disk.m_p)) + seen_shift;
+      m.r = t.disk.m_radius;
+    } else {
+      m.c = region_overlap::to_vec(b2Mul(t.seen, t.polygon.m_centroid)) + seen_shift;
+      for (int i = 0; i < t.polygon.m_count; ++i)
+        m.r = std::max(
+            m.r, static_cast<double>((t.polygon.m_vertices[i] - t.polygon.m_centroid).Length()));
+    }
+    if ((m.c - c).norm() - m.r > reach) continue;
+    m.v = t.velocity;
+    movers_.push_back(m);
+  }
+}
+
+bool FreeRegionPlanner::meets_mover(std::size_t agent, std::size_t m, const Vec2& p,
+                                    double t) const {
+  // The mover where the tracker's mean estimate puts it t seconds on. Its
+  // uncertainty is the swept shapes' to carry (motion_tracker.cpp): grown
+  // here too, it made a formation standing well aside flee from a body that
+  // would pass it by.
+  const Mover& o = movers_[m];
+  const double gap = (p - (o.c + t * o.v)).norm() - body_grow_ - o.r;
+  const std::size_t k = agent * movers_.size() + m;
+  if (t <= 0) {
+    mover_start_gap_[k] = gap;
+    return false;
+  }
+  // The margin is half the epsilon band; one already within it may not lose
+  // more than half of what it has, so it can still get out of the way.
+  const double floor = std::min(0.5 * epsilon_, 0.5 * std::max(mover_start_gap_[k], 0.0));
+  return gap < floor;
+}
+
+bool FreeRegionPlanner::standing_threatened(const ObstacleMemory& memory) const {
+  if (!predict_movers_ || !agents_ || agents_->empty() || memory.motion().tracks().empty())
+    return false;
+  const std::vector<UnicycleState>& agents = *agents_;
+  gather_movers(agents[0].p, reach_ + kStandHorizon * kMaxMoverSpeed, memory);
+  mover_start_gap_.assign(agents.size() * movers_.size(), 0.0);
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    for (std::size_t m = 0; m < movers_.size(); ++m) meets_mover(i, m, agents[i].p, 0.0);
+  for (double t = kStandStep; t <= kStandHorizon; t += kStandStep)
+    for (std::size_t i = 0; i < agents.size(); ++i)
+      for (std::size_t m = 0; m < movers_.size(); ++m)
+        if (meets_mover(i, m, agents[i].p, t)) return true;
+  return false;
+}
 
 bool FreeRegionPlanner::off_slot(double tolerance) const {
   const UnicycleState& leader = (*agents_)[0];
@@ -74,9 +136,13 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // than the epsilon band the region keeps around it (docs/design.md §4.8):
   // the region holds it. A chain, or a follower off its slot by half the
   // band, is predicted.
-  if (!chained_ && !off_slot(0.5 * epsilon_)) return length;
+  // What moves is predicted whatever the shape: the swept shapes say where a
+  // body will pass, not when, and a follower crossing its way behind the
+  // leader meets it then.
+  gather_movers(from.p, length + kSwingReach + reach_, memory);
+  if (movers_.empty() && !chained_ && !off_slot(0.5 * epsilon_)) return length;
   // Nothing within reach of the path and the followers' swing: nothing to meet.
-  if (nothing_near(from.p, length + kSwingReach, memory)) return length;
+  if (movers_.empty() && nothing_near(from.p, length + kSwingReach, memory)) return length;
   // v = 0 is the turn in place toward psi (plan()), followed while the
   // followers settle; `length` is then returned unless a follower meets a shape.
   const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
@@ -109,6 +175,9 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // Where each follower's disk was last tested.
   tested_.resize(predicted_.size());
   for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
+  mover_start_gap_.assign(predicted_.size() * movers_.size(), 0.0);
+  for (std::size_t i = 0; i < predicted_.size(); ++i)
+    for (std::size_t m = 0; m < movers_.size(); ++m) meets_mover(i, m, predicted_[i].p, 0.0);
   double last_w = from.w;
   int step = 0;
   for (double t = 0; t < horizon; t += kPredictDt) {
@@ -129,6 +198,12 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
       a.theta = p.theta;
     }
     if (++step % kStepsPerTest != 0) continue;
+    // Every agent, the leader too, against what moves, at the time it is there.
+    const double at_t = t + kPredictDt;
+    for (std::size_t i = 0; i < predicted_.size(); ++i)
+      for (std::size_t m = 0; m < movers_.size(); ++m)
+        if (meets_mover(i, m, predicted_[i].p, at_t))
+          return std::max(0.0, v * (at_t - kStepsPerTest * kPredictDt));
     for (std::size_t i = 1; i < predicted_.size(); ++i) {
       if (follower_radius_[i] <= 0) continue;
       const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);

@@ -50,6 +50,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
                : RegionShape::Rectangle;
   build_regions(0.0);
   predict_ = scene.leader.predict_followers;
+  predict_movers_ = scene.leader.predict_movers;
   for (int i = 1; i < formation.size(); ++i) {
     const FollowerLaw& law = formation.law(i);
     chained_ = chained_ || (law.leader_i != 0 && law.leader_j != 0);
@@ -184,6 +185,7 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
 
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   agents_ = in.agents;
+  now_ = in.time;
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
   // With a route, the goal direction is its next waypoint's.

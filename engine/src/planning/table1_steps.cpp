@@ -111,7 +111,13 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // Still nothing: turn in place toward the clear heading nearest the goal
   // direction, when the region can swing round there (the last resort before
   // following the boundary; it gets the formation out of corners and pockets).
-  if (!found) {
+  // Not when something moving would meet the formation standing: then it
+  // drives the way that stays clear the longest.
+  const bool threatened = !found && standing_threatened(at.memory);
+  // Something moving is near but would not meet the formation standing here:
+  // let it pass rather than edge toward its way.
+  const bool wait_here = !found && !threatened && !movers_.empty();
+  if (!found && !threatened && !wait_here) {
     const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
     auto can_turn_to = [&](double psi, int* hint) {
       UnicycleState turned = at.in.leader;
@@ -138,9 +144,13 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     }
   }
   // Or else follow the boundary: the heading that stays clear the longest.
-  if (!found && !rotating_)
+  // Threatened where it stands: the heading that keeps clear longest at
+  // cruising speed, the one held unless another is clearly better.
+  const double flee = threatened ? speed_ : slow;
+  if (!found && !rotating_ && !wait_here)
     each_heading([&](double psi, int, double) {
-      const double len = verdict({&region_, slow}, at.in.leader, psi, look, look, at.memory, true);
+      double len = verdict({&region_, flee}, at.in.leader, psi, look, look, at.memory, true);
+      if (threatened && std::abs(wrap_angle(psi - chosen_)) < 1e-9) len += 0.1 * look;
       if (len > best_len) {
         best_len = len;
         best_psi = psi;
@@ -158,7 +168,8 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   } else {
     // No free region: follow the longest clear heading slowly, or stop and keep looking.
     step_ = TableStep::LookForFreeRegion;
-    command_speed_ = best_len > 0.5 * region_length_ ? slow : 0.0;
+    command_speed_ =
+        threatened ? (best_len > 0 ? flee : 0.0) : (best_len > 0.5 * region_length_ ? slow : 0.0);
   }
 }
 

@@ -239,6 +239,7 @@ constexpr Field<LeaderSpec> kLeaderKeys[] = {
     if_changed<&LeaderSpec::route>("route"),
     if_changed<&LeaderSpec::stall_time>("stall_time"),
     if_changed<&LeaderSpec::predict_followers>("predict_followers"),
+    if_changed<&LeaderSpec::predict_movers>("predict_movers"),
 };
 
 // The variant blocks (kExpectVariants) follow these.

@@ -90,6 +90,10 @@ struct LeaderSpec {
   // where it stands and tests its disk (docs/design.md §4.8); false: the
   // rigid free region alone, as in the paper.
   bool predict_followers = true;
+  // The free-region planner also tests every agent against each moving
+  // track in time, not only its swept shape, and does not wait where a track
+  // would meet it (docs/design.md §4.9); false: the swept shapes alone.
+  bool predict_movers = false;
 };
 
 // How an obstacle moves; it translates and never turns. Either a

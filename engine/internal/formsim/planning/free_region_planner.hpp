@@ -141,6 +141,15 @@ class FreeRegionPlanner : public Planner {
                          double length, const ObstacleMemory& memory) const;
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
+  // The moving tracks within `reach` of c, as disks moving at constant
+  // velocity from this decision's time (follower_prediction.cpp).
+  void gather_movers(const Vec2& c, double reach, const ObstacleMemory& memory) const;
+  // Would an agent's disk at p, t seconds ahead, come nearer to mover m than
+  // the margin allows (or, already within it, nearer than it started)?
+  bool meets_mover(std::size_t agent, std::size_t m, const Vec2& p, double t) const;
+  // Would something moving meet the formation if it stood where it is for
+  // the next few seconds? Then stopping to wait is no option.
+  bool standing_threatened(const ObstacleMemory& memory) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
@@ -155,8 +164,9 @@ class FreeRegionPlanner : public Planner {
 
   bool leader_only_;
   const Formation& formation_;
-  bool chained_ = false;  // some follower follows followers only (a chain)
-  bool predict_ = true;   // leader.predict_followers
+  bool chained_ = false;         // some follower follows followers only (a chain)
+  bool predict_ = true;          // leader.predict_followers
+  bool predict_movers_ = false;  // leader.predict_movers
   FreeRegionParams params_;
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
@@ -252,6 +262,17 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<float> follower_radius_;
   mutable std::vector<Vec2> tested_;
   mutable std::vector<int> near_followers_;  // the known shapes within their reach
+  // What moves near the formation at this decision, in space and time: the
+  // swept shapes forget when a body is where, which a body crossing behind
+  // the leader needs (docs/design.md §4.8).
+  struct Mover {
+    Vec2 c{0, 0};  // centre at decision time
+    Vec2 v{0, 0};
+    double r = 0;  // enclosing radius
+  };
+  double now_ = 0;  // this decision's time
+  mutable std::vector<Mover> movers_;
+  mutable std::vector<double> mover_start_gap_;  // agent-major: gap at t = 0 to each mover
 };
 
 }  // namespace formsim
