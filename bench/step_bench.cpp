@@ -66,7 +66,9 @@ BENCHMARK(BM_PaperStep)->ArgName("overlays")->Arg(0)->Arg(1);
 // b2World::Step of the same world: agents driven straight at the leader's
 // speed. The world restarts every 1000 steps (10 s), before the followers
 // reach the first gate, so there are no contacts, as in the paper's run.
-void BM_PaperBareBox2DStep(benchmark::State& state) {
+// With `every_step`, the commands are set at every step, as Simulation::step
+// does; else once at each restart.
+void box2d_steps(benchmark::State& state, bool every_step) {
   const Scene& scene = paper();
   const double dt = scene.time.dt;
   auto world = std::make_unique<PhysicsWorld>(scene);
@@ -85,36 +87,18 @@ void BM_PaperBareBox2DStep(benchmark::State& state) {
       state.ResumeTiming();
     }
     ++k;
+    if (every_step) drive();
     world->step(dt, k, static_cast<double>(k) * dt);
     ++steps;
   }
   benchmark::DoNotOptimize(world->agent_pose(0).p.x());
   state.counters["steps_per_s"] = rate(static_cast<double>(steps));
 }
+
+void BM_PaperBareBox2DStep(benchmark::State& state) { box2d_steps(state, false); }
 BENCHMARK(BM_PaperBareBox2DStep);
 
-// The same, with the commands set every step as Simulation::step does.
-void BM_PaperBox2DStepWithCommands(benchmark::State& state) {
-  const Scene& scene = paper();
-  const double dt = scene.time.dt;
-  auto world = std::make_unique<PhysicsWorld>(scene);
-  std::uint64_t k = 0;
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    if (k == 1000) {
-      state.PauseTiming();
-      world = std::make_unique<PhysicsWorld>(scene);
-      k = 0;
-      state.ResumeTiming();
-    }
-    ++k;
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
-    world->step(dt, k, static_cast<double>(k) * dt);
-    ++steps;
-  }
-  benchmark::DoNotOptimize(world->agent_pose(0).p.x());
-  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
-}
+void BM_PaperBox2DStepWithCommands(benchmark::State& state) { box2d_steps(state, true); }
 BENCHMARK(BM_PaperBox2DStepWithCommands);
 
 // The full step and the bare Box2D step in alternating chunks of 100 steps,

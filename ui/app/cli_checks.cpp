@@ -22,6 +22,14 @@ VideoSize parse_video_size(const std::string& text) {
   return {w, h};
 }
 
+void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quiet) {
+  sub.add_option("--set", sets,
+                 "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  sub.add_flag("-q,--quiet", quiet, "No progress output on stderr");
+}
+
 PlannerKind parse_planner(const std::string& option, const std::string& name) {
   if (const std::optional<PlannerKind> kind = from_string<PlannerKind>(name)) return *kind;
   throw BadInput{option + ": unknown planner '" + name + "' (expected " +

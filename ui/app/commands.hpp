@@ -55,6 +55,9 @@ struct VideoSize {
 };
 VideoSize parse_video_size(const std::string& text);
 
+// The options run and compare share: --set KEY=VALUE (repeatable) and -q.
+void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quiet);
+
 // A planner named by --planner or --planners (`option`). Throws BadInput.
 PlannerKind parse_planner(const std::string& option, const std::string& name);
 

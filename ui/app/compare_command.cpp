@@ -233,11 +233,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Video size in pixels (each panel W/n x H)")
       ->type_name("WxH")
       ->capture_default_str();
-  sub->add_option("--set", o->sets,
-                  "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
-  sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");
+  add_set_and_quiet(*sub, o->sets, o->quiet);
   sub->footer(
       "Prints a metrics table (one row per planner) on stdout. Exit status: 0 when every run "
       "completed (contacts do not change it, unlike 'run'), 2 on bad input, 1 on any other "

@@ -238,11 +238,7 @@ Command add_run_command(CLI::App& app) {
   sub->add_option("--size", o->size, "Video size in pixels")
       ->type_name("WxH")
       ->capture_default_str();
-  sub->add_option("--set", o->sets,
-                  "Override a scalar scene key, e.g. formation.epsilon=5 (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);
-  sub->add_flag("-q,--quiet", o->quiet, "No progress output on stderr");
+  add_set_and_quiet(*sub, o->sets, o->quiet);
   sub->add_flag("--window", o->window,
                 "Watch (and edit) the run in the interactive window; needs a display "
                 "(see `formsim edit --help` for the controls)")
