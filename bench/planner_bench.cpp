@@ -20,15 +20,15 @@ namespace {
 // at x along y = 110 (scans every 5 units on the way there).
 struct PaperPlanning {
   const Scene& scene = paper();
-  Formation formation{scene};
+  Formation formation{scene.formations[0]};
   PhysicsWorld world{scene};
-  RangeSensor sensor{scene.leader.sensor, scene.time.dt};
+  RangeSensor sensor{scene.formations[0].leader.sensor, scene.time.dt};
   ObstacleMemory memory{static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0};
   std::vector<Vec2> scan;
 
   explicit PaperPlanning(double upto_x) {
-    const double y = scene.agents.front().y;
-    for (double x = scene.agents.front().x; x <= upto_x + 1e-9; x += 5)
+    const double y = scene.formations[0].agents.front().y;
+    for (double x = scene.formations[0].agents.front().x; x <= upto_x + 1e-9; x += 5)
       sensor.scan(world, {Vec2(x, y), 0.0}, memory, scan);
   }
 };
@@ -38,12 +38,12 @@ struct PaperPlanning {
 void BM_PlannerDecide(benchmark::State& state) {
   const double x = static_cast<double>(state.range(0)) + (state.range(0) == 22 ? 0.3 : 0.0);
   PaperPlanning p(x);
-  FreeRegionPlanner planner(p.scene, p.formation, false);
+  FreeRegionPlanner planner(p.scene, p.scene.formations[0], p.formation, false);
   PlannerInput in;
   in.dt = p.scene.time.dt;
-  in.leader.p = Vec2(x, p.scene.agents.front().y);
+  in.leader.p = Vec2(x, p.scene.formations[0].agents.front().y);
   in.leader.theta = 0;
-  in.leader.v = p.scene.leader.speed;
+  in.leader.v = p.scene.formations[0].leader.speed;
   in.memory = &p.memory;
   in.scanned = true;
   PlannerView view;
@@ -66,10 +66,10 @@ BENCHMARK(BM_PlannerDecide)
 // The planner between sensor updates (9 steps in 10): steering only.
 void BM_PlannerSteer(benchmark::State& state) {
   PaperPlanning p(50);
-  FreeRegionPlanner planner(p.scene, p.formation, false);
+  FreeRegionPlanner planner(p.scene, p.scene.formations[0], p.formation, false);
   PlannerInput in;
   in.dt = p.scene.time.dt;
-  in.leader.p = Vec2(50, p.scene.agents.front().y);
+  in.leader.p = Vec2(50, p.scene.formations[0].agents.front().y);
   in.memory = &p.memory;
   in.scanned = true;
   PlannerView view;
@@ -85,7 +85,7 @@ BENCHMARK(BM_PlannerSteer);
 // leader knows when at x = 130 (gates 1 and 2 in memory).
 void BM_SweepClear(benchmark::State& state) {
   PaperPlanning p(130);
-  FreeRegionPlanner planner(p.scene, p.formation, false);
+  FreeRegionPlanner planner(p.scene, p.scene.formations[0], p.formation, false);
   const FreeRegion& region = planner.region();
   std::vector<std::pair<Pose, Pose>> moves;
   std::uint64_t x = 12345;  // a fixed LCG, so the set is the same on every run
@@ -114,16 +114,17 @@ BENCHMARK(BM_SweepClear);
 void BM_SensorScanPaper(benchmark::State& state) {
   const Scene& scene = paper();
   PhysicsWorld world(scene);
-  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt);
   ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0);
   std::vector<Vec2> scan;
-  const Pose pose{Vec2(static_cast<double>(state.range(0)), scene.agents.front().y), 0.0};
+  const Pose pose{Vec2(static_cast<double>(state.range(0)), scene.formations[0].agents.front().y),
+                  0.0};
   for (auto _ : state) {
     sensor.scan(world, pose, memory, scan);
     benchmark::DoNotOptimize(scan.data());
   }
   state.counters["rays_per_scan"] = sensor.rays_cast_last();
-  state.counters["rays_configured"] = scene.leader.sensor.rays;
+  state.counters["rays_configured"] = scene.formations[0].leader.sensor.rays;
   state.counters["hits"] = static_cast<double>(scan.size());
   state.counters["scans_per_s"] = rate(static_cast<double>(state.iterations()));
 }
@@ -136,8 +137,8 @@ BENCHMARK(BM_SensorScanPaper)->ArgName("leader_x")->Arg(22)->Arg(110);
 void BM_PointMapUpdate(benchmark::State& state) {
   const Scene& scene = paper();
   PhysicsWorld world(scene);
-  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
-  const double y = scene.agents.front().y, x0 = scene.agents.front().x;
+  RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt);
+  const double y = scene.formations[0].agents.front().y, x0 = scene.formations[0].agents.front().x;
   auto memory = std::make_unique<ObstacleMemory>(0, 0);
   auto map = std::make_unique<PointMap>(*memory, 0.0);
   Scan scan;
@@ -155,7 +156,7 @@ void BM_PointMapUpdate(benchmark::State& state) {
     state.PauseTiming();
     sensor.cast(world, {Vec2(x0 + 0.5 * k, y), 0.0}, 0.1 * k, scan);
     state.ResumeTiming();
-    map->integrate(scan, scene.leader.speed);
+    map->integrate(scan, scene.formations[0].leader.speed);
     ++k;
   }
   state.counters["shapes"] = memory->known_shapes();
@@ -168,10 +169,10 @@ BENCHMARK(BM_PointMapUpdate)->Unit(benchmark::kMicrosecond);
 void BM_SensorScanScaling(benchmark::State& state) {
   const Scene& scene = scaling(3, static_cast<int>(state.range(0)));
   PhysicsWorld world(scene);
-  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt);
   ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), scene.bounds ? 4 : 0);
   std::vector<Vec2> scan;
-  const AgentSpec& lead = scene.agents.front();
+  const AgentSpec& lead = scene.formations[0].agents.front();
   const Pose pose{Vec2(lead.x, lead.y), 0.0};
   for (auto _ : state) {
     sensor.scan(world, pose, memory, scan);

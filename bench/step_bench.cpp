@@ -71,7 +71,8 @@ void BM_PaperBareBox2DStep(benchmark::State& state) {
   const double dt = scene.time.dt;
   auto world = std::make_unique<PhysicsWorld>(scene);
   auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    for (int i = 0; i < world->agent_count(); ++i)
+      world->set_command(i, {scene.formations[0].leader.speed, 0});
   };
   drive();
   std::uint64_t k = 0;
@@ -108,7 +109,8 @@ void BM_PaperBox2DStepWithCommands(benchmark::State& state) {
       state.ResumeTiming();
     }
     ++k;
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    for (int i = 0; i < world->agent_count(); ++i)
+      world->set_command(i, {scene.formations[0].leader.speed, 0});
     world->step(dt, k, static_cast<double>(k) * dt);
     ++steps;
   }
@@ -135,7 +137,8 @@ void BM_PaperStepOverBare(benchmark::State& state) {
   auto sim = std::make_unique<Simulation>(scene, options);
   auto world = std::make_unique<PhysicsWorld>(scene);
   auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    for (int i = 0; i < world->agent_count(); ++i)
+      world->set_command(i, {scene.formations[0].leader.speed, 0});
   };
   drive();
   std::uint64_t k = 0;

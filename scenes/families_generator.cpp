@@ -77,15 +77,15 @@ Scene shapes_scene(std::uint64_t seed) {
   Scene s = generated_scene(seed);
   const Shape& shape = shapes()[seed % shapes().size()];
   s.name = "shapes-" + std::to_string(seed);
-  s.formation.spacing = shape.spacing;
+  s.formations[0].formation.spacing = shape.spacing;
   double depth = 0;
   for (const Member& m : shape.followers) depth = std::max(depth, -m.slot.x());
-  const double x0 = round1(5 + depth), y0 = s.agents[0].y;
-  s.agents.resize(1);
-  s.agents[0].x = x0;
+  const double x0 = round1(5 + depth), y0 = s.formations[0].agents[0].y;
+  s.formations[0].agents.resize(1);
+  s.formations[0].agents[0].x = x0;
   for (const Member& m : shape.followers)
-    s.agents.push_back({m.id, m.role, m.leaders, round1(x0 + m.slot.x()), round1(y0 + m.slot.y()),
-                        0, std::nullopt});
+    s.formations[0].agents.push_back({m.id, m.role, m.leaders, round1(x0 + m.slot.x()),
+                                      round1(y0 + m.slot.y()), 0, std::nullopt});
   return s;
 }
 
@@ -97,9 +97,9 @@ Scene moving_scene(std::uint64_t seed) {
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(280, 400)), height = round1(u(200, 260));
   Scene s = field::triangle_field("moving", seed, 180, width, height);
-  const double y0 = s.agents[0].y;
-  s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-30, 30)));
-  const FormationSpec& f = s.formation;
+  const double y0 = s.formations[0].agents[0].y;
+  s.formations[0].leader.goal = Vec2(round1(width - 20), round1(y0 + u(-30, 30)));
+  const FormationSpec& f = s.formations[0].formation;
   const double gap = f.spacing + 2 * (f.agent_radius + f.epsilon) + 30;
   std::vector<Placed> placed;
   std::vector<double> lanes;  // the patrols' x
@@ -124,7 +124,7 @@ Scene moving_scene(std::uint64_t seed) {
   for (int tries = 0, n = 0; tries < 20000 && n < wanted; ++tries) {
     const double r = u(3, 7);
     const Vec2 c(u(60, width - 40), u(r + 2, height - r - 2));
-    if ((c - s.leader.goal).norm() < r + 25) continue;
+    if ((c - s.formations[0].leader.goal).norm() < r + 25) continue;
     bool ok = true;
     for (const double x : lanes) ok = ok && std::abs(c.x() - x) >= r + 7 + gap;
     for (const Placed& p : placed) ok = ok && (c - p.c).norm() >= p.r + r + gap;
@@ -144,7 +144,7 @@ Scene mazes_scene(std::uint64_t seed) {
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(320, 420)), height = round1(u(200, 260));
   Scene s = field::triangle_field("mazes", seed, 240, width, height);
-  const FormationSpec& f = s.formation;
+  const FormationSpec& f = s.formations[0].formation;
   const double needs = f.spacing + 2 * (f.agent_radius + f.epsilon);
   const int walls = static_cast<int>(u(2, 4));
   bool upper = u(0, 1) < 0.5;
@@ -158,7 +158,7 @@ Scene mazes_scene(std::uint64_t seed) {
     s.obstacles.push_back(box({x, 0.5 * (hi + height)}, {4, height - hi}));
     upper = !upper;
   }
-  s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
+  s.formations[0].leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
   return s;
 }
 

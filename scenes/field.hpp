@@ -48,15 +48,15 @@ inline Scene triangle_field(const std::string& family, std::uint64_t seed, doubl
   s.time.duration = duration;
   s.bounds = Bounds{0, 0, width, height};
   const double y0 = round1(height / 2);
-  s.agents[0].x = 22.3;
-  s.agents[0].y = y0;
-  s.agents[1].x = 22.3 - 17.3;
-  s.agents[1].y = y0 + 10;
-  s.agents[2].x = 22.3 - 17.3;
-  s.agents[2].y = y0 - 10;
+  s.formations[0].agents[0].x = 22.3;
+  s.formations[0].agents[0].y = y0;
+  s.formations[0].agents[1].x = 22.3 - 17.3;
+  s.formations[0].agents[1].y = y0 + 10;
+  s.formations[0].agents[2].x = 22.3 - 17.3;
+  s.formations[0].agents[2].y = y0 - 10;
   // Rays 2 degrees apart: at the sensor's range they are closer than the
   // smallest obstacle is wide, so nothing slips between them unseen.
-  s.leader.sensor.rays = 180;
+  s.formations[0].leader.sensor.rays = 180;
   // What a generated scene asserts: no contact.
   Expect e;
   e.contacts = 0;

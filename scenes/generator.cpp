@@ -23,9 +23,9 @@ Scene generated_scene(std::uint64_t seed) {
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(260, 400)), height = round1(u(180, 260));
   Scene s = field::triangle_field("generated", seed, 180, width, height);
-  s.leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
+  s.formations[0].leader.goal = Vec2(round1(width - 20), round1(u(0.3 * height, 0.7 * height)));
 
-  const FormationSpec& f = s.formation;
+  const FormationSpec& f = s.formations[0].formation;
   // Wider than the free region (d + 2 (r + eps)) by room to turn in: the
   // formation turns no tighter than 1.5 d, so a gap just its width is a puzzle.
   const double gap = f.spacing + 2 * (f.agent_radius + f.epsilon) + 30;
@@ -34,7 +34,7 @@ Scene generated_scene(std::uint64_t seed) {
   for (int tries = 0; tries < 20000 && static_cast<int>(placed.size()) < wanted; ++tries) {
     const double r = u(3, 8);
     const Vec2 c(u(60, width - 40), u(r + 2, height - r - 2));
-    if ((c - s.leader.goal).norm() < r + 25) continue;
+    if ((c - s.formations[0].leader.goal).norm() < r + 25) continue;
     bool ok = true;
     for (const Placed& p : placed) ok = ok && (c - p.c).norm() >= p.r + r + gap;
     if (!ok) continue;
@@ -97,7 +97,7 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
   s.time.duration = 1000;
   const double width = 3000, height = 1200;
   s.bounds = Bounds{0, 0, width, height};
-  const FormationSpec& f = s.formation;
+  const FormationSpec& f = s.formations[0].formation;
   const double d = f.spacing;
   const double rank = std::sqrt(3.0) / 2 * d;
 
@@ -117,8 +117,8 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
   });
 
   const double x0 = 20 + ranks * rank, y0 = height / 2;
-  s.agents.clear();
-  s.agents.push_back({"A1", Role::Leader, {}, x0, y0, 0, std::nullopt});
+  s.formations[0].agents.clear();
+  s.formations[0].agents.push_back({"A1", Role::Leader, {}, x0, y0, 0, std::nullopt});
   // id of the agent at (rank, lane); rank 0 is the leader's for every lane.
   std::vector<std::vector<std::string>> id(
       static_cast<std::size_t>(ranks + 1),
@@ -151,10 +151,10 @@ Scene scaling_scene(int agents, int obstacles, std::uint64_t seed) {
         a.role = Role::Ssc;
         a.leaders = {front, side};
       }
-      s.agents.push_back(a);
+      s.formations[0].agents.push_back(a);
     }
   }
-  s.leader.goal = Vec2(width - 200, y0);
+  s.formations[0].leader.goal = Vec2(width - 200, y0);
 
   // A clear corridor along the route, the formation's width plus a margin;
   // obstacles everywhere else.

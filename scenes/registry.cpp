@@ -34,8 +34,8 @@ Scene paper_triangle_base() {
   AgentSpec a1{"A1", Role::Leader, {}, 22.3, 110, 0, std::nullopt};
   AgentSpec a2{"A2", Role::Sbc, {"A1"}, 5, 120, 0, std::nullopt};
   AgentSpec a3{"A3", Role::Ssc, {"A1", "A2"}, 5, 100, 0, std::nullopt};
-  s.agents = {a1, a2, a3};
-  s.leader.goal = Vec2(280, 110);
+  s.formations[0].agents = {a1, a2, a3};
+  s.formations[0].leader.goal = Vec2(280, 110);
   return s;
 }
 

@@ -27,10 +27,10 @@ Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_onl
   auto u = [&rng](double lo, double hi) { return rng.uniform(lo, hi); };
   const double width = round1(u(320, 420)), height = round1(u(230, 270));
   Scene s = field::triangle_field(family, seed, 240, width, height);
-  const double y0 = s.agents[0].y;
-  s.leader.goal = Vec2(round1(width - 20), round1(y0 + u(-20, 20)));
+  const double y0 = s.formations[0].agents[0].y;
+  s.formations[0].leader.goal = Vec2(round1(width - 20), round1(y0 + u(-20, 20)));
 
-  const FormationSpec& f = s.formation;
+  const FormationSpec& f = s.formations[0].formation;
   const double leader_fits = 2 * (f.agent_radius + f.epsilon) + 2;  // a gap the leader passes
   const double formation_needs = f.spacing + 2 * (f.agent_radius + f.epsilon);
   // Traps stay within this of the straight way: above and below them the
@@ -80,7 +80,8 @@ Scene trap_field(std::uint64_t seed, const std::string& family, bool pockets_onl
   for (int tries = 0, n = 0; tries < 5000 && n < scattered; ++tries) {
     const double r = u(3, 7);
     const Vec2 c(u(60, width - 40), u(r + 2, height - r - 2));
-    if (std::abs(c.y() - y0) < band + 10 + r || (c - s.leader.goal).norm() < r + 25) continue;
+    if (std::abs(c.y() - y0) < band + 10 + r || (c - s.formations[0].leader.goal).norm() < r + 25)
+      continue;
     bool ok = true;
     for (const Placed& p : placed) ok = ok && (c - p.c).norm() >= p.r + r + apart;
     if (!ok) continue;

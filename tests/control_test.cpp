@@ -141,16 +141,17 @@ TEST(WrapAngle, EdgeCases) {
 Scene triangle_scene(double d, double delta, double heading_deg = 0, Vec2 lead = Vec2(0, 0)) {
   Scene s;
   s.name = "triangle";
-  s.formation.spacing = d;
-  s.formation.offset = delta;
+  s.formations[0].formation.spacing = d;
+  s.formations[0].formation.offset = delta;
   const double th = heading_deg * kDeg;
   const Vec2 fwd = heading(th), left = heading(th + kPi / 2);
   const Vec2 p2 = lead - kSqrt3 * d / 2 * fwd + d / 2 * left;
   const Vec2 p3 = lead - kSqrt3 * d / 2 * fwd - d / 2 * left;
-  s.agents = {{"A1", Role::Leader, {}, lead.x(), lead.y(), heading_deg, std::nullopt},
-              {"A2", Role::Sbc, {"A1"}, p2.x(), p2.y(), heading_deg, std::nullopt},
-              {"A3", Role::Ssc, {"A1", "A2"}, p3.x(), p3.y(), heading_deg, std::nullopt}};
-  s.leader.planner = PlannerKind::Straight;
+  s.formations[0].agents = {
+      {"A1", Role::Leader, {}, lead.x(), lead.y(), heading_deg, std::nullopt},
+      {"A2", Role::Sbc, {"A1"}, p2.x(), p2.y(), heading_deg, std::nullopt},
+      {"A3", Role::Ssc, {"A1", "A2"}, p3.x(), p3.y(), heading_deg, std::nullopt}};
+  s.formations[0].leader.planner = PlannerKind::Straight;
   return s;
 }
 
@@ -158,7 +159,7 @@ TEST(Formation, PaperTriangleDesiredValues) {
   const double d = 2, delta = 0.15;
   // The same values whatever the formation's position and heading.
   for (const double heading_deg : {0.0, 30.0, -135.0}) {
-    const Formation f(triangle_scene(d, delta, heading_deg, Vec2(7.5, -3.25)));
+    const Formation f(triangle_scene(d, delta, heading_deg, Vec2(7.5, -3.25)).formations[0]);
     ASSERT_EQ(f.size(), 3);
     SCOPED_TRACE(heading_deg);
     // Slots in the leader's frame.
@@ -199,9 +200,10 @@ TEST(Formation, PaperTriangleDesiredValues) {
 TEST(Formation, ErrorIsCentreDistanceOverSpacing) {
   const double d = 2, delta = 0.15;
   const Scene s = triangle_scene(d, delta);
-  const Formation f(s);
+  const Formation f(s.formations[0]);
   std::vector<UnicycleState> st(3);
-  for (int i = 0; i < 3; ++i) st[i].p = Vec2(s.agents[i].x, s.agents[i].y);
+  for (int i = 0; i < 3; ++i)
+    st[i].p = Vec2(s.formations[0].agents[i].x, s.formations[0].agents[i].y);
   double mx = -1, sq = -1;
   f.error(st, mx, sq);
   EXPECT_NEAR(mx, 0.0, 1e-12);
@@ -221,28 +223,29 @@ TEST(Formation, ErrorIsCentreDistanceOverSpacing) {
 // |actual - desired| / d, on a formation large enough for every row length.
 TEST(Formation, ErrorOverManyAgentsMatchesThePairwiseDefinition) {
   Scene s = triangle_scene(2, 0.15);
-  s.agents.resize(1);
+  s.formations[0].agents.resize(1);
   for (int k = 1; k < 23; ++k) {
-    AgentSpec a = s.agents[0];
+    AgentSpec a = s.formations[0].agents[0];
     a.id = "F" + std::to_string(k);
     a.role = Role::Sbc;
-    a.leaders = {s.agents[0].id};
+    a.leaders = {s.formations[0].agents[0].id};
     a.x = -3.0 * (k / 5 + 1);
     a.y = 3.0 * (k % 5) - 6;
-    s.agents.push_back(a);
+    s.formations[0].agents.push_back(a);
   }
-  const Formation f(s);
+  const Formation f(s.formations[0]);
   ASSERT_EQ(f.pairs().size(), 23u * 22 / 2);
-  std::vector<UnicycleState> st(s.agents.size());
+  std::vector<UnicycleState> st(s.formations[0].agents.size());
   for (std::size_t i = 0; i < st.size(); ++i)  // off the desired shape, differently per agent
-    st[i].p = Vec2(s.agents[i].x + 0.01 * static_cast<double>(i * i % 7),
-                   s.agents[i].y - 0.02 * static_cast<double>(i % 3));
+    st[i].p = Vec2(s.formations[0].agents[i].x + 0.01 * static_cast<double>(i * i % 7),
+                   s.formations[0].agents[i].y - 0.02 * static_cast<double>(i % 3));
   double mx = -1, sq = -1;
   f.error(st, mx, sq);
   double want_max = 0, want_sq = 0;
   for (std::size_t i = 0; i < st.size(); ++i)
     for (std::size_t j = i + 1; j < st.size(); ++j) {
-      const Vec2 di(s.agents[i].x, s.agents[i].y), dj(s.agents[j].x, s.agents[j].y);
+      const Vec2 di(s.formations[0].agents[i].x, s.formations[0].agents[i].y),
+          dj(s.formations[0].agents[j].x, s.formations[0].agents[j].y);
       const double e = std::abs((st[i].p - st[j].p).norm() - (di - dj).norm()) / 2;
       want_max = std::max(want_max, e);
       want_sq += e * e;
@@ -256,12 +259,12 @@ TEST(Formation, CommandsFollowersInGraphOrder) {
   // SSC needs A2's command of this tick: command_followers must compute A2
   // first and hand A3 the new v of A2.
   Scene s = triangle_scene(2, 0.15);
-  s.formation.max_speed = 1e9;
-  s.formation.max_turn_rate_deg = 1e9;
-  const Formation f(s);
+  s.formations[0].formation.max_speed = 1e9;
+  s.formations[0].formation.max_turn_rate_deg = 1e9;
+  const Formation f(s.formations[0]);
   std::vector<UnicycleState> st(3);
   for (int i = 0; i < 3; ++i) {
-    st[i].p = Vec2(s.agents[i].x, s.agents[i].y);
+    st[i].p = Vec2(s.formations[0].agents[i].x, s.formations[0].agents[i].y);
     st[i].theta = 0;
   }
   st[1].p += Vec2(0.1, -0.05);
@@ -276,22 +279,24 @@ TEST(Formation, CommandsFollowersInGraphOrder) {
   EXPECT_EQ(sat[2], 0);
 
   UnicycleState a2 = st[1];
-  const Command u2 = sbc_command(st[0], a2, f.law(1).target_i, 0.15, s.formation.gains);
+  const Command u2 =
+      sbc_command(st[0], a2, f.law(1).target_i, 0.15, s.formations[0].formation.gains);
   EXPECT_DOUBLE_EQ(st[1].v, u2.v);
   EXPECT_DOUBLE_EQ(st[1].w, u2.w);
   a2.v = u2.v;
   a2.w = u2.w;
-  const SscResult r3 = ssc_command(st[0], a2, st[2], f.law(2).target_i.l_d, f.law(2).target_j.l_d,
-                                   f.law(2).target_i, f.law(2).target_j, 0.15, s.formation.gains);
+  const SscResult r3 =
+      ssc_command(st[0], a2, st[2], f.law(2).target_i.l_d, f.law(2).target_j.l_d, f.law(2).target_i,
+                  f.law(2).target_j, 0.15, s.formations[0].formation.gains);
   EXPECT_FALSE(r3.guarded);
   EXPECT_DOUBLE_EQ(st[2].v, r3.command.v);
   EXPECT_DOUBLE_EQ(st[2].w, r3.command.w);
 
   // With the robot's limits the same errors saturate and say so.
   Scene tight = s;
-  tight.formation.max_speed = 0.5;
-  tight.formation.max_turn_rate_deg = 1;
-  const Formation ft(tight);
+  tight.formations[0].formation.max_speed = 0.5;
+  tight.formations[0].formation.max_turn_rate_deg = 1;
+  const Formation ft(tight.formations[0]);
   std::vector<UnicycleState> st2 = st;
   for (int k = 1; k < 3; ++k) st2[k].v = st2[k].w = 0;
   ft.command_followers(st2, sat);
@@ -527,10 +532,10 @@ TEST(Ssc, GuardEngagesNearCollinearityOnTheNearerLeader) {
 TEST(Ssc, GuardThresholdAndPaperTriangle) {
   const Gains g{1.0, 1.0};
   const Scene s = triangle_scene(kD, kDelta, 20);
-  const Formation form(s);
+  const Formation form(s.formations[0]);
   std::vector<UnicycleState> st(3);
   for (int i = 0; i < 3; ++i) {
-    st[i].p = Vec2(s.agents[i].x, s.agents[i].y);
+    st[i].p = Vec2(s.formations[0].agents[i].x, s.formations[0].agents[i].y);
     st[i].theta = 20 * kDeg;
     st[i].v = 1.0;
   }
@@ -627,7 +632,7 @@ namespace {
 // error is measured against the shape commanded, not the one of the scene.
 TEST(FormationReshape, BlendsTheCommandedShapeTowardTheTarget) {
   Scene s = triangle_scene(20, 1);
-  Formation f(s);
+  Formation f(s.formations[0]);
   std::vector<double> before;
   for (const auto& p : f.pairs()) before.push_back(p.desired);
   std::vector<Vec2> half = f.slots();

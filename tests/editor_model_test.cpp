@@ -29,8 +29,8 @@ Scene edit_scene() {
   AgentSpec a1{"A1", Role::Leader, {}, 22.3, 110, 0, {}};
   AgentSpec a2{"A2", Role::Sbc, {"A1"}, 5, 120, 0, {}};
   AgentSpec a3{"A3", Role::Ssc, {"A1", "A2"}, 5, 100, 0, {}};
-  s.agents = {a1, a2, a3};
-  s.leader.goal = Vec2(280, 110);
+  s.formations[0].agents = {a1, a2, a3};
+  s.formations[0].leader.goal = Vec2(280, 110);
   Obstacle c;
   c.kind = Obstacle::Kind::Circle;
   c.center = Vec2(80, 121);
@@ -120,7 +120,7 @@ TEST(EditorModel, DraggingTheLeaderMovesTheFormation) {
   EXPECT_EQ(m.selection().kind, Selection::Kind::Agent);
   EXPECT_TRUE(m.drag_to({32.3, 80}));
   m.end_drag();
-  const auto& a = m.scene().agents;
+  const auto& a = m.scene().formations[0].agents;
   EXPECT_NEAR(a[0].x, 32.3, 1e-9);
   EXPECT_NEAR(a[0].y, 80, 1e-9);
   EXPECT_NEAR(a[1].x, 15, 1e-9);
@@ -134,9 +134,9 @@ TEST(EditorModel, DraggingAFollowerMovesOnlyIt) {
   ASSERT_TRUE(m.begin_drag({5, 120}));
   EXPECT_TRUE(m.drag_to({5, 125}));
   m.end_drag();
-  EXPECT_NEAR(m.scene().agents[1].y, 125, 1e-9);
-  EXPECT_NEAR(m.scene().agents[0].y, 110, 1e-9);
-  EXPECT_NEAR(m.scene().agents[2].y, 100, 1e-9);
+  EXPECT_NEAR(m.scene().formations[0].agents[1].y, 125, 1e-9);
+  EXPECT_NEAR(m.scene().formations[0].agents[0].y, 110, 1e-9);
+  EXPECT_NEAR(m.scene().formations[0].agents[2].y, 100, 1e-9);
 }
 
 TEST(EditorModel, DraggingTheGoalMovesIt) {
@@ -145,8 +145,8 @@ TEST(EditorModel, DraggingTheGoalMovesIt) {
   EXPECT_EQ(m.selection().kind, Selection::Kind::Goal);
   EXPECT_TRUE(m.drag_to({270, 150}));
   m.end_drag();
-  EXPECT_DOUBLE_EQ(m.scene().leader.goal.x(), 270);
-  EXPECT_DOUBLE_EQ(m.scene().leader.goal.y(), 150);
+  EXPECT_DOUBLE_EQ(m.scene().formations[0].leader.goal.x(), 270);
+  EXPECT_DOUBLE_EQ(m.scene().formations[0].leader.goal.y(), 150);
 }
 
 TEST(EditorModel, InvalidEditsAreRefusedAndTheModelKept) {
@@ -231,7 +231,7 @@ TEST(EditorModel, AddDeleteResizeRotate) {
 
 TEST(EditorModel, CyclePlannerVisitsAllThree) {
   EditorModel m = make_model();
-  EXPECT_EQ(m.scene().leader.planner, PlannerKind::FreeRegion);
+  EXPECT_EQ(m.scene().formations[0].leader.planner, PlannerKind::FreeRegion);
   EXPECT_EQ(m.cycle_planner(), "leader_only");
   EXPECT_EQ(m.cycle_planner(), "straight");
   EXPECT_EQ(m.cycle_planner(), "free_region");
@@ -239,7 +239,7 @@ TEST(EditorModel, CyclePlannerVisitsAllThree) {
   for (int i = 0; i < 3; ++i) {
     Simulation sim(m.scene());
     sim.step();
-    EXPECT_EQ(sim.planner_name(), to_string(m.scene().leader.planner));
+    EXPECT_EQ(sim.planner_name(), to_string(m.scene().formations[0].leader.planner));
     m.cycle_planner();
   }
 }
@@ -311,6 +311,45 @@ TEST(EditorModel, SaveWritesAValidSceneAndClearsDirty) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path)) ++files;
   EXPECT_EQ(files, 1);
+}
+
+// Every formation's agents and goal can be picked and dragged; saving keeps
+// the scene's formations list and leaves the others as they were.
+TEST(EditorModel, EditsAndSavesFormationOneOfAMultiFormationScene) {
+  TempDir dir;
+  const std::string path = (dir.path / "multi-head-on.yaml").string();
+  const Scene original =
+      load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/multi-head-on.yaml").scene;
+  ASSERT_EQ(original.formations.size(), 2u);
+  EditorModel m(original, path, {1280, 720});
+  // B2, formation 1's first follower, at (295, 100).
+  ASSERT_TRUE(m.begin_drag({295, 100}));
+  EXPECT_EQ(m.selection().kind, Selection::Kind::Agent);
+  EXPECT_EQ(m.selection().formation, 1);
+  EXPECT_EQ(m.selection().index, 1);
+  ASSERT_TRUE(m.drag_to({290, 97}));
+  m.end_drag();
+  // Formation 1's goal, at (40, 110).
+  ASSERT_TRUE(m.begin_drag({40, 110}));
+  EXPECT_EQ(m.selection().kind, Selection::Kind::Goal);
+  EXPECT_EQ(m.selection().formation, 1);
+  ASSERT_TRUE(m.drag_to({50, 130}));
+  m.end_drag();
+  m.save();
+
+  const Scene back = load_scene_file(path).scene;
+  ASSERT_EQ(back.formations.size(), 2u);
+  EXPECT_FALSE(back.single_spelling);
+  const FormationEntry& b = back.formations[1];
+  EXPECT_DOUBLE_EQ(b.agents[1].x, 290);
+  EXPECT_DOUBLE_EQ(b.agents[1].y, 97);
+  EXPECT_DOUBLE_EQ(b.agents[0].x, original.formations[1].agents[0].x);  // B1 stayed
+  EXPECT_EQ(b.leader.goal, Vec2(50, 130));
+  Scene only_zero = back;
+  only_zero.formations.resize(1);
+  Scene original_zero = original;
+  original_zero.formations.resize(1);
+  EXPECT_EQ(save_scene_string(only_zero), save_scene_string(original_zero));
 }
 
 TEST(EditorModel, AutosaveGoesBesideTheScene) {

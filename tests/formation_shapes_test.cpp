@@ -38,10 +38,11 @@ class ShapeScene : public testing::TestWithParam<ShapeCase> {};
 TEST_P(ShapeScene, FreeRegionIsTheSlotsBoxGrownByRadiusAndEpsilon) {
   const ShapeCase& c = GetParam();
   const Scene scene = registry::shipped(c.stem);
-  const Formation formation(scene);
-  const FreeRegionPlanner planner(scene, formation, false);
+  const Formation formation(scene.formations[0]);
+  const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
   const FreeRegion& r = planner.region();
-  const double grow = scene.formation.agent_radius + scene.formation.epsilon;
+  const double grow =
+      scene.formations[0].formation.agent_radius + scene.formations[0].formation.epsilon;
   ASSERT_EQ(grow, 4.8);
   EXPECT_NEAR(r.xmin, c.slots.xmin - grow, 1e-9);
   EXPECT_NEAR(r.xmax, c.slots.xmax + grow, 1e-9);
@@ -51,18 +52,18 @@ TEST_P(ShapeScene, FreeRegionIsTheSlotsBoxGrownByRadiusAndEpsilon) {
 
 TEST_P(ShapeScene, EverySscFollowerIsWellConditioned) {
   const Scene scene = registry::shipped(GetParam().stem);
-  const std::vector<Vec2> slots = formation_slots(scene.agents);
+  const std::vector<Vec2> slots = formation_slots(scene.formations[0].agents);
   auto index = [&](const std::string& id) {
-    for (std::size_t k = 0; k < scene.agents.size(); ++k)
-      if (scene.agents[k].id == id) return k;
+    for (std::size_t k = 0; k < scene.formations[0].agents.size(); ++k)
+      if (scene.formations[0].agents[k].id == id) return k;
     ADD_FAILURE() << id;
     return std::size_t{0};
   };
-  for (std::size_t k = 0; k < scene.agents.size(); ++k) {
-    const AgentSpec& a = scene.agents[k];
+  for (std::size_t k = 0; k < scene.formations[0].agents.size(); ++k) {
+    const AgentSpec& a = scene.formations[0].agents[k];
     if (a.role != Role::Ssc) continue;
     const double s = ssc_conditioning(slots[index(a.leaders[0])], slots[index(a.leaders[1])],
-                                      slots[k], scene.formation.offset);
+                                      slots[k], scene.formations[0].formation.offset);
     EXPECT_GE(std::abs(s), 0.45) << a.id;  // every SSC angle of these shapes is >= 30 degrees
   }
 }
@@ -83,10 +84,11 @@ TEST(ColumnScene, GapFitsTheColumnButNotTheTriangle) {
   const Obstacle& high = column.obstacles[1];
   const double gap = (high.center.y() - high.size.y() / 2) - (low.center.y() + low.size.y() / 2);
   EXPECT_EQ(gap, 16);
-  const FreeRegionPlanner narrow(column, Formation(column), false);
+  const FreeRegionPlanner narrow(column, column.formations[0], Formation(column.formations[0]),
+                                 false);
   EXPECT_LT(narrow.region().ymax - narrow.region().ymin, gap);
   const Scene paper = registry::shipped("paper");
-  const FreeRegionPlanner wide(paper, Formation(paper), false);
+  const FreeRegionPlanner wide(paper, paper.formations[0], Formation(paper.formations[0]), false);
   EXPECT_GT(wide.region().ymax - wide.region().ymin, gap);
 }
 
@@ -108,8 +110,8 @@ TEST(SscConditioning, ZeroWhenCollinearOrCoinciding) {
 TEST(Validate, RefusesSscCollinearWithItsLeaders) {
   Scene s = registry::shipped("formation-line-abreast");
   ASSERT_NO_THROW(validate_scene(s, "s.yaml"));
-  s.agents[2].role = Role::Ssc;
-  s.agents[2].leaders = {"A1", "A2"};
+  s.formations[0].agents[2].role = Role::Ssc;
+  s.formations[0].agents[2].leaders = {"A1", "A2"};
   try {
     validate_scene(s, "s.yaml");
     FAIL() << "accepted a collinear SSC follower";
@@ -123,7 +125,7 @@ TEST(Validate, RefusesSscCollinearWithItsLeaders) {
 // Two agents given the same explicit slot would leave SBC without a separation.
 TEST(Validate, RefusesCoincidingSlots) {
   Scene s = registry::shipped("formation-diamond");
-  s.agents[3].slot = Vec2(-17.32, 10);  // A2's place
+  s.formations[0].agents[3].slot = Vec2(-17.32, 10);  // A2's place
   try {
     validate_scene(s, "s.yaml");
     FAIL() << "accepted two agents in one slot";

@@ -1,5 +1,5 @@
-// Several formations in one scene: the loader and saver,
-// the single-formation views, each leader sensing only the other
+// Several formations in one scene: the loader and saver, the
+// formation entries and their defaults, each leader sensing only the other
 // formations' agents, the per-formation metrics, and that a
 // single-formation scene runs exactly as before.
 #include "formsim/scene/formations.hpp"
@@ -22,40 +22,56 @@ Scene crossing() { return registry::shipped("multi-crossing"); }
 TEST(Formations, LoadsEachFormationWithTheTopLevelFormationByDefault) {
   const Scene s = crossing();
   ASSERT_EQ(s.formations.size(), 2u);
-  EXPECT_TRUE(s.agents.empty());
-  EXPECT_EQ(formation_count(s), 2u);
-  const Scene b = formation_view(s, 1);
+  EXPECT_FALSE(s.single_spelling);
+  const FormationEntry& b = s.formations[1];
   ASSERT_EQ(b.agents.size(), 3u);
   EXPECT_EQ(b.agents[0].id, "B1");
   EXPECT_EQ(b.leader.goal, Vec2(140, 280));
+  EXPECT_FALSE(b.own_formation);
   EXPECT_EQ(b.formation.spacing, s.formation.spacing);
-  EXPECT_TRUE(b.formations.empty());
   EXPECT_EQ(first_agent(s, 1), 3u);
-  EXPECT_EQ(all_agents(s).size(), 6u);
-  EXPECT_EQ(combined_view(s).agents.size(), 6u);
+  ASSERT_EQ(all_agents(s).size(), 6u);
+  EXPECT_EQ(all_agents(s)[3].id, "B1");
+  // A top-level formation key reaches every entry without a block of its own.
+  const std::string text = save_scene_string(s);
+  const Scene set = load_scene_string(text, "x.yaml", {"formation.epsilon=4.5"}).scene;
+  for (const FormationEntry& e : set.formations) EXPECT_EQ(e.formation.epsilon, 4.5);
 }
 
 TEST(Formations, OwnFormationBlockRoundTrips) {
   Scene s = crossing();
-  s.formations[1].formation = s.formation;
-  s.formations[1].formation->epsilon = 4;
+  s.formations[1].own_formation = true;
+  s.formations[1].formation.epsilon = 4;
   s.formations[1].leader.speed = 4;
   const std::string text = save_scene_string(s);
   const Scene back = load_scene_string(text).scene;
   EXPECT_EQ(save_scene_string(back), text);
-  ASSERT_TRUE(back.formations[1].formation.has_value());
-  EXPECT_EQ(back.formations[1].formation->epsilon, 4);
-  EXPECT_FALSE(back.formations[0].formation.has_value());
-  EXPECT_EQ(formation_view(back, 1).formation.epsilon, 4);
-  EXPECT_EQ(formation_view(back, 0).formation.epsilon, s.formation.epsilon);
-  EXPECT_EQ(formation_view(back, 1).leader.speed, 4);
+  ASSERT_TRUE(back.formations[1].own_formation);
+  EXPECT_EQ(back.formations[1].formation.epsilon, 4);
+  EXPECT_FALSE(back.formations[0].own_formation);
+  EXPECT_EQ(back.formations[0].formation.epsilon, s.formation.epsilon);
+  EXPECT_EQ(back.formations[1].leader.speed, 4);
+  // Top-level formation keys reach formation 0 but not formation 1's own block.
+  const Scene set = load_scene_string(text, "x.yaml", {"formation.epsilon=2.5"}).scene;
+  EXPECT_EQ(set.formations[0].formation.epsilon, 2.5);
+  EXPECT_EQ(set.formations[1].formation.epsilon, 4);
 }
 
-TEST(Formations, SingleFormationSceneIsItsOwnView) {
+TEST(Formations, SingleSpellingIsOneEntrySavedAsItWasRead) {
   const Scene p = registry::shipped("paper");
-  EXPECT_EQ(formation_count(p), 1u);
-  EXPECT_EQ(save_scene_string(formation_view(p, 0)), save_scene_string(p));
-  EXPECT_EQ(save_scene_string(combined_view(p)), save_scene_string(p));
+  ASSERT_EQ(p.formations.size(), 1u);
+  EXPECT_TRUE(p.single_spelling);
+  const std::string text = save_scene_string(p);
+  EXPECT_EQ(text.find("formations:"), std::string::npos);
+  EXPECT_EQ(save_scene_string(load_scene_string(text).scene), text);
+  // The same one formation read from a list stays a list.
+  Scene listed = p;
+  listed.single_spelling = false;
+  const std::string list_text = save_scene_string(listed);
+  EXPECT_NE(list_text.find("formations:"), std::string::npos);
+  const Scene back = load_scene_string(list_text).scene;
+  EXPECT_FALSE(back.single_spelling);
+  EXPECT_EQ(save_scene_string(back), list_text);
 }
 
 // The loader's messages name the key path inside formations[k].
@@ -96,7 +112,7 @@ TEST(Formations, LoaderRejectsCrossFormationMistakes) {
 
 TEST(Formations, EachLeaderSensesOnlyTheOtherFormations) {
   const Scene s = crossing();
-  const PhysicsWorld world(combined_view(s));
+  const PhysicsWorld world(s);
   for (std::size_t k = 0; k < 2; ++k) {
     SensorSpec spec = s.formations[k].leader.sensor;
     spec.range = 400;  // everyone in reach,
@@ -166,7 +182,8 @@ TEST(Formations, SingleFormationMetricsAreItsOwn) {
     path += (f.agents[0].p - last).norm();
     last = f.agents[0].p;
     contacts += static_cast<int>(f.new_contacts.size());
-    if (arrived < 0 && (last - scene.leader.goal).norm() <= scene.leader.goal_tolerance)
+    if (arrived < 0 && (last - scene.formations[0].leader.goal).norm() <=
+                           scene.formations[0].leader.goal_tolerance)
       arrived = f.time;
   }
   const Metrics m = sim.metrics();

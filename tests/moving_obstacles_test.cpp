@@ -71,7 +71,7 @@ TEST(ObstacleMotion, WaypointsLoopAndStop) {
 
 Scene one_agent_scene() {
   Scene s;
-  s.agents = {{"A1", Role::Leader, {}, 0, 0, 0, std::nullopt}};
+  s.formations[0].agents = {{"A1", Role::Leader, {}, 0, 0, 0, std::nullopt}};
   return s;
 }
 
@@ -235,7 +235,7 @@ TEST(MovingObstacles, ShippedScenesHaveMovers) {
 // Returns (leader's y) - (disk's y) as the leader first passes x = 130.
 double crossing_lead(SensorModel model) {
   Scene scene = registry::shipped("moving-crossing");
-  scene.leader.sensor.model = model;
+  scene.formations[0].leader.sensor.model = model;
   Simulation sim(scene, SimOptions{{}, false});
   while (!sim.finished()) {
     sim.step();

@@ -56,7 +56,7 @@ std::vector<ContactEvent> drive(PhysicsWorld& w, const std::vector<Command>& u, 
 
 TEST(PhysicsWorld, StartsAtTheScenePoses) {
   Scene s;
-  s.agents = {agent("A", 0.5, -0.25, 30), agent("B", -1.0, 2.0, -90)};
+  s.formations[0].agents = {agent("A", 0.5, -0.25, 30), agent("B", -1.0, 2.0, -90)};
   PhysicsWorld w(s);
   ASSERT_EQ(w.agent_count(), 2);
   EXPECT_NEAR(w.agent_pose(0).p.x(), 0.5, 1e-7);
@@ -67,8 +67,8 @@ TEST(PhysicsWorld, StartsAtTheScenePoses) {
 
 TEST(PhysicsWorld, TracksTheUnicycleCommandEveryStep) {
   Scene s;
-  s.agents = {agent("A", 0.2, 0.1, 20), agent("B", -0.3, -0.6, -135)};
-  s.formation.agent_radius = 0.05;  // far apart: no contact between them
+  s.formations[0].agents = {agent("A", 0.2, 0.1, 20), agent("B", -0.3, -0.6, -135)};
+  s.formations[0].formation.agent_radius = 0.05;  // far apart: no contact between them
   PhysicsWorld w(s);
   const double dt = 0.01;
   const Command u[2] = {{1.0, 1.5}, {-0.7, -2.0}};
@@ -99,8 +99,9 @@ TEST(PhysicsWorld, TracksTheUnicycleCommandEveryStep) {
 
 TEST(PhysicsWorld, OneContactForAnAgentPushingIntoACircle) {
   Scene s;
-  s.agents = {agent("A", 0, 0, 0), agent("B", 0, 40, 0)};  // B drives alongside, far away
-  s.formation.agent_radius = 1.8;
+  s.formations[0].agents = {agent("A", 0, 0, 0),
+                            agent("B", 0, 40, 0)};  // B drives alongside, far away
+  s.formations[0].formation.agent_radius = 1.8;
   s.obstacles = {box(Vec2(-40, -40), Vec2(4, 4), 0), circle(Vec2(10, 0), 2.0),
                  circle(Vec2(-30, 20), 1.0)};
   PhysicsWorld w(s);
@@ -126,7 +127,7 @@ TEST(PhysicsWorld, OneContactForAnAgentPushingIntoACircle) {
 
 TEST(PhysicsWorld, OneContactForABoxObstacle) {
   Scene s;
-  s.agents = {agent("A", 0, 0, 90)};
+  s.formations[0].agents = {agent("A", 0, 0, 90)};
   s.obstacles = {circle(Vec2(50, 50), 1.0), circle(Vec2(-50, 50), 1.0),
                  box(Vec2(0, 10), Vec2(8, 2), 0)};
   PhysicsWorld w(s);
@@ -142,8 +143,8 @@ TEST(PhysicsWorld, OneContactForABoxObstacle) {
 TEST(PhysicsWorld, OneContactForTwoAgentsDrivenIntoEachOther) {
   Scene s;
   // A third agent first, so that the pair is (1, 2), not (0, 1).
-  s.agents = {agent("A", 0, 30, 0), agent("B", -5, 0, 0), agent("C", 5, 0, 180)};
-  s.formation.agent_radius = 1.8;
+  s.formations[0].agents = {agent("A", 0, 30, 0), agent("B", -5, 0, 0), agent("C", 5, 0, 180)};
+  s.formations[0].formation.agent_radius = 1.8;
   PhysicsWorld w(s);
   const std::vector<ContactEvent> c = drive(w, {{0.0, 0.0}, {3.0, 0.0}, {3.0, 0.0}}, 300);
   ASSERT_EQ(c.size(), 1u);
@@ -161,8 +162,8 @@ TEST(PhysicsWorld, WallsFromBounds) {
   Scene s;
   s.bounds = Bounds{-10, -10, 10, 10};
   // Each agent drives outward to its own wall: bottom 0, right 1, top 2, left 3.
-  s.agents = {agent("down", 0, -5, -90), agent("right", 5, 0, 0), agent("up", 0, 5, 90),
-              agent("left", -5, 0, 180)};
+  s.formations[0].agents = {agent("down", 0, -5, -90), agent("right", 5, 0, 0),
+                            agent("up", 0, 5, 90), agent("left", -5, 0, 180)};
   PhysicsWorld w(s);
   const std::vector<ContactEvent> c = drive(w, std::vector<Command>(4, {4.0, 0.0}), 300);
   ASSERT_EQ(c.size(), 4u);
@@ -199,16 +200,16 @@ double box_distance(const Obstacle& b, const Vec2& p) {
 
 TEST(PhysicsWorld, ClearanceToACircle) {
   Scene s;
-  s.formation.agent_radius = 1.8;
+  s.formations[0].formation.agent_radius = 1.8;
   const Obstacle c = circle(Vec2(3, 1), 1.5);
   s.obstacles = {c};
-  s.agents = {agent("A", -2, 1, 0), agent("B", 3, 5.5, 45), agent("C", 6.2, -2.1, 0),
-              agent("D", 40, 40, 0), agent("E", 3.5, 1, 0)};
+  s.formations[0].agents = {agent("A", -2, 1, 0), agent("B", 3, 5.5, 45), agent("C", 6.2, -2.1, 0),
+                            agent("D", 40, 40, 0), agent("E", 3.5, 1, 0)};
   PhysicsWorld w(s);
   for (int i = 0; i < 3; ++i) {
-    const Vec2 p(s.agents[i].x, s.agents[i].y);
+    const Vec2 p(s.formations[0].agents[i].x, s.formations[0].agents[i].y);
     const double expect = (p - c.center).norm() - c.radius - 1.8;
-    EXPECT_NEAR(w.clearance(i, 20.0), expect, 1e-3) << s.agents[i].id;
+    EXPECT_NEAR(w.clearance(i, 20.0), expect, 1e-3) << s.formations[0].agents[i].id;
   }
   EXPECT_NEAR(w.clearance(0, 20.0), 1.7, 1e-3);
   // Nothing within `upto`: exactly `upto`.
@@ -220,7 +221,7 @@ TEST(PhysicsWorld, ClearanceToACircle) {
 
 TEST(PhysicsWorld, ClearanceToABox) {
   Scene s;
-  s.formation.agent_radius = 1.8;
+  s.formations[0].formation.agent_radius = 1.8;
   const Obstacle b = box(Vec2(0, -6), Vec2(4, 2), 30);
   s.obstacles = {b};
   // Facing a long side, facing a short side, and nearest to a corner.
@@ -229,7 +230,7 @@ TEST(PhysicsWorld, ClearanceToABox) {
   const Vec2 pts[3] = {b.center + 0.5 * a + 4.0 * n, b.center + 5.0 * a - 0.3 * n,
                        b.center - 4.0 * a - 3.5 * n};
   for (int i = 0; i < 3; ++i)
-    s.agents.push_back(
+    s.formations[0].agents.push_back(
         agent(std::string("P").append(std::to_string(i)), pts[i].x(), pts[i].y(), 0));
   PhysicsWorld w(s);
   const double expect[3] = {4.0 - 1.0 - 1.8, 5.0 - 2.0 - 1.8, std::hypot(2.0, 2.5) - 1.8};
@@ -242,8 +243,8 @@ TEST(PhysicsWorld, ClearanceToABox) {
 TEST(PhysicsWorld, ClearanceToWalls) {
   Scene s;
   s.bounds = Bounds{0, 0, 50, 40};
-  s.formation.agent_radius = 1.8;
-  s.agents = {agent("A", 10, 35, 0), agent("B", 25, 20, 0)};
+  s.formations[0].formation.agent_radius = 1.8;
+  s.formations[0].agents = {agent("A", 10, 35, 0), agent("B", 25, 20, 0)};
   PhysicsWorld w(s);
   EXPECT_NEAR(w.clearance(0, 30.0), 5.0 - 1.8, 1e-3);
   EXPECT_NEAR(w.clearance(1, 30.0), 20.0 - 1.8, 1e-3);

@@ -27,8 +27,8 @@ double fastest_slot(const std::vector<Vec2>& slots, double v, double w) {
 
 TEST(Steering, NoSlotOutrunsItsShareOfMaxSpeed) {
   const Scene scene = registry::paper_triangle_base();
-  const Formation formation(scene);
-  const SteeringLimits lim = steering_limits(scene, formation);
+  const Formation formation(scene.formations[0]);
+  const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
   for (double v = 0.5; v <= 9.5; v += 0.5)
     for (double side : {1.0, -1.0}) {
       // Above 0.8 max_speed / 1.25 the leader itself is that fast: the bound
@@ -52,10 +52,10 @@ TEST(Steering, TurnRateMatchesTheSideOfTheTurn) {
   // A formation wholly on the leader's right: turning left swings it outward,
   // so the left turn must be the gentler one.
   Scene scene = registry::paper_triangle_base();
-  scene.agents[1].y = scene.agents[0].y - 5;
-  scene.agents[2].y = scene.agents[0].y - 25;
-  const Formation formation(scene);
-  const SteeringLimits lim = steering_limits(scene, formation);
+  scene.formations[0].agents[1].y = scene.formations[0].agents[0].y - 5;
+  scene.formations[0].agents[2].y = scene.formations[0].agents[0].y - 25;
+  const Formation formation(scene.formations[0]);
+  const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
   EXPECT_LT(lim.turn_rate_limit(5, 1), lim.turn_rate_limit(5, -1));
   const Command left = steer_towards({{0, 0}, 0, 5, 0}, 90 * kDeg, 5, lim);
   const Command right = steer_towards({{0, 0}, 0, 5, 0}, -90 * kDeg, 5, lim);
@@ -66,8 +66,8 @@ TEST(Steering, TurnRateMatchesTheSideOfTheTurn) {
 
 TEST(Steering, InPlaceTurnKeepsTheOuterSlotSlow) {
   const Scene scene = registry::paper_triangle_base();
-  const Formation formation(scene);
-  const SteeringLimits lim = steering_limits(scene, formation);
+  const Formation formation(scene.formations[0]);
+  const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
   const double w = lim.in_place_turn_rate();
   EXPECT_GT(w, 0);
   EXPECT_LE(fastest_slot(formation.slots(), 0, w),
@@ -86,13 +86,13 @@ Scene walled(double x, double theta_deg, Vec2 goal) {
     a.y = lead.y() + sn * bx + c * by;
     a.theta_deg = theta_deg;
   };
-  s.agents[0].x = lead.x();
-  s.agents[0].y = lead.y();
-  s.agents[0].theta_deg = theta_deg;
-  place(s.agents[1], -17.3, 10);
-  place(s.agents[2], -17.3, -10);
-  s.leader.goal = goal;
-  s.leader.planner = PlannerKind::FreeRegion;
+  s.formations[0].agents[0].x = lead.x();
+  s.formations[0].agents[0].y = lead.y();
+  s.formations[0].agents[0].theta_deg = theta_deg;
+  place(s.formations[0].agents[1], -17.3, 10);
+  place(s.formations[0].agents[2], -17.3, -10);
+  s.formations[0].leader.goal = goal;
+  s.formations[0].leader.planner = PlannerKind::FreeRegion;
   return s;
 }
 
@@ -144,7 +144,7 @@ TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
   // turn commitment, 10 with it, under the oracle sensor model). A turn,
   // once nearly done, is finished.
   Scene scene = registry::shipped("cluttered");
-  scene.leader.sensor.model = SensorModel::Oracle;
+  scene.formations[0].leader.sensor.model = SensorModel::Oracle;
   const Outcome o = run(scene);
   EXPECT_EQ(o.metrics.contacts, 0);
   EXPECT_TRUE(o.metrics.reached_goal);
@@ -182,7 +182,8 @@ TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
   Simulation sim(scene);
   while (sim.frame().time < 3.0) {
     sim.step();
-    ASSERT_EQ(sim.frame().agents.front().v, scene.leader.speed) << "at t = " << sim.frame().time;
+    ASSERT_EQ(sim.frame().agents.front().v, scene.formations[0].leader.speed)
+        << "at t = " << sim.frame().time;
     ASSERT_NE(sim.frame().planners.front().step, TableStep::LookForFreeRegion)
         << "at t = " << sim.frame().time;
   }
@@ -232,10 +233,10 @@ namespace {
 // leader, from rest on the slots, turns one way a quarter turn and back the
 // other way a half turn at its steering limits, then drives on for 3 s.
 double hardest_turn_swing(const Scene& scene) {
-  const Formation formation(scene);
-  const SteeringLimits lim = steering_limits(scene, formation);
+  const Formation formation(scene.formations[0]);
+  const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
   const std::vector<Vec2>& slots = formation.slots();
-  const double v = scene.leader.speed, dt = scene.time.dt;
+  const double v = scene.formations[0].leader.speed, dt = scene.time.dt;
   double worst = 0;
   for (double side : {1.0, -1.0}) {
     std::vector<UnicycleState> s(slots.size());
@@ -284,10 +285,10 @@ TEST(FollowerSwing, DirectFollowersStayWithinEpsilonAChainDoesNot) {
     const Scene scene = registry::shipped(name);
     const double swing = hardest_turn_swing(scene);
     EXPECT_GT(swing, 0.5) << name;
-    EXPECT_LT(swing, scene.formation.epsilon) << name;
+    EXPECT_LT(swing, scene.formations[0].formation.epsilon) << name;
   }
   const Scene column = registry::shipped("formation-column");
-  EXPECT_GT(hardest_turn_swing(column), 3 * column.formation.epsilon);
+  EXPECT_GT(hardest_turn_swing(column), 3 * column.formations[0].formation.epsilon);
 }
 
 }  // namespace formsim

@@ -34,18 +34,19 @@ Metrics run_to_end(const Scene& scene) {
 
 TEST(SensorNoise, ChangesThePointsModelsTraceAndTheRunStaysClean) {
   const Scene calm = registry::shipped("paper");
-  ASSERT_EQ(calm.leader.sensor.model, SensorModel::Points);
+  ASSERT_EQ(calm.formations[0].leader.sensor.model, SensorModel::Points);
   for (const char* key : {"noise", "bearing_noise_deg", "dropout"}) {
     Scene noisy = calm;
-    if (std::string(key) == "noise") noisy.leader.sensor.noise = 0.5;
-    if (std::string(key) == "bearing_noise_deg") noisy.leader.sensor.bearing_noise_deg = 0.5;
-    if (std::string(key) == "dropout") noisy.leader.sensor.dropout = 0.02;
+    if (std::string(key) == "noise") noisy.formations[0].leader.sensor.noise = 0.5;
+    if (std::string(key) == "bearing_noise_deg")
+      noisy.formations[0].leader.sensor.bearing_noise_deg = 0.5;
+    if (std::string(key) == "dropout") noisy.formations[0].leader.sensor.dropout = 0.02;
     EXPECT_NE(trace_of(calm, 1500), trace_of(noisy, 1500)) << key;
   }
   Scene noisy = calm;
-  noisy.leader.sensor.noise = 0.5;
-  noisy.leader.sensor.bearing_noise_deg = 0.5;
-  noisy.leader.sensor.dropout = 0.02;
+  noisy.formations[0].leader.sensor.noise = 0.5;
+  noisy.formations[0].leader.sensor.bearing_noise_deg = 0.5;
+  noisy.formations[0].leader.sensor.dropout = 0.02;
   const Metrics m = run_to_end(noisy);
   EXPECT_EQ(m.contacts, 0);
   EXPECT_TRUE(m.reached_goal);
@@ -61,8 +62,8 @@ TEST(SensorNoise, DropoutLosesReturns) {
   const PhysicsWorld world(scene);
   const Pose pose{Vec2(60, 110), 0};
   auto returns = [&](double dropout) {
-    scene.leader.sensor.dropout = dropout;
-    RangeSensor sensor(scene.leader.sensor, scene.time.dt, 3);
+    scene.formations[0].leader.sensor.dropout = dropout;
+    RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt, 3);
     Scan scan;
     int n = 0;
     for (int k = 0; k < 20; ++k) {
@@ -108,7 +109,7 @@ Scene hidden_post_scene() {
 TEST(PointMap, AnObstacleHiddenBehindAnotherIsAbsent) {
   const Scene scene = hidden_post_scene();
   const PhysicsWorld world(scene);
-  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt);
   ObstacleMemory memory(0, 0);
   PointMap map(memory, 0);
   Scan scan;

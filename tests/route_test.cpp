@@ -16,9 +16,9 @@ constexpr double kSoft = 8, kHard = 6, kLook = 40;
 Scene field() {
   Scene s = registry::paper_triangle_base();
   s.bounds = Bounds{0, 0, 200, 140};
-  s.agents[0].x = 20;
-  s.agents[0].y = 70;
-  s.leader.goal = Vec2(180, 70);
+  s.formations[0].agents[0].x = 20;
+  s.formations[0].agents[0].y = 70;
+  s.formations[0].leader.goal = Vec2(180, 70);
   return s;
 }
 
@@ -39,9 +39,10 @@ double crossing(const std::vector<Vec2>& path) {
 TEST(Route, StraightAtTheGoalWhenTheWayIsClear) {
   PointGrid map(0.5, 4.0);
   map.add(Vec2(100, 120));  // well off the way
-  Route route(field(), kSoft, kHard, kLook, {});
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, kLook, {});
   const Vec2 t = route.target(Vec2(20, 70), 0, 0, map);
-  EXPECT_EQ(t, field().leader.goal);
+  EXPECT_EQ(t, field().formations[0].leader.goal);
   EXPECT_TRUE(route.path().empty());
   EXPECT_EQ(route.plans(), 0);
 }
@@ -49,19 +50,21 @@ TEST(Route, StraightAtTheGoalWhenTheWayIsClear) {
 TEST(Route, GoesRoundAWallWhoseDoorTheFormationDoesNotFit) {
   PointGrid map(0.5, 4.0);
   wall(map, 20, 120, 65, 75);  // a door 10 wide, under 2 * kHard
-  Route route(field(), kSoft, kHard, kLook, {});
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, kLook, {});
   const Vec2 t = route.target(Vec2(20, 70), 0, 0, map);
   ASSERT_FALSE(route.path().empty());
   const double y = crossing(route.path());
   EXPECT_TRUE(y < 20 || y > 120) << "crosses the wall at y = " << y;
-  EXPECT_NE(t, field().leader.goal);  // a waypoint on the way round
+  EXPECT_NE(t, field().formations[0].leader.goal);  // a waypoint on the way round
   EXPECT_FALSE(route.unreachable());
 }
 
 TEST(Route, TakesADoorTheFormationFits) {
   PointGrid map(0.5, 4.0);
   wall(map, 0, 140, 90, 130);  // the whole height, a door 40 wide off the straight way
-  Route route(field(), kSoft, kHard, kLook, {});
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, kLook, {});
   route.target(Vec2(20, 70), 0, 0, map);
   ASSERT_FALSE(route.path().empty());
   const double y = crossing(route.path());
@@ -76,7 +79,8 @@ TEST(Route, AGoalWalledInIsUnreachable) {
     map.add(Vec2(180 + 20 * std::cos(r), 70 + 20 * std::sin(r)));
   }
   RouteParams p;
-  Route route(field(), kSoft, kHard, kLook, p);
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, kLook, p);
   // The goal is within sensor range of the leader: its surroundings are seen.
   const Vec2 leader(140, 70);
   double t = 0;
@@ -90,7 +94,8 @@ TEST(Route, AStandstillIsRecoveredFrom) {
   wall(map, 20, 120, 65, 75);
   RouteParams p;
   p.stall_time = 5;
-  Route route(field(), kSoft, kHard, kLook, p);
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, kLook, p);
   const Vec2 leader(90, 70);  // parked at the door
   for (double t = 0; t < 4.9; t += 0.1) route.target(leader, 0, t, map);
   EXPECT_EQ(route.recoveries(), 0);
@@ -103,7 +108,9 @@ TEST(Route, AStandstillIsRecoveredFrom) {
 TEST(Route, ReplansWhenSomethingNewComesOntoTheRoute) {
   PointGrid map(0.5, 4.0);
   wall(map, 20, 120, 65, 75);
-  Route route(field(), kSoft, kHard, 2 * kLook, {});  // the crossing within the checked stretch
+  const Scene fs = field();
+  Route route(fs, fs.formations[0], kSoft, kHard, 2 * kLook,
+              {});  // the crossing within the checked stretch
   route.target(Vec2(20, 70), 0, 0, map);
   const int plans = route.plans();
   route.target(Vec2(20, 70), 0, 1.5, map);  // nothing new: the route stands

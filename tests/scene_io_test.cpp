@@ -120,32 +120,34 @@ TEST(PaperScene, MatchesDesign) {
   ASSERT_TRUE(s.bounds);
   EXPECT_EQ(s.bounds->xmax, 300);
   EXPECT_EQ(s.bounds->ymax, 220);
-  EXPECT_EQ(s.formation.spacing, 20);
-  EXPECT_EQ(s.formation.epsilon, 3);
-  EXPECT_EQ(s.formation.agent_radius, 1.8);
-  ASSERT_EQ(s.agents.size(), 3u);
-  EXPECT_EQ(s.agents[0].role, Role::Leader);
-  EXPECT_EQ(s.agents[0].x, 22.3);
-  EXPECT_EQ(s.agents[1].role, Role::Sbc);
-  EXPECT_EQ(s.agents[1].leaders, std::vector<std::string>{"A1"});
-  EXPECT_EQ(s.agents[2].role, Role::Ssc);
-  EXPECT_EQ(s.agents[2].leaders, (std::vector<std::string>{"A1", "A2"}));
-  EXPECT_EQ(s.leader.goal, Vec2(280, 110));
-  EXPECT_EQ(s.leader.sensor.rays, 90);
+  EXPECT_EQ(s.formations[0].formation.spacing, 20);
+  EXPECT_EQ(s.formations[0].formation.epsilon, 3);
+  EXPECT_EQ(s.formations[0].formation.agent_radius, 1.8);
+  ASSERT_EQ(s.formations[0].agents.size(), 3u);
+  EXPECT_EQ(s.formations[0].agents[0].role, Role::Leader);
+  EXPECT_EQ(s.formations[0].agents[0].x, 22.3);
+  EXPECT_EQ(s.formations[0].agents[1].role, Role::Sbc);
+  EXPECT_EQ(s.formations[0].agents[1].leaders, std::vector<std::string>{"A1"});
+  EXPECT_EQ(s.formations[0].agents[2].role, Role::Ssc);
+  EXPECT_EQ(s.formations[0].agents[2].leaders, (std::vector<std::string>{"A1", "A2"}));
+  EXPECT_EQ(s.formations[0].leader.goal, Vec2(280, 110));
+  EXPECT_EQ(s.formations[0].leader.sensor.rays, 90);
   EXPECT_FALSE(s.obstacles.empty());
   // A single disk passes along y = 110 with clearance epsilon; nothing sits
   // on the leader's line.
-  const double r = s.formation.agent_radius;
+  const double r = s.formations[0].formation.agent_radius;
   for (double x = 60; x <= 250; x += 0.25)
     for (const Obstacle& o : s.obstacles)
-      EXPECT_GT(geom::signed_distance(Vec2(x, 110), o), r + s.formation.epsilon) << x;
+      EXPECT_GT(geom::signed_distance(Vec2(x, 110), o), r + s.formations[0].formation.epsilon) << x;
 }
 
 TEST(OpenFieldScene, NeedsATurnOfAtLeast60Degrees) {
   const Scene s = load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/open-field.yaml").scene;
   EXPECT_TRUE(s.obstacles.empty());
-  const Vec2 d = s.leader.goal - Vec2(s.agents[0].x, s.agents[0].y);
-  const double turn = std::atan2(d.y(), d.x()) * 180 / std::numbers::pi - s.agents[0].theta_deg;
+  const Vec2 d =
+      s.formations[0].leader.goal - Vec2(s.formations[0].agents[0].x, s.formations[0].agents[0].y);
+  const double turn =
+      std::atan2(d.y(), d.x()) * 180 / std::numbers::pi - s.formations[0].agents[0].theta_deg;
   EXPECT_GE(std::abs(turn), 60);
 }
 
@@ -261,11 +263,11 @@ TEST(LoadString, DefaultsFillOptionalKeys) {
   const Scene& s = l.scene;
   EXPECT_EQ(s.time.seed, 1u);
   EXPECT_FALSE(s.bounds);
-  EXPECT_EQ(s.formation.epsilon, FormationSpec{}.epsilon);
-  EXPECT_EQ(s.leader.planner, PlannerKind::FreeRegion);
-  EXPECT_EQ(s.leader.sensor.rate_hz, 10);
-  EXPECT_EQ(s.leader.free_region_test, RegionTest::Exact);
-  EXPECT_EQ(s.leader.free_region_shape, RegionShape::Rectangle);
+  EXPECT_EQ(s.formations[0].formation.epsilon, FormationSpec{}.epsilon);
+  EXPECT_EQ(s.formations[0].leader.planner, PlannerKind::FreeRegion);
+  EXPECT_EQ(s.formations[0].leader.sensor.rate_hz, 10);
+  EXPECT_EQ(s.formations[0].leader.free_region_test, RegionTest::Exact);
+  EXPECT_EQ(s.formations[0].leader.free_region_shape, RegionShape::Rectangle);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_FALSE(s.expect);
 }
@@ -298,8 +300,8 @@ TEST(LoadString, ExpectBlockAndSlot) {
   EXPECT_EQ(s.expect->reached_goal, true);
   EXPECT_EQ(s.expect->max_formation_error_rms, 0.05);
   EXPECT_EQ(s.expect->max_time_to_goal, 60);
-  ASSERT_TRUE(s.agents[1].slot);
-  EXPECT_EQ(*s.agents[1].slot, Vec2(-17.32, 10));
+  ASSERT_TRUE(s.formations[0].agents[1].slot);
+  EXPECT_EQ(*s.formations[0].agents[1].slot, Vec2(-17.32, 10));
   const std::string saved = save_scene_string(s);
   EXPECT_EQ(save_scene_string(load_scene_string(saved, "s").scene), saved);
 }
@@ -333,12 +335,12 @@ TEST(Save, LooksLikeTheDesignExample) {
 TEST(Save, AwkwardValuesRoundTripExactly) {
   Scene s = load_scene_string(kMinimal, "m").scene;
   s.name = "a: tricky # name, with [brackets] and 'quotes'";
-  s.formation.epsilon = 0.1 + 0.2;
-  s.formation.offset = 1e-300;
-  s.formation.spacing = 123456789.123456789;
-  s.agents[0].theta_deg = -0.0;
-  s.agents[1].x = 1.0 / 3.0;
-  s.leader.goal = Vec2(std::nextafter(90.0, 100.0), 50);
+  s.formations[0].formation.epsilon = 0.1 + 0.2;
+  s.formations[0].formation.offset = 1e-300;
+  s.formations[0].formation.spacing = 123456789.123456789;
+  s.formations[0].agents[0].theta_deg = -0.0;
+  s.formations[0].agents[1].x = 1.0 / 3.0;
+  s.formations[0].leader.goal = Vec2(std::nextafter(90.0, 100.0), 50);
   s.time.seed = std::numeric_limits<std::uint64_t>::max();
   s.obstacles.push_back({Obstacle::Kind::Box, Vec2(60, 20), 0, Vec2(3, 4), 33.3, {}, std::nullopt});
   s.obstacles.push_back({Obstacle::Kind::Polygon,
@@ -352,12 +354,12 @@ TEST(Save, AwkwardValuesRoundTripExactly) {
   const std::string a = save_scene_string(s);
   const Scene t = load_scene_string(a, "a").scene;
   EXPECT_EQ(t.name, s.name);
-  EXPECT_EQ(t.formation.epsilon, s.formation.epsilon);
-  EXPECT_EQ(t.formation.offset, s.formation.offset);
-  EXPECT_EQ(t.formation.spacing, s.formation.spacing);
-  EXPECT_TRUE(std::signbit(t.agents[0].theta_deg));
-  EXPECT_EQ(t.agents[1].x, s.agents[1].x);
-  EXPECT_EQ(t.leader.goal, s.leader.goal);
+  EXPECT_EQ(t.formations[0].formation.epsilon, s.formations[0].formation.epsilon);
+  EXPECT_EQ(t.formations[0].formation.offset, s.formations[0].formation.offset);
+  EXPECT_EQ(t.formations[0].formation.spacing, s.formations[0].formation.spacing);
+  EXPECT_TRUE(std::signbit(t.formations[0].agents[0].theta_deg));
+  EXPECT_EQ(t.formations[0].agents[1].x, s.formations[0].agents[1].x);
+  EXPECT_EQ(t.formations[0].leader.goal, s.formations[0].leader.goal);
   EXPECT_EQ(t.time.seed, s.time.seed);
   EXPECT_EQ(t.obstacles[0].angle_deg, 33.3);
   EXPECT_EQ(t.obstacles[1].points, s.obstacles[1].points);
@@ -401,8 +403,8 @@ TEST(Overrides, ReplaceExistingScalar) {
   const Scene s = load_scene_file(paper, {"formation.epsilon=5", "leader.planner=straight",
                                           "time.seed=7", "agents[1].leader=A1"})
                       .scene;
-  EXPECT_EQ(s.formation.epsilon, 5);
-  EXPECT_EQ(s.leader.planner, PlannerKind::Straight);
+  EXPECT_EQ(s.formations[0].formation.epsilon, 5);
+  EXPECT_EQ(s.formations[0].leader.planner, PlannerKind::Straight);
   EXPECT_EQ(s.time.seed, 7u);
 }
 
@@ -411,10 +413,10 @@ TEST(Overrides, AddMissingOptionalKeys) {
                                     {"formation.epsilon=4.5", "leader.sensor.rays=12",
                                      "formation.gains.k2=2", "expect.contacts=0"})
                       .scene;
-  EXPECT_EQ(s.formation.epsilon, 4.5);
-  EXPECT_EQ(s.leader.sensor.rays, 12);
-  EXPECT_EQ(s.formation.gains.k2, 2);
-  EXPECT_EQ(s.formation.gains.k1, 1);
+  EXPECT_EQ(s.formations[0].formation.epsilon, 4.5);
+  EXPECT_EQ(s.formations[0].leader.sensor.rays, 12);
+  EXPECT_EQ(s.formations[0].formation.gains.k2, 2);
+  EXPECT_EQ(s.formations[0].formation.gains.k1, 1);
   ASSERT_TRUE(s.expect);
   EXPECT_EQ(s.expect->contacts, 0);
 }
@@ -494,34 +496,37 @@ TEST(Overrides, RouteReshapeAndOutcomeKeys) {
                        "expect.paper_test.reason=too wide", "formation.max_turn_accel_deg=40",
                        "formation.max_accel=3", "leader.predict_followers=false"})
                       .scene;
-  EXPECT_FALSE(s.leader.predict_followers);
+  EXPECT_FALSE(s.formations[0].leader.predict_followers);
   // And it is saved, so that the scene loads back the same.
   EXPECT_NE(save_scene_string(s).find("predict_followers: false"), std::string::npos);
-  EXPECT_FALSE(load_scene_string(save_scene_string(s), "saved").scene.leader.predict_followers);
-  EXPECT_EQ(s.leader.route, RouteKind::Grid);
-  EXPECT_EQ(s.leader.stall_time, 4);
-  EXPECT_EQ(s.formation.reshape, ReshapeKind::Scale);
-  EXPECT_EQ(s.formation.min_spacing, 8);
-  EXPECT_EQ(s.formation.reshape_gain, 0.5);
+  EXPECT_FALSE(load_scene_string(save_scene_string(s), "saved")
+                   .scene.formations[0]
+                   .leader.predict_followers);
+  EXPECT_EQ(s.formations[0].leader.route, RouteKind::Grid);
+  EXPECT_EQ(s.formations[0].leader.stall_time, 4);
+  EXPECT_EQ(s.formations[0].formation.reshape, ReshapeKind::Scale);
+  EXPECT_EQ(s.formations[0].formation.min_spacing, 8);
+  EXPECT_EQ(s.formations[0].formation.reshape_gain, 0.5);
   ASSERT_TRUE(s.expect);
   EXPECT_EQ(s.expect->outcome, "unreachable");
   EXPECT_EQ(s.expect->route_grid.reached_goal, false);
   EXPECT_EQ(s.expect->route_grid.reason, "walled in");
   EXPECT_EQ(s.expect->paper_test.reached_goal, false);
   EXPECT_EQ(s.expect->paper_test.reason, "too wide");
-  EXPECT_EQ(s.formation.max_turn_accel_deg, 40);
-  EXPECT_EQ(s.formation.max_accel, 3);
+  EXPECT_EQ(s.formations[0].formation.max_turn_accel_deg, 40);
+  EXPECT_EQ(s.formations[0].formation.max_accel, 3);
   // And they round-trip through the writer.
   const Scene again = load_scene_string(save_scene_string(s), "again").scene;
   EXPECT_EQ(save_scene_string(again), save_scene_string(s));
-  EXPECT_EQ(again.formation.min_spacing, 8);
-  EXPECT_EQ(again.formation.max_turn_accel_deg, 40);
+  EXPECT_EQ(again.formations[0].formation.min_spacing, 8);
+  EXPECT_EQ(again.formations[0].formation.max_turn_accel_deg, 40);
   EXPECT_EQ(again.expect->outcome, "unreachable");
 }
 
 TEST(Overrides, LastOneWins) {
   EXPECT_EQ(load_scene_string(kMinimal, "m", {"formation.epsilon=1", "formation.epsilon=2"})
-                .scene.formation.epsilon,
+                .scene.formations[0]
+                .formation.epsilon,
             2);
 }
 
@@ -566,7 +571,7 @@ TEST(Validate, CodeBuiltModel) {
   Scene s = load_scene_string(kMinimal, "m").scene;
   EXPECT_NO_THROW(validate_scene(s));
   Scene bad = s;
-  bad.formation.spacing = std::numeric_limits<double>::quiet_NaN();
+  bad.formations[0].formation.spacing = std::numeric_limits<double>::quiet_NaN();
   try {
     validate_scene(bad, "editor");
     FAIL();
@@ -585,18 +590,18 @@ TEST(Validate, CodeBuiltModel) {
     EXPECT_EQ(e.key_path(), "agents[0].pose");
   }
   bad = s;
-  bad.agents[1].leaders.clear();
+  bad.formations[0].agents[1].leaders.clear();
   EXPECT_THROW(validate_scene(bad), SceneError);
   bad = s;
-  bad.agents[0].role = Role::Sbc;
-  bad.agents[0].leaders = {"A2"};
+  bad.formations[0].agents[0].role = Role::Sbc;
+  bad.formations[0].agents[0].leaders = {"A2"};
   EXPECT_THROW(validate_scene(bad), SceneError);
 }
 
 TEST(Validate, LineFallsBackToParent) {
   const LoadedScene l = load_scene_string(kMinimal, "m.yaml");
   Scene bad = l.scene;
-  bad.formation.epsilon = -2;  // default, not in the file: line of `formation`
+  bad.formations[0].formation.epsilon = -2;  // default, not in the file: line of `formation`
   try {
     validate_scene(bad, "m.yaml", l.lines);
     FAIL();

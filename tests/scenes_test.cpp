@@ -81,7 +81,7 @@ void expect_clean_under(const std::string& file, Variant variant) {
     else
       l.route = RouteKind::Grid;
   };
-  if (scene.formations.empty()) apply(scene.leader);
+  if (scene.formations.empty()) apply(scene.formations[0].leader);
   for (FormationEntry& f : scene.formations) apply(f.leader);
   const ExpectUnder under = !scene.expect                      ? ExpectUnder{}
                             : variant == Variant::PaperTest    ? scene.expect->paper_test
@@ -116,7 +116,7 @@ INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun, ::testing::ValuesIn(registry::shippe
 // is a little fatter than the posts, so the leader strays a little more).
 void expect_figures_5_and_6(SensorModel model, double straightness) {
   Scene scene = registry::shipped("paper");
-  scene.leader.sensor.model = model;
+  scene.formations[0].leader.sensor.model = model;
   const Metrics alone = run(scene, PlannerKind::LeaderOnly);
   const Metrics formation = run(scene, PlannerKind::FreeRegion);
   EXPECT_GT(alone.contacts, 0);
@@ -124,7 +124,9 @@ void expect_figures_5_and_6(SensorModel model, double straightness) {
   ASSERT_TRUE(formation.reached_goal);
   ASSERT_TRUE(alone.time_to_goal.has_value());
   EXPECT_GT(*formation.time_to_goal, *alone.time_to_goal);
-  const double straight = (scene.leader.goal - Vec2(scene.agents[0].x, scene.agents[0].y)).norm();
+  const double straight = (scene.formations[0].leader.goal -
+                           Vec2(scene.formations[0].agents[0].x, scene.formations[0].agents[0].y))
+                              .norm();
   EXPECT_LT(alone.path_length, straightness * straight);
   EXPECT_GT(formation.path_length, 1.05 * straight);
 }
@@ -146,9 +148,9 @@ int reached_cleanly(int first, int count, double noise, double bearing_deg, doub
   for (int seed = first; seed < first + count; ++seed) {
     Scene scene = registry::generated_scene(static_cast<std::uint64_t>(seed));
     EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
-    scene.leader.sensor.noise = noise;
-    scene.leader.sensor.bearing_noise_deg = bearing_deg;
-    scene.leader.sensor.dropout = dropout;
+    scene.formations[0].leader.sensor.noise = noise;
+    scene.formations[0].leader.sensor.bearing_noise_deg = bearing_deg;
+    scene.formations[0].leader.sensor.dropout = dropout;
     const Metrics m = run(scene, PlannerKind::FreeRegion);
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
@@ -176,7 +178,7 @@ TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     Scene scene = registry::traps_scene(seed);
     EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
-    scene.leader.route = RouteKind::Grid;
+    scene.formations[0].leader.route = RouteKind::Grid;
     const Metrics m = run(scene, PlannerKind::FreeRegion);
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
@@ -192,7 +194,7 @@ TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
 TEST(RouteLayer, GoesRoundAWallSoonerThanTable1Alone) {
   Scene scene = registry::shipped("wall-door");
   const Metrics with_route = run(scene);
-  scene.leader.route = RouteKind::None;
+  scene.formations[0].leader.route = RouteKind::None;
   const Metrics alone = run(scene);
   ASSERT_TRUE(with_route.time_to_goal && alone.time_to_goal);
   EXPECT_EQ(with_route.contacts, 0);
@@ -217,7 +219,7 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
   const Metrics scaled = run(scene);
   expect_reshaped_and_arrived(scaled);
   EXPECT_LE(scaled.formation_error_rms, 0.05);
-  scene.formation.reshape = ReshapeKind::None;
+  scene.formations[0].formation.reshape = ReshapeKind::None;
   const Metrics rigid = run(scene);
   EXPECT_FALSE(rigid.reached_goal);
   EXPECT_EQ(rigid.outcome, "unreachable");  // once the wall is seen end to end
@@ -230,7 +232,7 @@ TEST(Reshape, ScaleShrinksThroughADoorTheRigidFormationDoesNotPass) {
 // the order they stand, pass, and re-form; nobody touches anyone.
 TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
   Scene scene = registry::shipped("door-reshape");
-  scene.formation.reshape = ReshapeKind::Column;
+  scene.formations[0].formation.reshape = ReshapeKind::Column;
   const Metrics m = run(scene);
   expect_reshaped_and_arrived(m);
   EXPECT_EQ(m.contacts_agent_agent, 0);
@@ -240,11 +242,11 @@ TEST(Reshape, ColumnFallsInBehindTheLeaderThroughTheDoor) {
 // as a column it passes and re-forms; rigid, the route says unreachable.
 TEST(Reshape, ColumnPassesACorridorTheRigidFormationCannot) {
   Scene scene = registry::shipped("corridor-reshape");
-  ASSERT_EQ(scene.formation.reshape, ReshapeKind::Column);
+  ASSERT_EQ(scene.formations[0].formation.reshape, ReshapeKind::Column);
   const Metrics column = run(scene);
   expect_reshaped_and_arrived(column);
   EXPECT_EQ(column.contacts_agent_agent, 0);
-  scene.formation.reshape = ReshapeKind::None;
+  scene.formations[0].formation.reshape = ReshapeKind::None;
   const Metrics rigid = run(scene);
   EXPECT_EQ(rigid.outcome, "unreachable");
   EXPECT_EQ(rigid.contacts, 0);
@@ -273,13 +275,14 @@ TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
   for (const char* name : {"formation-diamond", "formation-line-abreast", "formation-wedge"}) {
     const Scene shape = registry::shipped(name);
     Scene scene = door;
-    scene.formation.spacing = shape.formation.spacing;
-    scene.formation.reshape = ReshapeKind::Column;
-    scene.agents = shape.agents;
-    double rear = scene.agents[0].x;
-    for (const AgentSpec& a : scene.agents) rear = std::min(rear, a.x);
-    const Vec2 shift(5 - rear, 110 - scene.agents[0].y);  // the rearmost 5 from the west wall
-    for (AgentSpec& a : scene.agents) {
+    scene.formations[0].formation.spacing = shape.formations[0].formation.spacing;
+    scene.formations[0].formation.reshape = ReshapeKind::Column;
+    scene.formations[0].agents = shape.formations[0].agents;
+    double rear = scene.formations[0].agents[0].x;
+    for (const AgentSpec& a : scene.formations[0].agents) rear = std::min(rear, a.x);
+    const Vec2 shift(5 - rear,
+                     110 - scene.formations[0].agents[0].y);  // the rearmost 5 from the west wall
+    for (AgentSpec& a : scene.formations[0].agents) {
       a.x += shift.x();
       a.y += shift.y();
     }
@@ -295,7 +298,9 @@ TEST(Reshape, EveryShippedShapeFallsInAsAColumnWithoutCrossing) {
     }
     const Metrics m = sim.metrics();
     expect_reshaped_and_arrived(m);
-    EXPECT_GT(nearest, 2 * scene.formation.agent_radius + 0.5 * scene.formation.epsilon) << name;
+    EXPECT_GT(nearest, 2 * scene.formations[0].formation.agent_radius +
+                           0.5 * scene.formations[0].formation.epsilon)
+        << name;
   }
 }
 
@@ -306,7 +311,7 @@ TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
   const Scene scene = registry::shipped("door-reshape");
   Simulation sim(scene, SimOptions{{}, true});
   EXPECT_TRUE(sim.frame().planners.front().commanded_slots.empty());
-  double closest = scene.formation.spacing;
+  double closest = scene.formations[0].formation.spacing;
   int shown = 0;
   while (!sim.finished()) {
     sim.step();
@@ -314,12 +319,12 @@ TEST(Reshape, TheFramesShowTheCommandedShapeWhileReshaped) {
     const std::vector<Vec2>& slots = f.planners.front().commanded_slots;
     if (slots.empty()) continue;
     ++shown;
-    ASSERT_EQ(slots.size(), scene.agents.size());
+    ASSERT_EQ(slots.size(), scene.formations[0].agents.size());
     EXPECT_LT((slots[0] - f.agents[0].p).norm(), 1e-9);
     closest = std::min(closest, (slots[1] - slots[2]).norm());
   }
   EXPECT_GT(shown, 100);
-  EXPECT_LT(closest, 0.6 * scene.formation.spacing);
+  EXPECT_LT(closest, 0.6 * scene.formations[0].formation.spacing);
   EXPECT_TRUE(sim.metrics().reached_goal);
   EXPECT_TRUE(sim.frame().planners.front().commanded_slots.empty());  // grown back before the goal
 }
@@ -339,12 +344,12 @@ TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
 // route leads round without a stop.
 TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
   const Scene routed = registry::shipped("wall-door");
-  ASSERT_EQ(routed.leader.route, RouteKind::Grid);
+  ASSERT_EQ(routed.formations[0].leader.route, RouteKind::Grid);
   const Metrics m = run(routed);
   ASSERT_TRUE(m.reached_goal);
   EXPECT_LT(m.longest_stall, 5.0);
   Scene local = routed;
-  local.leader.route = RouteKind::None;
+  local.formations[0].leader.route = RouteKind::None;
   const Metrics stood = run(local);
   EXPECT_GT(stood.longest_stall, 10.0);
   EXPECT_LT(stood.longest_stall, stood.sim_time);
@@ -357,13 +362,14 @@ TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
 // clear, and the formation gets through.
 TEST(FollowerPrediction, KeepsAChainedWedgesRearRankOffThePosts) {
   Scene scene = registry::shapes_scene(521);
-  ASSERT_EQ(scene.agents.size(), 5u);
-  ASSERT_EQ(scene.agents[3].leaders, std::vector<std::string>{"A2"});  // the SBC rear rank
-  ASSERT_TRUE(scene.leader.predict_followers);
+  ASSERT_EQ(scene.formations[0].agents.size(), 5u);
+  ASSERT_EQ(scene.formations[0].agents[3].leaders,
+            std::vector<std::string>{"A2"});  // the SBC rear rank
+  ASSERT_TRUE(scene.formations[0].leader.predict_followers);
   const Metrics predicted = run(scene);
   EXPECT_EQ(predicted.contacts, 0);
   EXPECT_TRUE(predicted.reached_goal);
-  scene.leader.predict_followers = false;
+  scene.formations[0].leader.predict_followers = false;
   const Metrics rigid = run(scene);
   EXPECT_GT(rigid.contacts_agent_obstacle, 0);
 }
@@ -375,7 +381,7 @@ TEST(ScalingScenes, EveryBenchmarkSizeValidates) {
   for (int agents : {3, 30, 300})
     for (int obstacles : {10, 1000}) {
       const Scene s = registry::scaling_scene(agents, obstacles);
-      EXPECT_EQ(static_cast<int>(s.agents.size()), agents);
+      EXPECT_EQ(static_cast<int>(s.formations[0].agents.size()), agents);
       EXPECT_EQ(static_cast<int>(s.obstacles.size()), obstacles);
       EXPECT_NO_THROW(validate_scene(s, s.name)) << s.name;
     }
@@ -394,7 +400,7 @@ TEST(ReadmeScene, TheExampleLoadsAndArrivesWithoutContact) {
   ASSERT_NE(close, std::string::npos);
   const Scene scene = load_scene_string(text.substr(body, close - body), "README.md").scene;
   EXPECT_EQ(scene.name, "my-scene");
-  ASSERT_EQ(scene.agents.size(), 3u);
+  ASSERT_EQ(scene.formations[0].agents.size(), 3u);
   EXPECT_EQ(scene.obstacles.size(), 3u);
   const Metrics m = run(scene);
   EXPECT_EQ(m.contacts, 0);
@@ -422,10 +428,12 @@ TEST(GeneratedFamilies, ValidRepeatableAndNamedForTheirFamily) {
 TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
   std::set<std::size_t> sizes;
   for (std::uint64_t seed = 0; seed < 6; ++seed)
-    sizes.insert(registry::shapes_scene(seed).agents.size());
+    sizes.insert(registry::shapes_scene(seed).formations[0].agents.size());
   EXPECT_EQ(sizes, (std::set<std::size_t>{3, 4, 5}));
-  EXPECT_EQ(registry::shapes_scene(4).agents[3].role, Role::Ssc);  // wedge, SSC rear rank
-  EXPECT_EQ(registry::shapes_scene(5).agents[3].role, Role::Sbc);  // wedge, SBC rear rank
+  EXPECT_EQ(registry::shapes_scene(4).formations[0].agents[3].role,
+            Role::Ssc);  // wedge, SSC rear rank
+  EXPECT_EQ(registry::shapes_scene(5).formations[0].agents[3].role,
+            Role::Sbc);  // wedge, SBC rear rank
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     int patrols = 0;
     for (const Obstacle& o : registry::moving_scene(seed).obstacles) patrols += o.motion ? 1 : 0;
@@ -435,7 +443,7 @@ TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
     for (const Obstacle& o : maze.obstacles)
       if (o.center.x() == maze.obstacles.front().center.x()) wall += o.size.y();
     const double door = maze.bounds->ymax - maze.bounds->ymin - wall;
-    const FormationSpec& f = maze.formation;
+    const FormationSpec& f = maze.formations[0].formation;
     EXPECT_GT(door, f.spacing + 2 * (f.agent_radius + f.epsilon) + 8);
   }
 }
@@ -474,8 +482,8 @@ std::string trace_of(Scene scene) {
 // time.seed, and the same seed gives the same trace bit for bit.
 TEST(Seeds, DriveStartJitterAndSensorNoise) {
   Scene scene = registry::shipped("paper");
-  scene.formation.start_jitter = 2;
-  scene.leader.sensor.noise = 0.5;
+  scene.formations[0].formation.start_jitter = 2;
+  scene.formations[0].leader.sensor.noise = 0.5;
   const std::string a = trace_of(scene);
   EXPECT_EQ(a, trace_of(scene));
   Scene other = scene;
@@ -485,16 +493,16 @@ TEST(Seeds, DriveStartJitterAndSensorNoise) {
   for (const bool jitter : {true, false}) {
     Scene one = registry::shipped("paper");
     if (jitter)
-      one.formation.start_jitter = 2;
+      one.formations[0].formation.start_jitter = 2;
     else
-      one.leader.sensor.noise = 0.5;
+      one.formations[0].leader.sensor.noise = 0.5;
     Scene reseeded = one;
     reseeded.time.seed = one.time.seed + 1;
     EXPECT_NE(trace_of(one), trace_of(reseeded)) << (jitter ? "start_jitter" : "sensor noise");
   }
   Scene calm = scene;
-  calm.formation.start_jitter = 0;
-  calm.leader.sensor.noise = 0;
+  calm.formations[0].formation.start_jitter = 0;
+  calm.formations[0].leader.sensor.noise = 0;
   Scene calm_other = calm;
   calm_other.time.seed = calm.time.seed + 1;
   // Without noise or jitter the seed changes nothing.
@@ -504,22 +512,23 @@ TEST(Seeds, DriveStartJitterAndSensorNoise) {
 TEST(Seeds, RandomnessKeysRoundTrip) {
   Scene scene = registry::shipped("paper");
   EXPECT_EQ(save_scene_string(scene).find("noise"), std::string::npos);
-  scene.formation.start_jitter = 1.5;
-  scene.leader.sensor.noise = 0.25;
+  scene.formations[0].formation.start_jitter = 1.5;
+  scene.formations[0].leader.sensor.noise = 0.25;
   const std::string text = save_scene_string(scene);
   const Scene back = load_scene_string(text).scene;
-  EXPECT_EQ(back.formation.start_jitter, 1.5);
-  EXPECT_EQ(back.leader.sensor.noise, 0.25);
+  EXPECT_EQ(back.formations[0].formation.start_jitter, 1.5);
+  EXPECT_EQ(back.formations[0].leader.sensor.noise, 0.25);
   EXPECT_EQ(save_scene_string(back), text);
 }
 
 TEST(Seeds, JitteredStartStaysValid) {
   Scene scene = registry::shipped("paper");
-  scene.formation.start_jitter = 5;  // followers start 5 units from the left wall
+  scene.formations[0].formation.start_jitter = 5;  // followers start 5 units from the left wall
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     scene.time.seed = seed;
     Simulation sim(scene);
-    for (const AgentFrame& a : sim.frame().agents) EXPECT_GT(a.p.x(), scene.formation.agent_radius);
+    for (const AgentFrame& a : sim.frame().agents)
+      EXPECT_GT(a.p.x(), scene.formations[0].formation.agent_radius);
   }
 }
 

@@ -23,15 +23,15 @@ Scene open_field() {
   s.name = "open-field";
   s.time = {0.01, 120, 1};
   s.bounds = Bounds{0, 0, 300, 300};
-  s.formation.spacing = 20;
-  s.formation.offset = 1.0;
-  s.agents = {{"A1", Role::Leader, {}, 22.3, 110, 0, std::nullopt},
-              {"A2", Role::Sbc, {"A1"}, 5, 120, 0, std::nullopt},
-              {"A3", Role::Ssc, {"A1", "A2"}, 5, 100, 0, std::nullopt}};
-  s.leader.speed = 5;
-  s.leader.goal = Vec2(120, 280);
-  s.leader.goal_tolerance = 2;
-  s.leader.planner = PlannerKind::Straight;
+  s.formations[0].formation.spacing = 20;
+  s.formations[0].formation.offset = 1.0;
+  s.formations[0].agents = {{"A1", Role::Leader, {}, 22.3, 110, 0, std::nullopt},
+                            {"A2", Role::Sbc, {"A1"}, 5, 120, 0, std::nullopt},
+                            {"A3", Role::Ssc, {"A1", "A2"}, 5, 100, 0, std::nullopt}};
+  s.formations[0].leader.speed = 5;
+  s.formations[0].leader.goal = Vec2(120, 280);
+  s.formations[0].leader.goal_tolerance = 2;
+  s.formations[0].leader.planner = PlannerKind::Straight;
   return s;
 }
 
@@ -58,7 +58,8 @@ TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
   EXPECT_DOUBLE_EQ(*m.time_to_goal, m.sim_time);
   EXPECT_LT(m.sim_time, scene.time.duration);
   EXPECT_EQ(m.steps, static_cast<std::uint64_t>(std::lround(m.sim_time / scene.time.dt)));
-  EXPECT_LE((f.agents[0].p - scene.leader.goal).norm(), scene.leader.goal_tolerance);
+  EXPECT_LE((f.agents[0].p - scene.formations[0].leader.goal).norm(),
+            scene.formations[0].leader.goal_tolerance);
   // It turned: the leader's final heading is about the goal direction.
   EXPECT_GT(f.agents[0].theta, 55 * kPi / 180);
 
@@ -74,16 +75,17 @@ TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
 
   // Leader path: at least the straight line (minus the goal tolerance), at
   // most 1.5 times it. With a minimum turn radius of 30 it is a little longer.
-  const double straight = (scene.leader.goal - start).norm();
-  EXPECT_GE(m.path_length, straight - scene.leader.goal_tolerance - 1e-6);
+  const double straight = (scene.formations[0].leader.goal - start).norm();
+  EXPECT_GE(m.path_length, straight - scene.formations[0].leader.goal_tolerance - 1e-6);
   EXPECT_LE(m.path_length, 1.5 * straight);
-  EXPECT_GT(m.path_length, straight - scene.leader.goal_tolerance + 0.5);  // the arc costs
+  EXPECT_GT(m.path_length,
+            straight - scene.formations[0].leader.goal_tolerance + 0.5);  // the arc costs
   // Distance driven at constant speed 5.
-  EXPECT_NEAR(m.path_length, scene.leader.speed * m.sim_time, 0.01 * m.path_length);
+  EXPECT_NEAR(m.path_length, scene.formations[0].leader.speed * m.sim_time, 0.01 * m.path_length);
 
   // Clearance: only walls here. The nearest any agent comes to one is at the
   // start: A2 and A3 at x = 5, 5 - r = 3.2 from the left wall's surface.
-  EXPECT_NEAR(m.min_clearance, 5.0 - scene.formation.agent_radius, 1e-3);
+  EXPECT_NEAR(m.min_clearance, 5.0 - scene.formations[0].formation.agent_radius, 1e-3);
   EXPECT_EQ(m.scene, "open-field");
   EXPECT_EQ(m.planner, "straight");
   EXPECT_EQ(m.seed, 1u);
@@ -142,7 +144,7 @@ TEST(Simulation, TraceIsDeterministic) {
 
   // The comparison can fail: a perturbation of 1e-4 changes the trace.
   Scene moved = open_field();
-  moved.agents[2].y += 1e-4;
+  moved.formations[0].agents[2].y += 1e-4;
   EXPECT_FALSE(a == trace(moved, nullptr));
 }
 
@@ -229,8 +231,8 @@ TEST(Simulation, TurnRateMetricsOfOneTurn) {
 // Posts on alternate sides of the open field's way, for the free-region planner.
 Scene weave() {
   Scene s = open_field();
-  s.leader.planner = PlannerKind::FreeRegion;
-  s.leader.goal = Vec2(280, 110);
+  s.formations[0].leader.planner = PlannerKind::FreeRegion;
+  s.formations[0].leader.goal = Vec2(280, 110);
   for (int k = 0; k < 4; ++k) {
     Obstacle o;
     o.center = Vec2(80 + 50 * k, k % 2 ? 95 : 125);
@@ -264,8 +266,8 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
   Scene s = weave();
   Simulation free_run(s, {});
   free_run.run();
-  s.formation.max_accel = 4;
-  s.formation.max_turn_accel_deg = 30;
+  s.formations[0].formation.max_accel = 4;
+  s.formations[0].formation.max_turn_accel_deg = 30;
   Simulation sim(s, {});
   const double dv = 4 * s.time.dt, dw = 30 * kPi / 180 * s.time.dt;
   double v = 0, w = 0, worst_v = 0, worst_w = 0;
@@ -289,7 +291,7 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
 
 TEST(Simulation, PlannerOptionOverridesTheScenes) {
   Scene s = open_field();
-  s.leader.planner = PlannerKind::LeaderOnly;
+  s.formations[0].leader.planner = PlannerKind::LeaderOnly;
   EXPECT_EQ(Simulation(s).planner_name(), "leader_only");
   // --planner overrides the scene's.
   Simulation ok(s, SimOptions{PlannerKind::Straight});
@@ -301,7 +303,7 @@ TEST(Simulation, NonFiniteStateThrowsNumericalError) {
   // the leader's command NaN (saturation lets NaN through), which must be
   // caught before it reaches Box2D.
   Scene s = open_field();
-  s.leader.goal = Vec2(std::numeric_limits<double>::quiet_NaN(), 280);
+  s.formations[0].leader.goal = Vec2(std::numeric_limits<double>::quiet_NaN(), 280);
   Simulation sim(s);
   try {
     sim.step();

@@ -39,8 +39,8 @@ Pose integrate_finely(Pose pose, const Command& u, double dt) {
 std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& formation,
                                       const FreeRegion& region, const UnicycleState& from,
                                       double psi, double length, double turn_accel = 0) {
-  const SteeringLimits lim = steering_limits(scene, formation);
-  const double v = std::clamp(scene.leader.speed, 0.0, lim.max_speed);
+  const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
+  const double v = std::clamp(scene.formations[0].leader.speed, 0.0, lim.max_speed);
   const TurnRates rates = turn_rates(lim, v);
   const double dt = 0.2, segment = FreeRegionParams{}.segment;
   std::vector<Vec2> left, right;
@@ -70,8 +70,8 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
 
 TEST(SweepPath, TurnFootprintMatchesFineIntegration) {
   const Scene scene = registry::paper_triangle_base();
-  const Formation formation(scene);
-  const FreeRegionPlanner planner(scene, formation, false);
+  const Formation formation(scene.formations[0]);
+  const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
   const ObstacleMemory empty(0, 0);
   const UnicycleState from{{50, 80}, 10 * kDeg, 0, 0};
   for (double turn : {0.0, 4.0, 30.0, -75.0, 120.0, -175.0}) {
@@ -95,11 +95,11 @@ TEST(SweepPath, UnderATurnAccelerationLimitTheRateRampsFromTheLeaders) {
   // own rate (here 6 deg/s the other way) and changes it by at most 20
   // deg/s each second, as the leader's command will.
   Scene scene = registry::paper_triangle_base();
-  scene.formation.max_turn_accel_deg = 20;
-  const Formation formation(scene);
-  const FreeRegionPlanner planner(scene, formation, false);
+  scene.formations[0].formation.max_turn_accel_deg = 20;
+  const Formation formation(scene.formations[0]);
+  const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
   const Scene plain_scene = registry::paper_triangle_base();
-  const FreeRegionPlanner plain(plain_scene, formation, false);
+  const FreeRegionPlanner plain(plain_scene, plain_scene.formations[0], formation, false);
   const ObstacleMemory empty(0, 0);
   const UnicycleState from{{50, 80}, 10 * kDeg, 5, -6 * kDeg};
   for (double turn : {30.0, -75.0, 120.0}) {
@@ -123,14 +123,14 @@ TEST(SweepPath, AnOpenWayIsAskedAgainOnceTheMemoryLearnsAShape) {
   // The planner keeps its answers to "is anything within reach?" for the
   // decision's many paths; a shape the sensor recognises must void them.
   const Scene scene = registry::shipped("paper");
-  const Formation formation(scene);
-  const FreeRegionPlanner planner(scene, formation, false);
+  const Formation formation(scene.formations[0]);
+  const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
   const PhysicsWorld world(scene);
   ObstacleMemory memory(static_cast<int>(scene.obstacles.size()), 4);
   const UnicycleState from{{50, 110}, 0, 0, 0};
   // Nothing known yet: the way to gate 1 (x = 80) is open.
   EXPECT_EQ(planner.clear_length(from, 0, 60, memory, nullptr), 60);
-  RangeSensor sensor(scene.leader.sensor, scene.time.dt);
+  RangeSensor sensor(scene.formations[0].leader.sensor, scene.time.dt);
   std::vector<Vec2> scan;
   sensor.scan(world, {from.p, from.theta}, memory, scan);
   ASSERT_GT(memory.known_shapes(), 0);

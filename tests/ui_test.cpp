@@ -33,12 +33,12 @@ Scene test_scene() {
   Scene s;
   s.name = "ui-test";
   s.bounds = Bounds{0, 0, 300, 220};
-  s.formation.agent_radius = 3;
+  s.formations[0].formation.agent_radius = 3;
   AgentSpec a1{"A1", Role::Leader, {}, 40, 110, 0, {}};
   AgentSpec a2{"A2", Role::Sbc, {"A1"}, 22.7, 120, 0, {}};
   AgentSpec a3{"A3", Role::Ssc, {"A1", "A2"}, 22.7, 100, 0, {}};
-  s.agents = {a1, a2, a3};
-  s.leader.goal = Vec2(280, 110);
+  s.formations[0].agents = {a1, a2, a3};
+  s.formations[0].leader.goal = Vec2(280, 110);
   Obstacle c;
   c.kind = Obstacle::Kind::Circle;
   c.center = Vec2(150, 60);
@@ -57,7 +57,7 @@ Scene test_scene() {
 
 Frame start_frame(const Scene& s) {
   Frame f;
-  for (const auto& a : s.agents) {
+  for (const auto& a : s.formations[0].agents) {
     AgentFrame af;
     af.p = Vec2(a.x, a.y);
     af.theta = a.theta_deg * M_PI / 180;
@@ -125,8 +125,8 @@ TEST(Camera, WithoutBoundsFramesAgentsObstaclesAndGoal) {
     const cv::Point2d p = cam.to_pixel(w);
     return p.x > 16 && p.x < size.width - 16 && p.y > 16 && p.y < size.height - 16;
   };
-  for (const auto& a : s.agents) EXPECT_TRUE(inside({a.x, a.y})) << a.id;
-  EXPECT_TRUE(inside(s.leader.goal));
+  for (const auto& a : s.formations[0].agents) EXPECT_TRUE(inside({a.x, a.y})) << a.id;
+  EXPECT_TRUE(inside(s.formations[0].leader.goal));
   EXPECT_TRUE(inside({150, 60 - 12}));
   EXPECT_TRUE(inside({220, 120}));
 }
@@ -151,7 +151,7 @@ TEST(Renderer, DrawsAgentsObstaclesAndPersistentContacts) {
 
   const Camera& cam = r.camera();
   // Leader colour just behind the leader's centre (the heading tick points ahead).
-  const double back = 0.5 * s.formation.agent_radius;
+  const double back = 0.5 * s.formations[0].formation.agent_radius;
   EXPECT_TRUE(near_color(img.at<cv::Vec3b>(pixel(cam, {40 - back, 110})), theme.leader))
       << img.at<cv::Vec3b>(pixel(cam, {40 - back, 110}));
   EXPECT_TRUE(near_color(img.at<cv::Vec3b>(pixel(cam, {22.7 - back, 120})), theme.followers[0]));
@@ -221,7 +221,7 @@ TEST(Renderer, DrawsTheCommandedSlotsAsRings) {
   const Vec2 slot(150, 60);  // open ground
   f.planners.front().commanded_slots = {slot};
   r.draw(f, with);
-  const double ring_px = r.camera().to_pixels(s.formation.agent_radius);
+  const double ring_px = r.camera().to_pixels(s.formations[0].formation.agent_radius);
   const cv::Point c = pixel(r.camera(), slot);
   const cv::Point on(c.x + static_cast<int>(std::lround(ring_px)), c.y);
   const cv::Vec3b before = plain.at<cv::Vec3b>(on), after = with.at<cv::Vec3b>(on);

@@ -21,9 +21,10 @@ WorldRect scene_view_rect(const Scene& scene) {
     r.xmax = std::max(r.xmax, x + pad);
     r.ymax = std::max(r.ymax, y + pad);
   };
-  for (const auto& a : all_agents(scene)) add(a.x, a.y, scene.formation.agent_radius);
-  for (std::size_t k = 0; k < formation_count(scene); ++k) {
-    const LeaderSpec& l = leader_of(scene, k);
+  const FormationSpec& f = scene.formations.front().formation;
+  for (const auto& a : all_agents(scene)) add(a.x, a.y, f.agent_radius);
+  for (std::size_t k = 0; k < scene.formations.size(); ++k) {
+    const LeaderSpec& l = scene.formations[k].leader;
     add(l.goal.x(), l.goal.y(), l.goal_tolerance);
   }
   for (const auto& o : scene.obstacles) {
@@ -48,8 +49,8 @@ WorldRect scene_view_rect(const Scene& scene) {
     r.ymax = 10;
   }
   // Margin: the formation swings about d around the path; keep it in view.
-  const double margin =
-      std::max({0.08 * std::max(r.width(), r.height()), scene.formation.spacing, 5.0});
+  const double margin = std::max(
+      {0.08 * std::max(r.width(), r.height()), scene.formations.front().formation.spacing, 5.0});
   r.xmin -= margin;
   r.ymin -= margin;
   r.xmax += margin;

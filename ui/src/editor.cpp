@@ -269,18 +269,11 @@ int run_editor(const EditorOptions& options) {
                   << "' (expected one of " << vocabulary_names<PlannerKind>() << ")\n";
         return kExitBadInput;
       }
-      loaded.scene.leader.planner = *kind;
+      for (FormationEntry& e : loaded.scene.formations) e.leader.planner = *kind;
       validate_scene(loaded.scene, options.scene_path, loaded.lines);
     }
   } catch (const SceneError& e) {
     std::cerr << e.what() << '\n';
-    return kExitBadInput;
-  }
-  // The editor's model holds one formation.
-  if (!loaded.scene.formations.empty()) {
-    std::cerr << options.scene_path
-              << ": formations: the editor edits single-formation scenes; "
-                 "edit a scene with several formations in its file\n";
     return kExitBadInput;
   }
   cv::Size size = options.size;

@@ -39,8 +39,8 @@ const std::vector<ControlHelp>& editor_controls() {
       {"n", "single step (pauses)"},
       {"r", "reset to the scene's initial state"},
       {"left-drag",
-       "move an obstacle, a path's waypoint, an agent's start pose (the leader moves the "
-       "formation) or the goal"},
+       "move an obstacle, a path's waypoint, an agent's start pose (a leader moves its "
+       "formation) or a goal, of any formation"},
       {"right-click, Delete", "remove the obstacle under the cursor"},
       {"c / b", "add a circle / a box at the cursor"},
       {"+ / -", "enlarge / shrink the selected obstacle"},

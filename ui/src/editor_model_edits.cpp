@@ -32,6 +32,11 @@ Vec2 centroid(const std::vector<Vec2>& pts) {
   return pts.empty() ? c : Vec2(c / static_cast<double>(pts.size()));
 }
 
+// Names the formation in messages when there is more than one.
+std::string formation_suffix(const Scene& s, int formation) {
+  return s.formations.size() > 1 ? " of formation " + std::to_string(formation) : "";
+}
+
 std::string describe(const SceneError& e) {
   std::string s = "refused: ";
   if (!e.key_path().empty()) {
@@ -43,6 +48,16 @@ std::string describe(const SceneError& e) {
 }
 
 }  // namespace
+
+const AgentSpec* selected_agent(const Scene& scene, const Selection& s) {
+  if (s.kind != Selection::Kind::Agent || s.formation < 0 ||
+      static_cast<std::size_t>(s.formation) >= scene.formations.size())
+    return nullptr;
+  const auto& agents = scene.formations[static_cast<std::size_t>(s.formation)].agents;
+  return s.index >= 0 && static_cast<std::size_t>(s.index) < agents.size()
+             ? &agents[static_cast<std::size_t>(s.index)]
+             : nullptr;
+}
 
 bool EditorModel::apply(const Scene& candidate, const std::string& what) {
   try {
@@ -72,20 +87,26 @@ int EditorModel::obstacle_at(const Vec2& p, double tolerance) const {
 }
 
 Selection EditorModel::hit_test(const Vec2& p, double tolerance) const {
-  const double r = scene_.formation.agent_radius;
-  int best_agent = -1;
+  // One agent radius for every formation (scene_validate_formations.cpp).
+  const double r = scene_.formations.front().formation.agent_radius;
+  Selection best_agent;
   double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < scene_.agents.size(); ++i) {
-    const auto& a = scene_.agents[i];
-    const double d = (p - Vec2(a.x, a.y)).norm();
-    if (d <= r + tolerance && d < best_d) {
-      best_agent = static_cast<int>(i);
-      best_d = d;
+  for (std::size_t k = 0; k < scene_.formations.size(); ++k) {
+    const auto& agents = scene_.formations[k].agents;
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      const double d = (p - Vec2(agents[i].x, agents[i].y)).norm();
+      if (d <= r + tolerance && d < best_d) {
+        best_agent = {Selection::Kind::Agent, static_cast<int>(i), -1, static_cast<int>(k)};
+        best_d = d;
+      }
     }
   }
-  if (best_agent >= 0) return {Selection::Kind::Agent, best_agent};
-  const double goal_r = std::max(scene_.leader.goal_tolerance, r);
-  if ((p - scene_.leader.goal).norm() <= goal_r + tolerance) return {Selection::Kind::Goal, -1};
+  if (best_agent.kind != Selection::Kind::None) return best_agent;
+  for (std::size_t k = 0; k < scene_.formations.size(); ++k) {
+    const LeaderSpec& leader = scene_.formations[k].leader;
+    if ((p - leader.goal).norm() <= std::max(leader.goal_tolerance, r) + tolerance)
+      return {Selection::Kind::Goal, -1, -1, static_cast<int>(k)};
+  }
   // Waypoints before obstacles: a path often starts or ends on or near one.
   constexpr double kWaypointRadius = 2.0;
   for (std::size_t i = scene_.obstacles.size(); i-- > 0;) {
@@ -106,14 +127,16 @@ bool EditorModel::begin_drag(const Vec2& p, double tolerance) {
     case Selection::Kind::None:
       break;
     case Selection::Kind::Goal:
-      status_ = "selected the goal";
+      status_ = "selected the goal" + formation_suffix(scene_, selection_.formation);
       break;
-    case Selection::Kind::Agent:
+    case Selection::Kind::Agent: {
+      const AgentSpec& a = *selected_agent(scene_, selection_);
       status_ = "selected ";
-      status_ += scene_.agents[static_cast<std::size_t>(selection_.index)].id;
-      if (scene_.agents[static_cast<std::size_t>(selection_.index)].role == Role::Leader)
-        status_ += " (the leader: dragging moves the formation)";
+      status_ += a.id;
+      if (a.role == Role::Leader) status_ += " (the leader: dragging moves the formation)";
+      status_ += formation_suffix(scene_, selection_.formation);
       break;
+    }
     case Selection::Kind::Waypoint:
       status_ = "selected waypoint " + std::to_string(selection_.waypoint) + " of obstacle " +
                 std::to_string(selection_.index);
@@ -146,20 +169,27 @@ bool EditorModel::move_selection_to(const Vec2& delta) {
   switch (selection_.kind) {
     case Selection::Kind::None:
       return false;
-    case Selection::Kind::Goal:
-      s.leader.goal = snap(Vec2(s.leader.goal + delta));
-      what = "moved the goal";
+    case Selection::Kind::Goal: {
+      const auto f = static_cast<std::size_t>(selection_.formation);
+      if (f >= s.formations.size()) return false;
+      LeaderSpec& leader = s.formations[f].leader;
+      leader.goal = snap(Vec2(leader.goal + delta));
+      what = "moved the goal" + formation_suffix(s, selection_.formation);
       break;
+    }
     case Selection::Kind::Agent: {
+      const auto f = static_cast<std::size_t>(selection_.formation);
       const auto i = static_cast<std::size_t>(selection_.index);
-      if (i >= s.agents.size()) return false;
-      const bool whole = s.agents[i].role == Role::Leader;
-      for (std::size_t k = 0; k < s.agents.size(); ++k) {
+      if (f >= s.formations.size() || i >= s.formations[f].agents.size()) return false;
+      auto& agents = s.formations[f].agents;
+      const bool whole = agents[i].role == Role::Leader;
+      for (std::size_t k = 0; k < agents.size(); ++k) {
         if (!whole && k != i) continue;
-        s.agents[k].x = snap(s.agents[k].x + delta.x());
-        s.agents[k].y = snap(s.agents[k].y + delta.y());
+        agents[k].x = snap(agents[k].x + delta.x());
+        agents[k].y = snap(agents[k].y + delta.y());
       }
-      what = whole ? "moved the formation" : "moved " + s.agents[i].id;
+      what = (whole ? "moved the formation" : "moved " + agents[i].id) +
+             formation_suffix(s, selection_.formation);
       break;
     }
     case Selection::Kind::Obstacle: {
@@ -301,11 +331,12 @@ std::string EditorModel::cycle_planner() {
   const auto planners = vocabulary(PlannerKind{});
   std::size_t next = 0;
   for (std::size_t i = 0; i < planners.size(); ++i)
-    if (scene_.leader.planner == planners[i].value) next = (i + 1) % planners.size();
+    if (scene_.formations.front().leader.planner == planners[i].value)
+      next = (i + 1) % planners.size();
   Scene s = scene_;
-  s.leader.planner = planners[next].value;
+  for (FormationEntry& e : s.formations) e.leader.planner = planners[next].value;
   apply(s, std::string("planner ") + planners[next].name);
-  return to_string(scene_.leader.planner);
+  return to_string(scene_.formations.front().leader.planner);
 }
 
 }  // namespace formsim::ui

@@ -46,17 +46,20 @@ void EditorWindow::draw_selection() {
     case Selection::Kind::None:
       return;
     case Selection::Kind::Goal: {
+      if (s.formation < 0 || static_cast<std::size_t>(s.formation) >= scene.formations.size())
+        return;
+      const FormationEntry& e = scene.formations[static_cast<std::size_t>(s.formation)];
       const double r =
-          cam.to_pixels(std::max(scene.leader.goal_tolerance, scene.formation.agent_radius)) +
-          px(5);
-      cv::circle(image_, cam.to_pixel(scene.leader.goal), static_cast<int>(r), c, th, cv::LINE_AA);
+          cam.to_pixels(std::max(e.leader.goal_tolerance, e.formation.agent_radius)) + px(5);
+      cv::circle(image_, cam.to_pixel(e.leader.goal), static_cast<int>(r), c, th, cv::LINE_AA);
       return;
     }
     case Selection::Kind::Agent: {
-      if (static_cast<std::size_t>(s.index) >= scene.agents.size()) return;
-      const auto& a = scene.agents[static_cast<std::size_t>(s.index)];
-      const double r = std::max(3.0, cam.to_pixels(scene.formation.agent_radius)) + px(4);
-      cv::circle(image_, cam.to_pixel(Vec2(a.x, a.y)), static_cast<int>(r), c, th, cv::LINE_AA);
+      const AgentSpec* a = selected_agent(scene, s);
+      if (!a) return;
+      const double r =
+          std::max(3.0, cam.to_pixels(scene.formations.front().formation.agent_radius)) + px(4);
+      cv::circle(image_, cam.to_pixel(Vec2(a->x, a->y)), static_cast<int>(r), c, th, cv::LINE_AA);
       return;
     }
     case Selection::Kind::Waypoint: {

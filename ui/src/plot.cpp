@@ -47,9 +47,10 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   ax.draw_frame(img, st, "x (scene units, 0.1 m)", "y (scene units)", "", {}, false);
 
   std::vector<LegendEntry> legend;
-  for (std::size_t i = 0; i < scene.agents.size(); ++i) {
-    const bool leader = scene.agents[i].role == Role::Leader;
-    std::string l = scene.agents[i].id;
+  const std::vector<AgentSpec> agents = all_agents(scene);
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const bool leader = agents[i].role == Role::Leader;
+    std::string l = agents[i].id;
     l += leader ? " path (leader)" : " path";
     legend.push_back({l, theme.agent_color(scene, i).bgr(), LegendEntry::Kind::Line});
   }
@@ -93,7 +94,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
                              {left + cw + mid_gap, top, cw, ch},
                              {left, top + ch + row_gap, cw, ch},
                              {left + cw + mid_gap, top + ch + row_gap, cw, ch}};
-  const double eps = scene.formation.epsilon;
+  const double eps = scene.formations.front().formation.epsilon;
   // Room above the data for the legend box.
   auto headroom = [](Range r) {
     r.hi += 0.3 * r.span();
@@ -112,7 +113,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   {
     const Axes a(cells[0], tr, headroom(data_range(ferr, true)));
     a.draw_frame(img, st, "time (s)", "error / d", "formation error (max over pairs)");
-    a.vline(img, scene.formation.settle_time, st.muted, 1, true);
+    a.vline(img, scene.formations.front().formation.settle_time, st.muted, 1, true);
     a.line(img, t, ferr, blue, thick(st.px(2)));
     contact_ticks(a);
     draw_legend(img,
@@ -139,7 +140,7 @@ cv::Mat plot_run(const Scene& scene, const RunRecord& run, const Metrics* metric
   }
   {
     std::vector<double> vr = v;
-    vr.push_back(scene.leader.speed);
+    vr.push_back(scene.formations.front().leader.speed);
     const Axes a(cells[2], tr, data_range(vr, true));
     a.draw_frame(img, st, "time (s)", "speed (units/s)", "leader speed v1 (commanded)");
     a.line(img, t, v, leader_c, thick(st.px(2)));
@@ -181,7 +182,8 @@ cv::Mat plot_compare(const Scene& scene, const std::vector<RunRecord>& runs,
     // The final formation, in the planner's colour.
     if (!r.snapshots.empty()) {
       cv::Mat roi = img(ax.area());
-      const double rad = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
+      const double rad =
+          std::max(st.px(3), ax.scale_x() * scene.formations.front().formation.agent_radius);
       for (const auto& a : r.snapshots.back().agents) {
         cv::circle(roi, fx(ax.local(a.p)), static_cast<int>(std::lround(rad * kOne)), c, cv::FILLED,
                    cv::LINE_AA, kShift);

@@ -8,7 +8,7 @@ namespace formsim::ui {
 PlotRecorder::PlotRecorder(const Simulation& sim, double snapshot_interval)
     : interval_(snapshot_interval > 0 ? snapshot_interval : 1.0) {
   rec_.label = sim.planner_name();
-  rec_.paths.assign(sim.scene().agents.size(), {});
+  rec_.paths.assign(sim.frame().agents.size(), {});
   add(sim.frame(), sim.clearance_now());
 }
 

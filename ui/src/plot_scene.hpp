@@ -85,8 +85,8 @@ inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const T
                                        th.obstacle_edge.bgr(), thick(st.px(1)));
   }
   // The goals: a ring of the goal tolerance and a filled centre.
-  for (std::size_t k = 0; k < formation_count(scene); ++k) {
-    const LeaderSpec& L = leader_of(scene, k);
+  for (const FormationEntry& e : scene.formations) {
+    const LeaderSpec& L = e.leader;
     const cv::Point2d g = ax.local(L.goal);
     const double gr = std::max(st.px(5), ax.scale_x() * L.goal_tolerance);
     cv::circle(roi, fx(g), static_cast<int>(std::lround(gr * kOne)), th.goal.bgr(), thick(st.px(2)),
@@ -97,12 +97,12 @@ inline void draw_scene(cv::Mat& img, const Axes& ax, const Scene& scene, const T
 }
 
 inline std::vector<std::vector<int>> leader_indices(const Scene& scene) {
+  const std::vector<AgentSpec> agents = all_agents(scene);
   std::map<std::string, int> index;
-  for (std::size_t i = 0; i < scene.agents.size(); ++i)
-    index[scene.agents[i].id] = static_cast<int>(i);
-  std::vector<std::vector<int>> out(scene.agents.size());
-  for (std::size_t i = 0; i < scene.agents.size(); ++i)
-    for (const auto& id : scene.agents[i].leaders)
+  for (std::size_t i = 0; i < agents.size(); ++i) index[agents[i].id] = static_cast<int>(i);
+  std::vector<std::vector<int>> out(agents.size());
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    for (const auto& id : agents[i].leaders)
       if (auto it = index.find(id); it != index.end()) out[i].push_back(it->second);
   return out;
 }
@@ -138,7 +138,8 @@ inline void draw_snapshot(cv::Mat& img, const Axes& ax, const Scene& scene, cons
       if (j >= 0 && static_cast<std::size_t>(j) < s.agents.size())
         cv::line(roi, fx(ax.local(s.agents[i].p)), fx(ax.local(s.agents[j].p)),
                  th.formation_edge.bgr(), thick(st.px(1.2)), cv::LINE_AA, kShift);
-  const double r = std::max(st.px(3), ax.scale_x() * scene.formation.agent_radius);
+  const double r =
+      std::max(st.px(3), ax.scale_x() * scene.formations.front().formation.agent_radius);
   // The commanded (reshaped) slots, as rings the agents are steered into.
   for (std::size_t i = 0; i < s.commanded_slots.size(); ++i)
     cv::circle(roi, fx(ax.local(s.commanded_slots[i])), static_cast<int>(std::lround(r * kOne)),

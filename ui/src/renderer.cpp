@@ -26,18 +26,18 @@ Renderer::Renderer(const Scene& scene, cv::Size size, const Theme& theme)
 
 void Renderer::set_scene(const Scene& scene) {
   scene_ = scene;
-  planner_name_ = to_string(scene.leader.planner);
+  agents_ = all_agents(scene_);
+  planner_name_ = to_string(scene.formations.front().leader.planner);
   std::map<std::string, int> index;
-  for (std::size_t i = 0; i < scene_.agents.size(); ++i)
-    index[scene_.agents[i].id] = static_cast<int>(i);
-  leader_index_.assign(scene_.agents.size(), {});
-  for (std::size_t i = 0; i < scene_.agents.size(); ++i)
-    for (const auto& id : scene_.agents[i].leaders)
+  for (std::size_t i = 0; i < agents_.size(); ++i) index[agents_[i].id] = static_cast<int>(i);
+  leader_index_.assign(agents_.size(), {});
+  for (std::size_t i = 0; i < agents_.size(); ++i)
+    for (const auto& id : agents_[i].leaders)
       if (auto it = index.find(id); it != index.end()) leader_index_[i].push_back(it->second);
   camera_ = Camera::fit(scene_, size_, theme_.margin_px);
   background_valid_ = false;
-  trails_.assign(scene_.agents.size(), {});
-  if (trails_.size() != scene_.agents.size()) reset();
+  trails_.assign(agents_.size(), {});
+  if (trails_.size() != agents_.size()) reset();
 }
 
 void Renderer::set_camera(const Camera& camera) {
@@ -49,7 +49,7 @@ void Renderer::set_camera(const Camera& camera) {
 }
 
 void Renderer::reset() {
-  trails_.assign(scene_.agents.size(), {});
+  trails_.assign(agents_.size(), {});
   trail_tiles_.clear();
   contacts_.clear();
   last_step_.reset();
@@ -83,10 +83,11 @@ void Renderer::ensure_background() {
   draw_background(background_);
   trail_tiles_.clear();  // in pixels of the old camera
   // Every formation's goal disk outline in pixels: fixed while the camera is.
-  const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
-  goal_disks_.assign(formation_count(scene_), {});
+  const double r_px =
+      std::max(3.0, camera_.to_pixels(scene_.formations.front().formation.agent_radius));
+  goal_disks_.assign(scene_.formations.size(), {});
   for (std::size_t f = 0; f < goal_disks_.size(); ++f) {
-    const LeaderSpec& leader = leader_of(scene_, f);
+    const LeaderSpec& leader = scene_.formations[f].leader;
     const cv::Point2d g = camera_.to_pixel(leader.goal);
     const double gr = std::max(r_px, camera_.to_pixels(leader.goal_tolerance));
     for (int k = 0; k < 48; ++k) {
@@ -157,7 +158,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   // The free region goes under everything else.
   // With several formations each one's is tinted in its leader's colour.
   // (A frame from elsewhere may carry fewer planners than the scene has formations.)
-  const std::size_t planners = std::min(formation_count(scene_), frame.planners.size());
+  const std::size_t planners = std::min(scene_.formations.size(), frame.planners.size());
   if (options_.planner_overlays)
     for (std::size_t k = 0; k < planners; ++k) {
       const PlannerView& view = planner_of(frame, k);
@@ -168,11 +169,12 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
       blend_fill(out, mask_, pts_, fill);
     }
 
-  const double r_px = std::max(3.0, camera_.to_pixels(scene_.formation.agent_radius));
+  const double r_px =
+      std::max(3.0, camera_.to_pixels(scene_.formations.front().formation.agent_radius));
 
   // Goals: tolerance disk (cached with the background), ring and crosshair.
   for (std::size_t k = 0; k < goal_disks_.size(); ++k) {
-    const LeaderSpec& goal = leader_of(scene_, k);
+    const LeaderSpec& goal = scene_.formations[k].leader;
     const cv::Point2d g = camera_.to_pixel(goal.goal);
     const double gr = std::max(r_px, camera_.to_pixels(goal.goal_tolerance));
     Color fill = theme_.goal;
@@ -191,7 +193,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
   if (options_.trails) {
     const int w = thick(px(theme_.trail_width));
     if (trail_tiles_.size() != trails_.size()) trail_tiles_.assign(trails_.size(), {});
-    for (std::size_t i = 0; i < trails_.size() && i < scene_.agents.size(); ++i) {
+    for (std::size_t i = 0; i < trails_.size() && i < agents_.size(); ++i) {
       extend_trail(i, w);
       blend_trail(i, theme_.agent_color(scene_, i).bgr(), out);
     }

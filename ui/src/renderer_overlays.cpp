@@ -81,7 +81,8 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
   // Heading arrows from the leader.
   const Vec2 lp = frame.agents[leader].p;
   const cv::Point2d from = camera_.to_pixel(lp);
-  const double len = std::max(px(40), camera_.to_pixels(scene_.formation.spacing));
+  const double len =
+      std::max(px(40), camera_.to_pixels(scene_.formations.front().formation.spacing));
   auto tip = [&](double heading) {
     return cv::Point2d(from.x + len * std::cos(heading), from.y - len * std::sin(heading));
   };
@@ -92,7 +93,8 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
   const double fs = theme_.font_scale * px(1.0) * 0.9;
   const char* label = to_string(view.step);
   const cv::Point org(
-      static_cast<int>(from.x + camera_.to_pixels(scene_.formation.agent_radius) + px(6)),
+      static_cast<int>(from.x +
+                       camera_.to_pixels(scene_.formations.front().formation.agent_radius) + px(6)),
       static_cast<int>(from.y - px(8)));
   stamp_text(img, text_stamp(5, label, fs, thick(px(3))), org, theme_.background.bgr());
   stamp_text(img, text_stamp(6, label, fs, thick(px(1))), org, theme_.hud_text.bgr());

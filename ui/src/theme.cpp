@@ -61,11 +61,13 @@ const Color& Theme::agent_color(std::size_t agent_index, bool is_leader) const {
 }
 
 const Color& Theme::agent_color(const Scene& scene, std::size_t agent) const {
-  const std::vector<AgentSpec>& agents = scene.agents;  // combined_view: every formation's
-  const bool is_leader = agent < agents.size() && agents[agent].role == Role::Leader;
+  // `agent` indexes every formation's agents in one list (formations.hpp).
   std::size_t k = 0, first = 0;
   for (; k + 1 < scene.formations.size() && agent >= first + scene.formations[k].agents.size(); ++k)
     first += scene.formations[k].agents.size();
+  const bool is_leader = k < scene.formations.size() &&
+                         agent - first < scene.formations[k].agents.size() &&
+                         scene.formations[k].agents[agent - first].role == Role::Leader;
   if (k == 0 || other_formations.empty()) return agent_color(agent - first, is_leader);
   const std::vector<Color>& palette = other_formations[(k - 1) % other_formations.size()];
   if (is_leader || palette.size() < 2) return palette.front();

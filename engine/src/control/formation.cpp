@@ -22,13 +22,13 @@ SbcTarget target_between(const Vec2& slot_i, const Vec2& slot_f, double delta) {
 
 }  // namespace
 
-Formation::Formation(const Scene& scene)
-    : spacing_(scene.formation.spacing),
-      delta_(scene.formation.offset),
-      gains_(scene.formation.gains),
-      max_v_(scene.formation.max_speed),
-      max_w_(scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0) {
-  const auto& agents = scene.agents;
+Formation::Formation(const FormationEntry& f)
+    : spacing_(f.formation.spacing),
+      delta_(f.formation.offset),
+      gains_(f.formation.gains),
+      max_v_(f.formation.max_speed),
+      max_w_(f.formation.max_turn_rate_deg * std::numbers::pi / 180.0) {
+  const auto& agents = f.agents;
   std::unordered_map<std::string, int> index;
   for (std::size_t i = 0; i < agents.size(); ++i) index[agents[i].id] = static_cast<int>(i);
 

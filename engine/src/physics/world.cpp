@@ -3,6 +3,8 @@
 #include "moving_obstacles.hpp"
 #include "obstacle_fixtures.hpp"
 
+#include "formsim/scene/formations.hpp"
+
 #include <box2d/b2_distance.h>
 #include <box2d/box2d.h>
 
@@ -126,7 +128,7 @@ class PhysicsWorld::ContactRecorder : public b2ContactListener {
 PhysicsWorld::PhysicsWorld(const Scene& scene)
     : world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))),
       recorder_(std::make_unique<ContactRecorder>(new_contacts_)),
-      agent_radius_(scene.formation.agent_radius) {
+      agent_radius_(scene.formations.front().formation.agent_radius) {
   world_->SetContactListener(recorder_.get());
   b2BodyDef sdef;
   sdef.type = b2_staticBody;
@@ -138,8 +140,9 @@ PhysicsWorld::PhysicsWorld(const Scene& scene)
   moving_ = std::make_unique<MovingObstacles>(*world_, scene);
   if (scene.bounds) add_walls(static_body_, *scene.bounds);
 
-  for (std::size_t i = 0; i < scene.agents.size(); ++i) {
-    const AgentSpec& a = scene.agents[i];
+  const std::vector<AgentSpec> agents = all_agents(scene);
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const AgentSpec& a = agents[i];
     b2BodyDef def;
     def.type = b2_dynamicBody;
     def.position.Set(static_cast<float>(a.x), static_cast<float>(a.y));

@@ -26,35 +26,36 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr std::size_t kFootprintReserve = 256;
 }  // namespace
 
-FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& formation,
-                                     bool leader_only, FreeRegionParams params)
+FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f,
+                                     const Formation& formation, bool leader_only,
+                                     FreeRegionParams params)
     : leader_only_(leader_only),
       formation_(formation),
       params_(params),
-      grow_(scene.formation.agent_radius + scene.formation.epsilon),
-      epsilon_(scene.formation.epsilon),
-      goal_(scene.leader.goal),
-      speed_(scene.leader.speed),
-      tolerance_(scene.leader.goal_tolerance),
-      limits_(steering_limits(scene, formation)) {
+      grow_(f.formation.agent_radius + f.formation.epsilon),
+      epsilon_(f.formation.epsilon),
+      goal_(f.leader.goal),
+      speed_(f.leader.speed),
+      tolerance_(f.leader.goal_tolerance),
+      limits_(steering_limits(f.formation, formation)) {
   // The inner region keeps a third of epsilon: the hard limit for obstacles the
   // formation is already closer to than epsilon (it may still move away from them).
-  hard_grow_ = scene.formation.agent_radius + scene.formation.epsilon / 3;
-  body_grow_ = scene.formation.agent_radius + kBodyMargin;
-  turn_accel_ = scene.formation.max_turn_accel_deg.value_or(0) * std::numbers::pi / 180;
+  hard_grow_ = f.formation.agent_radius + f.formation.epsilon / 3;
+  body_grow_ = f.formation.agent_radius + kBodyMargin;
+  turn_accel_ = f.formation.max_turn_accel_deg.value_or(0) * std::numbers::pi / 180;
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
-  shape_ = leader_only_ || scene.leader.free_region_shape == RegionShape::Circle
+  shape_ = leader_only_ || f.leader.free_region_shape == RegionShape::Circle
                ? RegionShape::Circle
                : RegionShape::Rectangle;
   build_regions(0.0);
-  predict_ = scene.leader.predict_followers;
+  predict_ = f.leader.predict_followers;
   for (int i = 1; i < formation.size(); ++i) {
     const FollowerLaw& law = formation.law(i);
     chained_ = chained_ || (law.leader_i != 0 && law.leader_j != 0);
   }
-  test_ = scene.leader.free_region_test;
+  test_ = f.leader.free_region_test;
   eq7_.hard = &hard_region_;
   eq7_.body = &body_region_;
   if (slot_disks_.size() > 1) eq7_.disks = &slot_disks_;
@@ -64,7 +65,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
   segments_.reserve(kFootprintReserve / 2);
   const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
   hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
-  if (!leader_only_ && scene.leader.route == RouteKind::Grid) {
+  if (!leader_only_ && f.leader.route == RouteKind::Grid) {
     // The half-widths across the leader's path that the route keeps clear:
     // the free region's (eq. (7)'s circle under the paper test), and the bodies'.
     auto lateral = [](const FreeRegion& r) {
@@ -90,21 +91,21 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const Formation& format
     };
     const auto [soft, hard] = widths(slots_);
     RouteParams rp;
-    rp.stall_time = scene.leader.stall_time;
-    rp.sensor_range = scene.leader.sensor.range;
-    if (scene.formation.reshape != ReshapeKind::None) {
-      reshaped_ = reshaped_slots(scene, slots_);
+    rp.stall_time = f.leader.stall_time;
+    rp.sensor_range = f.leader.sensor.range;
+    if (f.formation.reshape != ReshapeKind::None) {
+      reshaped_ = reshaped_slots(f.formation, slots_);
       std::tie(rp.min_soft, rp.min_hard) = widths(reshaped_);
-      rp.reshape_gain = scene.formation.reshape_gain;
+      rp.reshape_gain = f.formation.reshape_gain;
       // The slots' widest lateral reach, whole and reshaped: in between, the
       // free region's half-width is their blend plus r + eps.
       for (const Vec2& q : slots_) lateral_whole_ = std::max(lateral_whole_, std::abs(q.y()));
       for (const Vec2& q : reshaped_)
         lateral_reshaped_ = std::max(lateral_reshaped_, std::abs(q.y()));
     }
-    route_.emplace(scene, soft, hard, speed_ * params_.horizon + region_length_, rp);
+    route_.emplace(scene, f, soft, hard, speed_ * params_.horizon + region_length_, rp);
   }
-  const AgentSpec& lead = scene.agents.front();
+  const AgentSpec& lead = f.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = speed_;
 }

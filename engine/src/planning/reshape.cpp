@@ -63,9 +63,8 @@ double FreeRegionPlanner::eq7_threshold(const FreeRegion& r) const {
                                               : c.radius;
 }
 
-std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const Scene& scene,
+std::vector<Vec2> FreeRegionPlanner::reshaped_slots(const FormationSpec& f,
                                                     const std::vector<Vec2>& slots) {
-  const FormationSpec& f = scene.formation;
   const double d = f.min_spacing_or_default();
   if (f.reshape == ReshapeKind::Scale) {
     std::vector<Vec2> out = slots;

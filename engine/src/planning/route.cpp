@@ -63,9 +63,10 @@ void dt_1d(float* f, int n, int stride, std::vector<float>& d, std::vector<int>&
 }
 }  // namespace
 
-Route::Route(const Scene& scene, double soft, double hard, double look, RouteParams params)
+Route::Route(const Scene& scene, const FormationEntry& f, double soft, double hard, double look,
+             RouteParams params)
     : params_(params),
-      goal_(scene.leader.goal),
+      goal_(f.leader.goal),
       soft_(soft),
       hard_(hard),
       min_soft_(params.min_soft > 0 ? params.min_soft : soft),
@@ -73,7 +74,7 @@ Route::Route(const Scene& scene, double soft, double hard, double look, RoutePar
       look_(look) {
   // The grid covers the scene's bounds (the arena the robot works in), or
   // else the start and the goal with a sensor range about them.
-  const Vec2 start(scene.agents.front().x, scene.agents.front().y);
+  const Vec2 start(f.agents.front().x, f.agents.front().y);
   Vec2 lo = start.cwiseMin(goal_), hi = start.cwiseMax(goal_);
   if (scene.bounds) {
     lo = Vec2(scene.bounds->xmin, scene.bounds->ymin);

@@ -8,11 +8,11 @@
 
 namespace formsim {
 
-SteeringLimits steering_limits(const Scene& scene, const Formation& formation) {
+SteeringLimits steering_limits(const FormationSpec& spec, const Formation& formation) {
   SteeringLimits s;
-  s.max_speed = scene.formation.max_speed;
-  s.max_turn_rate = scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0;
-  s.min_turn_radius = 0.75 * scene.formation.spacing;
+  s.max_speed = spec.max_speed;
+  s.max_turn_rate = spec.max_turn_rate_deg * std::numbers::pi / 180.0;
+  s.min_turn_radius = 0.75 * spec.spacing;
   s.slot_hull = geom::convex_hull(formation.slots());
   return s;
 }

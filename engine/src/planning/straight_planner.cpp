@@ -6,10 +6,10 @@
 
 namespace formsim {
 
-StraightPlanner::StraightPlanner(const Scene& scene, const Formation& formation)
-    : goal_(scene.leader.goal),
-      speed_(scene.leader.speed),
-      limits_(steering_limits(scene, formation)) {}
+StraightPlanner::StraightPlanner(const FormationEntry& f, const Formation& formation)
+    : goal_(f.leader.goal),
+      speed_(f.leader.speed),
+      limits_(steering_limits(f.formation, formation)) {}
 
 Command StraightPlanner::plan(const PlannerInput& in, PlannerView& view) {
   const Vec2 to_goal = goal_ - in.leader.p;

@@ -113,12 +113,14 @@ void read_formations(YamlReader& r, MapReader& top, const Val& fv, Scene& s) {
   const std::vector<Val> entries =
       r.list(fv, "a list of formations, each {agents: [...], leader: {...}}");
   if (entries.empty()) r.fail(fv, "must list at least one formation");
+  s.formations.clear();
+  s.single_spelling = false;
   for (const Val& e : entries) {
     MapReader m(r, e);
     FormationEntry fe;
     if (auto f = m.optional("formation")) {
-      fe.formation = FormationSpec{};
-      read_formation(r, *f, *fe.formation);
+      fe.own_formation = true;
+      read_formation(r, *f, fe.formation);
     }
     read_agents(r, m, fe.agents);
     read_leader(r, m, fe.leader);
@@ -260,9 +262,10 @@ LoadedScene read_scene(const YAML::Node& root, const std::string& file,
   if (auto fv = top.optional("formations")) {
     read_formations(r, top, *fv, s);
   } else {
-    read_agents(r, top, s.agents);
-    read_leader(r, top, s.leader);
+    read_agents(r, top, s.formations.front().agents);
+    read_leader(r, top, s.formations.front().leader);
   }
+  resolve_formations(s);
   read_obstacles(r, top, s);
   read_expect(r, top, s);
   top.finish();

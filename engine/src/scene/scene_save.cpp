@@ -122,15 +122,18 @@ std::string save_scene_string(const Scene& s) {
     flow_nums(out, {s.bounds->xmin, s.bounds->ymin, s.bounds->xmax, s.bounds->ymax});
   }
 
-  emit_formation(out, s.formation);
-  if (s.formations.empty()) {
-    emit_agents(out, s.agents);
-    emit_leader(out, s.leader);
+  if (s.spelt_single()) {
+    // The one entry's parameters are the top-level block: they are what runs.
+    const FormationEntry& e = s.formations.front();
+    emit_formation(out, e.formation);
+    emit_agents(out, e.agents);
+    emit_leader(out, e.leader);
   } else {
+    emit_formation(out, s.formation);
     out << YAML::Key << "formations" << YAML::Value << YAML::BeginSeq;
     for (const FormationEntry& e : s.formations) {
       out << YAML::BeginMap;
-      if (e.formation) emit_formation(out, *e.formation);
+      if (e.own_formation) emit_formation(out, e.formation);
       emit_agents(out, e.agents);
       emit_leader(out, e.leader);
       out << YAML::EndMap;

@@ -162,7 +162,8 @@ int line_for(const SourceLines& lines, std::string path) {
   return 0;
 }
 
-void validate_one_formation(const Scene& s, const std::string& file, const SourceLines& lines) {
+void validate_one_formation(const Scene& s, const FormationEntry& fe, const std::string& file,
+                            const SourceLines& lines) {
   const Checker c(file, lines);
 
   if (s.version != 1)
@@ -193,7 +194,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   }
 
   // formation
-  const FormationSpec& f = s.formation;
+  const FormationSpec& f = fe.formation;
   c.positive("formation.spacing", f.spacing);
   c.non_negative("formation.epsilon", f.epsilon);
   c.positive("formation.offset", f.offset);
@@ -222,7 +223,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
                                           "), got " + num(*f.min_spacing));
   }
   c.non_negative("formation.reshape_gain", f.reshape_gain);
-  if (f.reshape != ReshapeKind::None && s.leader.route != RouteKind::Grid && s.formations.empty())
+  if (f.reshape != ReshapeKind::None && fe.leader.route != RouteKind::Grid)
     c.fail("formation.reshape",
            "needs leader.route: grid (the route finds the passages to reshape for)");
 
@@ -243,11 +244,11 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
                " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
 
   // agents
-  if (s.agents.empty()) c.fail("agents", "must list at least the leader");
+  if (fe.agents.empty()) c.fail("agents", "must list at least the leader");
   std::set<std::string> ids;
   int leaders = 0;
-  for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    const AgentSpec& a = s.agents[i];
+  for (std::size_t i = 0; i < fe.agents.size(); ++i) {
+    const AgentSpec& a = fe.agents[i];
     const std::string p = "agents[" + std::to_string(i) + "]";
     if (a.id.empty()) c.fail(p + ".id", "must not be empty");
     c.printable(p + ".id", a.id);
@@ -288,8 +289,9 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
           a.role == Role::Sbc ? p + ".leader" : p + ".leaders[" + std::to_string(k) + "]";
       if (l == a.id) c.fail(lp, "agent '" + a.id + "' cannot follow itself");
       if (!ids.count(l)) {
-        const bool later = std::any_of(s.agents.begin() + static_cast<long>(i) + 1, s.agents.end(),
-                                       [&](const AgentSpec& b) { return b.id == l; });
+        const bool later =
+            std::any_of(fe.agents.begin() + static_cast<long>(i) + 1, fe.agents.end(),
+                        [&](const AgentSpec& b) { return b.id == l; });
         if (later)
           c.fail(lp, "'" + a.id + "' follows '" + l +
                          "', which is listed later; list leaders before their followers");
@@ -303,7 +305,7 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
   if (leaders == 0) c.fail("agents", "no agent has role leader; a formation has exactly one");
 
   // leader
-  const LeaderSpec& L = s.leader;
+  const LeaderSpec& L = fe.leader;
   c.positive("leader.speed", L.speed);
   if (L.speed > f.max_speed)
     c.fail("leader.speed",
@@ -351,8 +353,8 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
 
   // agents' start disks vs walls, obstacles and each other
   const double r = f.agent_radius;
-  for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    const AgentSpec& a = s.agents[i];
+  for (std::size_t i = 0; i < fe.agents.size(); ++i) {
+    const AgentSpec& a = fe.agents[i];
     const std::string p = "agents[" + std::to_string(i) + "].pose";
     const Vec2 pos(a.x, a.y);
     if (s.bounds) {
@@ -370,13 +372,13 @@ void validate_one_formation(const Scene& s, const std::string& file, const Sourc
                       geom::to_string(o.kind) + ")");
     }
     for (std::size_t j = 0; j < i; ++j) {
-      const AgentSpec& b = s.agents[j];
+      const AgentSpec& b = fe.agents[j];
       if ((Vec2(b.x, b.y) - pos).norm() <= 2 * r)
         c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " starts overlapping agent '" + b.id +
                       "' (radius " + num(r) + ")");
     }
   }
-  check_desired_shape(c, s.agents, f, "");
+  check_desired_shape(c, fe.agents, f, "");
   if (s.bounds) {
     const Bounds& b = *s.bounds;
     const Vec2 g = L.goal;

@@ -9,7 +9,10 @@
 
 namespace formsim::detail {
 
-void validate_one_formation(const Scene& s, const std::string& file, const SourceLines& lines);
+// Formation `e` with the shared parts of `s` (name, time, bounds, obstacles,
+// expect), under the key paths of the single spelling.
+void validate_one_formation(const Scene& s, const FormationEntry& e, const std::string& file,
+                            const SourceLines& lines);
 // The line of `path`, or of its nearest recorded parent; 0 when none is.
 int line_for(const SourceLines& lines, std::string path);
 

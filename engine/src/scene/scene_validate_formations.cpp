@@ -1,5 +1,5 @@
-// Validation of a scene with several formations: each formation is
-// checked as a single-formation scene (formations.hpp), its key paths and
+// Validation of a scene's formations: each formation is checked with the
+// scene's shared parts as a single-formation scene would be, its key paths and
 // lines mapped back to formations[k]; then what only the whole scene can get
 // wrong: agent ids shared between formations, a follower of another
 // formation's agent, start disks overlapping across formations.
@@ -32,12 +32,12 @@ SourceLines view_lines(const SourceLines& lines, const std::string& prefix) {
 }  // namespace
 
 void validate_scene(const Scene& s, const std::string& file, const SourceLines& lines) {
-  if (s.formations.empty()) return detail::validate_one_formation(s, file, lines);
   auto fail = [&](const std::string& path, const std::string& message) {
     throw SceneError(file, detail::line_for(lines, path), path, message);
   };
-  if (!s.agents.empty())
-    fail("agents", "a scene with formations lists each formation's agents inside its entry");
+  if (s.formations.empty()) fail("formations", "must list at least one formation");
+  // The single spelling's key paths are the file's own: no formations[0] prefix.
+  if (s.spelt_single()) return detail::validate_one_formation(s, s.formations.front(), file, lines);
 
   // Which formation each id belongs to, before the per-formation checks, so
   // that a follower of another formation's agent is told so.
@@ -70,9 +70,9 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
 
   for (std::size_t k = 0; k < s.formations.size(); ++k) {
     const std::string prefix = "formations[" + std::to_string(k) + "].";
-    const bool own_formation = s.formations[k].formation.has_value();
+    const bool own_formation = s.formations[k].own_formation;
     try {
-      detail::validate_one_formation(formation_view(s, k), file, view_lines(lines, prefix));
+      detail::validate_one_formation(s, s.formations[k], file, view_lines(lines, prefix));
     } catch (const SceneError& e) {
       const std::string& p = e.key_path();
       const bool ours = starts_with(p, "agents") || starts_with(p, "leader") ||
@@ -83,14 +83,13 @@ void validate_scene(const Scene& s, const std::string& file, const SourceLines& 
   }
 
   // One physics world: one agent radius, and no start disks overlapping.
-  const double r = s.formations[0].formation ? s.formations[0].formation->agent_radius
-                                             : s.formation.agent_radius;
+  const double r = s.formations[0].formation.agent_radius;
   const std::vector<AgentSpec> all = all_agents(s);
   for (std::size_t k = 0; k < s.formations.size(); ++k) {
     const FormationEntry& e = s.formations[k];
     const std::string prefix = "formations[" + std::to_string(k) + "].";
-    if ((e.formation ? e.formation->agent_radius : s.formation.agent_radius) != r)
-      fail(e.formation ? prefix + "formation.agent_radius" : "formation.agent_radius",
+    if (e.formation.agent_radius != r)
+      fail(e.own_formation ? prefix + "formation.agent_radius" : "formation.agent_radius",
            "all formations share one agent radius (that of formations[0]) in this version");
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const AgentSpec& a = e.agents[i];

@@ -1,7 +1,5 @@
 #include "formsim/scene/scene_io.hpp"
 
-#include "formsim/scene/formations.hpp"
-
 #include <algorithm>
 #include <map>
 
@@ -9,8 +7,9 @@ namespace formsim {
 
 std::vector<std::string> scene_warnings(const Scene& scene) {
   std::vector<std::string> out;
-  for (std::size_t k = 0; k < formation_count(scene); ++k) {
-    const Scene view = formation_view(scene, k);
+  const bool single = scene.spelt_single();
+  for (std::size_t k = 0; k < scene.formations.size(); ++k) {
+    const FormationEntry& view = scene.formations[k];
     // Links from the leader, by id: a follower is one more than the nearest
     // of its references (the file's order lists an agent's leaders first).
     std::map<std::string, int> links;
@@ -29,9 +28,9 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
       if (nearest < 1 || nearest >= (1 << 20)) continue;
       std::string refs;
       for (const std::string& l : a.leaders) refs += (refs.empty() ? "" : ", ") + l;
-      const std::string path = scene.formations.empty() ? "agents[" + std::to_string(i) + "]"
-                                                        : "formations[" + std::to_string(k) +
-                                                              "].agents[" + std::to_string(i) + "]";
+      const std::string path =
+          single ? "agents[" + std::to_string(i) + "]"
+                 : "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]";
       const bool one = a.leaders.size() == 1;
       out.push_back(path + " (" + a.id + ") follows " + refs +
                     (one ? ", not the leader" : ", neither the leader") + ": its error adds to " +

@@ -26,10 +26,11 @@ inline void copy_sweeps(const ObstacleMemory& memory, std::vector<std::vector<Ve
 }
 
 // One formation: its own controllers, planner, sensor, memory and metrics,
-// built from its single-formation view of the scene, driving the physics
-// world's agents [first, first + size).
+// built from its entry and the scene's shared parts, driving the physics
+// world's agents [first, first + size). The scene outlives the run.
 struct FormationRun {
-  Scene scene;
+  const Scene& scene;
+  const FormationEntry& entry;
   int first;
   Formation formation;
   std::unique_ptr<Planner> planner;
@@ -45,35 +46,36 @@ struct FormationRun {
   bool unreachable = false;            // the planner found no route to the goal
   const PhysicsWorld* physics_;
 
-  FormationRun(Scene view, int first_agent, PlannerKind planner_kind, std::size_t k,
+  FormationRun(const Scene& s, std::size_t k, int first_agent, PlannerKind planner_kind,
                const PhysicsWorld& physics, PlannerView& view_out)
-      : scene(std::move(view)),
+      : scene(s),
+        entry(s.formations[k]),
         first(first_agent),
-        formation(scene),
-        planner(make_planner(planner_kind, scene, formation)),
-        metrics(scene, formation, physics, first_agent),
+        formation(entry),
+        planner(make_planner(planner_kind, scene, entry, formation)),
+        metrics(scene, entry, formation, physics, first_agent),
         physics_(&physics) {
     if (planner->uses_sensor()) {
-      sensor = std::make_unique<RangeSensor>(scene.leader.sensor, scene.time.dt,
+      sensor = std::make_unique<RangeSensor>(entry.leader.sensor, scene.time.dt,
                                              stream_seed(scene.time.seed, k == 0 ? 1 : 200 + k));
-      sensor->set_own_agents(first, static_cast<int>(scene.agents.size()));
+      sensor->set_own_agents(first, static_cast<int>(entry.agents.size()));
       memory = std::make_unique<ObstacleMemory>(static_cast<int>(scene.obstacles.size()),
                                                 scene.bounds ? 4 : 0);
-      if (scene.leader.sensor.model == SensorModel::Points)
-        point_map = std::make_unique<PointMap>(*memory, scene.leader.sensor.noise);
+      if (entry.leader.sensor.model == SensorModel::Points)
+        point_map = std::make_unique<PointMap>(*memory, entry.leader.sensor.noise);
       // The frame's copies of the scan and of the memory, sized once.
-      view_out.last_scan.reserve(static_cast<std::size_t>(scene.leader.sensor.rays));
+      view_out.last_scan.reserve(static_cast<std::size_t>(entry.leader.sensor.rays));
       view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
     }
-    states.resize(scene.agents.size());
-    saturated.assign(scene.agents.size(), 0);
+    states.resize(entry.agents.size());
+    saturated.assign(entry.agents.size(), 0);
   }
 
   // The leader's command moves from the last one by at most the scene's
   // accelerations allow (formation.max_accel, max_turn_accel_deg).
   Command last_lead{0, 0};
   void limit_change(Command& u, double dt) {
-    const FormationSpec& f = scene.formation;
+    const FormationSpec& f = entry.formation;
     if (f.max_accel) {
       const double dv = *f.max_accel * dt;
       u.v = std::clamp(u.v, last_lead.v - dv, last_lead.v + dv);
@@ -95,7 +97,7 @@ struct FormationRun {
   }
 
   bool owns(int agent) const {
-    return agent >= first && agent < first + static_cast<int>(scene.agents.size());
+    return agent >= first && agent < first + static_cast<int>(entry.agents.size());
   }
 
   // Sense and plan (leader), then the followers in graph order (docs/design.md §3).
@@ -116,11 +118,11 @@ struct FormationRun {
     if (sensor && sensor->due(step)) {
       sensor->cast(*physics_, {states[0].p, states[0].theta}, time, scan);
       if (point_map) {
-        point_map->integrate(scan, scene.leader.speed);
+        point_map->integrate(scan, entry.leader.speed);
         point_map->last_returns(view.last_scan);
       } else {
         sensor->reveal(*memory, view.last_scan);
-        memory->update_motion(time, states[0].p, scene.leader.speed);
+        memory->update_motion(time, states[0].p, entry.leader.speed);
       }
       if (overlays) {
         copy_sweeps(*memory, view.moving_sweeps);
@@ -139,8 +141,8 @@ struct FormationRun {
       unreachable = true;
       lead = {0, 0};
     }
-    saturated[0] = saturate(lead, scene.formation.max_speed,
-                            scene.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
+    saturated[0] = saturate(lead, entry.formation.max_speed,
+                            entry.formation.max_turn_rate_deg * std::numbers::pi / 180.0)
                        ? 1
                        : 0;
     limit_change(lead, dt);

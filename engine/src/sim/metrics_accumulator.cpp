@@ -16,19 +16,20 @@ constexpr double kFar = 1e6;
 constexpr double kStraightBand = 0.5 * std::numbers::pi / 180;
 }  // namespace
 
-MetricsAccumulator::MetricsAccumulator(const Scene& scene, const Formation& formation,
-                                       const PhysicsWorld& physics, int first_agent)
-    : scene_(scene),
+MetricsAccumulator::MetricsAccumulator(const Scene& scene, const FormationEntry& f,
+                                       const Formation& formation, const PhysicsWorld& physics,
+                                       int first_agent)
+    : entry_(f),
       formation_(formation),
       physics_(physics),
       first_(first_agent),
       dt_(scene.time.dt),
-      slack_(0.25 * scene.formation.spacing),
+      slack_(0.25 * f.formation.spacing),
       // A margin over the nominal speed: the kinematic bodies' velocity
       // corrections (moving_obstacles.cpp) may exceed it by float rounding.
       obstacle_speed_(max_obstacle_speed(scene) > 0 ? 1.01 * max_obstacle_speed(scene) + 0.01
                                                     : 0.0) {
-  const int n = static_cast<int>(scene.agents.size());
+  const int n = static_cast<int>(f.agents.size());
   clearance_bound_.assign(n, -kInf);
   clearance_from_.assign(n, Vec2(0, 0));
   clearance_time_.assign(n, 0.0);
@@ -102,7 +103,7 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
 
   double sum_sq = 0;
   formation_.error(states, current_error_, sum_sq);
-  if (time > scene_.formation.settle_time && !formation_.pairs().empty()) {
+  if (time > entry_.formation.settle_time && !formation_.pairs().empty()) {
     error_sum_sq_ += sum_sq;
     error_samples_ += formation_.pairs().size();
     m_.formation_error_max = std::max(m_.formation_error_max, current_error_);
@@ -110,7 +111,7 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
   update_clearance(time, states);
 
   if (!m_.reached_goal &&
-      (states[0].p - scene_.leader.goal).norm() <= scene_.leader.goal_tolerance) {
+      (states[0].p - entry_.leader.goal).norm() <= entry_.leader.goal_tolerance) {
     m_.reached_goal = true;
     m_.time_to_goal = time;
   }

@@ -25,47 +25,45 @@ namespace formsim {
 
 namespace {
 
-// The followers' start poses moved by up to formation.start_jitter (seeded):
-// the desired shape still comes from the scene's own poses. `view` is one
-// formation's scene; formation k draws from a stream of its own (k = 0 keeps
+// Formation k's agents with the followers' start poses moved by up to its
+// formation.start_jitter (seeded): the desired shape still comes from the
+// scene's own poses. Formation k draws from a stream of its own (k = 0 keeps
 // the stream of single-formation scenes).
-Scene jittered_start(const Scene& view, std::size_t k) {
-  const double j = view.formation.start_jitter;
-  if (j <= 0) return view;
-  Scene s = view;
-  Rng rng(stream_seed(view.time.seed, k == 0 ? 2 : 100 + k));
-  const double r = s.formation.agent_radius;
-  for (std::size_t i = 1; i < s.agents.size(); ++i) {
-    const Vec2 p(s.agents[i].x + rng.uniform(-j, j), s.agents[i].y + rng.uniform(-j, j));
+std::vector<AgentSpec> jittered_start(const Scene& s, std::size_t k) {
+  const FormationEntry& e = s.formations[k];
+  std::vector<AgentSpec> agents = e.agents;
+  const double j = e.formation.start_jitter;
+  if (j <= 0) return agents;
+  Rng rng(stream_seed(s.time.seed, k == 0 ? 2 : 100 + k));
+  const double r = e.formation.agent_radius;
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    const Vec2 p(agents[i].x + rng.uniform(-j, j), agents[i].y + rng.uniform(-j, j));
     // A jittered start must stay valid: clear of obstacles, walls and the other agents.
     bool ok = !s.bounds || (p.x() - r > s.bounds->xmin && p.x() + r < s.bounds->xmax &&
                             p.y() - r > s.bounds->ymin && p.y() + r < s.bounds->ymax);
     for (const Obstacle& o : s.obstacles) ok = ok && !geom::disk_overlaps_obstacle(p, r, o);
-    for (std::size_t k2 = 0; k2 < s.agents.size(); ++k2)
-      ok = ok && (k2 == i || (p - Vec2(s.agents[k2].x, s.agents[k2].y)).norm() > 2 * r);
+    for (std::size_t k2 = 0; k2 < agents.size(); ++k2)
+      ok = ok && (k2 == i || (p - Vec2(agents[k2].x, agents[k2].y)).norm() > 2 * r);
     if (ok) {
-      s.agents[i].x = p.x();
-      s.agents[i].y = p.y();
+      agents[i].x = p.x();
+      agents[i].y = p.y();
     }
   }
-  return s;
+  return agents;
 }
 
-// The physics world's scene: every formation's (jittered) agents in one list.
+// The physics world's scene: every formation with its (jittered) agents.
 Scene world_scene(const Scene& scene) {
-  Scene w = combined_view(scene);
-  w.agents.clear();
-  for (std::size_t k = 0; k < formation_count(scene); ++k) {
-    const Scene v = jittered_start(formation_view(scene, k), k);
-    w.agents.insert(w.agents.end(), v.agents.begin(), v.agents.end());
-  }
+  Scene w = scene;
+  for (std::size_t k = 0; k < scene.formations.size(); ++k)
+    w.formations[k].agents = jittered_start(scene, k);
   return w;
 }
 
 }  // namespace
 
 struct Simulation::Impl {
-  Scene scene;  // combined_view: every formation's agents in one list
+  Scene scene;
   std::string planner_name;
   bool overlays;
   PhysicsWorld physics;
@@ -77,17 +75,16 @@ struct Simulation::Impl {
   double saturated_time = 0;
 
   Impl(const Scene& s, const SimOptions& opt)
-      : scene(combined_view(s)),
-        planner_name(to_string(opt.planner.value_or(scene.leader.planner))),
+      : scene(s),
+        planner_name(to_string(opt.planner.value_or(scene.formations.front().leader.planner))),
         overlays(opt.overlays),
         physics(world_scene(s)) {
-    const std::size_t n_formations = formation_count(s);
+    const std::size_t n_formations = scene.formations.size();
     frame.planners.resize(n_formations);
     for (std::size_t k = 0; k < n_formations; ++k) {
-      Scene view = formation_view(s, k);
-      const PlannerKind kind = opt.planner.value_or(view.leader.planner);
+      const PlannerKind kind = opt.planner.value_or(scene.formations[k].leader.planner);
       runs.push_back(std::make_unique<FormationRun>(
-          std::move(view), static_cast<int>(first_agent(s, k)), kind, k, physics, view_of(k)));
+          scene, k, static_cast<int>(first_agent(scene, k)), kind, physics, view_of(k)));
     }
     frame.agents.resize(static_cast<std::size_t>(physics.agent_count()));
     read_poses();
@@ -144,7 +141,7 @@ struct Simulation::Impl {
         const UnicycleState& s = run->states[i];
         if (!std::isfinite(s.p.x()) || !std::isfinite(s.p.y()) || !std::isfinite(s.theta) ||
             !std::isfinite(s.v) || !std::isfinite(s.w))
-          throw NumericalError("agent " + run->scene.agents[i].id +
+          throw NumericalError("agent " + run->entry.agents[i].id +
                                " has a non-finite state at step " + std::to_string(step));
       }
   }
@@ -246,7 +243,7 @@ Metrics Simulation::metrics() const {
     const FormationRun& run = *run_ptr;
     const Metrics r = run.metrics.result();
     FormationMetrics f;
-    f.leader = run.scene.agents[0].id;
+    f.leader = run.entry.agents[0].id;
     f.reached_goal = r.reached_goal;
     f.time_to_goal = r.time_to_goal;
     f.path_length = r.path_length;

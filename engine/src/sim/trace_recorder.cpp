@@ -24,18 +24,20 @@ TraceRecorder::TraceRecorder(const Simulation& sim) {
 void TraceRecorder::after_step(const Simulation& sim, const Frame& frame) { append(sim, frame); }
 
 void TraceRecorder::append(const Simulation& sim, const Frame& frame) {
-  const auto& agents = sim.scene().agents;
-  for (std::size_t i = 0; i < frame.agents.size(); ++i) {
-    const AgentFrame& a = frame.agents[i];
-    append_double(csv_, frame.time);
-    csv_ += ',';
-    csv_ += agents[i].id;
-    for (double value : {a.p.x(), a.p.y(), a.theta, a.v, a.w}) {
+  // Frame::agents lists every formation's agents, formation by formation.
+  std::size_t i = 0;
+  for (const FormationEntry& e : sim.scene().formations)
+    for (const AgentSpec& spec : e.agents) {
+      const AgentFrame& a = frame.agents[i++];
+      append_double(csv_, frame.time);
       csv_ += ',';
-      append_double(csv_, value);
+      csv_ += spec.id;
+      for (double value : {a.p.x(), a.p.y(), a.theta, a.v, a.w}) {
+        csv_ += ',';
+        append_double(csv_, value);
+      }
+      csv_ += '\n';
     }
-    csv_ += '\n';
-  }
 }
 
 }  // namespace formsim

@@ -146,27 +146,42 @@ inline constexpr ExpectVariant kExpectVariants[] = {{"paper_test", &Expect::pape
                                                     {"circle_region", &Expect::circle_region},
                                                     {"route_grid", &Expect::route_grid}};
 
-// One formation of several in a scene: its own agents and leader,
-// and its own formation parameters or (none) the scene's top-level ones.
+// One formation of a scene: its agents, its leader and its formation
+// parameters, resolved on loading (its own block, else the scene's top-level
+// one), so that each entry is complete without the scene.
 struct FormationEntry {
-  std::optional<FormationSpec> formation;
+  FormationSpec formation;
+  // The file gave this entry its own `formation:` block: the saver writes it
+  // back, and top-level formation keys do not reach it.
+  bool own_formation = false;
   std::vector<AgentSpec> agents;
   LeaderSpec leader;
 };
 
+// Every scene is a list of formations (docs/scene-format.md); a scene with
+// top-level `agents:` and `leader:` is one formation in another spelling.
 struct Scene {
   int version = 1;
   std::string name;
   TimeSpec time;
   std::optional<Bounds> bounds;
-  FormationSpec formation;
-  std::vector<AgentSpec> agents;  // one formation: its agents; several: empty
-  LeaderSpec leader;              // one formation: its leader; several: unused
-  // Several formations: non-empty instead of agents/leader.
-  // formsim/scene/formations.hpp gives each as a single-formation view.
-  std::vector<FormationEntry> formations;
+  FormationSpec formation;  // the top-level block: the default of every entry
+  std::vector<FormationEntry> formations = std::vector<FormationEntry>(1);
+  // Read from top-level agents and leader, and so written back that way. A
+  // member, not derived from the list's size: a `formations:` list of one entry
+  // is also valid and must save as a list.
+  bool single_spelling = true;
   std::vector<Obstacle> obstacles;
   std::optional<Expect> expect;
+  // Written (and its key paths named) in the single spelling.
+  bool spelt_single() const { return single_spelling && formations.size() == 1; }
 };
+
+// Gives each entry without a block of its own the top-level formation
+// parameters: the one place where the default is applied.
+inline void resolve_formations(Scene& scene) {
+  for (FormationEntry& e : scene.formations)
+    if (!e.own_formation) e.formation = scene.formation;
+}
 
 }  // namespace formsim

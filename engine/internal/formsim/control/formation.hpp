@@ -23,7 +23,7 @@ struct FollowerLaw {
 class Formation {
  public:
   // The scene must be valid. Slots default to the start poses seen from the leader.
-  explicit Formation(const Scene& scene);
+  explicit Formation(const FormationEntry& f);
 
   int size() const { return static_cast<int>(slots_.size()); }
   int leader() const { return 0; }

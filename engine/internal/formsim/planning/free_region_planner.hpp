@@ -39,8 +39,8 @@ struct FreeRegionParams {
 
 class FreeRegionPlanner : public Planner {
  public:
-  FreeRegionPlanner(const Scene& scene, const Formation& formation, bool leader_only,
-                    FreeRegionParams params = {});
+  FreeRegionPlanner(const Scene& scene, const FormationEntry& f, const Formation& formation,
+                    bool leader_only, FreeRegionParams params = {});
   const char* name() const override {
     return to_string(leader_only_ ? PlannerKind::LeaderOnly : PlannerKind::FreeRegion);
   }
@@ -53,7 +53,7 @@ class FreeRegionPlanner : public Planner {
   double reshape_rate() const override { return beta_rate_; }
   // formation.reshape: the slots the formation reshapes to (shrunk to
   // min_spacing, or a column min_spacing apart behind the leader).
-  static std::vector<Vec2> reshaped_slots(const Scene& scene, const std::vector<Vec2>& slots);
+  static std::vector<Vec2> reshaped_slots(const FormationSpec& f, const std::vector<Vec2>& slots);
 
   const FreeRegion& region() const { return region_; }
   // Length along heading `psi` from `from` that the swept free region stays clear,

@@ -45,7 +45,7 @@ class Planner {
 };
 
 // The planner of each PlannerKind (the names are in scene/vocabulary.hpp).
-std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene,
+std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, const FormationEntry& f,
                                       const Formation& formation);
 
 // Leader steering shared by the planners: turn toward `desired` heading at
@@ -67,7 +67,7 @@ struct SteeringLimits {
   // Turning in place (v = 0): the outermost slot moves at half its speed share.
   double in_place_turn_rate() const;
 };
-SteeringLimits steering_limits(const Scene& scene, const Formation& formation);
+SteeringLimits steering_limits(const FormationSpec& spec, const Formation& formation);
 // The turn-rate limits at one speed, for callers that steer many times at it.
 struct TurnRates {
   double left = 0, right = 0;

@@ -50,7 +50,8 @@ class Route {
  public:
   // `soft`, `hard`: half-widths of the free region and of the bodies, seen
   // from the leader's path; `look`: the farthest a waypoint is ahead.
-  Route(const Scene& scene, double soft, double hard, double look, RouteParams params);
+  Route(const Scene& scene, const FormationEntry& f, double soft, double hard, double look,
+        RouteParams params);
 
   // At a sensor update: the point Table 1 heads for (the goal itself when the
   // way there is straight and clear).

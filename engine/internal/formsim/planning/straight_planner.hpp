@@ -6,7 +6,7 @@ namespace formsim {
 
 class StraightPlanner : public Planner {
  public:
-  StraightPlanner(const Scene& scene, const Formation& formation);
+  StraightPlanner(const FormationEntry& f, const Formation& formation);
   const char* name() const override { return to_string(PlannerKind::Straight); }
   Command plan(const PlannerInput& in, PlannerView& view) override;
 

@@ -12,10 +12,10 @@ namespace formsim {
 
 class MetricsAccumulator {
  public:
-  // `scene` is one formation's (formations.hpp), whose agents are the
-  // physics world's agents from `first_agent` on.
-  MetricsAccumulator(const Scene& scene, const Formation& formation, const PhysicsWorld& physics,
-                     int first_agent = 0);
+  // Formation `f` of `scene`, whose agents are the physics world's agents
+  // from `first_agent` on.
+  MetricsAccumulator(const Scene& scene, const FormationEntry& f, const Formation& formation,
+                     const PhysicsWorld& physics, int first_agent = 0);
 
   void after_step(double time, const std::vector<UnicycleState>& states,
                   const std::vector<char>& saturated, const std::vector<ContactEvent>& contacts);
@@ -33,7 +33,7 @@ class MetricsAccumulator {
  private:
   void update_clearance(double time, const std::vector<UnicycleState>& states);
 
-  const Scene& scene_;
+  const FormationEntry& entry_;
   const Formation& formation_;
   const PhysicsWorld& physics_;
   int first_;

@@ -24,13 +24,17 @@ struct Selection {
   // Waypoint: one waypoint of a moving obstacle's path.
   enum class Kind { None, Obstacle, Agent, Goal, Waypoint };
   Kind kind = Kind::None;
-  int index = -1;     // obstacle or agent index; -1 otherwise
+  int index = -1;     // obstacle or agent index (in its formation); -1 otherwise
   int waypoint = -1;  // Waypoint: index into the obstacle's motion.waypoints
+  int formation = 0;  // Agent, Goal: the index of their formation in Scene::formations
   bool operator==(const Selection& o) const {
-    return kind == o.kind && index == o.index && waypoint == o.waypoint;
+    return kind == o.kind && index == o.index && waypoint == o.waypoint && formation == o.formation;
   }
   bool operator!=(const Selection& o) const { return !(*this == o); }
 };
+
+// The agent `s` selects, or nullptr when it selects none (or no longer exists).
+const AgentSpec* selected_agent(const Scene& scene, const Selection& s);
 
 class EditorModel {
  public:
@@ -46,8 +50,9 @@ class EditorModel {
   void set_status(std::string s) { status_ = std::move(s); }
 
   // --- hit testing (world coordinates) ------------------------------------
-  // What is under `p`, within `tolerance` scene units: agents first, then the
-  // goal, then moving obstacles' waypoints, then obstacles (the nearest; the
+  // What is under `p`, within `tolerance` scene units: agents first (the
+  // nearest of any formation), then a goal (the first formation's whose disk
+  // holds p), then moving obstacles' waypoints, then obstacles (the nearest; the
   // last drawn on ties).
   Selection hit_test(const Vec2& p, double tolerance = 0) const;
   int obstacle_at(const Vec2& p, double tolerance = 0) const;  // -1: none
@@ -58,7 +63,7 @@ class EditorModel {
   // --- editing ------------------------------------------------------------
   // Left-drag: begin selects what is under p (false if nothing); drag_to
   // moves it by (p - start) from where it was when the drag began; dragging
-  // the leader moves the whole formation; dragging a waypoint reshapes its
+  // a leader moves its whole formation; dragging a waypoint reshapes its
   // obstacle's path. Refused moves keep the last valid
   // position. end_drag finishes.
   bool begin_drag(const Vec2& p, double tolerance = 0);
@@ -78,7 +83,8 @@ class EditorModel {
   // Rotates the selected box (or polygon) by deg, counter-clockwise.
   bool rotate_selected(double deg);
   // free_region -> leader_only -> straight -> free_region; returns the new
-  // name. Changes leader.planner (it is saved with the scene).
+  // name. Changes every formation's leader.planner to the one after the
+  // first formation's (it is saved with the scene).
   std::string cycle_planner();
   // Replaces the scene wholesale if valid (used by tests and undo-like code).
   bool apply(const Scene& candidate, const std::string& what);

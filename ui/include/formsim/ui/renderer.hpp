@@ -67,6 +67,7 @@ class Renderer {
   double px(double width_at_720) const;  // theme width -> pixels at this size
 
   Scene scene_;
+  std::vector<AgentSpec> agents_;  // every formation's, in Frame::agents order
   cv::Size size_;
   Theme theme_;
   Camera camera_;
