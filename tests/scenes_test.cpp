@@ -81,7 +81,6 @@ void expect_clean_under(const std::string& file, Variant variant) {
     else
       l.route = RouteKind::Grid;
   };
-  if (scene.formations.empty()) apply(scene.formations[0].leader);
   for (FormationEntry& f : scene.formations) apply(f.leader);
   const ExpectUnder under = !scene.expect                      ? ExpectUnder{}
                             : variant == Variant::PaperTest    ? scene.expect->paper_test

@@ -9,12 +9,12 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
   std::vector<std::string> out;
   const bool single = scene.spelt_single();
   for (std::size_t k = 0; k < scene.formations.size(); ++k) {
-    const FormationEntry& view = scene.formations[k];
+    const FormationEntry& entry = scene.formations[k];
     // Links from the leader, by id: a follower is one more than the nearest
     // of its references (the file's order lists an agent's leaders first).
     std::map<std::string, int> links;
-    for (std::size_t i = 0; i < view.agents.size(); ++i) {
-      const AgentSpec& a = view.agents[i];
+    for (std::size_t i = 0; i < entry.agents.size(); ++i) {
+      const AgentSpec& a = entry.agents[i];
       if (a.role == Role::Leader) {
         links[a.id] = 0;
         continue;
