@@ -73,7 +73,8 @@ void box2d_steps(benchmark::State& state, bool every_step) {
   const double dt = scene.time.dt;
   auto world = std::make_unique<PhysicsWorld>(scene);
   auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    for (int i = 0; i < world->agent_count(); ++i)
+      world->set_command(i, {scene.formations[0].leader.speed, 0});
   };
   drive();
   std::uint64_t k = 0;
@@ -119,7 +120,8 @@ void BM_PaperStepOverBare(benchmark::State& state) {
   auto sim = std::make_unique<Simulation>(scene, options);
   auto world = std::make_unique<PhysicsWorld>(scene);
   auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i) world->set_command(i, {scene.leader.speed, 0});
+    for (int i = 0; i < world->agent_count(); ++i)
+      world->set_command(i, {scene.formations[0].leader.speed, 0});
   };
   drive();
   std::uint64_t k = 0;

@@ -72,7 +72,7 @@ TEST(ObstacleMotion, WaypointsLoopAndStop) {
 
 Scene one_agent_scene() {
   Scene s;
-  s.agents = {{"A1", Role::Leader, {}, 0, 0, 0, std::nullopt}};
+  s.formations[0].agents = {{"A1", Role::Leader, {}, 0, 0, 0, std::nullopt}};
   return s;
 }
 
@@ -236,7 +236,7 @@ TEST(MovingObstacles, ShippedScenesHaveMovers) {
 // Returns (leader's y) - (disk's y) as the leader first passes x = 130.
 double crossing_lead(SensorModel model) {
   Scene scene = registry::shipped("moving-crossing");
-  scene.leader.sensor.model = model;
+  scene.formations[0].leader.sensor.model = model;
   Simulation sim(scene, SimOptions{{}, false});
   while (!sim.finished()) {
     sim.step();
@@ -260,10 +260,10 @@ TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
 TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
   Scene scene = registry::moving_scene(524);
   scene.time.seed = 1;
-  ASSERT_FALSE(scene.leader.predict_movers);  // off unless asked for
+  ASSERT_FALSE(scene.formations[0].leader.predict_movers);  // off unless asked for
   auto run = [&](bool predict) {
     Scene s = scene;
-    s.leader.predict_movers = predict;
+    s.formations[0].leader.predict_movers = predict;
     Simulation sim(s, SimOptions{{}, false});
     sim.run();
     return sim.metrics();
