@@ -158,14 +158,17 @@ struct FormationEntry {
   LeaderSpec leader;
 };
 
-// Every scene is a list of formations (docs/scene-format.md); a scene with
-// top-level `agents:` and `leader:` is one formation in another spelling.
+// Every scene is a list of formations (docs/architecture.md, "The scene
+// model"); a file with top-level `agents:` and `leader:` is a list of one
+// formation in another spelling.
 struct Scene {
   int version = 1;
   std::string name;
   TimeSpec time;
   std::optional<Bounds> bounds;
-  FormationSpec formation;  // the top-level block: the default of every entry
+  // The top-level block: the default of every entry. A single-spelling scene
+  // saves its one entry's parameters here instead, as they are what runs.
+  FormationSpec formation;
   std::vector<FormationEntry> formations = std::vector<FormationEntry>(1);
   // Read from top-level agents and leader, and so written back that way. A
   // member, not derived from the list's size: a `formations:` list of one entry
