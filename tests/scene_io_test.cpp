@@ -423,6 +423,31 @@ TEST(Overrides, AddMissingOptionalKeys) {
 
 // docs/scene-format.md names every scalar key a scene accepts (a formation
 // of several has the same keys as the top level).
+// --set's known keys come from the same tables as reading and saving: an
+// agent's and an obstacle's scalar keys are there, their lists are not.
+TEST(SceneKeys, AgentAndObstacleScalarsAreSettableAndTheirListsAreNot) {
+  const std::vector<std::string> keys = scene_scalar_keys();
+  const auto has = [&](const char* k) {
+    return std::find(keys.begin(), keys.end(), k) != keys.end();
+  };
+  for (const char* k :
+       {"agents[].id", "agents[].role", "agents[].leader", "obstacles[].circle.radius",
+        "obstacles[].box.angle_deg", "obstacles[].motion.speed", "obstacles[].motion.loop",
+        "version", "name", "formations[].agents[].id"})
+    EXPECT_TRUE(has(k)) << k;
+  for (const char* k : {"agents[].slot", "agents[].pose", "obstacles[].circle.center",
+                        "obstacles[].box.size", "obstacles[].polygon.points",
+                        "obstacles[].motion.velocity", "obstacles[].motion.waypoints"})
+    EXPECT_FALSE(has(k)) << k;
+  const Scene s = load_scene_file(std::string(FORMSIM_SCENES_DIR) + "/moving-patrol.yaml",
+                                  {"obstacles[1].motion.speed=1.5", "agents[1].id=B2",
+                                   "agents[2].leaders[1]=B2"})
+                      .scene;
+  EXPECT_EQ(s.obstacles[1].motion->speed, 1.5);
+  EXPECT_EQ(s.formations[0].agents[1].id, "B2");
+  EXPECT_NE(save_scene_string(s).find("speed: 1.5"), std::string::npos);
+}
+
 TEST(SceneFormatDoc, NamesEveryKey) {
   std::ifstream in(std::string(FORMSIM_SCENES_DIR) + "/../docs/scene-format.md");
   ASSERT_TRUE(in);

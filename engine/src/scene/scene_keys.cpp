@@ -24,51 +24,73 @@ namespace {
 
 using KeyMap = std::map<std::string, std::set<std::string>>;
 
-// How a value of type T is read from and written to YAML.
+// How a value of type T is read from and written to YAML. `shape`, when not
+// null, describes a list value in errors ("[width, height]").
 template <class T>
 struct Codec;
 template <>
 struct Codec<double> {
-  static double read(YamlReader& r, const Val& v) { return r.number(v); }
+  static double read(YamlReader& r, const Val& v, const char*) { return r.number(v); }
   static void emit(YAML::Emitter& out, double x) { out << number_text(x); }
 };
 template <>
 struct Codec<int> {
-  static int read(YamlReader& r, const Val& v) { return r.int32(v); }
+  static int read(YamlReader& r, const Val& v, const char*) { return r.int32(v); }
   static void emit(YAML::Emitter& out, int x) { out << x; }
 };
 template <>
 struct Codec<std::uint64_t> {
-  static std::uint64_t read(YamlReader& r, const Val& v) { return r.unsigned_integer(v); }
+  static std::uint64_t read(YamlReader& r, const Val& v, const char*) {
+    return r.unsigned_integer(v);
+  }
   static void emit(YAML::Emitter& out, std::uint64_t x) {
     out << static_cast<unsigned long long>(x);
   }
 };
 template <>
 struct Codec<bool> {
-  static bool read(YamlReader& r, const Val& v) { return r.boolean(v); }
+  static bool read(YamlReader& r, const Val& v, const char*) { return r.boolean(v); }
   static void emit(YAML::Emitter& out, bool x) { out << x; }
 };
 template <>
 struct Codec<std::string> {
-  static std::string read(YamlReader& r, const Val& v) { return r.string(v); }
+  static std::string read(YamlReader& r, const Val& v, const char*) { return r.string(v); }
   static void emit(YAML::Emitter& out, const std::string& x) { out << x; }
 };
 template <>
 struct Codec<Vec2> {
-  static Vec2 read(YamlReader& r, const Val& v) { return r.vec2(v); }
+  static Vec2 read(YamlReader& r, const Val& v, const char* shape) {
+    return shape ? r.vec2(v, shape) : r.vec2(v);
+  }
   static void emit(YAML::Emitter& out, const Vec2& x) {
     out << YAML::Flow << YAML::BeginSeq << number_text(x.x()) << number_text(x.y()) << YAML::EndSeq;
   }
 };
+// A list of points, each [x, y]; `shape` says what the list is.
+template <>
+struct Codec<std::vector<Vec2>> {
+  static std::vector<Vec2> read(YamlReader& r, const Val& v, const char* shape) {
+    std::vector<Vec2> out;
+    for (const Val& p : r.list(v, shape ? shape : "a list of [x, y] points"))
+      out.push_back(r.vec2(p));
+    return out;
+  }
+  static void emit(YAML::Emitter& out, const std::vector<Vec2>& x) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const Vec2& p : x) Codec<Vec2>::emit(out, p);
+    out << YAML::EndSeq;
+  }
+};
 template <Vocabulary E>
 struct Codec<E> {
-  static E read(YamlReader& r, const Val& v) { return r.name<E>(v); }
+  static E read(YamlReader& r, const Val& v, const char*) { return r.name<E>(v); }
   static void emit(YAML::Emitter& out, E x) { out << to_string(x); }
 };
 template <class T>
 struct Codec<std::optional<T>> {
-  static std::optional<T> read(YamlReader& r, const Val& v) { return Codec<T>::read(r, v); }
+  static std::optional<T> read(YamlReader& r, const Val& v, const char* shape) {
+    return Codec<T>::read(r, v, shape);
+  }
   static void emit(YAML::Emitter& out, const std::optional<T>& x) { Codec<T>::emit(out, *x); }
 };
 
@@ -94,14 +116,20 @@ struct MemberOf<M> {
 
 enum class Save { Always, IfSet, IfChanged };
 
-template <auto M, Save save, bool required = false>
+// A list value ([x, y], a list of points) is no scalar: --set cannot set it.
+template <class T>
+constexpr bool kIsList = std::is_same_v<T, Vec2> || std::is_same_v<T, std::vector<Vec2>>;
+template <class T>
+constexpr bool kIsList<std::optional<T>> = kIsList<T>;
+
+template <auto M, Save save, bool required = false, const char* shape = nullptr>
 constexpr Field<typename MemberOf<M>::Owner> row(const char* key) {
   using S = typename MemberOf<M>::Owner;
   using T = typename MemberOf<M>::Type;
   return {key,
           required,
-          !std::is_same_v<T, Vec2>,
-          [](YamlReader& r, const Val& v, S& s) { s.*M = Codec<T>::read(r, v); },
+          !kIsList<T>,
+          [](YamlReader& r, const Val& v, S& s) { s.*M = Codec<T>::read(r, v, shape); },
           [](const S& s) {
             if constexpr (save == Save::IfSet)
               return (s.*M).has_value();
@@ -117,10 +145,10 @@ template <auto M>
 constexpr auto always(const char* key) {
   return row<M, Save::Always>(key);
 }
-// Must be in the file; always saved.
-template <auto M>
+// Must be in the file; always saved. `shape` describes a list value in errors.
+template <auto M, const char* shape = nullptr>
 constexpr auto required(const char* key) {
-  return row<M, Save::Always, true>(key);
+  return row<M, Save::Always, true, shape>(key);
 }
 // An optional member: saved when set.
 template <auto M>
@@ -242,6 +270,34 @@ constexpr Field<LeaderSpec> kLeaderKeys[] = {
     if_changed<&LeaderSpec::predict_movers>("predict_movers"),
 };
 
+// The parts of an agent and an obstacle that map one to one onto members.
+// Around them the reader and writer handle by hand what depends on a value:
+// an agent's leader or leaders (by role) and pose (three members), an
+// obstacle's one shape and a motion's kind.
+constexpr Field<AgentSpec> kAgentHeadKeys[] = {required<&AgentSpec::id>("id")};
+constexpr Field<AgentSpec> kAgentTailKeys[] = {if_set<&AgentSpec::slot>("slot")};
+constexpr char kSizeShape[] = "[width, height]";
+constexpr Field<Obstacle> kCircleKeys[] = {
+    required<&Obstacle::center>("center"),
+    required<&Obstacle::radius>("radius"),
+};
+constexpr Field<Obstacle> kBoxKeys[] = {
+    required<&Obstacle::center>("center"),
+    required<&Obstacle::size, kSizeShape>("size"),
+    always<&Obstacle::angle_deg>("angle_deg"),
+};
+constexpr Field<Obstacle> kPolygonKeys[] = {required<&Obstacle::points>("points")};
+constexpr char kVelocityShape[] = "[vx, vy]";
+constexpr char kWaypointsShape[] = "a list of [x, y] waypoints";
+constexpr Field<ObstacleMotion> kVelocityKeys[] = {
+    required<&ObstacleMotion::velocity, kVelocityShape>("velocity"),
+};
+constexpr Field<ObstacleMotion> kWaypointsKeys[] = {
+    required<&ObstacleMotion::waypoints, kWaypointsShape>("waypoints"),
+    required<&ObstacleMotion::speed>("speed"),
+    always<&ObstacleMotion::loop>("loop"),
+};
+
 // The variant blocks (kExpectVariants) follow these.
 constexpr Field<Expect> kExpectKeys[] = {
     if_set<&Expect::contacts>("contacts"),
@@ -256,7 +312,40 @@ constexpr Field<ExpectUnder> kExpectUnderKeys[] = {
     if_changed<&ExpectUnder::reason>("reason"),
 };
 
+std::span<const Field<AgentSpec>> table(Block part, const AgentSpec*) {
+  return part == Block::AgentHead ? std::span<const Field<AgentSpec>>(kAgentHeadKeys)
+                                  : std::span<const Field<AgentSpec>>(kAgentTailKeys);
+}
+std::span<const Field<Obstacle>> table(Block part, const Obstacle*) {
+  if (part == Block::Circle) return kCircleKeys;
+  if (part == Block::Box) return kBoxKeys;
+  return kPolygonKeys;
+}
+std::span<const Field<ObstacleMotion>> table(Block part, const ObstacleMotion*) {
+  return part == Block::Velocity ? std::span<const Field<ObstacleMotion>>(kVelocityKeys)
+                                 : std::span<const Field<ObstacleMotion>>(kWaypointsKeys);
+}
+
 }  // namespace
+
+void read_keys(YamlReader& r, MapReader& m, Block part, AgentSpec& out) {
+  read_table<AgentSpec>(r, m, table(part, &out), out);
+}
+void read_keys(YamlReader& r, MapReader& m, Block part, Obstacle& out) {
+  read_table<Obstacle>(r, m, table(part, &out), out);
+}
+void read_keys(YamlReader& r, MapReader& m, Block part, ObstacleMotion& out) {
+  read_table<ObstacleMotion>(r, m, table(part, &out), out);
+}
+void emit_keys(YAML::Emitter& out, Block part, const AgentSpec& v) {
+  emit_table<AgentSpec>(out, table(part, &v), v);
+}
+void emit_keys(YAML::Emitter& out, Block part, const Obstacle& v) {
+  emit_table<Obstacle>(out, table(part, &v), v);
+}
+void emit_keys(YAML::Emitter& out, Block part, const ObstacleMotion& v) {
+  emit_table<ObstacleMotion>(out, table(part, &v), v);
+}
 
 void read_keys(YamlReader& r, MapReader& m, TimeSpec& out) {
   read_table<TimeSpec>(r, m, kTimeKeys, out);
@@ -299,6 +388,19 @@ void add_scalar_keys(Block block, const std::string& path, KeyMap& keys,
       return add_table<Expect>(kExpectKeys, path, keys, maps);
     case Block::ExpectUnder:
       return add_table<ExpectUnder>(kExpectUnderKeys, path, keys, maps);
+    case Block::AgentHead:
+    case Block::AgentTail:
+      return add_table<AgentSpec>(table(block, static_cast<const AgentSpec*>(nullptr)), path, keys,
+                                  maps);
+    case Block::Circle:
+    case Block::Box:
+    case Block::Polygon:
+      return add_table<Obstacle>(table(block, static_cast<const Obstacle*>(nullptr)), path, keys,
+                                 maps);
+    case Block::Velocity:
+    case Block::Waypoints:
+      return add_table<ObstacleMotion>(table(block, static_cast<const ObstacleMotion*>(nullptr)),
+                                       path, keys, maps);
   }
 }
 

@@ -1,8 +1,10 @@
 // Internal: the scene format's keys that map one to one onto a struct member
-// (time, formation, leader, expect), each block a table of {key, member, how
+// (time, formation, leader, expect, and the plain parts of an agent, an
+// obstacle's shape and its motion), each block a table of {key, member, how
 // it is read and saved}. The reader, the writer and --set's known keys all
-// walk these tables, so such a key is added in one row. The keys with
-// structure of their own (agents, obstacles) are read and written by hand.
+// walk these tables, so such a key is added in one row. What depends on a
+// value (an agent's leaders by role, which shape an obstacle has, a
+// motion's kind) is read and written by hand around them.
 #pragma once
 
 #include "formsim/scene/scene.hpp"
@@ -30,8 +32,29 @@ void emit_keys(YAML::Emitter& out, const Expect& v);
 void emit_keys(YAML::Emitter& out, const ExpectUnder& v);
 
 // The tables' scalar keys by the path of their map (`prefix` + block, nested
-// blocks below it), and their nested maps, which --set may create.
-enum class Block { Time, Formation, Leader, Expect, ExpectUnder };
+// blocks below it), and their nested maps, which --set may create. The
+// parts: an agent's keys before its leaders and pose, and after; each
+// obstacle shape's; each motion kind's.
+enum class Block {
+  Time,
+  Formation,
+  Leader,
+  Expect,
+  ExpectUnder,
+  AgentHead,
+  AgentTail,
+  Circle,
+  Box,
+  Polygon,
+  Velocity,
+  Waypoints
+};
+void read_keys(YamlReader& r, MapReader& m, Block part, AgentSpec& out);
+void read_keys(YamlReader& r, MapReader& m, Block part, Obstacle& out);
+void read_keys(YamlReader& r, MapReader& m, Block part, ObstacleMotion& out);
+void emit_keys(YAML::Emitter& out, Block part, const AgentSpec& v);
+void emit_keys(YAML::Emitter& out, Block part, const Obstacle& v);
+void emit_keys(YAML::Emitter& out, Block part, const ObstacleMotion& v);
 void add_scalar_keys(Block block, const std::string& path,
                      std::map<std::string, std::set<std::string>>& keys,
                      std::set<std::string>& maps);

@@ -52,7 +52,7 @@ void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) 
   for (const Val& e : r.list(av, "a list of agents")) {
     MapReader a(r, e);
     AgentSpec ag;
-    ag.id = r.string(a.required("id"));
+    detail::read_keys(r, a, detail::Block::AgentHead, ag);
     const Val rv = a.required("role");
     const std::string role = r.string(rv);
     const auto parsed = role_from_string(role);
@@ -84,7 +84,7 @@ void read_agents(YamlReader& r, MapReader& top, std::vector<AgentSpec>& agents) 
     ag.x = pose[0];
     ag.y = pose[1];
     ag.theta_deg = pose[2];
-    if (auto v = a.optional("slot")) ag.slot = r.vec2(*v);
+    detail::read_keys(r, a, detail::Block::AgentTail, ag);
     a.finish();
     agents.push_back(std::move(ag));
   }
@@ -139,17 +139,14 @@ ObstacleMotion read_motion(YamlReader& r, const Val& v) {
     r.fail(*waypoints, "a motion has either velocity or waypoints, not both");
   if (velocity) {
     out.kind = ObstacleMotion::Kind::Velocity;
-    out.velocity = r.vec2(*velocity, "[vx, vy]");
+    detail::read_keys(r, m, detail::Block::Velocity, out);
     for (const char* key : {"speed", "loop"})
       if (auto extra = m.optional(key))
         r.fail(*extra,
                "belongs to a waypoints motion; a velocity motion is just velocity: [vx, vy]");
   } else if (waypoints) {
     out.kind = ObstacleMotion::Kind::Waypoints;
-    for (const Val& p : r.list(*waypoints, "a list of [x, y] waypoints"))
-      out.waypoints.push_back(r.vec2(p));
-    out.speed = r.number(m.required("speed"));
-    if (auto l = m.optional("loop")) out.loop = r.boolean(*l);
+    detail::read_keys(r, m, detail::Block::Waypoints, out);
   } else {
     m.finish();  // a misspelt key is the likelier mistake: name it
     r.fail(v, "a motion needs velocity: [vx, vy], or waypoints: [[x, y], ...] with speed: s");
@@ -183,21 +180,17 @@ void read_obstacles(YamlReader& r, MapReader& top, Scene& s) {
     if ((body = one.optional("circle"))) {
       o.kind = Obstacle::Kind::Circle;
       MapReader b(r, *body);
-      o.center = r.vec2(b.required("center"));
-      o.radius = r.number(b.required("radius"));
+      detail::read_keys(r, b, detail::Block::Circle, o);
       b.finish();
     } else if ((body = one.optional("box"))) {
       o.kind = Obstacle::Kind::Box;
       MapReader b(r, *body);
-      o.center = r.vec2(b.required("center"));
-      o.size = r.vec2(b.required("size"), "[width, height]");
-      if (auto v = b.optional("angle_deg")) o.angle_deg = r.number(*v);
+      detail::read_keys(r, b, detail::Block::Box, o);
       b.finish();
     } else if ((body = one.optional("polygon"))) {
       o.kind = Obstacle::Kind::Polygon;
       MapReader b(r, *body);
-      for (const Val& p : r.list(b.required("points"), "a list of [x, y] points"))
-        o.points.push_back(r.vec2(p));
+      detail::read_keys(r, b, detail::Block::Polygon, o);
       b.finish();
     } else {
       std::string k = "?";

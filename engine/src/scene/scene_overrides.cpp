@@ -33,17 +33,22 @@ struct KnownKeys {
 const KnownKeys& known_keys() {
   static const KnownKeys k = [] {
     KnownKeys k;
+    // The keys read by hand (scene_keys.hpp says which and why).
     k.scalars = {
         {"", {"version", "name"}},
-        {"agents[]", {"id", "role", "leader"}},
-        {"obstacles[].circle", {"radius"}},
-        {"obstacles[].box", {"angle_deg"}},
-        {"obstacles[].motion", {"speed", "loop"}},
+        {"agents[]", {"role", "leader"}},
     };
     // A formations entry must have its agents and leader, and may have a formation.
     k.maps = {"time", "formation", "leader", "expect", "formations[].formation"};
     using detail::Block;
     detail::add_scalar_keys(Block::Time, "time", k.scalars, k.maps);
+    for (const Block part : {Block::AgentHead, Block::AgentTail})
+      detail::add_scalar_keys(part, "agents[]", k.scalars, k.maps);
+    detail::add_scalar_keys(Block::Circle, "obstacles[].circle", k.scalars, k.maps);
+    detail::add_scalar_keys(Block::Box, "obstacles[].box", k.scalars, k.maps);
+    detail::add_scalar_keys(Block::Polygon, "obstacles[].polygon", k.scalars, k.maps);
+    for (const Block part : {Block::Velocity, Block::Waypoints})
+      detail::add_scalar_keys(part, "obstacles[].motion", k.scalars, k.maps);
     // Each entry of `formations` has the same blocks as a single-formation scene.
     for (const std::string prefix : {"", "formations[]."}) {
       detail::add_scalar_keys(Block::Formation, prefix + "formation", k.scalars, k.maps);

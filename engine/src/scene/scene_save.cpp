@@ -12,12 +12,9 @@ namespace formsim {
 
 namespace {
 
+using detail::Block;
 using detail::emit_keys;
 std::string num(double v) { return detail::number_text(v); }
-
-void key_num(YAML::Emitter& out, const char* key, double v) {
-  out << YAML::Key << key << YAML::Value << num(v);
-}
 
 void flow_nums(YAML::Emitter& out, std::initializer_list<double> xs) {
   out << YAML::Flow << YAML::BeginSeq;
@@ -25,47 +22,30 @@ void flow_nums(YAML::Emitter& out, std::initializer_list<double> xs) {
   out << YAML::EndSeq;
 }
 
-void key_vec2(YAML::Emitter& out, const char* key, const Vec2& v) {
-  out << YAML::Key << key << YAML::Value;
-  flow_nums(out, {v.x(), v.y()});
-}
-
 void emit_obstacle(YAML::Emitter& out, const Obstacle& o) {
   out << YAML::BeginMap;
   switch (o.kind) {
     case Obstacle::Kind::Circle:
       out << YAML::Key << "circle" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      key_vec2(out, "center", o.center);
-      key_num(out, "radius", o.radius);
+      emit_keys(out, Block::Circle, o);
       out << YAML::EndMap;
       break;
     case Obstacle::Kind::Box:
       out << YAML::Key << "box" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      key_vec2(out, "center", o.center);
-      key_vec2(out, "size", o.size);
-      key_num(out, "angle_deg", o.angle_deg);
+      emit_keys(out, Block::Box, o);
       out << YAML::EndMap;
       break;
     case Obstacle::Kind::Polygon:
       out << YAML::Key << "polygon" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "points" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (const Vec2& p : o.points) flow_nums(out, {p.x(), p.y()});
-      out << YAML::EndSeq;
+      emit_keys(out, Block::Polygon, o);
       out << YAML::EndMap;
       break;
   }
   if (o.motion) {
     const ObstacleMotion& m = *o.motion;
     out << YAML::Key << "motion" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    if (m.kind == ObstacleMotion::Kind::Velocity) {
-      key_vec2(out, "velocity", m.velocity);
-    } else {
-      out << YAML::Key << "waypoints" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (const Vec2& p : m.waypoints) flow_nums(out, {p.x(), p.y()});
-      out << YAML::EndSeq;
-      key_num(out, "speed", m.speed);
-      out << YAML::Key << "loop" << YAML::Value << m.loop;
-    }
+    emit_keys(out, m.kind == ObstacleMotion::Kind::Velocity ? Block::Velocity : Block::Waypoints,
+              m);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
@@ -81,7 +61,7 @@ void emit_agents(YAML::Emitter& out, const std::vector<AgentSpec>& agents) {
   out << YAML::Key << "agents" << YAML::Value << YAML::BeginSeq;
   for (const AgentSpec& a : agents) {
     out << YAML::Flow << YAML::BeginMap;
-    out << YAML::Key << "id" << YAML::Value << a.id;
+    emit_keys(out, Block::AgentHead, a);
     out << YAML::Key << "role" << YAML::Value << to_string(a.role);
     if (a.role == Role::Sbc && a.leaders.size() == 1) {
       out << YAML::Key << "leader" << YAML::Value << a.leaders[0];
@@ -92,7 +72,7 @@ void emit_agents(YAML::Emitter& out, const std::vector<AgentSpec>& agents) {
     }
     out << YAML::Key << "pose" << YAML::Value;
     flow_nums(out, {a.x, a.y, a.theta_deg});
-    if (a.slot) key_vec2(out, "slot", *a.slot);
+    emit_keys(out, Block::AgentTail, a);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
