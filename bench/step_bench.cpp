@@ -63,6 +63,12 @@ void BM_PaperStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperStep)->ArgName("overlays")->Arg(0)->Arg(1);
 
+// Every agent driven straight at the leader's cruising speed.
+void drive_straight(PhysicsWorld& world, const Scene& scene) {
+  for (int i = 0; i < world.agent_count(); ++i)
+    world.set_command(i, {scene.formations[0].leader.speed, 0});
+}
+
 // b2World::Step of the same world: agents driven straight at the leader's
 // speed. The world restarts every 1000 steps (10 s), before the followers
 // reach the first gate, so there are no contacts, as in the paper's run.
@@ -72,10 +78,7 @@ void box2d_steps(benchmark::State& state, bool every_step) {
   const Scene& scene = paper();
   const double dt = scene.time.dt;
   auto world = std::make_unique<PhysicsWorld>(scene);
-  auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i)
-      world->set_command(i, {scene.formations[0].leader.speed, 0});
-  };
+  auto drive = [&] { drive_straight(*world, scene); };
   drive();
   std::uint64_t k = 0;
   std::int64_t steps = 0;
@@ -119,10 +122,7 @@ void BM_PaperStepOverBare(benchmark::State& state) {
   const SimOptions options{{}, false};
   auto sim = std::make_unique<Simulation>(scene, options);
   auto world = std::make_unique<PhysicsWorld>(scene);
-  auto drive = [&] {
-    for (int i = 0; i < world->agent_count(); ++i)
-      world->set_command(i, {scene.formations[0].leader.speed, 0});
-  };
+  auto drive = [&] { drive_straight(*world, scene); };
   drive();
   std::uint64_t k = 0;
   std::int64_t full_ns = 0, bare_ns = 0, steps = 0;
