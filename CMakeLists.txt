@@ -14,6 +14,8 @@ option(FORMSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # no OpenCV, no CLI.
 option(FORMSIM_UI "Build the OpenCV UI, the CLI and their tests" ON)
 option(FORMSIM_WERROR "Treat warnings as errors" OFF)
+# The Python module formsim (pybind11, numpy at run time): build/python.
+option(FORMSIM_PYTHON "Build the Python module" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FORMSIM_WERROR)
@@ -29,6 +31,17 @@ if(FORMSIM_SANITIZE)
   # library OpenCV's CMake targets name (GDAL, GStreamer, ...: 260 in all)
   # was loaded, and each ASan process spent 0.6 s resolving symbols in them.
   add_link_options(-fsanitize=address,undefined -Wl,--as-needed)
+endif()
+
+if(FORMSIM_PYTHON)
+  # The module is a shared object that links the static engine.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter, whose packages (numpy, pytest) install-deps
+  # installs, unless another is named.
+  if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(pybind11 2.6 CONFIG REQUIRED)
 endif()
 
 find_package(box2d 2.4 REQUIRED)
@@ -54,6 +67,9 @@ add_subdirectory(scenes)
 add_subdirectory(sweep)
 if(FORMSIM_UI)
   add_subdirectory(ui)
+endif()
+if(FORMSIM_PYTHON)
+  add_subdirectory(python)
 endif()
 if(FORMSIM_FUZZ)
   add_subdirectory(fuzz)

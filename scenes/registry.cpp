@@ -27,6 +27,17 @@ Scene shipped(const std::string& stem) {
   return load_scene_file((fs::path(scenes_dir()) / (stem + ".yaml")).string()).scene;
 }
 
+std::string resolve_scene_path(const std::string& arg) {
+  std::error_code ec;
+  if (fs::exists(arg, ec)) return arg;
+  const fs::path p(arg);
+  if (!p.has_parent_path() && !p.has_extension()) {
+    const fs::path stem = fs::path(scenes_dir()) / (arg + ".yaml");
+    if (fs::exists(stem, ec)) return stem.string();
+  }
+  return arg;
+}
+
 Scene paper_triangle_base() {
   Scene s;
   s.name = "paper-triangle";

@@ -56,3 +56,14 @@ formsim_test_target(formsim_tests)
 add_test(NAME editor_xvfb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor_xvfb_test.sh $<TARGET_FILE:formsim>)
 set_tests_properties(editor_xvfb PROPERTIES LABELS "xvfb;ui" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The Python module's tests (pytest), against the CLI when it is built.
+if(FORMSIM_PYTHON)
+  set(formsim_python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  if(FORMSIM_UI)
+    list(APPEND formsim_python_env "FORMSIM_BIN=$<TARGET_FILE:formsim>")
+  endif()
+  add_test(NAME python COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES ENVIRONMENT "${formsim_python_env}" LABELS python)
+endif()

@@ -13,17 +13,7 @@
 
 namespace formsim::app {
 
-std::string resolve_scene_path(const std::string& arg) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(arg, ec)) return arg;
-  const fs::path p(arg);
-  if (!p.has_parent_path() && !p.has_extension()) {
-    const fs::path shipped = fs::path(registry::scenes_dir()) / (arg + ".yaml");
-    if (fs::exists(shipped, ec)) return shipped.string();
-  }
-  return arg;
-}
+std::string resolve_scene_path(const std::string& arg) { return registry::resolve_scene_path(arg); }
 
 std::optional<LoadedScene> load_scene_arg(const std::string& arg,
                                           const std::vector<std::string>& overrides) {

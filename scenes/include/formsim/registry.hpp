@@ -16,6 +16,10 @@ std::string scenes_dir();
 std::vector<std::string> shipped_scene_files();
 // Loads a shipped scene by its stem ("paper", "open-field"). Throws SceneError.
 Scene shipped(const std::string& stem);
+// A scene argument (the CLI's, the Python module's): an existing path, or the
+// stem of a shipped scene ("paper" -> scenes/paper.yaml). Anything else is
+// returned unchanged, for the loader to report.
+std::string resolve_scene_path(const std::string& arg);
 
 // The paper's triangle (docs/design.md §2) heading +x from (22.3, 110), no obstacles.
 Scene paper_triangle_base();

@@ -1,0 +1,13 @@
+"""formsim from Python: run scenes, step simulations, read their state as numpy.
+
+    import formsim
+    m = formsim.run("paper")                  # the metrics of `formsim run --metrics`
+    sim = formsim.Simulation("paper")
+    sim.step(100); sim.poses()                # (N, 3) array of x, y, theta
+
+See docs/python.md.
+"""
+
+from ._formsim import Scene, SceneError, Simulation, load, loads, run
+
+__all__ = ["Scene", "SceneError", "Simulation", "load", "loads", "run"]

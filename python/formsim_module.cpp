@@ -1,0 +1,195 @@
+// The Python module formsim._formsim (pybind11): scenes in and out as YAML
+// text, runs whose metrics are the CLI's JSON, and a steppable simulation
+// whose state comes out as numpy arrays (docs/python.md). Long calls release
+// the GIL, so Python threads run scenes in parallel.
+#include "formsim/io/atomic_file.hpp"
+#include "formsim/registry.hpp"
+#include "formsim/scene/formations.hpp"
+#include "formsim/scene/scene_io.hpp"
+#include "formsim/scene/vocabulary.hpp"
+#include "formsim/sim/simulation.hpp"
+#include "formsim/sim/trace_recorder.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace formsim;
+
+namespace {
+
+// A scene argument: a path, a shipped scene's name, or a Scene; with the
+// overrides of `set` (and time.seed), applied as the CLI's --set applies them.
+LoadedScene scene_of(const py::object& scene, const std::vector<std::string>& sets) {
+  if (py::isinstance<Scene>(scene)) {
+    const Scene& s = scene.cast<const Scene&>();
+    return load_scene_string(save_scene_string(s), s.name, sets);
+  }
+  return load_scene_file(registry::resolve_scene_path(scene.cast<std::string>()), sets);
+}
+
+// `set` as a list of "key=value" or a dict {key: value}, then the seed.
+std::vector<std::string> overrides_of(const py::object& set,
+                                      const std::optional<std::uint64_t>& seed) {
+  std::vector<std::string> out;
+  if (!set.is_none()) {
+    if (py::isinstance<py::dict>(set)) {
+      for (auto item : set.cast<py::dict>()) {
+        const py::object value = py::reinterpret_borrow<py::object>(item.second);
+        std::string text = py::isinstance<py::bool_>(value)
+                               ? (value.cast<bool>() ? "true" : "false")
+                               : py::str(value).cast<std::string>();
+        out.push_back(py::str(item.first).cast<std::string>() + "=" + text);
+      }
+    } else {
+      out = set.cast<std::vector<std::string>>();
+    }
+  }
+  if (seed) out.push_back("time.seed=" + std::to_string(*seed));
+  return out;
+}
+
+std::optional<PlannerKind> planner_of(const std::optional<std::string>& name) {
+  if (!name) return std::nullopt;
+  if (const auto p = from_string<PlannerKind>(*name)) return p;
+  throw py::value_error("unknown planner '" + *name + "' (expected " +
+                        vocabulary_names<PlannerKind>() + ")");
+}
+
+py::object json_dict(const std::string& json) {
+  return py::module_::import("json").attr("loads")(json);
+}
+
+py::dict run(const py::object& scene, const std::optional<std::string>& planner,
+             const py::object& set, const std::optional<std::uint64_t>& seed,
+             const std::optional<std::string>& trace) {
+  const LoadedScene loaded = scene_of(scene, overrides_of(set, seed));
+  const std::optional<PlannerKind> kind = planner_of(planner);
+  std::string json;
+  {
+    py::gil_scoped_release free;
+    Simulation sim(loaded.scene, SimOptions{kind, false});
+    std::unique_ptr<TraceRecorder> recorder;
+    if (trace) {
+      recorder = std::make_unique<TraceRecorder>(sim);
+      sim.add_observer(recorder.get());
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run();
+    Metrics m = sim.metrics();
+    m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (recorder) write_file_atomic(*trace, recorder->csv());
+    json = to_json(m);
+  }
+  return json_dict(json);
+}
+
+// The simulation of a scene, stepped from Python.
+class PySimulation {
+ public:
+  PySimulation(const py::object& scene, const std::optional<std::string>& planner,
+               const py::object& set)
+      : sim_(std::make_unique<Simulation>(scene_of(scene, overrides_of(set, std::nullopt)).scene,
+                                          SimOptions{planner_of(planner), true})) {}
+
+  void step(long n) {
+    if (n < 0) throw py::value_error("step(n): n must not be negative");
+    py::gil_scoped_release free;
+    for (long i = 0; i < n && !sim_->finished(); ++i) sim_->step();
+  }
+  double time() const { return sim_->frame().time; }
+  bool done() const { return sim_->finished(); }
+  int contacts() const { return sim_->frame().contacts_total; }
+  std::vector<std::string> agent_ids() const {
+    std::vector<std::string> ids;
+    for (const AgentSpec& a : all_agents(sim_->scene())) ids.push_back(a.id);
+    return ids;
+  }
+  py::array_t<double> poses() const {
+    const auto& agents = sim_->frame().agents;
+    py::array_t<double> out({static_cast<py::ssize_t>(agents.size()), py::ssize_t{3}});
+    auto a = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      a(i, 0) = agents[i].p.x();
+      a(i, 1) = agents[i].p.y();
+      a(i, 2) = agents[i].theta;
+    }
+    return out;
+  }
+  py::array_t<double> velocities() const {
+    const auto& agents = sim_->frame().agents;
+    py::array_t<double> out({static_cast<py::ssize_t>(agents.size()), py::ssize_t{2}});
+    auto a = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      a(i, 0) = agents[i].v;
+      a(i, 1) = agents[i].w;
+    }
+    return out;
+  }
+  py::object metrics() const { return json_dict(to_json(sim_->metrics())); }
+  const Scene& scene() const { return sim_->scene(); }
+
+ private:
+  std::unique_ptr<Simulation> sim_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_formsim, m) {
+  m.doc() = "formsim's engine: scenes, runs and simulations (docs/python.md)";
+  static py::exception<SceneError> scene_error(m, "SceneError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SceneError& e) {
+      PyErr_SetString(scene_error.ptr(), e.what());
+    }
+  });
+
+  py::class_<Scene>(m, "Scene", "A scene: what a scene file holds")
+      .def_property_readonly("name", [](const Scene& s) { return s.name; })
+      .def("to_yaml", &save_scene_string,
+           "The scene as version-1 YAML text, as the editor saves it")
+      .def("__repr__", [](const Scene& s) { return "<formsim.Scene '" + s.name + "'>"; });
+
+  m.def(
+      "load",
+      [](const std::string& path) {
+        return load_scene_file(registry::resolve_scene_path(path)).scene;
+      },
+      py::arg("path"),
+      "Reads a scene file, or a shipped scene by name. Raises SceneError with the CLI's "
+      "FILE:LINE: key.path: message line.");
+  m.def(
+      "loads",
+      [](const std::string& text, const std::string& name) {
+        return load_scene_string(text, name).scene;
+      },
+      py::arg("text"), py::arg("name") = "<string>",
+      "Reads a scene from YAML text; errors name the file as `name`.");
+  m.def("run", &run, py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none(),
+        py::arg("seed") = py::none(), py::arg("trace") = py::none(),
+        "Runs a scene to the end; returns the metrics as `formsim run --metrics` writes them.");
+
+  py::class_<PySimulation>(m, "Simulation", "A scene's simulation, stepped from Python")
+      .def(py::init<const py::object&, const std::optional<std::string>&, const py::object&>(),
+           py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none())
+      .def("step", &PySimulation::step, py::arg("n") = 1,
+           "Advances n fixed steps (fewer when the run finishes)")
+      .def_property_readonly("time", &PySimulation::time, "Simulated time, s")
+      .def_property_readonly("done", &PySimulation::done, "The goal is reached or time is up")
+      .def_property_readonly("contacts", &PySimulation::contacts, "Contacts begun so far")
+      .def_property_readonly("agent_ids", &PySimulation::agent_ids, "Agent ids, in pose order")
+      .def("poses", &PySimulation::poses, "(N, 3) float64: x, y, theta (rad) of each agent")
+      .def("velocities", &PySimulation::velocities,
+           "(N, 2) float64: commanded v and omega (rad/s) of each agent")
+      .def("metrics", &PySimulation::metrics, "The metrics so far, as run() returns them")
+      .def_property_readonly("scene", &PySimulation::scene, "The scene being run");
+}

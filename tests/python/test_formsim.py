@@ -1,0 +1,106 @@
+"""The Python module against the CLI: the same metrics, the same error lines,
+the same traces (docs/python.md)."""
+
+import glob
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import formsim
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCENES = sorted(glob.glob(os.path.join(ROOT, "scenes", "*.yaml")))
+BAD = sorted(glob.glob(os.path.join(ROOT, "tests", "bad-scenes", "*.yaml")))
+CLI = os.environ.get("FORMSIM_BIN")
+needs_cli = pytest.mark.skipif(not CLI, reason="FORMSIM_BIN (the CLI) not given")
+
+
+def without_wall_time(metrics):
+    return {k: v for k, v in metrics.items() if k != "wall_time_s"}
+
+
+def test_there_are_scenes_to_compare():
+    assert len(SCENES) == 22 and len(BAD) > 100
+
+
+@needs_cli
+@pytest.mark.parametrize("path", SCENES, ids=os.path.basename)
+def test_run_returns_the_cli_metrics(path, tmp_path):
+    out = tmp_path / "m.json"
+    subprocess.run([CLI, "run", path, "-q", "--metrics", str(out)], check=False,
+                   capture_output=True)
+    cli = json.loads(out.read_text())
+    mine = formsim.run(path)
+    assert mine["wall_time_s"] > 0
+    assert without_wall_time(mine) == without_wall_time(cli)
+
+
+@needs_cli
+@pytest.mark.parametrize("path", BAD, ids=os.path.basename)
+def test_a_bad_scene_raises_the_cli_line(path):
+    cli = subprocess.run([CLI, "run", path, "-q"], capture_output=True, text=True)
+    assert cli.returncode == 2
+    with pytest.raises(formsim.SceneError) as raised:
+        formsim.load(path)
+    assert str(raised.value) == cli.stderr.splitlines()[0]
+    assert isinstance(raised.value, ValueError)
+
+
+@pytest.mark.parametrize("path", SCENES, ids=os.path.basename)
+def test_to_yaml_round_trips(path):
+    text = formsim.load(path).to_yaml()
+    assert formsim.loads(text, "saved").to_yaml() == text
+
+
+def test_shipped_name_path_and_scene_run_alike():
+    by_name = without_wall_time(formsim.run("paper"))
+    assert by_name == without_wall_time(formsim.run(os.path.join(ROOT, "scenes", "paper.yaml")))
+    assert by_name == without_wall_time(formsim.run(formsim.load("paper")))
+    assert by_name["contacts"] == 0 and by_name["reached_goal"]
+
+
+def test_set_as_list_or_dict_and_seed():
+    as_list = formsim.run("open-field", set=["formation.epsilon=4", "leader.speed=4"], seed=7)
+    as_dict = formsim.run("open-field", set={"formation.epsilon": 4, "leader.speed": 4}, seed=7)
+    assert without_wall_time(as_list) == without_wall_time(as_dict)
+    assert as_list["seed"] == 7
+    plain = formsim.run("open-field")
+    assert as_list["time_to_goal"] > plain["time_to_goal"]  # slower leader
+    with pytest.raises(formsim.SceneError):
+        formsim.run("paper", set=["formation.epsilom=5"])
+
+
+def test_planner_by_name():
+    straight = formsim.run("paper", planner="straight")
+    assert straight["planner"] == "straight" and straight["contacts"] > 0
+    with pytest.raises(ValueError):
+        formsim.run("paper", planner="nope")
+
+
+@needs_cli
+def test_trace_is_the_cli_trace(tmp_path):
+    mine, cli = tmp_path / "py.csv", tmp_path / "cli.csv"
+    formsim.run("moving-patrol", trace=str(mine))
+    subprocess.run([CLI, "run", "moving-patrol", "-q", "--trace", str(cli)], check=True)
+    assert mine.read_bytes() == cli.read_bytes()
+
+
+def test_simulation_steps_and_shows_its_state():
+    sim = formsim.Simulation("paper")
+    assert sim.agent_ids == ["A1", "A2", "A3"] and sim.time == 0 and not sim.done
+    start = sim.poses()
+    sim.step(10)
+    assert sim.time == pytest.approx(0.1)
+    poses = sim.poses()
+    assert poses.shape == (3, 3) and poses.dtype == np.float64
+    assert poses[0, 0] > start[0, 0]  # the leader drives toward its goal (+x)
+    v = sim.velocities()
+    assert v.shape == (3, 2) and v[0, 0] == pytest.approx(5.0)
+    sim.step(100000)  # stops where the run finishes
+    assert sim.done and sim.contacts == 0
+    assert without_wall_time(sim.metrics()) == without_wall_time(formsim.run("paper"))
+    with pytest.raises(ValueError):
+        sim.step(-1)
