@@ -12,9 +12,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -153,7 +155,35 @@ Combination combination(const SweepSpec& spec, std::size_t index) {
   return c;
 }
 
+Shard shard_from_slurm(const std::function<const char*(const char*)>& env) {
+  auto number = [&](const char* name, bool required) -> std::optional<long long> {
+    const char* v = env(name);
+    if (!v || !*v) {
+      if (!required) return std::nullopt;
+      throw SweepError(std::string("--shard auto: ") + name +
+                       " is not set: run it as a Slurm job array (sbatch --array=...), "
+                       "or give --shard i/n");
+    }
+    const std::string t = trim(v);
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+      throw SweepError(std::string("--shard auto: ") + name + " is '" + v +
+                       "', not a whole number");
+    return std::stoll(t);
+  };
+  const long long id = *number("SLURM_ARRAY_TASK_ID", true);
+  const long long min = *number("SLURM_ARRAY_TASK_MIN", true);
+  const long long count = *number("SLURM_ARRAY_TASK_COUNT", true);
+  const long long step = number("SLURM_ARRAY_TASK_STEP", false).value_or(1);
+  if (count < 1 || step < 1 || id < min || (id - min) % step != 0 || (id - min) / step >= count)
+    throw SweepError("--shard auto: task " + std::to_string(id) + " is not one of " +
+                     std::to_string(count) + " tasks from " + std::to_string(min) +
+                     " in steps of " + std::to_string(step));
+  return Shard{static_cast<std::size_t>((id - min) / step + 1), static_cast<std::size_t>(count)};
+}
+
 Shard parse_shard(const std::string& text) {
+  if (trim(text) == "auto")
+    return shard_from_slurm([](const char* name) { return std::getenv(name); });
   const auto slash = text.find('/');
   auto bad = [&] {
     return SweepError(err("--shard: expected i/n with 1 <= i <= n, got '", text + "'"));

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -30,6 +32,49 @@ TEST(SweepValues, SingleListAndRange) {
   EXPECT_THROW(parse_shard("0/3"), SweepError);
   EXPECT_THROW(parse_shard("4/3"), SweepError);
   EXPECT_EQ(shard_indices(7, parse_shard("2/3")), (std::vector<std::size_t>{1, 4}));
+}
+
+// A Slurm job array's task: its slice from the array's environment.
+TEST(SweepShards, SlurmArrayTaskIsItsSlice) {
+  auto with = [](std::map<std::string, std::string> vars) {
+    return [vars](const char* name) -> const char* {
+      const auto it = vars.find(name);
+      return it == vars.end() ? nullptr : it->second.c_str();
+    };
+  };
+  auto slice = [&](std::map<std::string, std::string> vars) {
+    const Shard s = shard_from_slurm(with(vars));
+    return std::pair<std::size_t, std::size_t>{s.index, s.count};
+  };
+  using P = std::pair<std::size_t, std::size_t>;
+  EXPECT_EQ(slice({{"SLURM_ARRAY_TASK_ID", "0"},
+                   {"SLURM_ARRAY_TASK_MIN", "0"},
+                   {"SLURM_ARRAY_TASK_COUNT", "4"}}),
+            P(1, 4));
+  EXPECT_EQ(slice({{"SLURM_ARRAY_TASK_ID", "7"},
+                   {"SLURM_ARRAY_TASK_MIN", "5"},
+                   {"SLURM_ARRAY_TASK_COUNT", "3"}}),
+            P(3, 3));
+  EXPECT_EQ(slice({{"SLURM_ARRAY_TASK_ID", "9"},
+                   {"SLURM_ARRAY_TASK_MIN", "1"},
+                   {"SLURM_ARRAY_TASK_COUNT", "3"},
+                   {"SLURM_ARRAY_TASK_STEP", "4"}}),
+            P(3, 3));
+  try {
+    shard_from_slurm(with({{"SLURM_ARRAY_TASK_MIN", "0"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}));
+    ADD_FAILURE() << "no task id, no slice";
+  } catch (const SweepError& e) {
+    EXPECT_NE(std::string(e.what()).find("SLURM_ARRAY_TASK_ID is not set"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(slice({{"SLURM_ARRAY_TASK_ID", "4"},
+                      {"SLURM_ARRAY_TASK_MIN", "0"},
+                      {"SLURM_ARRAY_TASK_COUNT", "4"}}),
+               SweepError);
+  EXPECT_THROW(slice({{"SLURM_ARRAY_TASK_ID", "x"},
+                      {"SLURM_ARRAY_TASK_MIN", "0"},
+                      {"SLURM_ARRAY_TASK_COUNT", "4"}}),
+               SweepError);
 }
 
 TEST(SweepValues, CombinationOrderFirstSlowestSeedFastest) {

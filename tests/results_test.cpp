@@ -122,6 +122,33 @@ TEST(Sweep, MergedShardsEqualTheUnshardedRun) {
   EXPECT_NE(missing.err.find("missing"), std::string::npos) << missing.err;
 }
 
+// --shard auto in a Slurm job array of 3 tasks numbered from 0: the merged
+// shards are the unsharded sweep; outside an array it is bad input.
+TEST(Sweep, SlurmArrayShardsMergeToTheUnshardedRun) {
+  TempDir d;
+  const std::string base = std::string("sweep ") + scene("open-field") + kSweepArgs + " --jobs 2";
+  ASSERT_EQ(run_formsim(base + " --out " + quote(d / "all")).code, 0);
+  std::string dirs;
+  for (int task = 0; task < 3; ++task) {
+    const std::string out = d / (std::string("task") + std::to_string(task));
+    const Result r = run_formsim(base + " --shard auto --out " + quote(out),
+                                 "SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+                                     " SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_COUNT=3");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(parse_csv(slurp(out + "/results.csv")).rows.size(), 2u);
+    dirs += quote(out) + " ";
+  }
+  const Result m = run_formsim("sweep --merge " + dirs + "--out " + quote(d / "merged"));
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_EQ(rows_without_wall_time(slurp(d / "all/results.csv")),
+            rows_without_wall_time(slurp(d / "merged/results.csv")));
+  const Result outside =
+      run_formsim(base + " --shard auto --out " + quote(d / "x"), "env -u SLURM_ARRAY_TASK_ID");
+  EXPECT_EQ(outside.code, 2);
+  EXPECT_NE(outside.err.find("SLURM_ARRAY_TASK_ID is not set"), std::string::npos) << outside.err;
+  EXPECT_EQ(std::count(outside.err.begin(), outside.err.end(), '\n'), 1) << outside.err;
+}
+
 TEST(Sweep, BadInputExitsTwo) {
   TempDir d;
   const Result r = run_formsim(std::string("sweep ") + scene("open-field") +

@@ -348,8 +348,9 @@ Command add_sweep_command(CLI::App& app) {
       ->type_name("DIR")
       ->required();
   sub->add_option("--shard", o->shard,
-                  "Run only slice i of n: the combinations whose index % n == i - 1")
-      ->type_name("i/n");
+                  "Run only slice i of n: the combinations whose index % n == i - 1; auto: "
+                  "this Slurm array task's slice (SLURM_ARRAY_TASK_ID, _MIN, _COUNT)")
+      ->type_name("i/n|auto");
   sub->add_option("--merge", o->merge,
                   "Join the results.csv of sharded sweeps' folders into --out, in the "
                   "unsharded order")

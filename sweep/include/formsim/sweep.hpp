@@ -59,7 +59,14 @@ Combination combination(const SweepSpec& spec, std::size_t index);
 struct Shard {
   std::size_t index = 1, count = 1;
 };
-Shard parse_shard(const std::string& text);  // "i/n"; throws SweepError
+// "i/n", or "auto": the slice of a Slurm job array, from the environment
+// (shard_from_slurm with std::getenv). Throws SweepError.
+Shard parse_shard(const std::string& text);
+// The Slurm array task's slice: task SLURM_ARRAY_TASK_ID of
+// SLURM_ARRAY_TASK_COUNT tasks numbered from SLURM_ARRAY_TASK_MIN in steps of
+// SLURM_ARRAY_TASK_STEP (1 when unset). `env` looks a variable up (null:
+// unset). Throws SweepError naming what is missing or inconsistent.
+Shard shard_from_slurm(const std::function<const char*(const char*)>& env);
 std::vector<std::size_t> shard_indices(std::size_t combinations, Shard shard);
 
 struct RunResult {
