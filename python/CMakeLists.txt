@@ -3,6 +3,10 @@
 # interpreter's other packages.
 pybind11_add_module(_formsim MODULE NO_EXTRAS formsim_module.cpp)
 target_link_libraries(_formsim PRIVATE formsim_engine formsim_scenes)
+if(FORMSIM_UI)
+  target_link_libraries(_formsim PRIVATE formsim_ui)
+  target_compile_definitions(_formsim PRIVATE FORMSIM_PY_RENDER)
+endif()
 set_target_properties(_formsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/formsim)
 configure_file(formsim/__init__.py ${CMAKE_BINARY_DIR}/python/formsim/__init__.py COPYONLY)
 

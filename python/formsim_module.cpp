@@ -10,6 +10,13 @@
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
 
+#ifdef FORMSIM_PY_RENDER
+#include "formsim/ui/renderer.hpp"
+#include "formsim/ui/theme.hpp"
+
+#include <opencv2/imgproc.hpp>
+#endif
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -61,6 +68,32 @@ std::optional<PlannerKind> planner_of(const std::optional<std::string>& name) {
   if (const auto p = from_string<PlannerKind>(*name)) return p;
   throw py::value_error("unknown planner '" + *name + "' (expected " +
                         vocabulary_names<PlannerKind>() + ")");
+}
+
+// Points as an (N, 2) float64 array.
+py::array_t<double> points(const std::vector<Vec2>& pts) {
+  py::array_t<double> out({static_cast<py::ssize_t>(pts.size()), py::ssize_t{2}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    a(i, 0) = pts[i].x();
+    a(i, 1) = pts[i].y();
+  }
+  return out;
+}
+
+// A formation leader's planner as it reasons now (Frame's PlannerView).
+py::dict planner_dict(const PlannerView& v) {
+  py::dict d;
+  d["step"] = to_string(v.step);
+  d["free_region"] = points(v.free_region);
+  d["swept_region"] = points(v.swept_region);
+  d["goal_heading"] = v.goal_heading;
+  d["chosen_heading"] = v.chosen_heading;
+  d["sensed_points"] = points(v.sensed_points);
+  d["last_scan"] = points(v.last_scan);
+  d["route"] = points(v.route);
+  d["unreachable"] = v.unreachable;
+  return d;
 }
 
 py::object json_dict(const std::string& json) {
@@ -134,10 +167,60 @@ class PySimulation {
     return out;
   }
   py::object metrics() const { return json_dict(to_json(sim_->metrics())); }
+  // The frame: time, contacts, formation error and each formation leader's
+  // planner (the first one's keys at the top level too).
+  py::dict frame() const {
+    const Frame& f = sim_->frame();
+    py::dict d = planner_dict(f.planners.front());
+    d["time"] = f.time;
+    d["steps"] = f.step;
+    d["contacts"] = f.contacts_total;
+    d["formation_error"] = f.formation_error;
+    py::list planners;
+    for (const PlannerView& v : f.planners) planners.append(planner_dict(v));
+    d["planners"] = planners;
+    return d;
+  }
+  py::array_t<std::uint8_t> render(int width, int height) {
+#ifdef FORMSIM_PY_RENDER
+    if (width < 64 || height < 64 || width > 7680 || height > 4320)
+      throw py::value_error("render: size must be 64x64 to 7680x4320");
+    py::array_t<std::uint8_t> out({height, width, 3});
+    {
+      py::gil_scoped_release free;
+      if (!painter_ || painter_->renderer.size() != cv::Size(width, height)) {
+        painter_ = std::make_unique<Painter>(*sim_, cv::Size(width, height));
+        sim_->add_observer(painter_.get());
+      }
+      cv::Mat bgr;
+      painter_->renderer.draw(sim_->frame(), bgr);
+      cv::Mat rgb(height, width, CV_8UC3, out.mutable_data());
+      cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    }
+    return out;
+#else
+    (void)width;
+    (void)height;
+    throw std::runtime_error("render: this formsim was built without its UI (-DFORMSIM_UI=OFF)");
+#endif
+  }
   const Scene& scene() const { return sim_->scene(); }
 
  private:
   std::unique_ptr<Simulation> sim_;
+#ifdef FORMSIM_PY_RENDER
+  // Draws like a video does: every step's trail points and contacts are
+  // accumulated from the first render() on.
+  struct Painter : StepObserver {
+    Painter(const Simulation& sim, cv::Size size)
+        : renderer(sim.scene(), size, ui::load_default_theme()) {
+      renderer.set_planner_name(sim.planner_name());
+    }
+    void after_step(const Simulation&, const Frame& f) override { renderer.accumulate(f); }
+    ui::Renderer renderer;
+  };
+  std::unique_ptr<Painter> painter_;
+#endif
 };
 
 }  // namespace
@@ -191,5 +274,11 @@ PYBIND11_MODULE(_formsim, m) {
       .def("velocities", &PySimulation::velocities,
            "(N, 2) float64: commanded v and omega (rad/s) of each agent")
       .def("metrics", &PySimulation::metrics, "The metrics so far, as run() returns them")
+      .def("frame", &PySimulation::frame,
+           "The state after the last step: time, contacts, formation_error, and the leader's "
+           "planner (Table 1 step, free_region, swept_region, goal and chosen heading in rad, "
+           "sensed_points, last_scan, route as (N, 2) arrays); `planners` has each formation's")
+      .def("render", &PySimulation::render, py::arg("width") = 1280, py::arg("height") = 720,
+           "The frame drawn as a video draws it: an (H, W, 3) uint8 RGB array")
       .def_property_readonly("scene", &PySimulation::scene, "The scene being run");
 }

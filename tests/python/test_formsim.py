@@ -104,3 +104,32 @@ def test_simulation_steps_and_shows_its_state():
     assert without_wall_time(sim.metrics()) == without_wall_time(formsim.run("paper"))
     with pytest.raises(ValueError):
         sim.step(-1)
+
+
+def test_frame_shows_the_planners_reasoning():
+    sim = formsim.Simulation("paper")
+    sim.step(2700)  # t = 27 s, over the second gate
+    f = sim.frame()
+    assert f["time"] == pytest.approx(27.0) and f["steps"] == 2700
+    assert f["step"].startswith("Step ")
+    assert f["free_region"].shape == (4, 2)  # the rectangle's corners
+    assert len(f["sensed_points"]) > 100 and f["sensed_points"].shape[1] == 2
+    assert -np.pi <= f["chosen_heading"] <= np.pi
+    assert len(f["planners"]) == 1 and f["planners"][0]["step"] == f["step"]
+    multi = formsim.Simulation("multi-crossing")
+    multi.step(10)
+    assert len(multi.frame()["planners"]) == 2
+
+
+@pytest.mark.skipif(not CLI, reason="render needs the UI (FORMSIM_BIN marks a UI build)")
+def test_render_draws_the_frame():
+    sim = formsim.Simulation("paper")
+    blank = sim.render(320, 180)
+    assert blank.shape == (180, 320, 3) and blank.dtype == np.uint8
+    colours = {tuple(p) for p in blank.reshape(-1, 3)[::7]}
+    assert len(colours) > 20  # background, grid, obstacles, agents, text
+    sim.step(500)
+    moved = sim.render(320, 180)
+    assert (moved != blank).any()
+    with pytest.raises(ValueError):
+        sim.render(10, 10)
