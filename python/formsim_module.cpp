@@ -104,6 +104,8 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
              const py::object& set, const std::optional<std::uint64_t>& seed,
              const std::optional<std::string>& trace) {
   const LoadedScene loaded = scene_of(scene, overrides_of(set, seed));
+  if (planner && *planner == "external")
+    throw py::value_error("run(): an external planner needs a Simulation to command its leaders");
   const std::optional<PlannerKind> kind = planner_of(planner);
   std::string json;
   {
@@ -130,7 +132,26 @@ class PySimulation {
   PySimulation(const py::object& scene, const std::optional<std::string>& planner,
                const py::object& set)
       : sim_(std::make_unique<Simulation>(scene_of(scene, overrides_of(set, std::nullopt)).scene,
-                                          SimOptions{planner_of(planner), true})) {}
+                                          options_of(planner))) {}
+
+  // planner "external": the leaders drive by command().
+  static SimOptions options_of(const std::optional<std::string>& planner) {
+    SimOptions o;
+    if (planner && *planner == "external")
+      o.external = true;
+    else
+      o.planner = planner_of(planner);
+    return o;
+  }
+  void command(const std::string& agent_id, double v, double omega) {
+    try {
+      sim_->command(agent_id, v, omega);
+    } catch (const std::invalid_argument& e) {
+      throw py::key_error(e.what());
+    } catch (const std::logic_error& e) {
+      throw py::value_error(e.what());
+    }
+  }
 
   void step(long n) {
     if (n < 0) throw py::value_error("step(n): n must not be negative");
@@ -240,6 +261,29 @@ PYBIND11_MODULE(_formsim, m) {
       .def_property_readonly("name", [](const Scene& s) { return s.name; })
       .def("to_yaml", &save_scene_string,
            "The scene as version-1 YAML text, as the editor saves it")
+      .def_property_readonly(
+          "formations",
+          [](const Scene& s) {
+            py::list out;
+            for (const FormationEntry& e : s.formations) {
+              py::dict d;
+              std::vector<std::string> ids;
+              for (const AgentSpec& a : e.agents) ids.push_back(a.id);
+              d["leader"] = ids.front();
+              d["agents"] = ids;
+              d["goal"] = py::make_tuple(e.leader.goal.x(), e.leader.goal.y());
+              d["goal_tolerance"] = e.leader.goal_tolerance;
+              d["speed"] = e.leader.speed;
+              d["max_speed"] = e.formation.max_speed;
+              d["spacing"] = e.formation.spacing;
+              d["epsilon"] = e.formation.epsilon;
+              d["agent_radius"] = e.formation.agent_radius;
+              out.append(d);
+            }
+            return out;
+          },
+          "Each formation: leader, agents (ids), goal (x, y), goal_tolerance, speed, max_speed, "
+          "spacing, epsilon, agent_radius")
       .def("__repr__", [](const Scene& s) { return "<formsim.Scene '" + s.name + "'>"; });
 
   m.def(
@@ -264,6 +308,9 @@ PYBIND11_MODULE(_formsim, m) {
   py::class_<PySimulation>(m, "Simulation", "A scene's simulation, stepped from Python")
       .def(py::init<const py::object&, const std::optional<std::string>&, const py::object&>(),
            py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none())
+      .def("command", &PySimulation::command, py::arg("agent_id"), py::arg("v"), py::arg("omega"),
+           "With planner='external': leader agent_id's command (v, omega in rad/s), held "
+           "until the next call and saturated as a planner's")
       .def("step", &PySimulation::step, py::arg("n") = 1,
            "Advances n fixed steps (fewer when the run finishes)")
       .def_property_readonly("time", &PySimulation::time, "Simulated time, s")

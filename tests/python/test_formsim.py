@@ -2,9 +2,11 @@
 the same traces (docs/python.md)."""
 
 import glob
+import math
 import json
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -133,3 +135,42 @@ def test_render_draws_the_frame():
     assert (moved != blank).any()
     with pytest.raises(ValueError):
         sim.render(10, 10)
+
+
+def test_external_planner_moves_the_leader_as_commanded():
+    sim = formsim.Simulation("open-field", planner="external")
+    formation = sim.scene.formations[0]
+    assert formation["leader"] == "A1" and len(formation["goal"]) == 2
+    start = sim.poses()[0].copy()
+    sim.step(50)  # no command yet: the leader stands
+    assert np.allclose(sim.poses()[0], start, atol=1e-6)
+    followers = sim.poses()[1:, :2].copy()
+    sim.command("A1", 4.0, 0.0)
+    sim.step(100)  # 1 s straight on at 4 units/s
+    moved = sim.poses()[0] - start
+    # The followers follow by their own laws (eqs. 2-3).
+    assert (np.linalg.norm(sim.poses()[1:, :2] - followers, axis=1) > 1.0).all()
+    assert math.hypot(moved[0], moved[1]) == pytest.approx(4.0, rel=0.02)
+    assert moved[2] == pytest.approx(0.0, abs=1e-3)
+    sim.command("A1", 100.0, 100.0)  # saturated as a planner's command is
+    sim.step(1)
+    v = sim.velocities()[0]
+    assert v[0] == pytest.approx(formation["max_speed"])
+    assert v[1] < 100.0
+    assert sim.metrics()["planner"] == "external"
+    with pytest.raises(KeyError):
+        sim.command("A2", 1.0, 0.0)  # a follower is no leader
+    with pytest.raises(ValueError):
+        formsim.Simulation("paper").command("A1", 1.0, 0.0)
+    with pytest.raises(ValueError):
+        formsim.run("paper", planner="external")
+
+
+def test_the_python_planner_example_drives_the_paper_scene():
+    example = os.path.join(ROOT, "examples", "python_planner.py")
+    out = subprocess.run([sys.executable, example], capture_output=True, text=True, check=True,
+                         env={**os.environ}).stdout
+    rows = [line for line in out.splitlines() if line.startswith(("potential", "free region"))]
+    assert len(rows) == 2
+    assert "external" in rows[0] and "free_region" in rows[1]
+    assert rows[0].split()[4] == "0"  # its potential field touches nothing on the paper scene

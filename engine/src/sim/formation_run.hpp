@@ -4,6 +4,7 @@
 
 #include "formsim/control/formation.hpp"
 #include "formsim/physics/world.hpp"
+#include "formsim/planning/external_planner.hpp"
 #include "formsim/planning/planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/point_map.hpp"
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace formsim {
@@ -45,14 +47,18 @@ struct FormationRun {
   std::vector<ContactEvent> contacts;  // of the last step, those of its agents
   bool unreachable = false;            // the planner found no route to the goal
   const PhysicsWorld* physics_;
+  ExternalPlanner* external = nullptr;  // the planner, when it is the caller's commands
 
-  FormationRun(const Scene& s, std::size_t k, int first_agent, PlannerKind planner_kind,
-               const PhysicsWorld& physics, PlannerView& view_out)
+  // `planner_kind` none: the caller's commands (ExternalPlanner).
+  FormationRun(const Scene& s, std::size_t k, int first_agent,
+               std::optional<PlannerKind> planner_kind, const PhysicsWorld& physics,
+               PlannerView& view_out)
       : scene(s),
         entry(s.formations[k]),
         first(first_agent),
         formation(entry),
-        planner(make_planner(planner_kind, scene, entry, formation)),
+        planner(planner_kind ? make_planner(*planner_kind, scene, entry, formation)
+                             : std::make_unique<ExternalPlanner>()),
         metrics(scene, entry, formation, physics, first_agent),
         physics_(&physics) {
     if (planner->uses_sensor()) {
@@ -67,6 +73,7 @@ struct FormationRun {
       view_out.last_scan.reserve(static_cast<std::size_t>(entry.leader.sensor.rays));
       view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
     }
+    if (!planner_kind) external = static_cast<ExternalPlanner*>(planner.get());
     states.resize(entry.agents.size());
     saturated.assign(entry.agents.size(), 0);
   }

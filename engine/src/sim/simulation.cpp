@@ -76,13 +76,17 @@ struct Simulation::Impl {
 
   Impl(const Scene& s, const SimOptions& opt)
       : scene(s),
-        planner_name(to_string(opt.planner.value_or(scene.formations.front().leader.planner))),
+        planner_name(opt.external ? "external"
+                                  : to_string(opt.planner.value_or(
+                                        scene.formations.front().leader.planner))),
         overlays(opt.overlays),
         physics(world_scene(s)) {
     const std::size_t n_formations = scene.formations.size();
     frame.planners.resize(n_formations);
     for (std::size_t k = 0; k < n_formations; ++k) {
-      const PlannerKind kind = opt.planner.value_or(scene.formations[k].leader.planner);
+      const std::optional<PlannerKind> kind =
+          opt.external ? std::nullopt
+                       : std::optional(opt.planner.value_or(scene.formations[k].leader.planner));
       runs.push_back(std::make_unique<FormationRun>(
           scene, k, static_cast<int>(first_agent(scene, k)), kind, physics, view_of(k)));
     }
@@ -170,6 +174,17 @@ Simulation::Simulation(Scene scene, SimOptions options)
     : impl_(std::make_unique<Impl>(scene, options)) {}
 
 Simulation::~Simulation() = default;
+
+void Simulation::command(const std::string& leader_id, double v, double w) {
+  for (auto& run : impl_->runs)
+    if (run->entry.agents.front().id == leader_id) {
+      if (!run->external)
+        throw std::logic_error("command(): this simulation's leaders drive by their planners");
+      run->external->set_command({v, w});
+      return;
+    }
+  throw std::invalid_argument("command(): '" + leader_id + "' is no formation's leader");
+}
 
 void Simulation::step() {
   Impl& m = *impl_;

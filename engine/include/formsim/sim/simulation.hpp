@@ -30,6 +30,10 @@ struct SimOptions {
   // sensed points and the predicted sweeps of what moves. A run that draws
   // nothing (metrics, trace, sweeps) turns them off and skips their cost.
   bool overlays = true;
+  // Every leader takes its commands from command() instead of a planner (a
+  // planner outside the engine, such as one written in Python); the
+  // followers still drive by their own laws. planner_name() is "external".
+  bool external = false;
 };
 
 class Simulation {
@@ -56,6 +60,12 @@ class Simulation {
   double clearance_now() const;
 
   void add_observer(StepObserver* observer);  // not owned
+
+  // With SimOptions::external: the command of the leader `leader_id`, held
+  // until the next call, saturated as a planner's (max_speed,
+  // max_turn_rate_deg, the accelerations). Throws std::invalid_argument for
+  // an id that is no leader, std::logic_error without external.
+  void command(const std::string& leader_id, double v, double w);
 
  private:
   struct Impl;
