@@ -2,7 +2,7 @@
 # with PYTHONPATH=build/python; `cmake --install` puts it beside the
 # interpreter's other packages.
 pybind11_add_module(_formsim MODULE NO_EXTRAS formsim_module.cpp)
-target_link_libraries(_formsim PRIVATE formsim_engine formsim_scenes)
+target_link_libraries(_formsim PRIVATE formsim_engine formsim_scenes formsim_sweep)
 if(FORMSIM_UI)
   target_link_libraries(_formsim PRIVATE formsim_ui)
   target_compile_definitions(_formsim PRIVATE FORMSIM_PY_RENDER)

@@ -9,6 +9,7 @@
 #include "formsim/scene/vocabulary.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
+#include "formsim/sweep.hpp"
 
 #ifdef FORMSIM_PY_RENDER
 #include "formsim/ui/renderer.hpp"
@@ -124,6 +125,30 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
     json = to_json(m);
   }
   return json_dict(json);
+}
+
+// A sweep as `formsim sweep` reads its arguments (SCENE, --set KEY=VALUES...,
+// --seeds A..B). Throws SweepError.
+sweep::SweepSpec sweep_spec(const std::string& scene, const std::vector<std::string>& sets,
+                            const std::optional<std::string>& seeds) {
+  sweep::SweepSpec spec;
+  spec.scene_path = registry::resolve_scene_path(scene);
+  for (const std::string& s : sets) spec.params.push_back(sweep::parse_sweep_set(s));
+  if (seeds) spec.seeds = sweep::parse_seed_range(*seeds);
+  return spec;
+}
+
+// Combination `index` of the sweep, run as `formsim sweep` runs it: its
+// results.csv row. Every combination is a shard of its own.
+std::string sweep_row(const std::string& scene, const std::vector<std::string>& sets,
+                      const std::optional<std::string>& seeds, std::size_t index) {
+  const sweep::SweepSpec spec = sweep_spec(scene, sets, seeds);
+  const std::size_t n = spec.combinations();
+  if (index >= n) throw py::index_error("sweep_row: index out of range");
+  py::gil_scoped_release free;
+  sweep::SweepOptions options;
+  options.shard = {index + 1, n};
+  return sweep::results_csv_row(sweep::run_sweep(spec, options).at(0));
 }
 
 // The simulation of a scene, stepped from Python.
@@ -304,6 +329,33 @@ PYBIND11_MODULE(_formsim, m) {
   m.def("run", &run, py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none(),
         py::arg("seed") = py::none(), py::arg("trace") = py::none(),
         "Runs a scene to the end; returns the metrics as `formsim run --metrics` writes them.");
+
+  static py::exception<sweep::SweepError> sweep_error(m, "SweepError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const sweep::SweepError& e) {
+      PyErr_SetString(sweep_error.ptr(), e.what());
+    }
+  });
+  m.def(
+      "sweep_size",
+      [](const std::string& scene, const std::vector<std::string>& sets,
+         const std::optional<std::string>& seeds) {
+        return sweep_spec(scene, sets, seeds).combinations();
+      },
+      py::arg("scene"), py::arg("sets"), py::arg("seeds") = py::none(),
+      "How many runs `formsim sweep SCENE --set ... --seeds ...` makes");
+  m.def(
+      "sweep_header",
+      [](const std::string& scene, const std::vector<std::string>& sets,
+         const std::optional<std::string>& seeds) {
+        return sweep::results_csv_header(sweep_spec(scene, sets, seeds));
+      },
+      py::arg("scene"), py::arg("sets"), py::arg("seeds") = py::none(),
+      "The header line of that sweep's results.csv");
+  m.def("sweep_row", &sweep_row, py::arg("scene"), py::arg("sets"), py::arg("seeds"),
+        py::arg("index"), "Runs that sweep's run `index`; returns its results.csv line");
 
   py::class_<PySimulation>(m, "Simulation", "A scene's simulation, stepped from Python")
       .def(py::init<const py::object&, const std::optional<std::string>&, const py::object&>(),

@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -174,3 +175,62 @@ def test_the_python_planner_example_drives_the_paper_scene():
     assert len(rows) == 2
     assert "external" in rows[0] and "free_region" in rows[1]
     assert rows[0].split()[4] == "0"  # its potential field touches nothing on the paper scene
+
+
+@needs_cli
+def test_the_dask_sweep_gives_the_cli_sweeps_rows(tmp_path):
+    pytest.importorskip("dask.distributed")
+    args = ["paper", "--set", "formation.epsilon=2,3,4,5", "--seeds", "1..2"]
+    subprocess.run([CLI, "sweep", *args, "-q", "--out", str(tmp_path / "cli")], check=True,
+                   capture_output=True)
+    example = os.path.join(ROOT, "examples", "dask_sweep.py")
+    subprocess.run([sys.executable, example, *args, "--workers", "2", "--out",
+                    str(tmp_path / "dask")], check=True, capture_output=True)
+
+    def rows(path):
+        lines = [line.split(",") for line in path.read_text().splitlines()]
+        wall = lines[0].index("wall_time_s")
+        return [fields[:wall] + fields[wall + 1:] for fields in lines]
+
+    cli, dask = rows(tmp_path / "cli" / "results.csv"), rows(tmp_path / "dask" / "results.csv")
+    assert len(cli) == 9 and dask == cli  # the header and 8 runs, in the same order
+    bad = subprocess.run([sys.executable, example, "paper", "--set", "formation.epsilon=1:2:0",
+                          "--out", str(tmp_path / "bad")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "formation.epsilon" in bad.stderr
+    assert not (tmp_path / "bad" / "results.csv").exists()
+
+
+def test_long_calls_let_other_threads_run():
+    # While run(), step(n) and render() work, the GIL is free: another Python
+    # thread runs and sees the call in progress. With a switch interval far
+    # longer than the calls, a thread holding the GIL is not interrupted
+    # before it clears `inside`, so with the GIL held it is never seen set.
+    import threading
+    inside, seen = [None], {}
+    started = threading.Event()
+
+    def worker():
+        sim = formsim.Simulation("paper")
+        started.set()
+        for name, call in (("run", lambda: formsim.run("paper")),
+                           ("step", lambda: sim.step(3000)),
+                           ("render", lambda: [sim.render(640, 360) for _ in range(5)])):
+            inside[0] = name
+            call()
+            inside[0] = None
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1.0)
+    try:
+        t = threading.Thread(target=worker)
+        t.start()
+        started.wait()
+        while t.is_alive():
+            if inside[0]:
+                seen[inside[0]] = seen.get(inside[0], 0) + 1
+            time.sleep(0)  # hand the GIL over, as a waiting thread would
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
+    expected = {"run", "step"} | ({"render"} if CLI else set())
+    assert expected <= set(seen), seen
