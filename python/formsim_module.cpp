@@ -14,6 +14,7 @@
 #ifdef FORMSIM_PY_RENDER
 #include "formsim/ui/renderer.hpp"
 #include "formsim/ui/theme.hpp"
+#include "formsim/ui/video.hpp"
 
 #include <opencv2/imgproc.hpp>
 #endif
@@ -103,7 +104,10 @@ py::object json_dict(const std::string& json) {
 
 py::dict run(const py::object& scene, const std::optional<std::string>& planner,
              const py::object& set, const std::optional<std::uint64_t>& seed,
-             const std::optional<std::string>& trace) {
+             const std::optional<std::string>& video, const std::optional<std::string>& trace) {
+#ifndef FORMSIM_PY_RENDER
+  if (video) throw std::runtime_error("run: this formsim was built without its UI: no video");
+#endif
   const LoadedScene loaded = scene_of(scene, overrides_of(set, seed));
   if (planner && *planner == "external")
     throw py::value_error("run(): an external planner needs a Simulation to command its leaders");
@@ -111,7 +115,16 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
   std::string json;
   {
     py::gil_scoped_release free;
-    Simulation sim(loaded.scene, SimOptions{kind, false});
+    // Only a video draws the planner's regions, as with the CLI.
+    Simulation sim(loaded.scene, SimOptions{kind, video.has_value()});
+#ifdef FORMSIM_PY_RENDER
+    std::unique_ptr<ui::VideoRecorder> film;
+    if (video) {
+      film = std::make_unique<ui::VideoRecorder>(sim, *video, cv::Size(1280, 720),
+                                                 ui::load_default_theme());
+      sim.add_observer(film.get());
+    }
+#endif
     std::unique_ptr<TraceRecorder> recorder;
     if (trace) {
       recorder = std::make_unique<TraceRecorder>(sim);
@@ -122,6 +135,9 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
     Metrics m = sim.metrics();
     m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (recorder) write_file_atomic(*trace, recorder->csv());
+#ifdef FORMSIM_PY_RENDER
+    if (film) film->finish();
+#endif
     json = to_json(m);
   }
   return json_dict(json);
@@ -327,8 +343,9 @@ PYBIND11_MODULE(_formsim, m) {
       py::arg("text"), py::arg("name") = "<string>",
       "Reads a scene from YAML text; errors name the file as `name`.");
   m.def("run", &run, py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none(),
-        py::arg("seed") = py::none(), py::arg("trace") = py::none(),
-        "Runs a scene to the end; returns the metrics as `formsim run --metrics` writes them.");
+        py::arg("seed") = py::none(), py::arg("video") = py::none(), py::arg("trace") = py::none(),
+        "Runs a scene to the end; returns the metrics as `formsim run --metrics` writes them. "
+        "video: an MP4 as `run --video` writes it (1280x720); trace: the `run --trace` CSV.");
 
   static py::exception<sweep::SweepError> sweep_error(m, "SweepError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -67,3 +67,9 @@ if(FORMSIM_PYTHON)
            ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES ENVIRONMENT "${formsim_python_env}" LABELS python)
 endif()
+# `cmake --install` into a scratch prefix gives an importable formsim.
+if(FORMSIM_PYTHON)
+  add_test(NAME python_install
+           COMMAND sh -c "rm -rf \"$1\" && \"${CMAKE_COMMAND}\" --install \"${CMAKE_BINARY_DIR}\" --prefix \"$1\" >/dev/null && cd / && PYTHONPATH=\"$1/${FORMSIM_PYTHON_INSTALL_DIR}\" \"${PYTHON_EXECUTABLE}\" -c 'import formsim, sys; assert formsim.__file__.startswith(sys.argv[1]); assert formsim.run(\"open-field\")[\"reached_goal\"]' \"$1\"" _ ${CMAKE_BINARY_DIR}/install-check)
+  set_tests_properties(python_install PROPERTIES LABELS python)
+endif()

@@ -234,3 +234,16 @@ def test_long_calls_let_other_threads_run():
         sys.setswitchinterval(old)
     expected = {"run", "step"} | ({"render"} if CLI else set())
     assert expected <= set(seen), seen
+
+
+@needs_cli
+def test_run_writes_the_video_the_cli_writes(tmp_path):
+    video = tmp_path / "paper.mp4"
+    m = formsim.run("paper", video=str(video))
+    assert without_wall_time(m) == without_wall_time(formsim.run("paper"))
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-show_entries",
+                            "stream=width,height,nb_read_frames", "-of", "csv=p=0", str(video)],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    width, height, frames = (int(x) for x in probe.split(","))
+    assert (width, height) == (1280, 720)
+    assert abs(frames - m["sim_time"] * 30) <= 1  # 30 frames per simulated second
