@@ -46,10 +46,16 @@ def test_run_returns_the_cli_metrics(path, tmp_path):
 def test_a_bad_scene_raises_the_cli_line(path):
     cli = subprocess.run([CLI, "run", path, "-q"], capture_output=True, text=True)
     assert cli.returncode == 2
+    line = cli.stderr.splitlines()[0]
     with pytest.raises(formsim.SceneError) as raised:
         formsim.load(path)
-    assert str(raised.value) == cli.stderr.splitlines()[0]
+    assert str(raised.value) == line
     assert isinstance(raised.value, ValueError)
+    with open(path, "rb") as f:
+        text = f.read()  # bytes: some of these files are not valid UTF-8
+    with pytest.raises(formsim.SceneError) as raised:
+        formsim.loads(text, path)
+    assert str(raised.value) == line
 
 
 @pytest.mark.parametrize("path", SCENES, ids=os.path.basename)
