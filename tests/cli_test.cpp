@@ -277,3 +277,53 @@ TEST(Cli, MissingMp4ModuleIsOneLineExit1) {
 }
 
 }  // namespace
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// formsim test: the shipped scenes pass; a folder with one failing scene
+// gives exit 1, one FAIL line and JUnit XML with one <failure>.
+TEST(CliTest, ShippedScenesPassAndAFailingExpectationFails) {
+  const Result all = run_formsim("test " + quote(FORMSIM_SCENES_DIR) + " --jobs 2");
+  ASSERT_EQ(all.code, 0) << all.out << all.err;
+  EXPECT_NE(all.out.find("\n22 passed, 0 failed\n"), std::string::npos) << all.out;
+  EXPECT_EQ(std::count(all.out.begin(), all.out.end(), '\n'), 23) << all.out;
+
+  TempDir d;
+  std::string text = slurp(scene("open-field"));
+  const std::size_t at = text.find("\nexpect:");
+  ASSERT_NE(at, std::string::npos);
+  text = text.substr(0, at) + "\nexpect: {contacts: 0, max_time_to_goal: 30}\n";
+  write_text(d.path / "tight.yaml", text);
+  write_text(d.path / "paper.yaml", slurp(scene("paper")));
+  const fs::path junit = d.path / "junit.xml";
+  const Result r =
+      run_formsim("test " + quote(d.path.string()) + " --junit " + quote(junit.string()));
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAIL " + (d.path / "tight.yaml").string() +
+                       ": time_to_goal 38.94 s, expected at most 30 s\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("FAIL "), r.out.rfind("FAIL ")) << r.out;  // one FAIL line
+  EXPECT_NE(r.out.find("1 passed, 1 failed\n"), std::string::npos) << r.out;
+  const std::string xml = slurp(junit);
+  EXPECT_NE(xml.find("tests=\"2\" failures=\"1\" errors=\"0\""), std::string::npos) << xml;
+  std::size_t failures = 0;
+  for (std::size_t p = 0; (p = xml.find("<failure ", p)) != std::string::npos; ++p) ++failures;
+  EXPECT_EQ(failures, 1u) << xml;
+
+  write_text(d.path / "bad.yaml", "version: 2\n");
+  const Result bad = run_formsim("test " + quote(d.path.string()));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("ERROR " + (d.path / "bad.yaml").string() + ":1: version:"),
+            std::string::npos)
+      << bad.out;
+}
+
+// run --strict: 4 when the goal is missed without contacts, else as run.
+TEST(CliTest, StrictRunExitsFourWhenTheGoalIsMissed) {
+  EXPECT_EQ(run_formsim("run walled-goal -q --strict").code, 4);
+  EXPECT_EQ(run_formsim("run walled-goal -q").code, 0);
+  EXPECT_EQ(run_formsim("run paper -q --strict").code, 0);
+}

@@ -5,6 +5,7 @@
 #include "formsim/generator.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/expectations.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
 
@@ -33,24 +34,9 @@ class SceneRun : public ::testing::TestWithParam<std::string> {};
 TEST_P(SceneRun, MeetsItsExpectations) {
   const Scene scene = load_scene_file(GetParam()).scene;
   ASSERT_TRUE(scene.expect.has_value()) << GetParam() << " has no expect: block";
-  const Expect& e = *scene.expect;
-  const Metrics m = run(scene);
-  if (e.contacts) {
-    EXPECT_EQ(m.contacts, *e.contacts);
-  }
-  if (e.reached_goal) {
-    EXPECT_EQ(m.reached_goal, *e.reached_goal);
-  }
-  if (e.max_formation_error_rms) {
-    EXPECT_LE(m.formation_error_rms, *e.max_formation_error_rms);
-  }
-  if (e.max_time_to_goal) {
-    ASSERT_TRUE(m.time_to_goal.has_value());
-    EXPECT_LE(*m.time_to_goal, *e.max_time_to_goal);
-  }
-  if (e.outcome) {
-    EXPECT_EQ(m.outcome, *e.outcome);
-  }
+  // The same check as `formsim test` makes.
+  for (const std::string& unmet : unmet_expectations(*scene.expect, run(scene)))
+    ADD_FAILURE() << GetParam() << ": " << unmet;
 }
 
 // No contact, and not by standing still: the leaders went their way and

@@ -19,6 +19,7 @@ namespace formsim::app {
 using formsim::kExitBadInput;
 using formsim::kExitContacts;
 using formsim::kExitFailure;
+using formsim::kExitGoalMissed;
 using formsim::kExitOk;
 
 struct Command {
@@ -32,6 +33,7 @@ Command add_edit_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_sweep_command(CLI::App& app);
+Command add_test_command(CLI::App& app);
 
 // A scene argument: an existing path, or the stem of a shipped scene
 // ("paper" -> scenes/paper.yaml). Unknown names are returned unchanged so

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
 
   const std::vector<Command> commands = {add_run_command(app),     add_check_command(app),
                                          add_edit_command(app),    add_generate_command(app),
-                                         add_compare_command(app), add_sweep_command(app)};
+                                         add_compare_command(app), add_sweep_command(app),
+                                         add_test_command(app)};
 
   try {
     app.parse(argc, argv);

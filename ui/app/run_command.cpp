@@ -34,6 +34,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   bool quiet = false;
   bool window = false;
+  bool strict = false;  // exit 4 when the goal is not reached
 };
 
 using Clock = std::chrono::steady_clock;
@@ -209,7 +210,8 @@ int run(const RunOptions& o) {
       print_error(*failure);
       return kExitFailure;
     }
-    return m.contacts > 0 ? kExitContacts : kExitOk;
+    if (m.contacts > 0) return kExitContacts;
+    return o.strict && !m.reached_goal ? kExitGoalMissed : kExitOk;
   } catch (const NumericalError& e) {
     print_error(e.what());  // "agent A1 has a non-finite state at step N"
     return kExitFailure;
@@ -239,6 +241,8 @@ Command add_run_command(CLI::App& app) {
       ->type_name("WxH")
       ->capture_default_str();
   add_set_and_quiet(*sub, o->sets, o->quiet);
+  sub->add_flag("--strict", o->strict,
+                "Exit 4 when the run completes without contacts but the goal is not reached");
   sub->add_flag("--window", o->window,
                 "Watch (and edit) the run in the interactive window; needs a display "
                 "(see `formsim edit --help` for the controls)")

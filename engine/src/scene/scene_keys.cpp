@@ -305,6 +305,7 @@ constexpr Field<Expect> kExpectKeys[] = {
     if_set<&Expect::max_formation_error_rms>("max_formation_error_rms"),
     if_set<&Expect::max_time_to_goal>("max_time_to_goal"),
     if_set<&Expect::outcome>("outcome"),
+    if_set<&Expect::min_clearance>("min_clearance"),
 };
 
 constexpr Field<ExpectUnder> kExpectUnderKeys[] = {

@@ -397,6 +397,7 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
       c.non_negative("expect.max_formation_error_rms", *e.max_formation_error_rms);
     if (e.max_time_to_goal) c.positive("expect.max_time_to_goal", *e.max_time_to_goal);
     if (e.outcome) c.one_of<Outcome>("expect.outcome", *e.outcome);
+    if (e.min_clearance) c.non_negative("expect.min_clearance", *e.min_clearance);
     for (const ExpectVariant& variant : kExpectVariants)
       if ((e.*variant.under).reached_goal == false && (e.*variant.under).reason.empty())
         c.fail("expect." + std::string(variant.key) + ".reason",

@@ -134,10 +134,11 @@ struct Expect {
   std::optional<bool> reached_goal;
   std::optional<double> max_formation_error_rms;
   std::optional<double> max_time_to_goal;
-  std::optional<std::string> outcome;  // reached | unreachable | timed_out
-  ExpectUnder paper_test;              // leader.free_region_test: paper
-  ExpectUnder circle_region;           // leader.free_region_shape: circle
-  ExpectUnder route_grid;              // leader.route: grid
+  std::optional<std::string> outcome;   // reached | unreachable | timed_out
+  std::optional<double> min_clearance;  // the run's smallest surface distance, at least
+  ExpectUnder paper_test;               // leader.free_region_test: paper
+  ExpectUnder circle_region;            // leader.free_region_shape: circle
+  ExpectUnder route_grid;               // leader.route: grid
 };
 
 // The variant blocks of `expect`, by their key, for the reader, the writer
