@@ -327,3 +327,89 @@ TEST(CliTest, StrictRunExitsFourWhenTheGoalIsMissed) {
   EXPECT_EQ(run_formsim("run walled-goal -q").code, 0);
   EXPECT_EQ(run_formsim("run paper -q --strict").code, 0);
 }
+
+// Errors that say how to fix: one line each, with the fix or the nearest name.
+TEST(CliErrors, SayHowToFix) {
+  TempDir d;
+  const std::string paper = slurp(scene("paper"));
+  auto check_line = [&](const std::string& text) {
+    write_text(d.path / "s.yaml", text);
+    const Result r = run_formsim("check " + quote((d.path / "s.yaml").string()));
+    EXPECT_EQ(r.code, 2) << text;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    return r.err;
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = paper;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  EXPECT_NE(check_line(replaced("version: 1\n", ""))
+                .find("version: missing required key: write "
+                      "version: 1"),
+            std::string::npos);
+  const std::string time_line = paper.substr(
+      paper.find("time:"), paper.find('\n', paper.find("time:")) - paper.find("time:"));
+  EXPECT_NE(check_line(replaced(time_line + "\n", ""))
+                .find("time: missing required key: write "
+                      "time: {duration: 60}"),
+            std::string::npos);
+  EXPECT_NE(check_line(replaced(time_line, "time: {dt: 0.01}"))
+                .find("time.duration: missing required key: write duration: 60"),
+            std::string::npos);
+  EXPECT_NE(check_line(replaced("angle_deg:", "angle:"))
+                .find(".box.angle: unknown key (did you mean 'angle_deg'?)"),
+            std::string::npos);
+  // time.dt is optional: 0.01 s.
+  write_text(d.path / "no-dt.yaml", replaced(time_line, "time: {duration: 70}"));
+  EXPECT_EQ(run_formsim("check " + quote((d.path / "no-dt.yaml").string())).code, 0);
+
+  const Result papr = run_formsim("run papr -q");
+  EXPECT_EQ(papr.code, 2);
+  EXPECT_NE(papr.err.find("papr:0: no such scene file, nor a shipped scene of that name (did you "
+                          "mean 'paper'?); the shipped scenes are cluttered, "),
+            std::string::npos)
+      << papr.err;
+  const Result set = run_formsim("run paper -q --set formation.epsilom=5");
+  EXPECT_EQ(set.code, 2);
+  EXPECT_NE(set.err.find("(did you mean 'epsilon'?)"), std::string::npos) << set.err;
+  const Result runn = run_formsim("runn paper");
+  EXPECT_EQ(runn.code, 2);
+  EXPECT_EQ(runn.err.rfind("formsim: unknown subcommand 'runn' (did you mean 'run'?); the "
+                           "subcommands are run, check, edit, generate, compare, sweep, test",
+                           0),
+            0u)
+      << runn.err;
+  const Result no_out = run_formsim("sweep paper");
+  EXPECT_EQ(no_out.code, 2);
+  EXPECT_EQ(no_out.err, "formsim: --out is required (see formsim sweep --help)\n");
+  const Result count = run_formsim("generate --count 0 " + quote((d.path / "g").string()));
+  EXPECT_EQ(count.code, 2);
+  EXPECT_EQ(std::count(count.err.begin(), count.err.end(), '\n'), 1) << count.err;
+  EXPECT_EQ(count.err.rfind("formsim: --count: ", 0), 0u) << count.err;
+  for (const auto& [opt, file] : {std::pair{"--video", "x.avi"}, {"--plot", "p.jpg"}}) {
+    const std::string target = (d.path / file).string();
+    const Result r = run_formsim(std::string("run paper -q ") + opt + " " + quote(target));
+    EXPECT_EQ(r.code, 2) << opt;
+    EXPECT_NE(r.err.find("formsim writes"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(target));
+  }
+}
+
+// A start square of side 30 with spacing 20: valid, with a warning that
+// says where the shape comes from.
+TEST(CliErrors, WarnsWhenStartPosesDisagreeWithSpacing) {
+  TempDir d;
+  std::string text = slurp(scene("paper"));
+  const std::size_t at = text.find("spacing: 20");
+  ASSERT_NE(at, std::string::npos);
+  write_text(d.path / "s.yaml", text.replace(at, 11, "spacing: 30"));
+  const Result r = run_formsim("check " + quote((d.path / "s.yaml").string()));
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.err.find("warning: formation.spacing: the start poses' side is 20 (A2 to A1), not "
+                       "30: the formation keeps the start poses' shape"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(run_formsim("check paper").err, "");  // the shipped paper scene agrees
+}

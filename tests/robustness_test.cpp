@@ -140,9 +140,12 @@ TEST(Robustness, UnwritableOutputPathExits1) {
 
 TEST(Robustness, MissingDirectoryExits1) {
   ScratchDir d;
-  for (const char* opt : {"--metrics", "--trace", "--video", "--plot"}) {
+  for (const auto& [opt, file] : {std::pair{"--metrics", "out.json"},
+                                  {"--trace", "out.csv"},
+                                  {"--video", "out.mp4"},
+                                  {"--plot", "out.png"}}) {
     SCOPED_TRACE(opt);
-    const fs::path target = d.path() / "no-such-dir" / "out.file";
+    const fs::path target = d.path() / "no-such-dir" / file;
     Child c(d.path(), {"run", scene("open-field"), "--quiet", "--set", "time.duration=1", opt,
                        target.string()});
     expect_one_line_failure(c, c.wait(), target.string());

@@ -1,6 +1,8 @@
 // Checks on command-line values shared by the subcommands (commands.hpp).
 #include "commands.hpp"
 
+#include <cctype>
+
 #include "formsim/io/atomic_file.hpp"
 
 #include <unistd.h>
@@ -20,6 +22,15 @@ VideoSize parse_video_size(const std::string& text) {
   if (w < 64 || h < 64 || w > 7680 || h > 4320)
     throw BadInput{"--size: " + text + " is out of range (64x64 to 7680x4320)"};
   return {w, h};
+}
+
+void check_extension(const std::string& option, const std::string& path, const std::string& ext) {
+  if (path.empty()) return;
+  std::string tail = path.size() >= ext.size() ? path.substr(path.size() - ext.size()) : "";
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (tail != ext)
+    throw BadInput{option + ": " + path + ": formsim writes " + ext.substr(1) +
+                   " files only; name it *" + ext};
 }
 
 void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quiet) {

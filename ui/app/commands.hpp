@@ -40,6 +40,11 @@ Command add_test_command(CLI::App& app);
 // that the loader reports them.
 std::string resolve_scene_path(const std::string& arg);
 
+// Why a scene argument names nothing: neither a file nor a shipped scene
+// (one line, with the nearest shipped name and the list); "" when it does,
+// or when it looks like a path, for the loader to report.
+std::string no_such_scene(const std::string& arg);
+
 // Loads the scene argument (a path or a shipped scene's name) with --set
 // overrides; on a SceneError prints its one line and returns nothing, for
 // the caller to exit with kExitBadInput.
@@ -59,6 +64,10 @@ VideoSize parse_video_size(const std::string& text);
 
 // The options run and compare share: --set KEY=VALUE (repeatable) and -q.
 void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quiet);
+
+// An output the writer can produce: `path` (when given) ends in `ext`
+// (".mp4", ".png"), in any case. Throws BadInput.
+void check_extension(const std::string& option, const std::string& path, const std::string& ext);
 
 // A planner named by --planner or --planners (`option`). Throws BadInput.
 PlannerKind parse_planner(const std::string& option, const std::string& name);

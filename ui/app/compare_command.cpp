@@ -81,6 +81,8 @@ int compare(const CompareOptions& o) {
   try {
     const VideoSize v = parse_video_size(o.size);
     size = cv::Size(v.width, v.height);
+    check_extension("--video", o.video, ".mp4");
+    check_extension("--plot", o.plot, ".png");
     if (!o.video.empty() && (size.width % 2 || size.height % 2))
       throw BadInput{std::string("--size: video needs an even width and height, got ") + o.size};
     if (planners.empty()) throw BadInput{"--planners: give at least one planner name"};

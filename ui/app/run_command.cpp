@@ -89,6 +89,8 @@ int run(const RunOptions& o) {
   try {
     const VideoSize v = parse_video_size(o.size);
     size = cv::Size(v.width, v.height);
+    check_extension("--video", o.video, ".mp4");
+    check_extension("--plot", o.plot, ".png");
     if (!o.video.empty() && (size.width % 2 || size.height % 2))
       throw BadInput{"--size: video needs an even width and height, got " + o.size};
     for (const auto& s : o.sets)

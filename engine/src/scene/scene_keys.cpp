@@ -219,7 +219,7 @@ constexpr Field<typename MemberOf<M>::Owner> block(const char* key) {
 }
 
 constexpr Field<TimeSpec> kTimeKeys[] = {
-    required<&TimeSpec::dt>("dt"),
+    always<&TimeSpec::dt>("dt"),
     required<&TimeSpec::duration>("duration"),
     always<&TimeSpec::seed>("seed"),
 };

@@ -6,6 +6,8 @@
 #include "scene_keys.hpp"
 #include "yaml_reader.hpp"
 
+#include "formsim/io/suggest.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -143,9 +145,16 @@ std::string apply_override(YAML::Node root, const std::string& text) {
         schema = here_schema;
         continue;
       }
+      // The keys it could have meant: those here, and the settable ones.
+      std::vector<std::string> near;
+      for (auto it = node.begin(); it != node.end(); ++it)
+        if (it->first.IsScalar()) near.push_back(it->first.Scalar());
+      if (ks != known_scalars().end())
+        near.insert(near.end(), ks->second.begin(), ks->second.end());
       set_fail(path, "no key '" + seg.key + "' " +
                          (walked.empty() ? "at the top level" : "in '" + walked + "'") +
-                         " of this scene, and it is not a settable optional key");
+                         " of this scene, and it is not a settable optional key" +
+                         did_you_mean(seg.key, near));
     }
     walked = here;
     schema = here_schema;

@@ -1,6 +1,8 @@
 #include "formsim/scene/scene_io.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace formsim {
@@ -36,6 +38,35 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
                     (one ? ", not the leader" : ", neither the leader") + ": its error adds to " +
                     (one ? refs + "'s" : "theirs") + " (" + std::to_string(nearest + 1) +
                     " links from the leader), and it swings wide in turns");
+    }
+    // The shape is the start poses'; formation.spacing is d, the unit of the
+    // formation error and of the turn radius, and should be their side: the
+    // shortest link from a follower to one of its references.
+    const std::string prefix = single ? "" : "formations[" + std::to_string(k) + "].";
+    const double d = entry.formation.spacing;
+    double side = -1;
+    std::string from, to;
+    for (const AgentSpec& a : entry.agents) {
+      if (a.slot) continue;
+      for (const std::string& l : a.leaders) {
+        const auto ref = std::find_if(entry.agents.begin(), entry.agents.end(),
+                                      [&](const AgentSpec& b) { return b.id == l; });
+        if (ref == entry.agents.end() || ref->slot) continue;
+        const double gap = std::hypot(a.x - ref->x, a.y - ref->y);
+        if (side < 0 || gap < side) {
+          side = gap;
+          from = a.id;
+          to = l;
+        }
+      }
+    }
+    if (side > 0 && d > 0 && std::abs(side - d) > 0.1 * d) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, ": the start poses' side is %.3g (%s to %s), not %.3g", side,
+                    from.c_str(), to.c_str(), d);
+      out.push_back(prefix + "formation.spacing" + buf +
+                    ": the formation keeps the start poses' shape, and spacing (d) is the unit of "
+                    "its error and of its turn radius (0.75 d); set it to their side");
     }
   }
   return out;

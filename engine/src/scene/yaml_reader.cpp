@@ -1,6 +1,8 @@
 // The strict YAML readers behind the scene loader (yaml_reader.hpp): typed
 // scalars with one-line errors, and maps that reject keys never read.
 #include "yaml_reader.hpp"
+
+#include "formsim/io/suggest.hpp"
 #include "formsim/scene/scene_io.hpp"
 
 #include <algorithm>
@@ -30,19 +32,40 @@ std::string clip(const std::string& s) {
   return out;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
+}  // namespace
+
+namespace {
+// What a missing required key looks like when written, by its key path
+// (list indices as []): the message says how to fix it.
+std::string example_for(const std::string& path) {
+  std::string p;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i] == '[') {
+      p += "[]";
+      i = path.find(']', i);
+      if (i == std::string::npos) break;
+    } else {
+      p += path[i];
     }
   }
-  return row[b.size()];
+  static const std::map<std::string, std::string> kExamples = {
+      {"version", "version: 1"},
+      {"name", "name: my-scene"},
+      {"time", "time: {duration: 60} (dt defaults to 0.01 s, seed to 1)"},
+      {"time.duration", "duration: 60 (s, when the run ends at the latest)"},
+      {"formation", "formation: {spacing: 20, epsilon: 3, agent_radius: 1.8}"},
+      {"agents", "agents: [{id: A1, role: leader, pose: [x, y, theta_deg]}, ...]"},
+      {"leader", "leader: {goal: [x, y], speed: 5}"},
+      {"leader.goal", "goal: [x, y]"},
+      {"agents[].pose", "pose: [x, y, theta_deg]"},
+      {"agents[].leader", "leader: ID (the agent this sbc follower keeps bearing to)"},
+      {"agents[].leaders",
+       "leaders: [ID1, ID2] (the two agents this ssc follower keeps "
+       "distance to)"},
+  };
+  const std::string key = p.rfind("formations[].", 0) == 0 ? p.substr(13) : p;
+  const auto it = kExamples.find(key);
+  return it == kExamples.end() ? "" : ": write " + it->second;
 }
 }  // namespace
 
@@ -194,11 +217,13 @@ MapReader::MapReader(YamlReader& reader, const Val& v) : reader_(reader), self_(
 }
 
 bool MapReader::has(const std::string& key) const {
+  asked_.push_back(key);
   return std::any_of(entries_.begin(), entries_.end(),
                      [&](const Entry& e) { return e.key == key; });
 }
 
 std::optional<Val> MapReader::optional(const std::string& key) {
+  asked_.push_back(key);
   for (Entry& e : entries_) {
     if (e.key != key) continue;
     e.used = true;
@@ -217,12 +242,13 @@ Val MapReader::required(const std::string& key) {
       hint = " (is '" + e.key + "' on line " + std::to_string(e.line) + " a misspelling?)";
       break;
     }
+  if (hint.empty()) hint = example_for(child(key));
   reader_.fail(child(key), self_.line, "missing required key" + hint);
 }
 
 void MapReader::finish() const {
   for (const Entry& e : entries_)
-    if (!e.used) reader_.fail(child(e.key), e.line, "unknown key");
+    if (!e.used) reader_.fail(child(e.key), e.line, "unknown key" + did_you_mean(e.key, asked_));
 }
 
 }  // namespace detail

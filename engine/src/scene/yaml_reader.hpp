@@ -95,6 +95,7 @@ class MapReader {
   YamlReader& reader_;
   Val self_;
   std::vector<Entry> entries_;
+  mutable std::vector<std::string> asked_;  // every key looked for: finish()'s suggestions
 };
 
 }  // namespace formsim::detail
