@@ -71,5 +71,11 @@ endif()
 if(FORMSIM_PYTHON)
   add_test(NAME python_install
            COMMAND sh -c "rm -rf \"$1\" && \"${CMAKE_COMMAND}\" --install \"${CMAKE_BINARY_DIR}\" --prefix \"$1\" >/dev/null && cd / && PYTHONPATH=\"$1/${FORMSIM_PYTHON_INSTALL_DIR}\" \"${PYTHON_EXECUTABLE}\" -c 'import formsim, sys; assert formsim.__file__.startswith(sys.argv[1]); assert formsim.run(\"open-field\")[\"reached_goal\"]' \"$1\"" _ ${CMAKE_BINARY_DIR}/install-check)
-  set_tests_properties(python_install PROPERTIES LABELS python)
+  set_tests_properties(python_install PROPERTIES LABELS python RESOURCE_LOCK cmake_install)
 endif()
+
+# find_package(formsim) from a project of its own, against `cmake --install`.
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(package_consumer PROPERTIES LABELS package RESOURCE_LOCK cmake_install)
