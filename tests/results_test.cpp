@@ -169,7 +169,10 @@ TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
                   "--seeds 1..2 -q --out " +
                   quote(d / "eps"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1"), std::string::npos)
+  // 1 is the grid's lowest value: the answer says the grid bounds it.
+  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1 (the lowest value "
+                       "swept: a smaller one may do too; sweep lower to find the edge)\n"),
+            std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("epsilon with the least mean time to goal"), std::string::npos) << r.out;
   const cv::Mat img = formsim::test::read_png(d / "eps/epsilon.png");

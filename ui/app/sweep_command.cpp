@@ -304,9 +304,14 @@ int sweep(const SweepCliOptions& o) {
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
                           results.empty() ? o.scene : results[0].metrics.scene, theme);
     const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
+    // The lowest value of the grid bounds the answer: say so, rather than
+    // pass the grid's edge off as the smallest safe epsilon.
     if (c.safest)
-      std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s",
-                    per, c.rows[*c.safest].value.c_str());
+      std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s%s",
+                    per, c.rows[*c.safest].value.c_str(),
+                    *c.safest == 0 ? " (the lowest value swept: a smaller one may do too; sweep "
+                                     "lower to find the edge)"
+                                   : "");
     else
       std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: none",
                     per);
