@@ -313,6 +313,13 @@ TEST(CliTest, ShippedScenesPassAndAFailingExpectationFails) {
   for (std::size_t p = 0; (p = xml.find("<failure ", p)) != std::string::npos; ++p) ++failures;
   EXPECT_EQ(failures, 1u) << xml;
 
+  const Result papr = run_formsim("test papr");
+  EXPECT_EQ(papr.code, 2);
+  EXPECT_NE(papr.out.find("ERROR papr:0: no such scene file, nor a shipped scene of that name (did "
+                          "you mean 'paper'?)"),
+            std::string::npos)
+      << papr.out;
+
   write_text(d.path / "bad.yaml", "version: 2\n");
   const Result bad = run_formsim("test " + quote(d.path.string()));
   EXPECT_EQ(bad.code, 2);

@@ -65,6 +65,10 @@ Outcome test_one(const std::string& file) {
   Outcome o;
   o.file = file;
   o.name = fs::path(file).stem().string();
+  if (const std::string why = no_such_scene(file); !why.empty()) {
+    o.error = file + ":0: " + why;
+    return o;
+  }
   try {
     const LoadedScene loaded = load_scene_file(file);
     o.name = loaded.scene.name;
