@@ -250,12 +250,17 @@ class PySimulation {
     py::array_t<std::uint8_t> out({height, width, 3});
     {
       py::gil_scoped_release free;
-      if (!painter_ || painter_->renderer.size() != cv::Size(width, height)) {
-        painter_ = std::make_unique<Painter>(*sim_, cv::Size(width, height));
-        sim_->add_observer(painter_.get());
+      if (!painter_) {
+        painter_ = std::make_unique<Painter>();
+        sim_->add_observer(painter_.get());  // for the simulation's life: it has no removal
+      }
+      if (!painter_->renderer || painter_->renderer->size() != cv::Size(width, height)) {
+        painter_->renderer = std::make_unique<ui::Renderer>(sim_->scene(), cv::Size(width, height),
+                                                            ui::load_default_theme());
+        painter_->renderer->set_planner_name(sim_->planner_name());
       }
       cv::Mat bgr;
-      painter_->renderer.draw(sim_->frame(), bgr);
+      painter_->renderer->draw(sim_->frame(), bgr);
       cv::Mat rgb(height, width, CV_8UC3, out.mutable_data());
       cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
     }
@@ -272,14 +277,10 @@ class PySimulation {
   std::unique_ptr<Simulation> sim_;
 #ifdef FORMSIM_PY_RENDER
   // Draws like a video does: every step's trail points and contacts are
-  // accumulated from the first render() on.
+  // accumulated from the first render() on (at a new size, from then on).
   struct Painter : StepObserver {
-    Painter(const Simulation& sim, cv::Size size)
-        : renderer(sim.scene(), size, ui::load_default_theme()) {
-      renderer.set_planner_name(sim.planner_name());
-    }
-    void after_step(const Simulation&, const Frame& f) override { renderer.accumulate(f); }
-    ui::Renderer renderer;
+    void after_step(const Simulation&, const Frame& f) override { renderer->accumulate(f); }
+    std::unique_ptr<ui::Renderer> renderer;
   };
   std::unique_ptr<Painter> painter_;
 #endif

@@ -140,6 +140,9 @@ def test_render_draws_the_frame():
     sim.step(500)
     moved = sim.render(320, 180)
     assert (moved != blank).any()
+    assert sim.render(640, 360).shape == (360, 640, 3)  # another size, then on stepping
+    sim.step(10)
+    assert sim.render(640, 360).shape == (360, 640, 3)
     with pytest.raises(ValueError):
         sim.render(10, 10)
 
