@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
 
 namespace formsim::sweep {
@@ -27,6 +28,26 @@ double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
+namespace {
+
+// The clearance a run kept once under way.
+double kept_clearance(const Metrics& m) {
+  return m.min_clearance_after_settle.value_or(m.min_clearance);
+}
+
+std::string why_unsafe(const EpsilonChoice::Row& row) {
+  std::string why;
+  auto add = [&why](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
+  if (row.failed) add(std::to_string(row.failed) + " failed");
+  if (row.contacts_max > 0) add("contacts");
+  if (row.reached + row.failed < row.runs)
+    add(std::to_string(row.runs - row.failed - row.reached) + " missed the goal");
+  if (row.clearance_min < row.epsilon / 2) add("clearance below epsilon/2");
+  return why;
+}
+
+}  // namespace
+
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results) {
   EpsilonChoice c;
   std::size_t k = spec.params.size();
@@ -46,31 +67,32 @@ EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>
     row.value = text[eps];
     row.epsilon = eps;
     row.runs = runs.size();
-    row.all_reached = true;
+    row.clearance_min = std::numeric_limits<double>::infinity();
     double csum = 0;
     std::vector<double> ttg;
-    bool failed = false;
     for (const RunResult* r : runs) {
       if (!r->error.empty()) {
-        failed = true;
-        row.all_reached = false;
+        ++row.failed;
         continue;
       }
       csum += r->metrics.contacts;
       row.contacts_max = std::max(row.contacts_max, r->metrics.contacts);
-      if (r->metrics.reached_goal && r->metrics.time_to_goal)
+      row.clearance_min = std::min(row.clearance_min, kept_clearance(r->metrics));
+      if (r->metrics.reached_goal && r->metrics.time_to_goal) {
+        ++row.reached;
         ttg.push_back(*r->metrics.time_to_goal);
-      else
-        row.all_reached = false;
+      }
     }
+    row.all_reached = row.reached == row.runs;
     row.contacts_mean = csum / static_cast<double>(runs.size());
     row.time_to_goal_mean = mean(ttg);
+    row.unsafe_because = why_unsafe(row);
+    row.safe = row.unsafe_because.empty();
     const std::size_t idx = c.rows.size();
     c.rows.push_back(row);
-    if (!failed && row.contacts_max == 0) {
+    if (row.safe) {
       if (!c.safest) c.safest = idx;
-      if (row.all_reached &&
-          (!c.fastest || row.time_to_goal_mean < c.rows[*c.fastest].time_to_goal_mean))
+      if (!c.fastest || row.time_to_goal_mean < c.rows[*c.fastest].time_to_goal_mean)
         c.fastest = idx;
     }
   }

@@ -121,7 +121,8 @@ const char* const kMetricColumns[] = {"status",
                                       "omega_tv_per_s",
                                       "omega_sign_changes_per_s",
                                       "outcome",
-                                      "longest_stall"};
+                                      "longest_stall",
+                                      "min_clearance_after_settle"};
 
 }  // namespace
 
@@ -196,6 +197,10 @@ std::string results_csv_row(const RunResult& r) {
   num(m.omega_sign_changes_per_s);
   row += ',' + m.outcome;
   num(m.longest_stall);
+  if (m.min_clearance_after_settle)
+    num(*m.min_clearance_after_settle);
+  else
+    row += ',';
   row += '\n';
   return row;
 }

@@ -112,10 +112,75 @@ TEST(CsvRows, EveryRowAsWideAsTheHeader) {
   done.error.clear();
   done.metrics.outcome = "timed_out";
   done.metrics.longest_stall = 12.5;
+  done.metrics.min_clearance_after_settle = 4.25;
   const CsvTable t = parse_csv(results_csv(spec, {failed, done}));
   ASSERT_EQ(t.rows.size(), 2u);
   for (const auto& row : t.rows) EXPECT_EQ(row.size(), header.header.size());
   EXPECT_EQ(t.rows[1][t.column("outcome")], "timed_out");
   EXPECT_EQ(t.rows[1][t.column("longest_stall")], "12.5");
+  EXPECT_EQ(t.rows[1][t.column("min_clearance_after_settle")], "4.25");
   EXPECT_EQ(t.rows[0][t.column("outcome")], "");
+}
+
+namespace {
+
+// A finished run at epsilon `eps` with the given figures.
+RunResult epsilon_run(const SweepSpec& spec, std::size_t index, int contacts, bool reached,
+                      double clearance, double time_to_goal = 50) {
+  RunResult r;
+  r.combo = combination(spec, index);
+  r.metrics.contacts = contacts;
+  r.metrics.reached_goal = reached;
+  if (reached) r.metrics.time_to_goal = time_to_goal;
+  r.metrics.min_clearance = 0.1;  // at the start: not what counts
+  r.metrics.min_clearance_after_settle = clearance;
+  return r;
+}
+
+}  // namespace
+
+// Safe is zero contacts, the goal reached and clearance >= epsilon/2 in every
+// run: contacts alone would call epsilon 1 and 2 safe here.
+TEST(ChooseEpsilon, SafeNeedsTheGoalAndHalfEpsilonOfClearanceToo) {
+  SweepSpec spec;
+  spec.scene_path = "s.yaml";
+  spec.params.push_back({"formation.epsilon", {"1", "2", "4", "6"}});
+  const std::vector<RunResult> runs = {
+      epsilon_run(spec, 0, 0, true, 0.4),       // 1: clearance 0.4 < 0.5
+      epsilon_run(spec, 1, 0, false, 3.0),      // 2: missed the goal
+      epsilon_run(spec, 2, 0, true, 2.5, 70),   // 4: safe
+      epsilon_run(spec, 3, 0, true, 3.5, 60)};  // 6: safe and faster
+  const EpsilonChoice c = choose_epsilon(spec, runs);
+  ASSERT_EQ(c.rows.size(), 4u);
+  EXPECT_FALSE(c.rows[0].safe);
+  EXPECT_EQ(c.rows[0].unsafe_because, "clearance below epsilon/2");
+  EXPECT_FALSE(c.rows[1].safe);
+  EXPECT_EQ(c.rows[1].unsafe_because, "1 missed the goal");
+  EXPECT_TRUE(c.rows[2].safe);
+  ASSERT_TRUE(c.safest);
+  EXPECT_EQ(c.rows[*c.safest].value, "4");
+  ASSERT_TRUE(c.fastest);
+  EXPECT_EQ(c.rows[*c.fastest].value, "6");
+  EXPECT_DOUBLE_EQ(c.rows[2].clearance_min, 2.5);
+}
+
+// Without a clearance after settle_time (a run shorter than it), the whole
+// run's counts; contacts and a failed run make an epsilon unsafe.
+TEST(ChooseEpsilon, ContactsFailuresAndShortRuns) {
+  SweepSpec spec;
+  spec.scene_path = "s.yaml";
+  spec.params.push_back({"formation.epsilon", {"2", "3"}});
+  spec.seeds = std::pair<std::uint64_t, std::uint64_t>{1, 2};
+  std::vector<RunResult> runs = {epsilon_run(spec, 0, 2, true, 5), epsilon_run(spec, 1, 0, true, 5),
+                                 epsilon_run(spec, 2, 0, true, 5),
+                                 epsilon_run(spec, 3, 0, true, 5)};
+  runs[3].error = "numerical";
+  runs[2].metrics.min_clearance_after_settle.reset();
+  runs[2].metrics.min_clearance = 0.2;
+  const EpsilonChoice c = choose_epsilon(spec, runs);
+  ASSERT_EQ(c.rows.size(), 2u);
+  EXPECT_EQ(c.rows[0].unsafe_because, "contacts");
+  EXPECT_EQ(c.rows[1].unsafe_because, "1 failed; clearance below epsilon/2");
+  EXPECT_FALSE(c.safest);
+  EXPECT_FALSE(c.fastest);
 }

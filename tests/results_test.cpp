@@ -92,6 +92,7 @@ TEST(Sweep, OneRowPerCombinationAndJobsDoNotChangeRows) {
 
   const cv::Mat summary = formsim::test::read_png(d / "one/summary.png");
   ASSERT_FALSE(summary.empty());
+  EXPECT_EQ(summary.rows, 1500);  // four panels: contacts, time, missed runs, clearance
   EXPECT_GT(colour_stats(summary).first, 20u);
 }
 
@@ -161,23 +162,49 @@ TEST(Sweep, BadInputExitsTwo) {
   EXPECT_NE(k.err.find("no_such_key"), std::string::npos) << k.err;
 }
 
-TEST(Sweep, ChooseEpsilonPrintsTwoLinesAndAPlot) {
+TEST(Sweep, ChooseEpsilonSaysWhatSafeMeansAndWhereTheGridBoundsIt) {
   TempDir d;
+  const Result r = run_formsim(
+      std::string("sweep ") + scene("open-field") +
+      " --choose-epsilon --set formation.epsilon=1,3 --seeds 1..2 -q --out " + quote(d / "eps"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("safe means, in every run, zero contacts, the goal reached and a clearance "
+                       "after formation.settle_time of at least epsilon/2\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("  epsilon 1: 2/2 reached, contacts at most 0, clearance at least "),
+            std::string::npos)
+      << r.out;
+  // 1 is the grid's lowest value: the answer says the grid bounds it.
+  EXPECT_NE(r.out.find("smallest safe epsilon over all 2 runs: 1 (the lowest value swept: a "
+                       "smaller one may do too; sweep lower to find the edge)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("safe epsilon with the least mean time to goal: "), std::string::npos)
+      << r.out;
+  const cv::Mat img = formsim::test::read_png(d / "eps/epsilon.png");
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.rows, 1400);  // three panels: contacts, time, clearance
+  EXPECT_GT(colour_stats(img).first, 20u);
+}
+
+TEST(Sweep, ChooseEpsilonCountsARunThatMissesTheGoalAsUnsafe) {
+  TempDir d;
+  // Three seconds reach no goal: no run is safe, whatever its contacts.
   const Result r =
       run_formsim(std::string("sweep ") + scene("open-field") +
                   " --choose-epsilon --set formation.epsilon=1,3 --set time.duration=3 "
                   "--seeds 1..2 -q --out " +
                   quote(d / "eps"));
   ASSERT_EQ(r.code, 0) << r.err;
-  // 1 is the grid's lowest value: the answer says the grid bounds it.
-  EXPECT_NE(r.out.find("smallest epsilon with zero contacts over all 2 runs: 1 (the lowest value "
-                       "swept: a smaller one may do too; sweep lower to find the edge)\n"),
+  EXPECT_NE(r.out.find("  epsilon 3: 0/2 reached, contacts at most 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": not safe (2 missed the goal)\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("smallest safe epsilon over all 2 runs: none up to 3, the highest value "
+                       "swept: sweep higher, or a longer duration if runs missed the goal\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("epsilon with the least mean time to goal"), std::string::npos) << r.out;
-  const cv::Mat img = formsim::test::read_png(d / "eps/epsilon.png");
-  ASSERT_FALSE(img.empty());
-  EXPECT_GT(colour_stats(img).first, 20u);
+  EXPECT_NE(r.out.find("safe epsilon with the least mean time to goal: none\n"), std::string::npos)
+      << r.out;
 }
 
 TEST(Plot, RunPlotHasTheFigureSizeAndIsNotBlank) {

@@ -1,6 +1,7 @@
 // Tests of the simulation loop on small scenes built in code: goal reaching,
 // formation keeping, determinism of the trace, metrics and the time limit.
 #include "formsim/sim/simulation.hpp"
+#include "formsim/sim/goal_progress.hpp"
 #include "formsim/sim/trace_recorder.hpp"
 
 #include <gtest/gtest.h>
@@ -89,6 +90,50 @@ TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
   EXPECT_EQ(m.scene, "open-field");
   EXPECT_EQ(m.planner, "straight");
   EXPECT_EQ(m.seed, 1u);
+}
+
+// After settle_time the start beside the left wall no longer counts: the
+// clearance then is the least distance to the four walls' surfaces, taken
+// here from the frames by hand.
+TEST(Simulation, ClearanceAfterSettleTimeLeavesTheStartOut) {
+  Scene scene = open_field();
+  scene.formations[0].formation.settle_time = 5;
+  const double r = scene.formations[0].formation.agent_radius;
+  Simulation sim(scene);
+  double least = std::numeric_limits<double>::infinity();
+  while (!sim.finished()) {
+    sim.step();
+    if (sim.frame().time <= 5) continue;
+    for (const AgentFrame& a : sim.frame().agents)
+      least = std::min({least, a.p.x() - r, 300 - a.p.x() - r, a.p.y() - r, 300 - a.p.y() - r});
+  }
+  const Metrics m = sim.metrics();
+  EXPECT_NEAR(m.min_clearance, 5.0 - r, 1e-3);  // the whole run's: at the start
+  ASSERT_TRUE(m.min_clearance_after_settle);
+  EXPECT_NEAR(*m.min_clearance_after_settle, least, 1e-3);
+  EXPECT_GT(*m.min_clearance_after_settle, m.min_clearance + 5);
+
+  // A run that ends before settle_time has none.
+  scene.time.duration = 4;
+  Simulation short_run(scene);
+  short_run.run();
+  EXPECT_FALSE(short_run.metrics().min_clearance_after_settle);
+}
+
+// The way to the goal: 0 at the start, growing as the leader drives, 1 on
+// arrival, long before the time limit's fraction gets there.
+TEST(Simulation, GoalProgressRunsFromZeroToOneOnArrival) {
+  const Scene scene = open_field();
+  Simulation sim(scene);
+  EXPECT_NEAR(goal_progress(scene, sim.frame()), 0.0, 1e-9);
+  for (int i = 0; i < 2000; ++i) sim.step();
+  const double at20 = goal_progress(scene, sim.frame());
+  EXPECT_GT(at20, 0.3);
+  EXPECT_LT(at20, 0.8);
+  sim.run();
+  ASSERT_TRUE(sim.metrics().reached_goal);
+  EXPECT_DOUBLE_EQ(goal_progress(scene, sim.frame()), 1.0);
+  EXPECT_LT(sim.frame().time, 0.5 * scene.time.duration);
 }
 
 TEST(Simulation, FollowersKeepTheirSlotsAtTheEnd) {

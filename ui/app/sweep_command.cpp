@@ -178,6 +178,51 @@ int merge(const SweepCliOptions& o, const ui::Theme& theme) {
   return kExitOk;
 }
 
+// The choice of epsilon as text: each value's verdict, then the answers,
+// each saying what "safe" means, and where the grid bounds the answer.
+std::string epsilon_report(const sweep::EpsilonChoice& c) {
+  const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
+  std::string out =
+      "epsilon: safe means, in every run, zero contacts, the goal reached and a "
+      "clearance after formation.settle_time of at least epsilon/2\n";
+  char buf[256];
+  for (const auto& r : c.rows) {
+    std::string clearance = "(nothing in reach)";
+    if (std::isfinite(r.clearance_min)) {
+      std::snprintf(buf, sizeof buf, "%.2f", r.clearance_min);
+      clearance = buf;
+    }
+    const std::string verdict = r.safe ? "safe" : "not safe (" + r.unsafe_because + ")";
+    std::snprintf(buf, sizeof buf,
+                  "  epsilon %s: %zu/%zu reached, contacts at most %d, clearance at least %s: %s\n",
+                  r.value.c_str(), r.reached, r.runs, r.contacts_max, clearance.c_str(),
+                  verdict.c_str());
+    out += buf;
+  }
+  if (c.safest) {
+    std::snprintf(buf, sizeof buf, "smallest safe epsilon over all %zu runs: %s%s\n", per,
+                  c.rows[*c.safest].value.c_str(),
+                  *c.safest == 0 ? " (the lowest value swept: a smaller one may do too; sweep "
+                                   "lower to find the edge)"
+                                 : "");
+  } else {
+    std::snprintf(buf, sizeof buf, "smallest safe epsilon over all %zu runs: none%s\n", per,
+                  c.rows.empty() ? ""
+                                 : (" up to " + c.rows.back().value +
+                                    ", the highest value swept: sweep higher, or a longer duration "
+                                    "if runs missed the goal")
+                                       .c_str());
+  }
+  out += buf;
+  if (c.fastest)
+    std::snprintf(buf, sizeof buf,
+                  "safe epsilon with the least mean time to goal: %s (mean %.2f s)\n",
+                  c.rows[*c.fastest].value.c_str(), c.rows[*c.fastest].time_to_goal_mean);
+  else
+    std::snprintf(buf, sizeof buf, "safe epsilon with the least mean time to goal: none\n");
+  return out + buf;
+}
+
 int sweep(const SweepCliOptions& o) {
   // Read before any run: a malformed theme file fails the sweep at once.
   const ui::Theme theme = ui::load_default_theme();
@@ -303,28 +348,7 @@ int sweep(const SweepCliOptions& o) {
     const sweep::EpsilonChoice c = sweep::choose_epsilon(spec, results);
     ui::write_epsilon_png((out / "epsilon.png").string(), c,
                           results.empty() ? o.scene : results[0].metrics.scene, theme);
-    const std::size_t per = c.rows.empty() ? 0 : c.rows[0].runs;
-    // The lowest value of the grid bounds the answer: say so, rather than
-    // pass the grid's edge off as the smallest safe epsilon.
-    if (c.safest)
-      std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: %s%s",
-                    per, c.rows[*c.safest].value.c_str(),
-                    *c.safest == 0 ? " (the lowest value swept: a smaller one may do too; sweep "
-                                     "lower to find the edge)"
-                                   : "");
-    else
-      std::snprintf(buf, sizeof buf, "smallest epsilon with zero contacts over all %zu runs: none",
-                    per);
-    std::cout << buf << '\n';
-    if (c.fastest)
-      std::snprintf(buf, sizeof buf,
-                    "epsilon with the least mean time to goal (zero contacts, all reached): %s "
-                    "(mean %.2f s)",
-                    c.rows[*c.fastest].value.c_str(), c.rows[*c.fastest].time_to_goal_mean);
-    else
-      std::snprintf(buf, sizeof buf,
-                    "epsilon with the least mean time to goal (zero contacts, all reached): none");
-    std::cout << buf << '\n';
+    std::cout << epsilon_report(c);
   }
   std::cout << std::flush;
   return failed ? kExitFailure : kExitOk;

@@ -24,6 +24,33 @@ struct Group {
   std::map<double, std::vector<std::size_t>> at;  // x -> row indices
 };
 
+// The most runs any point of any group stands for.
+std::size_t runs_per_point(const std::vector<Group>& groups) {
+  std::size_t n = 0;
+  for (const Group& g : groups)
+    for (const auto& [x, rows] : g.at) n = std::max(n, rows.size());
+  return n;
+}
+
+// Per group, how many runs at each x satisfy `pred`.
+template <class Pred>
+std::vector<Series> count_of(Pred pred, const std::vector<Group>& groups, const CsvTable& table,
+                             bool seeds, const Theme& theme) {
+  std::vector<Series> out;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    Series s;
+    s.label = groups[g].label.empty() ? std::string(seeds ? "over seeds" : "") : groups[g].label;
+    s.color = theme.series_color(g).bgr();
+    for (const auto& [x, rows] : groups[g].at) {
+      s.x.push_back(x);
+      s.y.push_back(static_cast<double>(std::count_if(
+          rows.begin(), rows.end(), [&](std::size_t i) { return pred(table.rows[i]); })));
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace
 
 void write_summary_png(const std::string& path, const CsvTable& table, const Theme& theme) {
@@ -113,21 +140,42 @@ void write_summary_png(const std::string& path, const CsvTable& table, const The
                  xticks,
                  {},
                  true};
-  Chart ttg{
-      std::string("time to goal") + (seeds ? std::string(" (mean over seeds that reached)") : ""),
-      xl,
-      "time to goal (s)",
-      series_of("time_to_goal", true),
-      xticks,
-      {},
-      false};
-  Chart clr{std::string("minimum clearance") + per,
+  Chart ttg{std::string("time to goal") + (seeds ? std::string(" (mean over seeds that reached)")
+                                                 : " (gaps: missed the goal)"),
+            xl,
+            "time to goal (s)",
+            series_of("time_to_goal", true),
+            xticks,
+            {},
+            false};
+  // Where the agents start (a wall just behind them) would set the whole
+  // run's minimum; the figure shows the one once under way when the table
+  // has it.
+  const bool settled = table.column("min_clearance_after_settle") >= 0;
+  Chart clr{std::string(settled ? "minimum clearance after formation.settle_time"
+                                : "minimum clearance over the whole run") +
+                per,
             xl,
             "clearance (units)",
-            series_of("min_clearance", false),
+            series_of(settled ? "min_clearance_after_settle" : "min_clearance", false),
             xticks,
             {},
             true};
+  // Runs that missed the goal have no time to goal: counted here, they are
+  // not only gaps in the line above.
+  Chart missed{
+      "runs that missed the goal (of " + std::to_string(runs_per_point(groups)) + " per point)",
+      xl,
+      "runs",
+      count_of(
+          [&](const std::vector<std::string>& r) {
+            const int reached = table.column("reached_goal");
+            return reached >= 0 && r[reached] != "true";
+          },
+          groups, table, seeds, theme),
+      xticks,
+      {},
+      true};
   std::string title = "sweep summary: ";
   title += std::to_string(table.rows.size());
   title += " runs";
@@ -136,7 +184,7 @@ void write_summary_png(const std::string& path, const CsvTable& table, const The
     title += " of ";
     title += table.rows[0][sc];
   }
-  write_png(path, plot_charts(title, {contacts, ttg, clr}, theme, {1200, 1200}));
+  write_png(path, plot_charts(title, {contacts, ttg, missed, clr}, theme, {1200, 1500}));
 }
 
 void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
@@ -145,7 +193,13 @@ void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
   Series cx{"max contacts", {}, {}, theme.series_color(1).bgr(), true, true};
   Series tt{"mean (all runs reached)", {}, {}, theme.series_color(2).bgr(), false, true};
   Series tp{"mean (not all reached)", {}, {}, theme.series_color(4).bgr(), true, true};
+  Series cl{"least over runs", {}, {}, theme.series_color(3).bgr(), false, true};
+  Series half{"epsilon / 2 (safe above)", {}, {}, theme.series_color(5).bgr(), true, false};
   for (const auto& r : choice.rows) {
+    cl.x.push_back(r.epsilon);
+    cl.y.push_back(std::isfinite(r.clearance_min) ? r.clearance_min : NAN);
+    half.x.push_back(r.epsilon);
+    half.y.push_back(r.epsilon / 2);
     cm.x.push_back(r.epsilon);
     cm.y.push_back(r.contacts_mean);
     cx.x.push_back(r.epsilon);
@@ -183,9 +237,17 @@ void write_epsilon_png(const std::string& path, const EpsilonChoice& choice,
           {},
           marks2,
           false};
+  Chart d{std::string("clearance after settle_time vs epsilon") + per +
+              " (safe: above epsilon/2, no contacts, all reached)",
+          "formation.epsilon (scene units)",
+          "clearance (units)",
+          {half, cl},
+          {},
+          marks1,
+          true};
   std::string title = "choosing epsilon: ";
   title += scene_name;
-  write_png(path, plot_charts(title, {a, b}, theme, kChartPlotSize));
+  write_png(path, plot_charts(title, {a, b, d}, theme, {1200, 1400}));
 }
 
 }  // namespace formsim::ui

@@ -33,7 +33,7 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const FormationEntry&
   clearance_bound_.assign(n, -kInf);
   clearance_from_.assign(n, Vec2(0, 0));
   clearance_time_.assign(n, 0.0);
-  m_.min_clearance = kInf;
+  clearance_before_ = clearance_after_ = kInf;
   std::vector<UnicycleState> start(n);
   for (int i = 0; i < n; ++i) {
     const Pose p = physics.agent_pose(first_ + i);
@@ -48,21 +48,27 @@ MetricsAccumulator::MetricsAccumulator(const Scene& scene, const FormationEntry&
 }
 
 void MetricsAccumulator::update_clearance(double time, const std::vector<UnicycleState>& states) {
+  if (!settled_ && time > entry_.formation.settle_time) {
+    settled_ = true;
+    // Every agent is asked afresh for the new phase's minimum.
+    std::fill(clearance_bound_.begin(), clearance_bound_.end(), -kInf);
+  }
+  double& least = settled_ ? clearance_after_ : clearance_before_;
   for (std::size_t i = 0; i < states.size(); ++i) {
     // Both the agent and the obstacles may have come closer.
     const double moved =
         (states[i].p - clearance_from_[i]).norm() + obstacle_speed_ * (time - clearance_time_[i]);
-    if (clearance_bound_[i] - moved > m_.min_clearance) continue;
+    if (clearance_bound_[i] - moved > least) continue;
     // Looking `slack` beyond the minimum so far keeps the bound above it for
     // a while: an agent with nothing that close is not asked again every step
     // (with 300 agents, the outer ranks were). Exact below the minimum, so
     // the result is the same.
-    const double upto = (std::isfinite(m_.min_clearance) ? m_.min_clearance : kFar) + slack_;
+    const double upto = (std::isfinite(least) ? least : kFar) + slack_;
     const double c = physics_.clearance(first_ + static_cast<int>(i), upto);
     clearance_bound_[i] = c;
     clearance_from_[i] = states[i].p;
     clearance_time_[i] = time;
-    if (c < upto) m_.min_clearance = std::min(m_.min_clearance, c);
+    if (c < upto) least = std::min(least, c);
   }
 }
 
@@ -119,6 +125,8 @@ void MetricsAccumulator::after_step(double time, const std::vector<UnicycleState
 
 Metrics MetricsAccumulator::result() const {
   Metrics out = m_;
+  out.min_clearance = min_clearance();
+  if (std::isfinite(clearance_after_)) out.min_clearance_after_settle = clearance_after_;
   out.formation_error_rms =
       error_samples_ ? std::sqrt(error_sum_sq_ / static_cast<double>(error_samples_)) : 0.0;
   if (time_ > 0) {

@@ -22,6 +22,9 @@ std::string to_json(const Metrics& m) {
   // No obstacle or wall at all: there is no clearance to report.
   j["min_clearance"] =
       std::isfinite(m.min_clearance) ? nlohmann::ordered_json(m.min_clearance) : nullptr;
+  j["min_clearance_after_settle"] = m.min_clearance_after_settle
+                                        ? nlohmann::ordered_json(*m.min_clearance_after_settle)
+                                        : nullptr;
   j["formation_error_rms"] = m.formation_error_rms;
   j["formation_error_max"] = m.formation_error_max;
   j["saturated_time"] = m.saturated_time;

@@ -279,6 +279,10 @@ Metrics Simulation::metrics() const {
         std::max(out.omega_sign_changes_per_s, r.omega_sign_changes_per_s);
     out.longest_stall = std::max(out.longest_stall, r.longest_stall);
     out.min_clearance = std::min(out.min_clearance, r.min_clearance);
+    if (r.min_clearance_after_settle)
+      out.min_clearance_after_settle =
+          std::min(out.min_clearance_after_settle.value_or(*r.min_clearance_after_settle),
+                   *r.min_clearance_after_settle);
     out.formation_error_max = std::max(out.formation_error_max, r.formation_error_max);
     if (r.time_to_goal)
       out.time_to_goal = std::max(out.time_to_goal.value_or(*r.time_to_goal), *r.time_to_goal);

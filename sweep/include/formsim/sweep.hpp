@@ -123,19 +123,28 @@ std::optional<double> to_number(const std::string& s);
 double mean(const std::vector<double>& v);
 
 // Choosing epsilon from a sweep over formation.epsilon.
+// An epsilon is safe when every run at it completed with zero contacts,
+// reached the goal, and kept a clearance of at least epsilon/2 after
+// formation.settle_time (min_clearance_after_settle; the whole run's
+// min_clearance when the run ended before then).
 struct EpsilonChoice {
   struct Row {
     std::string value;
     double epsilon = 0;
     std::size_t runs = 0;
+    std::size_t reached = 0;  // runs that reached the goal
+    std::size_t failed = 0;   // runs that did not complete
     double contacts_mean = 0;
     int contacts_max = 0;
     bool all_reached = false;
     double time_to_goal_mean = 0;  // over runs that reached; NaN if none
+    double clearance_min = 0;      // the least over the runs; +inf if nothing in reach
+    bool safe = false;
+    std::string unsafe_because;  // empty when safe: which of the three it failed
   };
   std::vector<Row> rows;               // by epsilon
-  std::optional<std::size_t> safest;   // smallest epsilon with zero contacts in all runs
-  std::optional<std::size_t> fastest;  // min mean time to goal among zero-contact, all-reached
+  std::optional<std::size_t> safest;   // smallest safe epsilon
+  std::optional<std::size_t> fastest;  // least mean time to goal among the safe ones
 };
 EpsilonChoice choose_epsilon(const SweepSpec& spec, const std::vector<RunResult>& results);
 

@@ -40,8 +40,11 @@ struct Metrics {
   // formation, and the run ended early); or timed_out (duration ran out).
   std::string outcome = to_string(Outcome::TimedOut);
   std::optional<double> time_to_goal;
-  double path_length = 0;          // leader
-  double min_clearance = 0;        // agent surface to obstacle surface
+  double path_length = 0;    // leader
+  double min_clearance = 0;  // agent surface to obstacle surface
+  // The same after formation.settle_time, so that start poses near a wall do
+  // not set it; none when the run ends before then or nothing is in reach.
+  std::optional<double> min_clearance_after_settle;
   double formation_error_rms = 0;  // over pairs, / d, after settle_time
   double formation_error_max = 0;
   double saturated_time = 0;  // s during which any agent's command was clipped

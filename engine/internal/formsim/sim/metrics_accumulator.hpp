@@ -6,6 +6,7 @@
 #include "formsim/sim/contact_event.hpp"
 #include "formsim/sim/metrics.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace formsim {
@@ -22,7 +23,10 @@ class MetricsAccumulator {
 
   int contacts() const { return m_.contacts; }
   bool reached_goal() const { return m_.reached_goal; }
-  double min_clearance() const { return m_.min_clearance; }
+  double min_clearance() const { return std::min(clearance_before_, clearance_after_); }
+  // The smallest clearance after formation.settle_time: where the agents
+  // start (a wall just behind them) does not count. Infinite before then.
+  double min_clearance_after_settle() const { return clearance_after_; }
   double current_formation_error() const { return current_error_; }
   // The formation error's sum of squares and sample count so far, so that
   // several formations' errors combine into one rms.
@@ -59,6 +63,11 @@ class MetricsAccumulator {
   std::vector<double> clearance_bound_;
   std::vector<Vec2> clearance_from_;
   std::vector<double> clearance_time_;
+  // The minimum up to settle_time and after it; the bounds are checked
+  // against the one of the current phase, so each stays exact.
+  double clearance_before_;
+  double clearance_after_;
+  bool settled_ = false;
 };
 
 }  // namespace formsim
