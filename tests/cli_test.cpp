@@ -230,6 +230,21 @@ TEST(Cli, RunWritesVideoAndTrace) {
   EXPECT_EQ(slurp(trace).rfind("t,id,x,y,theta,v,omega", 0), 0u);
 }
 
+// A run over a second prints progress (stderr is not a terminal here: plain
+// lines): the time against duration and the way to the goal, which the
+// paper scene covers in about half its duration.
+TEST(Cli, ProgressShowsTheWayToTheGoal) {
+  TempDir dir;
+  const Result r =
+      run_formsim("run paper --size 640x360 --video " + quote((dir.path / "v.mp4").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex line(R"(formsim: t = [0-9.]+ / 120 s \( *([0-9]+)%\), +([0-9]+)% of the way )"
+                        R"(to the goal, [0-9]+ steps/s, contacts 0)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, line)) << r.err;
+  EXPECT_GT(std::stoi(m[2]), std::stoi(m[1]));  // the goal comes first
+}
+
 TEST(Cli, EditWithoutDisplayExits1) {
   const Result r =
       run_formsim("edit " + quote(scene("open-field")), "env -u DISPLAY -u WAYLAND_DISPLAY");

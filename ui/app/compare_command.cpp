@@ -4,6 +4,7 @@
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/goal_progress.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/compare.hpp"
 #include "formsim/ui/plot.hpp"
@@ -173,8 +174,14 @@ int compare(const CompareOptions& o) {
         const double w = std::chrono::duration<double>(Clock::now() - t0).count();
         if (w - last_progress > 0.2) {
           last_progress = w;
-          std::fprintf(stderr, "\rformsim: compare t = %.1f / %.0f s\033[K", now,
-                       loaded.scene.time.duration);
+          double way = 0;  // the planner farthest behind sets the pace
+          for (std::size_t i = 0; i < n; ++i)
+            way = i ? std::min(way, goal_progress(sims[i]->scene(), sims[i]->frame()))
+                    : goal_progress(sims[i]->scene(), sims[i]->frame());
+          std::fprintf(stderr,
+                       "\rformsim: compare t = %.1f / %.0f s, slowest %3.0f%% of the way to the "
+                       "goal\033[K",
+                       now, loaded.scene.time.duration, 100.0 * way);
         }
       }
     }

@@ -2,6 +2,7 @@
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/sim/goal_progress.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
 #include "formsim/ui/editor.hpp"
@@ -49,8 +50,11 @@ double seconds_since(Clock::time_point t0) {
 // Progress on stderr: a live line on a terminal, occasional plain lines otherwise.
 class Progress {
  public:
-  Progress(bool quiet, double duration)
-      : enabled_(!quiet), tty_(::isatty(STDERR_FILENO) == 1), duration_(duration) {}
+  Progress(bool quiet, const Scene& scene)
+      : enabled_(!quiet),
+        tty_(::isatty(STDERR_FILENO) == 1),
+        scene_(scene),
+        duration_(scene.time.duration) {}
 
   void update(const Frame& frame, std::uint64_t steps) {
     if (!enabled_) return;
@@ -60,11 +64,14 @@ class Progress {
     if (shown_ && wall - last_ < interval) return;
     last_ = wall;
     shown_ = true;
+    // Both: the time limit bounds the run, the goal usually ends it.
     const double pct = duration_ > 0 ? 100.0 * frame.time / duration_ : 0.0;
-    char buf[160];
+    char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "formsim: t = %.1f / %.0f s (%3.0f%%), %.0f steps/s, contacts %d", frame.time,
-                  duration_, pct, static_cast<double>(steps) / wall, frame.contacts_total);
+                  "formsim: t = %.1f / %.0f s (%3.0f%%), %3.0f%% of the way to the goal, %.0f "
+                  "steps/s, contacts %d",
+                  frame.time, duration_, pct, 100.0 * goal_progress(scene_, frame),
+                  static_cast<double>(steps) / wall, frame.contacts_total);
     if (tty_)
       std::cerr << '\r' << buf << "\033[K" << std::flush;
     else
@@ -78,6 +85,7 @@ class Progress {
  private:
   bool enabled_;
   bool tty_;
+  const Scene& scene_;
   double duration_;
   Clock::time_point start_ = Clock::now();
   double last_ = 0;
@@ -165,7 +173,7 @@ int run(const RunOptions& o) {
       sim->add_observer(plot.get());
     }
 
-    Progress progress(o.quiet, sim->scene().time.duration);
+    Progress progress(o.quiet, sim->scene());
     const auto t0 = Clock::now();
     std::uint64_t steps = 0;
     while (!sim->finished() && !g_interrupted) {
