@@ -3,6 +3,7 @@
 // whose state comes out as numpy arrays (docs/python.md). Long calls release
 // the GIL, so Python threads run scenes in parallel.
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/scene/formations.hpp"
 #include "formsim/scene/scene_io.hpp"
@@ -65,11 +66,9 @@ std::vector<std::string> overrides_of(const py::object& set,
   return out;
 }
 
-std::optional<PlannerKind> planner_of(const std::optional<std::string>& name) {
-  if (!name) return std::nullopt;
-  if (const auto p = from_string<PlannerKind>(*name)) return p;
-  throw py::value_error("unknown planner '" + *name + "' (expected " +
-                        vocabulary_names<PlannerKind>() + ")");
+std::optional<std::string> planner_of(const std::optional<std::string>& name) {
+  if (!name || find_planner(*name)) return name;
+  throw py::value_error(unknown_planner_message(*name));
 }
 
 // Points as an (N, 2) float64 array.
@@ -111,7 +110,7 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
   const LoadedScene loaded = scene_of(scene, overrides_of(set, seed));
   if (planner && *planner == "external")
     throw py::value_error("run(): an external planner needs a Simulation to command its leaders");
-  const std::optional<PlannerKind> kind = planner_of(planner);
+  const std::optional<std::string> kind = planner_of(planner);
   std::string json;
   {
     py::gil_scoped_release free;
@@ -320,12 +319,14 @@ PYBIND11_MODULE(_formsim, m) {
               d["spacing"] = e.formation.spacing;
               d["epsilon"] = e.formation.epsilon;
               d["agent_radius"] = e.formation.agent_radius;
+              d["planner"] = e.leader.planner;
+              d["planner_options"] = e.leader.planner_options;
               out.append(d);
             }
             return out;
           },
           "Each formation: leader, agents (ids), goal (x, y), goal_tolerance, speed, max_speed, "
-          "spacing, epsilon, agent_radius")
+          "spacing, epsilon, agent_radius, planner, planner_options (those the scene sets)")
       .def("__repr__", [](const Scene& s) { return "<formsim.Scene '" + s.name + "'>"; });
 
   m.def(
@@ -343,6 +344,32 @@ PYBIND11_MODULE(_formsim, m) {
       },
       py::arg("text"), py::arg("name") = "<string>",
       "Reads a scene from YAML text; errors name the file as `name`.");
+  m.def(
+      "planners",
+      [] {
+        py::list out;
+        for (const std::string& name : planner_names()) {
+          const PlannerInfo& p = *find_planner(name);
+          py::list options;
+          for (const PlannerOption& o : p.options) {
+            py::dict d;
+            d["name"] = o.name;
+            d["default"] = o.default_value;
+            d["help"] = o.help;
+            d["min"] = o.min;
+            d["max"] = o.max;
+            options.append(d);
+          }
+          py::dict d;
+          d["name"] = p.name;
+          d["help"] = p.help;
+          d["options"] = options;
+          out.append(d);
+        }
+        return out;
+      },
+      "The registered planners, as leader.planner and `planner=` name them: a dict each of "
+      "name, help and options (each name, default, help, min, max)");
   m.def("run", &run, py::arg("scene"), py::arg("planner") = py::none(), py::arg("set") = py::none(),
         py::arg("seed") = py::none(), py::arg("video") = py::none(), py::arg("trace") = py::none(),
         "Runs a scene to the end; returns the metrics as `formsim run --metrics` writes them. "

@@ -41,7 +41,7 @@ std::vector<RunResult> run_sweep(const SweepSpec& spec, const SweepOptions& opti
     results[k].combo = combination(spec, indices[k]);
     scenes[k] = load_scene_string(text, spec.scene_path, results[k].combo.overrides(spec)).scene;
     results[k].metrics.scene = scenes[k].name;
-    results[k].metrics.planner = to_string(scenes[k].formations.front().leader.planner);
+    results[k].metrics.planner = scenes[k].formations.front().leader.planner;
     results[k].metrics.seed = scenes[k].time.seed;
   }
 

@@ -151,7 +151,7 @@ Scene triangle_scene(double d, double delta, double heading_deg = 0, Vec2 lead =
       {"A1", Role::Leader, {}, lead.x(), lead.y(), heading_deg, std::nullopt},
       {"A2", Role::Sbc, {"A1"}, p2.x(), p2.y(), heading_deg, std::nullopt},
       {"A3", Role::Ssc, {"A1", "A2"}, p3.x(), p3.y(), heading_deg, std::nullopt}};
-  s.formations[0].leader.planner = PlannerKind::Straight;
+  s.formations[0].leader.planner = "straight";
   return s;
 }
 

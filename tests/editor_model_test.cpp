@@ -231,7 +231,7 @@ TEST(EditorModel, AddDeleteResizeRotate) {
 
 TEST(EditorModel, CyclePlannerVisitsAllThree) {
   EditorModel m = make_model();
-  EXPECT_EQ(m.scene().formations[0].leader.planner, PlannerKind::FreeRegion);
+  EXPECT_EQ(m.scene().formations[0].leader.planner, "free_region");
   EXPECT_EQ(m.cycle_planner(), "leader_only");
   EXPECT_EQ(m.cycle_planner(), "straight");
   EXPECT_EQ(m.cycle_planner(), "free_region");
@@ -239,7 +239,7 @@ TEST(EditorModel, CyclePlannerVisitsAllThree) {
   for (int i = 0; i < 3; ++i) {
     Simulation sim(m.scene());
     sim.step();
-    EXPECT_EQ(sim.planner_name(), to_string(m.scene().formations[0].leader.planner));
+    EXPECT_EQ(sim.planner_name(), m.scene().formations[0].leader.planner);
     m.cycle_planner();
   }
 }

@@ -158,7 +158,7 @@ TEST(Formations, RunReportsEveryFormation) {
 TEST(Formations, ContactsBetweenFormationsCountForBoth) {
   // Straight planners on the head-on line: the formations drive into each other.
   Scene s = registry::shipped("multi-head-on");
-  Simulation sim(s, {PlannerKind::Straight});
+  Simulation sim(s, {"straight"});
   sim.run();
   const Metrics m = sim.metrics();
   ASSERT_GT(m.contacts_agent_agent, 0);

@@ -92,7 +92,7 @@ Scene walled(double x, double theta_deg, Vec2 goal) {
   place(s.formations[0].agents[1], -17.3, 10);
   place(s.formations[0].agents[2], -17.3, -10);
   s.formations[0].leader.goal = goal;
-  s.formations[0].leader.planner = PlannerKind::FreeRegion;
+  s.formations[0].leader.planner = "free_region";
   return s;
 }
 

@@ -1,5 +1,6 @@
 // Scene loading, validation, saving, overrides and the geometry helpers.
 #include "formsim/scene/scene_io.hpp"
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/geometry.hpp"
 
 #include <gtest/gtest.h>
@@ -264,7 +265,7 @@ TEST(LoadString, DefaultsFillOptionalKeys) {
   EXPECT_EQ(s.time.seed, 1u);
   EXPECT_FALSE(s.bounds);
   EXPECT_EQ(s.formations[0].formation.epsilon, FormationSpec{}.epsilon);
-  EXPECT_EQ(s.formations[0].leader.planner, PlannerKind::FreeRegion);
+  EXPECT_EQ(s.formations[0].leader.planner, "free_region");
   EXPECT_EQ(s.formations[0].leader.sensor.rate_hz, 10);
   EXPECT_EQ(s.formations[0].leader.free_region_test, RegionTest::Exact);
   EXPECT_EQ(s.formations[0].leader.free_region_shape, RegionShape::Rectangle);
@@ -396,6 +397,41 @@ TEST(Roles, ToAndFromString) {
   EXPECT_STREQ(to_string(Role::Ssc), "ssc");
 }
 
+// ---- planners ---------------------------------------------------------------
+
+// An unknown planner is one line: where, the nearest registered name and all
+// of them.
+TEST(Planners, UnknownNameNamesTheNearestAndTheRegistered) {
+  const SceneError e = load_error(std::string(kMinimal) + "  planner: leader_onyl\n");
+  EXPECT_EQ(e.file(), "t.yaml");
+  EXPECT_EQ(e.line(), 11);
+  EXPECT_EQ(e.key_path(), "leader.planner");
+  EXPECT_EQ(e.message(),
+            "unknown planner 'leader_onyl' (did you mean 'leader_only'?) (registered: "
+            "free_region, leader_only, straight)");
+  const SceneError set = load_error(kMinimal, {"leader.planner=straigth"});
+  EXPECT_EQ(set.file(), "--set");
+  EXPECT_NE(set.message().find("did you mean 'straight'"), std::string::npos) << set.what();
+}
+
+// The shipped planners take no options: one given is refused where it is,
+// from the file or from --set.
+TEST(Planners, ShippedPlannersRefuseOptions) {
+  const SceneError e =
+      load_error(std::string(kMinimal) + "  planner: straight\n  planner_options: {gain: 2}\n");
+  EXPECT_EQ(e.line(), 12);
+  EXPECT_EQ(e.key_path(), "leader.planner_options.gain");
+  EXPECT_EQ(e.message(), "planner 'straight' takes no options, got 'gain'");
+  const SceneError set = load_error(kMinimal, {"leader.planner_options.gain=2"});
+  EXPECT_EQ(set.file(), "--set");
+  EXPECT_EQ(set.key_path(), "leader.planner_options.gain");
+  const SceneError not_a_number =
+      load_error(std::string(kMinimal) + "  planner_options: {gain: fast}\n");
+  EXPECT_EQ(not_a_number.key_path(), "leader.planner_options.gain");
+  EXPECT_EQ(load_error(std::string(kMinimal) + "  planner_options: 3\n").key_path(),
+            "leader.planner_options");
+}
+
 // ---- overrides --------------------------------------------------------------
 
 TEST(Overrides, ReplaceExistingScalar) {
@@ -404,7 +440,7 @@ TEST(Overrides, ReplaceExistingScalar) {
                                           "time.seed=7", "agents[1].leader=A1"})
                       .scene;
   EXPECT_EQ(s.formations[0].formation.epsilon, 5);
-  EXPECT_EQ(s.formations[0].leader.planner, PlannerKind::Straight);
+  EXPECT_EQ(s.formations[0].leader.planner, "straight");
   EXPECT_EQ(s.time.seed, 7u);
 }
 
@@ -474,7 +510,15 @@ TEST(SceneFormatDoc, ListsEveryVocabularysNames) {
   std::ifstream in(std::string(FORMSIM_SCENES_DIR) + "/../docs/scene-format.md");
   ASSERT_TRUE(in);
   const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  expect_documented<PlannerKind>(doc, "leader.planner");
+  // The planners are the registry's, in its order, each with its help.
+  std::string row = "| `leader.planner` | ";
+  for (const std::string& name : planner_names()) {
+    row.append(row.back() == ' ' ? "`" : ", `").append(name).append("`");
+    const std::string help_row = "| `" + name + "` | " + find_planner(name)->help + " |";
+    EXPECT_NE(doc.find(help_row), std::string::npos) << help_row;
+  }
+  EXPECT_NE(doc.find(row + " |"), std::string::npos) << row;
+  EXPECT_NE(doc.find("| `leader.planner_options` |"), std::string::npos);
   expect_documented<RegionTest>(doc, "leader.free_region_test");
   expect_documented<RegionShape>(doc, "leader.free_region_shape");
   expect_documented<SensorModel>(doc, "leader.sensor.model");
@@ -497,7 +541,6 @@ void expect_round_trip() {
 }
 
 TEST(Vocabulary, NamesRoundTrip) {
-  expect_round_trip<PlannerKind>();
   expect_round_trip<RegionTest>();
   expect_round_trip<RegionShape>();
   expect_round_trip<SensorModel>();
@@ -505,8 +548,9 @@ TEST(Vocabulary, NamesRoundTrip) {
   expect_round_trip<ReshapeKind>();
   expect_round_trip<Role>();
   expect_round_trip<Outcome>();
-  EXPECT_EQ(vocabulary_names<PlannerKind>(), "free_region, leader_only, straight");
-  EXPECT_EQ(vocabulary_names<PlannerKind>(", ", " or "), "free_region, leader_only or straight");
+  // The shipped planners come first, in the order messages have always listed them.
+  EXPECT_EQ(planner_list(), "free_region, leader_only, straight");
+  EXPECT_EQ(planner_list(", ", " or "), "free_region, leader_only or straight");
 }
 
 // The route, recovery, reshape and outcome keys, absent from the file, can

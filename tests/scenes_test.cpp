@@ -23,7 +23,7 @@ namespace {
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-Metrics run(const Scene& scene, std::optional<PlannerKind> planner = {}) {
+Metrics run(const Scene& scene, std::optional<std::string> planner = {}) {
   Simulation sim(scene, {planner});
   sim.run();
   return sim.metrics();
@@ -43,7 +43,7 @@ TEST_P(SceneRun, MeetsItsExpectations) {
 // arrived, unless the scene expects the goal to be found unreachable.
 TEST_P(SceneRun, NoContactsUnderFreeRegion) {
   const Scene scene = load_scene_file(GetParam()).scene;
-  const Metrics m = run(scene, PlannerKind::FreeRegion);
+  const Metrics m = run(scene, "free_region");
   EXPECT_EQ(m.contacts, 0);
   EXPECT_GT(m.min_clearance, 0.0);
   EXPECT_GT(m.path_length, 20.0);
@@ -102,8 +102,8 @@ INSTANTIATE_TEST_SUITE_P(Shipped, SceneRun, ::testing::ValuesIn(registry::shippe
 void expect_figures_5_and_6(SensorModel model, double straightness) {
   Scene scene = registry::shipped("paper");
   scene.formations[0].leader.sensor.model = model;
-  const Metrics alone = run(scene, PlannerKind::LeaderOnly);
-  const Metrics formation = run(scene, PlannerKind::FreeRegion);
+  const Metrics alone = run(scene, "leader_only");
+  const Metrics formation = run(scene, "free_region");
   EXPECT_GT(alone.contacts, 0);
   EXPECT_EQ(formation.contacts, 0);
   ASSERT_TRUE(formation.reached_goal);
@@ -136,7 +136,7 @@ int reached_cleanly(int first, int count, double noise, double bearing_deg, doub
     scene.formations[0].leader.sensor.noise = noise;
     scene.formations[0].leader.sensor.bearing_noise_deg = bearing_deg;
     scene.formations[0].leader.sensor.dropout = dropout;
-    const Metrics m = run(scene, PlannerKind::FreeRegion);
+    const Metrics m = run(scene, "free_region");
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     reached += m.reached_goal ? 1 : 0;
@@ -164,7 +164,7 @@ TEST(TrapsScenes, TheRouteGoesRoundEveryTrapCleanly) {
     Scene scene = registry::traps_scene(seed);
     EXPECT_NO_THROW(validate_scene(scene, scene.name)) << scene.name;
     scene.formations[0].leader.route = RouteKind::Grid;
-    const Metrics m = run(scene, PlannerKind::FreeRegion);
+    const Metrics m = run(scene, "free_region");
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LE(m.formation_error_rms, 0.05) << scene.name;
     EXPECT_NE(m.outcome, "unreachable") << scene.name;  // each is solvable by construction
@@ -436,7 +436,7 @@ TEST(GeneratedFamilies, EachFamilyHoldsWhatItSays) {
 // Pockets on the way, default settings: every run clean and arrived.
 TEST(GeneratedFamilies, PocketsAreLeftCleanly) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const Metrics m = run(registry::pockets_scene(seed), PlannerKind::FreeRegion);
+    const Metrics m = run(registry::pockets_scene(seed), "free_region");
     EXPECT_EQ(m.contacts, 0) << seed;
     EXPECT_TRUE(m.reached_goal) << seed;
   }

@@ -31,7 +31,7 @@ Scene open_field() {
   s.formations[0].leader.speed = 5;
   s.formations[0].leader.goal = Vec2(120, 280);
   s.formations[0].leader.goal_tolerance = 2;
-  s.formations[0].leader.planner = PlannerKind::Straight;
+  s.formations[0].leader.planner = "straight";
   return s;
 }
 
@@ -231,7 +231,7 @@ TEST(Simulation, TurnRateMetricsOfOneTurn) {
 // Posts on alternate sides of the open field's way, for the free-region planner.
 Scene weave() {
   Scene s = open_field();
-  s.formations[0].leader.planner = PlannerKind::FreeRegion;
+  s.formations[0].leader.planner = "free_region";
   s.formations[0].leader.goal = Vec2(280, 110);
   for (int k = 0; k < 4; ++k) {
     Obstacle o;
@@ -291,11 +291,20 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
 
 TEST(Simulation, PlannerOptionOverridesTheScenes) {
   Scene s = open_field();
-  s.formations[0].leader.planner = PlannerKind::LeaderOnly;
+  s.formations[0].leader.planner = "leader_only";
   EXPECT_EQ(Simulation(s).planner_name(), "leader_only");
   // --planner overrides the scene's.
-  Simulation ok(s, SimOptions{PlannerKind::Straight});
+  Simulation ok(s, SimOptions{"straight"});
   EXPECT_EQ(ok.planner_name(), "straight");
+  // A planner nobody registered is refused with the names of those registered.
+  try {
+    Simulation bad(s, SimOptions{"teleport"});
+    ADD_FAILURE() << "made a simulation with planner 'teleport'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("registered: free_region, leader_only, straight"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Simulation, NonFiniteStateThrowsNumericalError) {

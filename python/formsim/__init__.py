@@ -8,8 +8,8 @@
 See docs/python.md.
 """
 
-from ._formsim import (Scene, SceneError, Simulation, SweepError, load, loads, run, sweep_header,
-                       sweep_row, sweep_size)
+from ._formsim import (Scene, SceneError, Simulation, SweepError, load, loads, planners, run,
+                       sweep_header, sweep_row, sweep_size)
 
-__all__ = ["Scene", "SceneError", "Simulation", "SweepError", "load", "loads", "run",
+__all__ = ["Scene", "SceneError", "Simulation", "SweepError", "load", "loads", "planners", "run",
            "sweep_header", "sweep_row", "sweep_size"]

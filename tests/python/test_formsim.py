@@ -85,8 +85,17 @@ def test_set_as_list_or_dict_and_seed():
 def test_planner_by_name():
     straight = formsim.run("paper", planner="straight")
     assert straight["planner"] == "straight" and straight["contacts"] > 0
-    with pytest.raises(ValueError):
-        formsim.run("paper", planner="nope")
+    with pytest.raises(ValueError, match="did you mean 'straight'.*free_region, leader_only, straight"):
+        formsim.run("paper", planner="straigt")
+
+
+def test_planners_are_the_registry():
+    listed = formsim.planners()
+    assert [p["name"] for p in listed] == ["free_region", "leader_only", "straight"]
+    assert all(p["help"] and p["options"] == [] for p in listed)
+    for p in listed:
+        assert formsim.run("open-field", planner=p["name"], set={"time.duration": 0.5})["planner"] == p["name"]
+    assert formsim.load("paper").formations[0]["planner"] == "free_region"
 
 
 @needs_cli

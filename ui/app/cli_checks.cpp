@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/planning/planner_registry.hpp"
 
 #include <unistd.h>
 #include <cerrno>
@@ -41,10 +42,9 @@ void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quie
   sub.add_flag("-q,--quiet", quiet, "No progress output on stderr");
 }
 
-PlannerKind parse_planner(const std::string& option, const std::string& name) {
-  if (const std::optional<PlannerKind> kind = from_string<PlannerKind>(name)) return *kind;
-  throw BadInput{option + ": unknown planner '" + name + "' (expected " +
-                 vocabulary_names<PlannerKind>(", ", " or ") + ")"};
+std::string parse_planner(const std::string& option, const std::string& name) {
+  if (find_planner(name)) return name;
+  throw BadInput{option + ": " + unknown_planner_message(name)};
 }
 
 void check_writable(const std::string& target) {

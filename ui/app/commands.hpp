@@ -69,8 +69,9 @@ void add_set_and_quiet(CLI::App& sub, std::vector<std::string>& sets, bool& quie
 // (".mp4", ".png"), in any case. Throws BadInput.
 void check_extension(const std::string& option, const std::string& path, const std::string& ext);
 
-// A planner named by --planner or --planners (`option`). Throws BadInput.
-PlannerKind parse_planner(const std::string& option, const std::string& name);
+// A registered planner named by --planner or --planners (`option`), as
+// given. Throws BadInput.
+std::string parse_planner(const std::string& option, const std::string& name);
 
 // Fails early, before a long run, when an output cannot be written: a
 // folder, a device node or FIFO (the rename of the finished temporary file

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/compare.hpp"
@@ -223,7 +224,8 @@ Command add_compare_command(CLI::App& app) {
       "compare", "Run one scene under several planners side by side (video, plot, metrics table)");
   sub->add_option("SCENE", o->scene, "Scene file (YAML), or the name of a shipped scene")
       ->required();
-  sub->add_option("--planners", o->planners, "Comma-separated planners to compare")
+  sub->add_option("--planners", o->planners,
+                  "Comma-separated planners to compare (of " + planner_list() + ")")
       ->type_name("A,B,...")
       ->capture_default_str();
   sub->add_option("--video", o->video,

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "formsim/io/atomic_file.hpp"
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
@@ -128,7 +129,7 @@ int run(const RunOptions& o) {
     for (const std::string& w : scene_warnings(loaded.scene))
       std::cerr << o.scene << ": warning: " << w << '\n';
 
-  std::optional<PlannerKind> planner;
+  std::optional<std::string> planner;
   try {
     if (!o.planner.empty()) planner = parse_planner("--planner", o.planner);
   } catch (const BadInput& e) {
@@ -236,8 +237,7 @@ Command add_run_command(CLI::App& app) {
                   "Write a PNG figure: paths, formation snapshots with free regions, contacts, "
                   "and time series")
       ->type_name("OUT.png");
-  sub->add_option("--planner", o->planner,
-                  "Override leader.planner (" + vocabulary_names<PlannerKind>() + ")")
+  sub->add_option("--planner", o->planner, "Override leader.planner (" + planner_list() + ")")
       ->type_name("NAME");
   sub->add_option("--size", o->size, "Video size in pixels")
       ->type_name("WxH")

@@ -13,6 +13,7 @@
 
 #include "editor_window.hpp"
 
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/scene_io.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/ui/exit_codes.hpp"
@@ -263,13 +264,16 @@ int run_editor(const EditorOptions& options) {
   try {
     loaded = load_scene_file(options.scene_path, options.overrides);
     if (!options.planner.empty()) {
-      const std::optional<PlannerKind> kind = from_string<PlannerKind>(options.planner);
-      if (!kind) {
-        std::cerr << "formsim: --planner: unknown planner '" << options.planner
-                  << "' (expected one of " << vocabulary_names<PlannerKind>() << ")\n";
+      if (!find_planner(options.planner)) {
+        std::cerr << "formsim: --planner: " << unknown_planner_message(options.planner) << '\n';
         return kExitBadInput;
       }
-      for (FormationEntry& e : loaded.scene.formations) e.leader.planner = *kind;
+      // Another planner runs with its own defaults, as SimOptions::planner does.
+      for (FormationEntry& e : loaded.scene.formations)
+        if (e.leader.planner != options.planner) {
+          e.leader.planner = options.planner;
+          e.leader.planner_options.clear();
+        }
       validate_scene(loaded.scene, options.scene_path, loaded.lines);
     }
   } catch (const SceneError& e) {

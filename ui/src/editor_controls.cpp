@@ -4,7 +4,7 @@
 
 #include "editor_x11.hpp"
 
-#include "formsim/scene/vocabulary.hpp"
+#include "formsim/planning/planner_registry.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -32,8 +32,7 @@ bool display_available() {
 // ----------------------------------------------------------------- controls
 
 const std::vector<ControlHelp>& editor_controls() {
-  static const std::string cycle_planner =
-      "cycle the planner (" + vocabulary_names<PlannerKind>() + ") and restart";
+  static const std::string cycle_planner = "cycle the planner (" + planner_list() + ") and restart";
   static const std::vector<ControlHelp> rows = {
       {"space", "play / pause"},
       {"n", "single step (pauses)"},

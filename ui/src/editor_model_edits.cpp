@@ -3,6 +3,7 @@
 // validated before it is applied.
 #include "formsim/ui/editor_model.hpp"
 
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/scene_io.hpp"
 
@@ -328,15 +329,18 @@ bool EditorModel::rotate_selected(double deg) {
 }
 
 std::string EditorModel::cycle_planner() {
-  const auto planners = vocabulary(PlannerKind{});
+  const std::vector<std::string> planners = planner_names();
   std::size_t next = 0;
   for (std::size_t i = 0; i < planners.size(); ++i)
-    if (scene_.formations.front().leader.planner == planners[i].value)
-      next = (i + 1) % planners.size();
+    if (scene_.formations.front().leader.planner == planners[i]) next = (i + 1) % planners.size();
   Scene s = scene_;
-  for (FormationEntry& e : s.formations) e.leader.planner = planners[next].value;
-  apply(s, std::string("planner ") + planners[next].name);
-  return to_string(scene_.formations.front().leader.planner);
+  // Options are their planner's own: the next one starts from its defaults.
+  for (FormationEntry& e : s.formations) {
+    e.leader.planner = planners[next];
+    e.leader.planner_options.clear();
+  }
+  apply(s, "planner " + planners[next]);
+  return scene_.formations.front().leader.planner;
 }
 
 }  // namespace formsim::ui

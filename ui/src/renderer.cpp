@@ -27,7 +27,7 @@ Renderer::Renderer(const Scene& scene, cv::Size size, const Theme& theme)
 void Renderer::set_scene(const Scene& scene) {
   scene_ = scene;
   agents_ = all_agents(scene_);
-  planner_name_ = to_string(scene.formations.front().leader.planner);
+  planner_name_ = scene.formations.front().leader.planner;
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < agents_.size(); ++i) index[agents_[i].id] = static_cast<int>(i);
   leader_index_.assign(agents_.size(), {});

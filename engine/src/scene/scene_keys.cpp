@@ -86,6 +86,23 @@ struct Codec<E> {
   static E read(YamlReader& r, const Val& v, const char*) { return r.name<E>(v); }
   static void emit(YAML::Emitter& out, E x) { out << to_string(x); }
 };
+// A map of names to numbers (leader.planner_options): which names are valid
+// is the planner's to say, checked by validation.
+template <>
+struct Codec<std::map<std::string, double>> {
+  static std::map<std::string, double> read(YamlReader& r, const Val& v, const char*) {
+    MapReader m(r, v);
+    std::map<std::string, double> out;
+    for (const std::string& key : m.keys()) out[key] = r.number(m.required(key));
+    m.finish();
+    return out;
+  }
+  static void emit(YAML::Emitter& out, const std::map<std::string, double>& x) {
+    out << YAML::Flow << YAML::BeginMap;
+    for (const auto& [key, value] : x) out << YAML::Key << key << YAML::Value << number_text(value);
+    out << YAML::EndMap;
+  }
+};
 template <class T>
 struct Codec<std::optional<T>> {
   static std::optional<T> read(YamlReader& r, const Val& v, const char* shape) {
@@ -99,6 +116,7 @@ struct Field {
   const char* key;
   bool required;
   bool scalar;  // --set may set it; a list (leader.goal) it may not
+  bool open;    // a map whose every key --set may set (kAnyKey)
   void (*read)(YamlReader&, const Val&, S&);
   bool (*saved)(const S&);
   void (*emit)(YAML::Emitter&, const S&);  // the value
@@ -121,6 +139,8 @@ template <class T>
 constexpr bool kIsList = std::is_same_v<T, Vec2> || std::is_same_v<T, std::vector<Vec2>>;
 template <class T>
 constexpr bool kIsList<std::optional<T>> = kIsList<T>;
+template <class T>
+constexpr bool kIsOpenMap = std::is_same_v<T, std::map<std::string, double>>;
 
 template <auto M, Save save, bool required = false, const char* shape = nullptr>
 constexpr Field<typename MemberOf<M>::Owner> row(const char* key) {
@@ -128,7 +148,8 @@ constexpr Field<typename MemberOf<M>::Owner> row(const char* key) {
   using T = typename MemberOf<M>::Type;
   return {key,
           required,
-          !kIsList<T>,
+          !kIsList<T> && !kIsOpenMap<T>,
+          kIsOpenMap<T>,
           [](YamlReader& r, const Val& v, S& s) { s.*M = Codec<T>::read(r, v, shape); },
           [](const S& s) {
             if constexpr (save == Save::IfSet)
@@ -186,10 +207,14 @@ void add_table(std::span<const Field<S>> fields, const std::string& path, KeyMap
                std::set<std::string>& maps) {
   std::set<std::string>& here = keys[path];
   for (const Field<S>& f : fields) {
-    if (f.nested)
+    if (f.nested) {
       f.nested(path + "." + f.key, keys, maps);
-    else if (f.scalar)
+    } else if (f.open) {
+      maps.insert(path + "." + f.key);
+      keys[path + "." + f.key].insert(kAnyKey);
+    } else if (f.scalar) {
       here.insert(f.key);
+    }
   }
 }
 
@@ -199,6 +224,7 @@ constexpr Field<typename MemberOf<M>::Owner> block(const char* key) {
   using S = typename MemberOf<M>::Owner;
   using Sub = typename MemberOf<M>::Type;
   return {key,
+          false,
           false,
           false,
           [](YamlReader& r, const Val& v, S& s) {
@@ -261,6 +287,7 @@ constexpr Field<LeaderSpec> kLeaderKeys[] = {
     required<&LeaderSpec::goal>("goal"),
     always<&LeaderSpec::goal_tolerance>("goal_tolerance"),
     always<&LeaderSpec::planner>("planner"),
+    if_changed<&LeaderSpec::planner_options>("planner_options"),
     block<&LeaderSpec::sensor, kSensorKeys>("sensor"),
     always<&LeaderSpec::free_region_test>("free_region_test"),
     always<&LeaderSpec::free_region_shape>("free_region_shape"),

@@ -31,6 +31,10 @@ void emit_keys(YAML::Emitter& out, const LeaderSpec& v);
 void emit_keys(YAML::Emitter& out, const Expect& v);
 void emit_keys(YAML::Emitter& out, const ExpectUnder& v);
 
+// In add_scalar_keys' sets: the map takes any key (leader.planner_options,
+// whose names the chosen planner checks).
+inline constexpr const char* kAnyKey = "*";
+
 // The tables' scalar keys by the path of their map (`prefix` + block, nested
 // blocks below it), and their nested maps, which --set may create. The
 // parts: an agent's keys before its leaders and pose, and after; each

@@ -7,6 +7,7 @@
 #include "yaml_reader.hpp"
 
 #include "formsim/io/suggest.hpp"
+#include "formsim/planning/planner_registry.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -134,7 +135,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
     if (!child.IsDefined()) {
       node.remove(seg.key);  // undo any zombie
       const auto ks = known_scalars().find(schema);
-      if (last && ks != known_scalars().end() && ks->second.count(seg.key)) {
+      if (last && ks != known_scalars().end() &&
+          (ks->second.count(seg.key) || ks->second.count(detail::kAnyKey))) {
         node[seg.key] = parsed;
         return here;
       }
@@ -150,7 +152,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
       for (auto it = node.begin(); it != node.end(); ++it)
         if (it->first.IsScalar()) near.push_back(it->first.Scalar());
       if (ks != known_scalars().end())
-        near.insert(near.end(), ks->second.begin(), ks->second.end());
+        for (const std::string& k : ks->second)
+          if (k != detail::kAnyKey) near.push_back(k);
       set_fail(path, "no key '" + seg.key + "' " +
                          (walked.empty() ? "at the top level" : "in '" + walked + "'") +
                          " of this scene, and it is not a settable optional key" +
@@ -202,7 +205,17 @@ std::string apply_scene_override(YAML::Node root, const std::string& text) {
 std::vector<std::string> scene_scalar_keys() {
   std::vector<std::string> out;
   for (const auto& [section, keys] : known_scalars())
-    for (const std::string& k : keys) out.push_back(section.empty() ? k : section + "." + k);
+    for (const std::string& k : keys) {
+      if (k != detail::kAnyKey) {
+        out.push_back(section.empty() ? k : section + "." + k);
+        continue;
+      }
+      // A map of any names: those the registered planners' options have.
+      std::set<std::string> named;
+      for (const std::string& planner : planner_names())
+        for (const PlannerOption& o : find_planner(planner)->options)
+          if (named.insert(o.name).second) out.push_back(section + "." + o.name);
+    }
   return out;
 }
 

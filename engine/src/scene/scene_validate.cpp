@@ -4,6 +4,7 @@
 // path was not in the file, e.g. a default value).
 #include "scene_validate_detail.hpp"
 
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
 #include "formsim/scene/scene_io.hpp"
@@ -327,6 +328,11 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   if (L.sensor.dropout >= 1)
     c.fail("leader.sensor.dropout", "a probability below 1, got " + num(L.sensor.dropout));
   c.positive("leader.stall_time", L.stall_time);
+  const PlannerInfo* planner = find_planner(L.planner);
+  if (!planner) c.fail("leader.planner", unknown_planner_message(L.planner));
+  for (const auto& [name, value] : L.planner_options)
+    if (const std::string why = planner_option_problem(*planner, name, value); !why.empty())
+      c.fail("leader.planner_options." + name, why);
 
   // obstacles
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {

@@ -222,6 +222,12 @@ bool MapReader::has(const std::string& key) const {
                      [&](const Entry& e) { return e.key == key; });
 }
 
+std::vector<std::string> MapReader::keys() const {
+  std::vector<std::string> out;
+  for (const Entry& e : entries_) out.push_back(e.key);
+  return out;
+}
+
 std::optional<Val> MapReader::optional(const std::string& key) {
   asked_.push_back(key);
   for (Entry& e : entries_) {

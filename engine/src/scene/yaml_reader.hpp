@@ -76,6 +76,8 @@ class MapReader {
   // Fails unless v is a mapping with plain-scalar, distinct keys.
   MapReader(YamlReader& reader, const Val& v);
   bool has(const std::string& key) const;
+  // Every key, in document order: for maps whose keys are names, not a schema.
+  std::vector<std::string> keys() const;
   std::optional<Val> optional(const std::string& key);
   Val required(const std::string& key);
   // Reports the first key (in document order) that was never read.

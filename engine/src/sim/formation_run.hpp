@@ -16,6 +16,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace formsim {
@@ -49,15 +50,15 @@ struct FormationRun {
   const PhysicsWorld* physics_;
   ExternalPlanner* external = nullptr;  // the planner, when it is the caller's commands
 
-  // `planner_kind` none: the caller's commands (ExternalPlanner).
+  // `planner_name` none: the caller's commands (ExternalPlanner).
   FormationRun(const Scene& s, std::size_t k, int first_agent,
-               std::optional<PlannerKind> planner_kind, const PhysicsWorld& physics,
+               const std::optional<std::string>& planner_name, const PhysicsWorld& physics,
                PlannerView& view_out)
       : scene(s),
         entry(s.formations[k]),
         first(first_agent),
         formation(entry),
-        planner(planner_kind ? make_planner(*planner_kind, scene, entry, formation)
+        planner(planner_name ? make_planner(*planner_name, scene, entry, formation)
                              : std::make_unique<ExternalPlanner>()),
         metrics(scene, entry, formation, physics, first_agent),
         physics_(&physics) {
@@ -73,7 +74,7 @@ struct FormationRun {
       view_out.last_scan.reserve(static_cast<std::size_t>(entry.leader.sensor.rays));
       view_out.sensed_points.reserve(ObstacleMemory::kPointReserve);
     }
-    if (!planner_kind) external = static_cast<ExternalPlanner*>(planner.get());
+    if (!planner_name) external = static_cast<ExternalPlanner*>(planner.get());
     states.resize(entry.agents.size());
     saturated.assign(entry.agents.size(), 0);
   }

@@ -77,18 +77,17 @@ struct Simulation::Impl {
   Impl(const Scene& s, const SimOptions& opt)
       : scene(s),
         planner_name(opt.external ? "external"
-                                  : to_string(opt.planner.value_or(
-                                        scene.formations.front().leader.planner))),
+                                  : opt.planner.value_or(scene.formations.front().leader.planner)),
         overlays(opt.overlays),
         physics(world_scene(s)) {
     const std::size_t n_formations = scene.formations.size();
     frame.planners.resize(n_formations);
     for (std::size_t k = 0; k < n_formations; ++k) {
-      const std::optional<PlannerKind> kind =
+      const std::optional<std::string> planner =
           opt.external ? std::nullopt
                        : std::optional(opt.planner.value_or(scene.formations[k].leader.planner));
       runs.push_back(std::make_unique<FormationRun>(
-          scene, k, static_cast<int>(first_agent(scene, k)), kind, physics, view_of(k)));
+          scene, k, static_cast<int>(first_agent(scene, k)), planner, physics, view_of(k)));
     }
     frame.agents.resize(static_cast<std::size_t>(physics.agent_count()));
     read_poses();

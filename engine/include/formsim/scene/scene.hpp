@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,7 +79,10 @@ struct LeaderSpec {
   double speed = 5;
   Vec2 goal{0, 0};
   double goal_tolerance = 2;
-  PlannerKind planner = PlannerKind::FreeRegion;
+  // A registered planner's name (planning/planner_registry.hpp), and the
+  // values of its options the scene sets (the others keep their defaults).
+  std::string planner = "free_region";
+  std::map<std::string, double> planner_options;
   SensorSpec sensor;
   RegionTest free_region_test = RegionTest::Exact;
   RegionShape free_region_shape = RegionShape::Rectangle;

@@ -1,7 +1,8 @@
 // The scene format's closed vocabularies: each enum has one table of
 // {value, name, help}, and everything that names its values (the reader and
-// writer, --planner, the editor's planner cycling, the messages that list the
-// valid names) takes them from that table, so a value is added in one row.
+// writer, the messages that list the valid names) takes them from that
+// table, so a value is added in one row. The planners are no closed set:
+// planning/planner_registry.hpp lists them.
 #pragma once
 
 #include <optional>
@@ -16,16 +17,6 @@ struct VocabularyEntry {
   E value;
   const char* name;  // as written in a scene file and on the command line
   const char* help;  // one line, for help texts and docs
-};
-
-// The leader's planner (planning/planner.hpp makes one from its kind).
-enum class PlannerKind { FreeRegion, LeaderOnly, Straight };
-inline constexpr VocabularyEntry<PlannerKind> kPlannerKinds[] = {
-    {PlannerKind::FreeRegion, "free_region",
-     "Table 1: the formation's free region steers the leader"},
-    {PlannerKind::LeaderOnly, "leader_only",
-     "Table 1 with the region shrunk to the leader (Figure 5)"},
-    {PlannerKind::Straight, "straight", "straight at the goal, no avoidance"},
 };
 
 // How a free-region placement is checked against the leader's memory.
@@ -82,9 +73,6 @@ inline constexpr VocabularyEntry<Outcome> kOutcomes[] = {
 };
 
 // Each enum's table, found by argument-dependent lookup.
-constexpr std::span<const VocabularyEntry<PlannerKind>> vocabulary(PlannerKind) {
-  return kPlannerKinds;
-}
 constexpr std::span<const VocabularyEntry<RegionTest>> vocabulary(RegionTest) {
   return kRegionTests;
 }

@@ -25,7 +25,11 @@ class StepObserver {
 };
 
 struct SimOptions {
-  std::optional<PlannerKind> planner;  // none: the scene's leader.planner
+  // A registered planner (planning/planner_registry.hpp) for every leader;
+  // none: each scene's leader.planner. The scene's leader.planner_options
+  // apply to its own planner only: another runs with its defaults. The
+  // constructor throws std::invalid_argument for a name not registered.
+  std::optional<std::string> planner;
   // Fill the frame's drawing aids: the planners' free and swept regions, the
   // sensed points and the predicted sweeps of what moves. A run that draws
   // nothing (metrics, trace, sweeps) turns them off and skips their cost.

@@ -11,7 +11,6 @@ namespace formsim {
 
 class ExternalPlanner : public Planner {
  public:
-  const char* name() const override { return "external"; }
   bool uses_sensor() const override { return true; }
   Command plan(const PlannerInput&, PlannerView& view) override {
     view.step = TableStep::GoToDestination;

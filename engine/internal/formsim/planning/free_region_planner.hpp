@@ -41,9 +41,6 @@ class FreeRegionPlanner : public Planner {
  public:
   FreeRegionPlanner(const Scene& scene, const FormationEntry& f, const Formation& formation,
                     bool leader_only, FreeRegionParams params = {});
-  const char* name() const override {
-    return to_string(leader_only_ ? PlannerKind::LeaderOnly : PlannerKind::FreeRegion);
-  }
   bool uses_sensor() const override { return true; }
   Command plan(const PlannerInput& in, PlannerView& view) override;
   const std::vector<Vec2>* reshape_target() const override {

@@ -5,6 +5,7 @@
 
 #include "formsim/control/formation.hpp"
 #include "formsim/control/unicycle.hpp"
+#include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/scene.hpp"
 #include "formsim/sim/frame.hpp"
 
@@ -32,7 +33,6 @@ struct PlannerInput {
 class Planner {
  public:
   virtual ~Planner() = default;
-  virtual const char* name() const = 0;
   // Planners that sense get the leader's range sensor and obstacle memory.
   virtual bool uses_sensor() const { return false; }
   // The leader's command for the next step. `view` is the frame's overlay state.
@@ -44,9 +44,23 @@ class Planner {
   virtual double reshape_rate() const { return 0.0; }
 };
 
-// The planner of each PlannerKind (the names are in scene/vocabulary.hpp).
-std::unique_ptr<Planner> make_planner(PlannerKind kind, const Scene& scene, const FormationEntry& f,
-                                      const Formation& formation);
+// A planner the engine builds with its insides: the shipped planners' entries
+// in the registry (planning/planner_registry.hpp) pair a PlannerInfo with one.
+using EnginePlannerFactory = std::unique_ptr<Planner> (*)(const PlannerSetup& setup,
+                                                          const Formation& formation);
+struct EnginePlanner {
+  PlannerInfo info;
+  EnginePlannerFactory make;
+};
+// The shipped planners, in the order their names are listed
+// (planner_factory.cpp): the registry's first entries.
+std::vector<EnginePlanner> shipped_planners();
+
+// The registered planner `name` for formation `f`, with f's
+// leader.planner_options when `name` is f's own planner, else the defaults.
+// Throws std::invalid_argument for a name not registered.
+std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
+                                      const FormationEntry& f, const Formation& formation);
 
 // Leader steering shared by the planners: turn toward `desired` heading at
 // `speed`. The turn rate is limited so that no follower's slot has to move

@@ -7,7 +7,6 @@ namespace formsim {
 class StraightPlanner : public Planner {
  public:
   StraightPlanner(const FormationEntry& f, const Formation& formation);
-  const char* name() const override { return to_string(PlannerKind::Straight); }
   Command plan(const PlannerInput& in, PlannerView& view) override;
 
  private:

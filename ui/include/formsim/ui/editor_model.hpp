@@ -82,9 +82,10 @@ class EditorModel {
   bool resize_selected(double factor);
   // Rotates the selected box (or polygon) by deg, counter-clockwise.
   bool rotate_selected(double deg);
-  // free_region -> leader_only -> straight -> free_region; returns the new
-  // name. Changes every formation's leader.planner to the one after the
-  // first formation's (it is saved with the scene).
+  // The registered planners in turn (free_region -> leader_only -> straight
+  // -> ... -> free_region); returns the new name. Changes every formation's
+  // leader.planner to the one after the first formation's, with that
+  // planner's default options (it is saved with the scene).
   std::string cycle_planner();
   // Replaces the scene wholesale if valid (used by tests and undo-like code).
   bool apply(const Scene& candidate, const std::string& what);
