@@ -41,6 +41,21 @@ set_tests_properties(soak PROPERTIES LABELS soak ENVIRONMENT FORMSIM_SOAK=1 TIME
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# A planner registered by a program of its own (examples/custom_planner): the
+# example is built and run here, and its planner's file is linked into a
+# registry test of its own, so that the engine suite's planners stay the
+# shipped ones.
+add_subdirectory(${PROJECT_SOURCE_DIR}/examples/custom_planner
+                 ${CMAKE_CURRENT_BINARY_DIR}/custom_planner_example)
+add_executable(formsim_planner_registry_tests custom_planner/planner_registry_test.cpp
+                                              ${PROJECT_SOURCE_DIR}/examples/custom_planner/beeline_planner.cpp)
+target_link_libraries(formsim_planner_registry_tests PRIVATE formsim_engine GTest::gtest_main)
+target_compile_definitions(formsim_planner_registry_tests PRIVATE
+                           FORMSIM_BINARY="$<TARGET_FILE:custom_planner>")
+target_include_directories(formsim_planner_registry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(formsim_planner_registry_tests custom_planner)
+formsim_test_target(formsim_planner_registry_tests)
+
 if(NOT FORMSIM_UI)
   return()
 endif()
