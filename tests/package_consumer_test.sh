@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the build into a scratch prefix, builds tests/package_consumer
-# against it with find_package(formsim) and runs the paper scene with it.
+# against it with find_package(formsim) and runs the paper scene with it;
+# then builds examples/custom_planner the same way and runs its scene.
 # Usage: package_consumer_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1 src=$2
@@ -13,3 +14,9 @@ cmake --build "$work/build" >/dev/null
 out=$("$work/build/consumer" "$src/scenes/paper.yaml")
 echo "$out"
 [ "$out" = "paper-figure-4: contacts 0, reached_goal true" ]
+cmake -S "$src/examples/custom_planner" -B "$work/example" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/example" >/dev/null
+out=$("$work/example/custom_planner" "$src/examples/custom_planner/beeline.yaml")
+echo "$out"
+[ "$out" = "beeline: the leader drove 24.994 in 10.00 s" ]
