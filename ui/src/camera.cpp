@@ -58,19 +58,21 @@ WorldRect scene_view_rect(const Scene& scene) {
   return r;
 }
 
-Camera::Camera(const WorldRect& view, cv::Size image, int margin_px) : view_(view), image_(image) {
+Camera::Camera(const WorldRect& view, cv::Size image, int margin_px, int top_px)
+    : view_(view), image_(image) {
+  top_px = std::clamp(top_px, 0, image.height / 2);
   const double w = std::max(1.0, image.width - 2.0 * margin_px);
-  const double h = std::max(1.0, image.height - 2.0 * margin_px);
+  const double h = std::max(1.0, image.height - top_px - 2.0 * margin_px);
   const double vw = std::max(view.width(), 1e-9);
   const double vh = std::max(view.height(), 1e-9);
   scale_ = std::min(w / vw, h / vh);
   // Centre the view in the image.
   ox_ = 0.5 * (image.width - scale_ * vw);
-  oy_ = 0.5 * (image.height - scale_ * vh);
+  oy_ = top_px + 0.5 * (image.height - top_px - scale_ * vh);
 }
 
-Camera Camera::fit(const Scene& scene, cv::Size image, int margin_px) {
-  return Camera(scene_view_rect(scene), image, margin_px);
+Camera Camera::fit(const Scene& scene, cv::Size image, int margin_px, int top_px) {
+  return Camera(scene_view_rect(scene), image, margin_px, top_px);
 }
 
 cv::Point2d Camera::to_pixel(const Vec2& world) const {

@@ -20,10 +20,10 @@ WorldRect scene_view_rect(const Scene& scene);
 class Camera {
  public:
   Camera() = default;
-  // Fits `view` into `image` leaving at least `margin_px` on every side and
-  // centring the other axis.
-  Camera(const WorldRect& view, cv::Size image, int margin_px = 16);
-  static Camera fit(const Scene& scene, cv::Size image, int margin_px = 16);
+  // Fits `view` into `image` below its top `top_px` rows (a title's band),
+  // leaving at least `margin_px` on every side and centring the other axis.
+  Camera(const WorldRect& view, cv::Size image, int margin_px = 16, int top_px = 0);
+  static Camera fit(const Scene& scene, cv::Size image, int margin_px = 16, int top_px = 0);
 
   cv::Point2d to_pixel(const Vec2& world) const;
   Vec2 to_world(const cv::Point2d& pixel) const;
