@@ -232,12 +232,13 @@ inline void draw_obstacle_shape(cv::Mat& img, const ObstacleShape& s, const cv::
   outline_obstacle(img, s, edge, edge_thickness);
 }
 
+// `head_px`: the length of the head's strokes.
 inline void arrow(cv::Mat& img, const cv::Point2d& from, const cv::Point2d& to, const cv::Scalar& c,
-                  int thickness) {
+                  int thickness, double head_px = 10) {
   const double len = std::hypot(to.x - from.x, to.y - from.y);
   if (len < 1) return;
   cv::arrowedLine(img, fx(from), fx(to), c, thickness, cv::LINE_AA, kShift,
-                  std::min(0.35, 10.0 / len));
+                  std::min(0.35, head_px / len));
 }
 
 }  // namespace formsim::ui::render_detail
