@@ -221,7 +221,7 @@ TEST(Renderer, DrawsTheCommandedSlotsAsRings) {
   const Vec2 slot(150, 60);  // open ground
   f.planners.front().commanded_slots = {slot};
   r.draw(f, with);
-  const double ring_px = r.camera().to_pixels(s.formations[0].formation.agent_radius);
+  const double ring_px = r.agent_radius_px();  // as large as the agents are drawn
   const cv::Point c = pixel(r.camera(), slot);
   const cv::Point on(c.x + static_cast<int>(std::lround(ring_px)), c.y);
   const cv::Vec3b before = plain.at<cv::Vec3b>(on), after = with.at<cv::Vec3b>(on);

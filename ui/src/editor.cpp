@@ -68,6 +68,7 @@ EditorWindow::EditorWindow(EditorModel& model, const EditorOptions& options, con
       running_(options.play) {
   RenderOptions ro = renderer_.options();
   ro.hud = false;  // this window draws its own HUD
+  ro.agent_scale = options.agent_scale;
   renderer_.set_options(ro);
   window_ = "formsim - ";
   window_ += model.scene().name.empty() ? model.path() : model.scene().name;

@@ -57,8 +57,7 @@ void EditorWindow::draw_selection() {
     case Selection::Kind::Agent: {
       const AgentSpec* a = selected_agent(scene, s);
       if (!a) return;
-      const double r =
-          std::max(3.0, cam.to_pixels(scene.formations.front().formation.agent_radius)) + px(4);
+      const double r = renderer_.agent_radius_px() + px(4);  // around the disk as drawn
       cv::circle(image_, cam.to_pixel(Vec2(a->x, a->y)), static_cast<int>(r), c, th, cv::LINE_AA);
       return;
     }

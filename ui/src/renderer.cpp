@@ -34,10 +34,50 @@ void Renderer::set_scene(const Scene& scene) {
   for (std::size_t i = 0; i < agents_.size(); ++i)
     for (const auto& id : agents_[i].leaders)
       if (auto it = index.find(id); it != index.end()) leader_index_[i].push_back(it->second);
-  camera_ = Camera::fit(scene_, size_, theme_.margin_px);
-  background_valid_ = false;
+  fit_camera();
   trails_.assign(agents_.size(), {});
   if (trails_.size() != agents_.size()) reset();
+}
+
+double default_agent_scale(double diameter_px, double unit) {
+  return diameter_px > 0 ? std::max(1.0, kMinAgentPixels * unit / diameter_px) : 1.0;
+}
+
+void Renderer::set_options(const RenderOptions& o) {
+  const bool refit =
+      o.title != options_.title || o.unit_height != options_.unit_height || o.hud != options_.hud;
+  options_ = o;
+  if (refit) fit_camera();
+}
+
+int Renderer::title_band() const {
+  return title_band_height(options_.title, theme_.font_scale, unit());
+}
+
+void Renderer::fit_camera() {
+  const int band = title_band();
+  camera_ = Camera::fit(scene_, size_, theme_.margin_px, band);
+  // A scene that leaves room above it goes below the HUD (and the legend
+  // beside it) instead of under them, at the same scale.
+  if (options_.hud) {
+    const int pad = static_cast<int>(px(8));
+    const int hud = static_cast<int>(4 + scene_.formations.size()) * hud_line_height() + 2 * pad;
+    const double spare =
+        size_.height - band - 2.0 * theme_.margin_px - camera_.to_pixels(camera_.view().height());
+    if (spare >= hud) camera_ = Camera::fit(scene_, size_, theme_.margin_px, band + hud);
+  }
+  background_valid_ = false;
+}
+
+double Renderer::agent_scale() const {
+  if (options_.agent_scale > 0) return options_.agent_scale;
+  const double radius = scene_.formations.front().formation.agent_radius;
+  return default_agent_scale(2 * camera_.to_pixels(radius), unit());
+}
+
+double Renderer::agent_radius_px() const {
+  const double true_px = camera_.to_pixels(scene_.formations.front().formation.agent_radius);
+  return std::max(3.0, true_px * agent_scale());
 }
 
 void Renderer::set_camera(const Camera& camera) {
@@ -52,13 +92,17 @@ void Renderer::reset() {
   trails_.assign(agents_.size(), {});
   trail_tiles_.clear();
   contacts_.clear();
+  drawn_.reset();
   last_step_.reset();
   last_time_ = -1;
 }
 
-double Renderer::px(double width_at_720) const {
-  return width_at_720 * std::max(0.5, size_.height / 720.0);
+double Renderer::unit() const {
+  const int h = options_.unit_height > 0 ? options_.unit_height : size_.height;
+  return std::max(0.5, h / 720.0);
 }
+
+double Renderer::px(double width_at_720) const { return width_at_720 * unit(); }
 
 void Renderer::accumulate(const Frame& frame) {
   if (last_step_ && *last_step_ == frame.step && frame.time == last_time_) return;
@@ -147,6 +191,7 @@ void Renderer::draw_background(cv::Mat& img) const {
     if (o.motion) draw_motion_path(o, img);
   for (const auto& o : scene_.obstacles)
     if (!o.motion) draw_obstacle(o, theme_.obstacle, img);
+  draw_title(img, options_.title, theme_, unit());
 }
 
 void Renderer::draw(const Frame& frame, cv::Mat& out) {
@@ -167,10 +212,12 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
       Color fill = k == 0 ? theme_.free_region : theme_.agent_color(scene_, first_agent(scene_, k));
       fill.a = theme_.free_region.a;
       blend_fill(out, mask_, pts_, fill);
+      add(drawn_, LegendItem::FreeRegion);
     }
 
   const double r_px =
       std::max(3.0, camera_.to_pixels(scene_.formations.front().formation.agent_radius));
+  const double agent_px = agent_radius_px();  // agents and their slots, drawn enlarged
 
   // Goals: tolerance disk (cached with the background), ring and crosshair.
   for (std::size_t k = 0; k < goal_disks_.size(); ++k) {
@@ -231,7 +278,7 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     for (std::size_t k = 0; k < planners; ++k) {
       const std::vector<Vec2>& slots = planner_of(frame, k).commanded_slots;
       const std::size_t first = first_agent(scene_, k);
-      const int r = static_cast<int>(std::lround(r_px * kOne));
+      const int r = static_cast<int>(std::lround(agent_px * kOne));
       for (std::size_t i = 0; i < slots.size(); ++i)
         cv::circle(out, fx(camera_.to_pixel(slots[i])), r,
                    theme_.agent_color(scene_, first + i).bgr(),
@@ -243,17 +290,17 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
     const auto& a = frame.agents[i];
     if (!a.p.allFinite()) continue;
     const cv::Point2d c = camera_.to_pixel(a.p);
-    const int r = static_cast<int>(std::lround(r_px * kOne));
+    const int r = static_cast<int>(std::lround(agent_px * kOne));
     cv::circle(out, fx(c), r, theme_.agent_color(scene_, i).bgr(), cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(out, fx(c), r, theme_.agent_outline.bgr(), thick(px(theme_.agent_outline_width)),
                cv::LINE_AA, kShift);
     const cv::Point2d e(std::cos(a.theta), -std::sin(a.theta));
-    const cv::Point2d t0 = c + e * (0.35 * r_px);
-    const cv::Point2d t1 = c + e * (r_px + std::max(3.0, 0.6 * r_px));
+    const cv::Point2d t0 = c + e * (0.35 * agent_px);
+    const cv::Point2d t1 = c + e * (agent_px + std::max(3.0, 0.6 * agent_px));
     cv::line(out, fx(t0), fx(t1), theme_.agent_outline.bgr(), thick(px(theme_.heading_width)) + 1,
              cv::LINE_AA, kShift);
-    cv::line(out, fx(t0), fx(c + e * r_px), theme_.heading.bgr(), thick(px(theme_.heading_width)),
-             cv::LINE_AA, kShift);
+    cv::line(out, fx(t0), fx(c + e * agent_px), theme_.heading.bgr(),
+             thick(px(theme_.heading_width)), cv::LINE_AA, kShift);
   }
 
   if (options_.contacts) {
@@ -265,9 +312,15 @@ void Renderer::draw(const Frame& frame, cv::Mat& out) {
           theme_.contact.bgr(), cv::MARKER_TILTED_CROSS, size, thick(px(theme_.contact_width)),
           cv::LINE_AA);
     }
+    if (!contacts_.empty()) add(drawn_, LegendItem::Contact);
   }
 
   if (options_.hud) draw_hud(frame, out);
+  if (options_.legend) {
+    const cv::Size box = legend_size(drawn_, theme_.font_scale, unit());
+    const int pad = static_cast<int>(px(8));
+    draw_legend(out, {size_.width - pad - box.width, title_band() + pad}, drawn_, theme_, unit());
+  }
 }
 
 }  // namespace formsim::ui

@@ -64,19 +64,23 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
     blend_draw(img, mask_, pixel_box(pts_, w + 2), theme_.swept_region.bgr(),
                theme_.swept_region.alpha(),
                [&](cv::Mat& m, const cv::Scalar& c) { poly_line(m, pts_, true, c, w); });
+    add(drawn_, LegendItem::SweptRegion);
   }
   for (const auto& sweep : view.moving_sweeps) {
     to_fx(camera_, sweep, pts_);
     blend_fill(img, mask_, pts_, theme_.moving_sweep);
+    add(drawn_, LegendItem::PredictedMotion);
   }
   if (view.route.size() >= 2) {
     to_fx(camera_, view.route, pts_);
     const int w = thick(px(theme_.overlay_width));
     blend_draw(img, mask_, pixel_box(pts_, w + 2), theme_.route.bgr(), theme_.route.alpha(),
                [&](cv::Mat& m, const cv::Scalar& c) { poly_line(m, pts_, false, c, w); });
+    add(drawn_, LegendItem::Route);
   }
   for (const auto& p : view.sensed_points)
     stamp_dot(img, fx(camera_.to_pixel(p)), theme_.sensed_point.bgr());
+  if (!view.sensed_points.empty()) add(drawn_, LegendItem::SensedPoints);
   if (leader >= frame.agents.size()) return;
   // Heading arrows from the leader.
   const Vec2 lp = frame.agents[leader].p;
@@ -87,21 +91,16 @@ void Renderer::draw_planner(const PlannerView& view, const Frame& frame, cv::Mat
     return cv::Point2d(from.x + len * std::cos(heading), from.y - len * std::sin(heading));
   };
   const int aw = thick(px(theme_.arrow_width));
-  arrow(img, from, tip(view.goal_heading), theme_.goal_heading.bgr(), aw);
-  arrow(img, from, tip(view.chosen_heading), theme_.chosen_heading.bgr(), aw);
-  // The Table 1 step beside the leader.
-  const double fs = theme_.font_scale * px(1.0) * 0.9;
-  const char* label = to_string(view.step);
-  const cv::Point org(
-      static_cast<int>(from.x +
-                       camera_.to_pixels(scene_.formations.front().formation.agent_radius) + px(6)),
-      static_cast<int>(from.y - px(8)));
-  stamp_text(img, text_stamp(5, label, fs, thick(px(3))), org, theme_.background.bgr());
-  stamp_text(img, text_stamp(6, label, fs, thick(px(1))), org, theme_.hud_text.bgr());
+  arrow(img, from, tip(view.goal_heading), theme_.goal_heading.bgr(), aw, px(10));
+  arrow(img, from, tip(view.chosen_heading), theme_.chosen_heading.bgr(), aw, px(10));
+  add(drawn_, LegendItem::GoalHeading);
+  add(drawn_, LegendItem::ChosenHeading);
+  // (The Table 1 step is the HUD's; beside the leader it would cover the obstacles.)
 }
 
 const Renderer::TextStamp& Renderer::text_stamp(std::size_t slot, std::string_view text,
                                                 double scale, int thickness) {
+  if (text_stamps_.size() <= slot) text_stamps_.resize(slot + 1);
   TextStamp& t = text_stamps_[slot];
   if (!t.coverage.empty() && t.text == text && t.scale == scale && t.thickness == thickness)
     return t;
@@ -127,10 +126,20 @@ void Renderer::stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org,
   if (!clip.empty()) blend_coverage(img(clip), t.coverage(clip - at.tl()), color, 1.0);
 }
 
+int Renderer::hud_line_height() const {
+  int base = 0;
+  const cv::Size one = cv::getTextSize("Hg", cv::FONT_HERSHEY_SIMPLEX, theme_.font_scale * px(1.0),
+                                       thick(px(1)), &base);
+  return one.height + static_cast<int>(px(7));
+}
+
 void Renderer::draw_hud(const Frame& frame, cv::Mat& img) {
-  const bool has_planner = !frame.planners.front().free_region.empty() ||
-                           !frame.planners.front().swept_region.empty() ||
-                           !frame.planners.front().sensed_points.empty();
+  auto has_planner = [&](std::size_t k) {
+    const PlannerView& v = frame.planners[k];
+    return !v.free_region.empty() || !v.swept_region.empty() || !v.sensed_points.empty();
+  };
+  const std::size_t planners = std::min(scene_.formations.size(), frame.planners.size());
+  if (hud_lines_.size() < 4 + planners) hud_lines_.resize(4 + planners);
   // The lines are assigned, not rebuilt, so their buffers are reused.
   char buf[128];
   std::size_t n = 0;
@@ -141,24 +150,30 @@ void Renderer::draw_hud(const Frame& frame, cv::Mat& img) {
   std::snprintf(buf, sizeof buf, "formation error %.3f", frame.formation_error);
   hud_lines_[n++].assign(buf);
   hud_lines_[n++].assign("planner ").append(planner_name_.empty() ? "-" : planner_name_);
+  // The Table 1 step: one line, or one per formation named by its leader.
   if (frame.finished && frame.reached_goal)
     hud_lines_[n++].assign(to_string(TableStep::Arrived));
-  else if (has_planner)
-    hud_lines_[n++].assign(to_string(frame.planners.front().step));
+  else
+    for (std::size_t k = 0; k < planners; ++k) {
+      if (!has_planner(k)) continue;
+      std::string& line = hud_lines_[n++];
+      line.clear();
+      if (planners > 1) line.append(agents_[first_agent(scene_, k)].id).append(": ");
+      line.append(to_string(frame.planners[k].step));
+    }
   const double fs = theme_.font_scale * px(1.0);
   const int th = thick(px(1));
-  int base = 0;
-  const cv::Size one = cv::getTextSize("Hg", cv::FONT_HERSHEY_SIMPLEX, fs, th, &base);
   int width = 0;
   for (std::size_t i = 0; i < n; ++i)
     width = std::max(width, text_stamp(i, hud_lines_[i], fs, th).size.width);
   const int pad = static_cast<int>(px(8));
-  const int lh = one.height + static_cast<int>(px(7));
-  const cv::Rect box(pad, pad, width + 2 * pad, static_cast<int>(n) * lh + pad);
+  const int top = title_band() + pad;
+  const int lh = hud_line_height();
+  const cv::Rect box(pad, top, width + 2 * pad, static_cast<int>(n) * lh + pad);
   const Color& bg = theme_.hud_background;
   blend_solid(img, box, bg.bgr(), bg.alpha());
   for (std::size_t i = 0; i < n; ++i)
-    stamp_text(img, text_stamps_[i], cv::Point(2 * pad, pad + static_cast<int>(i + 1) * lh),
+    stamp_text(img, text_stamps_[i], cv::Point(2 * pad, top + static_cast<int>(i + 1) * lh),
                theme_.hud_text.bgr());
 }
 

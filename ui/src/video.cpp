@@ -131,8 +131,9 @@ void VideoSink::finish() {
 }
 
 VideoRecorder::VideoRecorder(const Simulation& sim, const std::string& target, cv::Size size,
-                             const Theme& theme, double fps)
+                             const Theme& theme, double fps, const RenderOptions& options)
     : renderer_(sim.scene(), size, theme), sink_(target, size, fps) {
+  renderer_.set_options(options);
   renderer_.set_planner_name(sim.planner_name());
   emit(sim.frame());
 }

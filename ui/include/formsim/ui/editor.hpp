@@ -18,6 +18,7 @@ struct EditorOptions {
   bool play = false;                   // start running (run --window) instead of paused
   std::string planner;                 // non-empty: overrides leader.planner at start
   std::vector<std::string> overrides;  // --set key=value, applied when loading
+  double agent_scale = 0;              // RenderOptions::agent_scale
 };
 
 class EditorUnavailable : public std::runtime_error {

@@ -8,6 +8,7 @@
 #include "formsim/scene/scene.hpp"
 #include "formsim/sim/frame.hpp"
 #include "formsim/ui/camera.hpp"
+#include "formsim/ui/captions.hpp"
 #include "formsim/ui/theme.hpp"
 
 #include <opencv2/core.hpp>
@@ -26,7 +27,22 @@ struct RenderOptions {
   bool planner_overlays = true;
   bool contacts = true;
   bool hud = true;
+  // Agents are drawn this many times their true radius (drawing only);
+  // 0: default_agent_scale of their true size at this image's scale.
+  double agent_scale = 0;
+  bool legend = false;  // a box naming the overlays drawn so far, top right
+  std::string title;    // when not empty, a band above the scene holds it
+  // The image height the theme's widths and text are scaled for (0: the
+  // image's own): a compare panel is scaled for the whole frame.
+  int unit_height = 0;
 };
+
+// Agents narrower than this at 720 pixels high are hard to see in a talk;
+// like the theme's widths it grows with the image (21 px at 1080).
+inline constexpr double kMinAgentPixels = 14;
+// The scale that draws an agent `diameter_px` across at least
+// kMinAgentPixels * `unit` (the image's height / 720), and never shrinks it.
+double default_agent_scale(double diameter_px, double unit = 1);
 
 class Renderer {
  public:
@@ -43,7 +59,7 @@ class Renderer {
   void reset();
 
   void set_planner_name(std::string name) { planner_name_ = std::move(name); }
-  void set_options(const RenderOptions& o) { options_ = o; }
+  void set_options(const RenderOptions& o);
   const RenderOptions& options() const { return options_; }
   // Replaces the scene (the editor changed it); the background is redrawn.
   void set_scene(const Scene& scene);
@@ -51,6 +67,12 @@ class Renderer {
   const Camera& camera() const { return camera_; }
   cv::Size size() const { return size_; }
   const Theme& theme() const { return theme_; }
+  // The scale agents are drawn at, and their drawn radius in pixels.
+  double agent_scale() const;
+  double agent_radius_px() const;
+  // What the overlays drawn since the last reset() were, for the legend.
+  const LegendItems& legend_items() const { return drawn_; }
+  double unit() const;  // px(1): pixels per pixel of a 720-pixel-high image
 
  private:
   void ensure_background();
@@ -62,6 +84,9 @@ class Renderer {
   // `leader`: the index in frame.agents of the leader whose planner it is.
   void draw_planner(const PlannerView& view, const Frame& frame, cv::Mat& img, std::size_t leader);
   void draw_hud(const Frame& frame, cv::Mat& img);
+  void fit_camera();
+  int hud_line_height() const;
+  int title_band() const;
   void extend_trail(std::size_t agent, int thickness);
   void blend_trail(std::size_t agent, const cv::Scalar& color, cv::Mat& img) const;
   double px(double width_at_720) const;  // theme width -> pixels at this size
@@ -72,6 +97,7 @@ class Renderer {
   Theme theme_;
   Camera camera_;
   RenderOptions options_;
+  LegendItems drawn_;
   std::string planner_name_;
   std::vector<std::vector<int>> leader_index_;  // per agent: indices of its leaders
 
@@ -97,14 +123,14 @@ class Renderer {
   std::vector<TrailTiles> trail_tiles_;
 
   // Reused per frame so drawing allocates nothing once warm: the coverage
-  // mask of translucent shapes, the points of the shape at hand, the HUD.
+  // mask of translucent shapes, the points of the shape at hand, the HUD
+  // (four lines and a Table 1 step per formation).
   cv::Mat mask_;
   std::vector<cv::Point> pts_;
-  std::array<std::string, 5> hud_lines_;
+  std::vector<std::string> hud_lines_;
 
   // Text as antialiased coverage, drawn again only when its string changes:
-  // most HUD lines and the step label stay the same for many frames, and the
-  // label's thick outline is hundreds of round-capped strokes.
+  // most HUD lines stay the same for many frames.
   struct TextStamp {
     std::string text;
     double scale = 0;
@@ -113,7 +139,7 @@ class Renderer {
     cv::Mat coverage;  // CV_8UC1
     cv::Point offset;  // coverage's top-left from the text origin
   };
-  std::array<TextStamp, 7> text_stamps_;  // HUD lines 0-4, label outline 5, label 6
+  std::vector<TextStamp> text_stamps_;  // one per HUD line
   const TextStamp& text_stamp(std::size_t slot, std::string_view text, double scale, int thickness);
   static void stamp_text(cv::Mat& img, const TextStamp& t, cv::Point org, const cv::Scalar& color);
 

@@ -64,7 +64,7 @@ class VideoSink {
 class VideoRecorder : public StepObserver {
  public:
   VideoRecorder(const Simulation& sim, const std::string& target, cv::Size size, const Theme& theme,
-                double fps = 30);
+                double fps = 30, const RenderOptions& options = {});
   void after_step(const Simulation& sim, const Frame& frame) override;
   void finish() { sink_.finish(); }
 
