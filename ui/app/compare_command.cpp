@@ -1,6 +1,7 @@
 // formsim compare: one scene under several planners, stepped in lockstep,
 // with a side-by-side video, an overlay plot and a metrics table.
 #include "commands.hpp"
+#include "video_look.hpp"
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
@@ -34,6 +35,7 @@ struct CompareOptions {
   std::string size = "1280x720";
   std::vector<std::string> sets;
   bool quiet = false;
+  VideoLook look;
 };
 
 volatile std::sig_atomic_t g_compare_stop = 0;
@@ -127,7 +129,9 @@ int compare(const CompareOptions& o) {
     const double fps = 30;
     if (!o.video.empty()) {
       sink = std::make_unique<ui::VideoSink>(o.video, size, fps);
-      split = std::make_unique<ui::SplitScreen>(loaded.scene, planners, size, theme);
+      split = std::make_unique<ui::SplitScreen>(
+          loaded.scene, planners, size, theme,
+          ui::SplitScreenOptions{o.look.title, o.look.legend, o.look.agent_scale});
       for (std::size_t i = 0; i < n; ++i) split->draw(i, sims[i]->frame());
       sink->write(split->image());
     }
@@ -232,10 +236,12 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--plot", o->plot,
                   "Write a PNG: the leaders' paths of every planner, and metric bars")
       ->type_name("OUT.png");
-  sub->add_option("--size", o->size, "Video size in pixels (each panel W/n x H)")
+  sub->add_option("--size", o->size,
+                  "Video size in pixels (the panels in the grid that shows the scene largest)")
       ->type_name("WxH")
       ->capture_default_str();
   add_set_and_quiet(*sub, o->sets, o->quiet);
+  add_video_look_options(*sub, o->look);
   sub->footer(
       "Prints a metrics table (one row per planner) on stdout. Exit status: 0 when every run "
       "completed (contacts do not change it, unlike 'run'), 2 on bad input, 1 on any other "

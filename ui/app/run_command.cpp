@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "video_look.hpp"
 
 #include "formsim/io/atomic_file.hpp"
 #include "formsim/scene/scene_io.hpp"
@@ -35,6 +36,7 @@ struct RunOptions {
   bool quiet = false;
   bool window = false;
   bool strict = false;  // exit 4 when the goal is not reached
+  VideoLook look;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -113,6 +115,7 @@ int run(const RunOptions& o) {
     eo.play = true;
     eo.planner = o.planner;
     eo.overrides = o.sets;
+    eo.agent_scale = o.look.agent_scale;
     try {
       return ui::run_editor(eo);
     } catch (const ui::EditorUnavailable& e) {
@@ -156,7 +159,12 @@ int run(const RunOptions& o) {
     }
     std::unique_ptr<ui::VideoRecorder> video;
     if (!o.video.empty()) {
-      video = std::make_unique<ui::VideoRecorder>(*sim, o.video, size, ui::load_default_theme());
+      ui::RenderOptions ro;
+      ro.agent_scale = o.look.agent_scale;
+      ro.legend = o.look.legend;
+      ro.title = o.look.title;
+      video = std::make_unique<ui::VideoRecorder>(*sim, o.video, size, ui::load_default_theme(), 30,
+                                                  ro);
       sim->add_observer(video.get());
     }
     std::unique_ptr<ui::PlotRecorder> plot;
@@ -243,6 +251,7 @@ Command add_run_command(CLI::App& app) {
       ->type_name("WxH")
       ->capture_default_str();
   add_set_and_quiet(*sub, o->sets, o->quiet);
+  add_video_look_options(*sub, o->look);
   sub->add_flag("--strict", o->strict,
                 "Exit 4 when the run completes without contacts but the goal is not reached");
   sub->add_flag("--window", o->window,
@@ -250,7 +259,8 @@ Command add_run_command(CLI::App& app) {
                 "(see `formsim edit --help` for the controls)")
       ->excludes("--video")
       ->excludes("--metrics")
-      ->excludes("--trace");
+      ->excludes("--trace")
+      ->excludes("--title");
   return {sub, [o]() { return run(*o); }};
 }
 
