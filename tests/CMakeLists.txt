@@ -1,7 +1,7 @@
 include(GoogleTest)
 # Two executables: the engine's tests link no OpenCV and run without the UI;
 # the UI's and the CLI's (which drive the formsim binary) need it.
-set(FORMSIM_UI_TESTS bad_scenes cli determinism editor_model results robustness talk_video ui)
+set(FORMSIM_UI_TESTS bad_scenes cli determinism editor_model results robustness talk_video talk_video_cli ui)
 file(GLOB FORMSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 set(FORMSIM_ENGINE_TEST_SOURCES ${FORMSIM_TEST_SOURCES})
 set(FORMSIM_UI_TEST_SOURCES)

@@ -261,3 +261,64 @@ TEST(SplitScreen, PanelsFillTheFrameBelowTheTitle) {
   const SplitScreen tall(open_scene(), {"a", "b"}, cv::Size(1280, 720), theme, {});
   EXPECT_EQ(tall.panel_rect(1), cv::Rect(640, 0, 640, 720));  // side by side
 }
+
+TEST(SplitScreen, OneLegendForTheFrame) {
+  const Scene s = open_scene();
+  const Theme theme = builtin_theme();
+  SplitScreenOptions on;
+  on.legend = true;
+  SplitScreen with(s, {"a", "b"}, cv::Size(1280, 720), theme, on);
+  SplitScreen without(s, {"a", "b"}, cv::Size(1280, 720), theme, {});
+  for (SplitScreen* split : {&with, &without}) {
+    split->draw(0, planning_frame(s));
+    split->draw(1, start_frame(s));
+  }
+  // Panel 1 drew no overlay, panel 0 did: the frame's legend, top right, names them.
+  EXPECT_TRUE(with.renderer(1).legend_items().none());
+  EXPECT_GT(count_near(with.image()(cv::Rect(1040, 0, 240, 160)), theme.sensed_point, 20), 3);
+  EXPECT_EQ(count_near(without.image()(cv::Rect(1040, 0, 240, 160)), theme.sensed_point, 20), 0);
+  // Panel 0's own corner carries none.
+  EXPECT_EQ(count_near(with.image()(cv::Rect(400, 0, 240, 100)), theme.sensed_point, 20), 0);
+}
+
+TEST(TableStep, EveryFormationsStepInTheHud) {
+  Scene s = open_scene();
+  FormationEntry second = s.formations[0];
+  second.agents = {AgentSpec{"B1", Role::Leader, {}, 200, 60, 0, {}},
+                   AgentSpec{"B2", Role::Sbc, {"B1"}, 182.7, 70, 0, {}}};
+  s.formations.push_back(second);
+  Frame f = planning_frame(s);
+  for (const auto& a : s.formations[1].agents) {
+    AgentFrame af;
+    af.p = Vec2(a.x, a.y);
+    f.agents.push_back(af);
+  }
+  f.planners.resize(2);
+  f.planners[1] = f.planners[0];
+  Frame other = f;
+  other.planners[1].step = TableStep::GoToDestination;
+  const cv::Size size(1280, 720);
+  const cv::Mat a = render(s, size, RenderOptions{}, f),
+                b = render(s, size, RenderOptions{}, other);
+  EXPECT_GT(differing(a, b, cv::Rect(0, 0, 400, 220)), 50);  // the HUD's second step line
+  EXPECT_EQ(differing(a, b, cv::Rect(400, 0, 880, 720)), 0);
+}
+
+TEST(Title, AWideSceneGoesBelowTheHudNotUnderIt) {
+  Scene wide = open_scene();
+  wide.bounds = Bounds{0, 0, 400, 100};
+  Renderer r(wide, cv::Size(1280, 720), builtin_theme());
+  const cv::Mat img = render(wide, cv::Size(1280, 720), RenderOptions{}, planning_frame(wide));
+  // The scene starts below the HUD's box.
+  const double scene_top = r.camera().to_pixel({0, 100}).y;
+  int hud_bottom = 0;
+  for (int y = 0; y < 300; ++y)
+    if (img.at<cv::Vec3b>(y, 12)[0] >= 250)  // the HUD's white over the paper's B of 242
+      hud_bottom = y;
+  EXPECT_GT(hud_bottom, 50);
+  EXPECT_GT(scene_top, hud_bottom);
+  RenderOptions no_hud;
+  no_hud.hud = false;
+  r.set_options(no_hud);
+  EXPECT_LT(r.camera().to_pixel({0, 100}).y, scene_top);  // centred again
+}
