@@ -18,7 +18,7 @@ void add_agent_scale_option(CLI::App& sub, double& agent_scale) {
                  "'";
         return "";
       },
-      "X>0");
+      "");
   sub.add_option("--agent-scale", agent_scale,
                  "Draw agents X times their true size (drawing only: the physics, trace and "
                  "metrics are unchanged); default: at least 14 px across at 720 px high "
