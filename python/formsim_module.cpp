@@ -120,8 +120,10 @@ py::dict run(const py::object& scene, const std::optional<std::string>& planner,
 #ifdef FORMSIM_PY_RENDER
     std::unique_ptr<ui::VideoRecorder> film;
     if (video) {
+      ui::RenderOptions look;
+      look.legend = true;  // as run --video draws it
       film = std::make_unique<ui::VideoRecorder>(sim, *video, cv::Size(1280, 720),
-                                                 ui::load_default_theme());
+                                                 ui::load_default_theme(), 30, look);
       sim.add_observer(film.get());
     }
 #endif
