@@ -45,7 +45,13 @@ class EditorWindow {
   void step_once();
 
   // ---- mouse and keys
-  double tolerance() const { return model_.pixels_to_world(6.0); }
+  // Six pixels around what is drawn: agents drawn enlarged (--agent-scale)
+  // are hit on their drawn disk.
+  double tolerance() const {
+    const double radius = model_.scene().formations.front().formation.agent_radius;
+    const double grown = renderer_.agent_radius_px() - renderer_.camera().to_pixels(radius);
+    return model_.pixels_to_world(6.0 + std::max(0.0, grown));
+  }
   void handle_mouse();
   void handle_key(Key key);
   void speed_status();
