@@ -68,9 +68,10 @@ void draw_swatch(cv::Mat& img, LegendItem item, cv::Rect r, const Theme& theme, 
     case LegendItem::SensedPoints: {
       const int rad =
           std::max(1, static_cast<int>(std::lround(theme.sensed_point_radius * unit * kOne)));
-      for (int k = 0; k < 3; ++k)
+      // A short run of returns, as they line an obstacle's edge in the scene.
+      for (int k = 0; k < 7; ++k)
         cv::circle(img,
-                   fx({r.x + r.width * (0.2 + 0.3 * k), r.y + r.height * (k == 1 ? 0.3 : 0.7)}),
+                   fx({r.x + r.width * (0.08 + 0.14 * k), r.y + r.height * (k % 2 ? 0.4 : 0.6)}),
                    rad, theme.sensed_point.bgr(), cv::FILLED, cv::LINE_AA, kShift);
       break;
     }
@@ -136,7 +137,15 @@ void draw_legend(cv::Mat& img, cv::Point at, const LegendItems& items, const The
   for (std::size_t i = 0; i < kLegendItems; ++i) {
     if (!items.test(i)) continue;
     const cv::Rect swatch(at.x + m.pad, y, m.swatch_w, m.swatch_h);
-    draw_swatch(img, LegendItem(i), swatch, theme, unit);
+    // Drawn in a small view of the image, so translucent swatches blend
+    // through masks of their own size, not the frame's.
+    const cv::Rect cell = cv::Rect(swatch.tl() - cv::Point(m.pad, m.pad / 2),
+                                   swatch.size() + cv::Size(2 * m.pad, m.pad)) &
+                          cv::Rect(0, 0, img.cols, img.rows);
+    if (!cell.empty()) {
+      cv::Mat view = img(cell);
+      draw_swatch(view, LegendItem(i), swatch - cell.tl(), theme, unit);
+    }
     const int baseline = y + (m.swatch_h + m.text_h) / 2;
     text(img, legend_label(LegendItem(i)), {swatch.x + m.swatch_w + m.gap, baseline}, m.fs,
          theme.hud_text.bgr(), m.th);
