@@ -92,7 +92,7 @@ TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
   EXPECT_EQ(m.seed, 1u);
 }
 
-// After settle_time the start beside the left wall no longer counts: the
+// After settle_time the start beside the left wall does not count: the
 // clearance then is the least distance to the four walls' surfaces, taken
 // here from the frames by hand.
 TEST(Simulation, ClearanceAfterSettleTimeLeavesTheStartOut) {
