@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -186,6 +187,28 @@ TEST(Sweep, ChooseEpsilonSaysWhatSafeMeansAndWhereTheGridBoundsIt) {
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.rows, 1400);  // three panels: contacts, time, clearance
   EXPECT_GT(colour_stats(img).first, 20u);
+}
+
+// Safety need not grow with epsilon: on `cluttered` a wider region takes
+// the formation another way, nearer an obstacle than epsilon/2 at epsilon 2.
+// The answer names the larger values that are not safe.
+TEST(Sweep, ChooseEpsilonNamesLargerValuesThatAreNotSafe) {
+  TempDir d;
+  const Result r = run_formsim(
+      std::string("sweep ") + scene("cluttered") +
+      " --choose-epsilon --set formation.epsilon=1,2 --seeds 1..1 -q --out " + quote(d / "eps"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex two(
+      R"(  epsilon 2: 1/1 reached, contacts at most 0, clearance at least ([0-9.]+): )"
+      R"(not safe \(clearance below epsilon/2\)\n)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, two)) << r.out;
+  EXPECT_LT(std::stod(m[1]), 1.0);
+  EXPECT_NE(r.out.find("smallest safe epsilon over all 1 runs: 1 (the lowest value swept: a "
+                       "smaller one may do too; sweep lower to find the edge); larger but not "
+                       "safe: 2\n"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(Sweep, ChooseEpsilonCountsARunThatMissesTheGoalAsUnsafe) {

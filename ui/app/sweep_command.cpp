@@ -200,11 +200,18 @@ std::string epsilon_report(const sweep::EpsilonChoice& c) {
     out += buf;
   }
   if (c.safest) {
-    std::snprintf(buf, sizeof buf, "smallest safe epsilon over all %zu runs: %s%s\n", per,
-                  c.rows[*c.safest].value.c_str(),
-                  *c.safest == 0 ? " (the lowest value swept: a smaller one may do too; sweep "
-                                   "lower to find the edge)"
-                                 : "");
+    // Safety need not grow with epsilon (a wider region takes another way):
+    // the values above the answer that are not safe are named with it.
+    std::string above;
+    for (std::size_t i = *c.safest + 1; i < c.rows.size(); ++i)
+      if (!c.rows[i].safe) above += (above.empty() ? "" : ", ") + c.rows[i].value;
+    if (!above.empty()) above = "; larger but not safe: " + above;
+    out += "smallest safe epsilon over all " + std::to_string(per) +
+           " runs: " + c.rows[*c.safest].value +
+           (*c.safest == 0 ? " (the lowest value swept: a smaller one may do too; sweep "
+                             "lower to find the edge)"
+                           : "") +
+           above + "\n";
   } else {
     std::snprintf(buf, sizeof buf, "smallest safe epsilon over all %zu runs: none%s\n", per,
                   c.rows.empty() ? ""
@@ -212,8 +219,8 @@ std::string epsilon_report(const sweep::EpsilonChoice& c) {
                                     ", the highest value swept: sweep higher, or a longer duration "
                                     "if runs missed the goal")
                                        .c_str());
+    out += buf;
   }
-  out += buf;
   if (c.fastest)
     std::snprintf(buf, sizeof buf,
                   "safe epsilon with the least mean time to goal: %s (mean %.2f s)\n",
