@@ -5,6 +5,7 @@
 #include "formsim/ui/panel_layout.hpp"
 #include "formsim/ui/renderer.hpp"
 #include "formsim/ui/theme.hpp"
+#include "frame_support.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -29,16 +30,7 @@ Scene open_scene() {
   return s;
 }
 
-Frame start_frame(const Scene& s) {
-  Frame f;
-  for (const auto& a : s.formations[0].agents) {
-    AgentFrame af;
-    af.p = Vec2(a.x, a.y);
-    af.theta = a.theta_deg * M_PI / 180;
-    f.agents.push_back(af);
-  }
-  return f;
-}
+using formsim::test::start_frame;
 
 // A frame whose planner drew everything the free-region planner draws.
 Frame planning_frame(const Scene& s) {

@@ -6,6 +6,7 @@
 #include "formsim/ui/renderer.hpp"
 #include "formsim/ui/theme.hpp"
 #include "formsim/ui/video.hpp"
+#include "frame_support.hpp"
 
 #include "media_support.hpp"
 #include "test_support.hpp"
@@ -55,16 +56,7 @@ Scene test_scene() {
   return s;
 }
 
-Frame start_frame(const Scene& s) {
-  Frame f;
-  for (const auto& a : s.formations[0].agents) {
-    AgentFrame af;
-    af.p = Vec2(a.x, a.y);
-    af.theta = a.theta_deg * M_PI / 180;
-    f.agents.push_back(af);
-  }
-  return f;
-}
+using formsim::test::start_frame;
 
 cv::Point pixel(const Camera& cam, const Vec2& w) {
   const cv::Point2d p = cam.to_pixel(w);
