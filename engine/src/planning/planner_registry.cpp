@@ -4,11 +4,11 @@
 // and its registrar would never run.
 #include "formsim/planning/planner_registry.hpp"
 
+#include "formsim/io/number_text.hpp"
 #include "formsim/io/suggest.hpp"
 #include "formsim/planning/planner.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,17 +41,20 @@ Registry& registry() {
   return r;
 }
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 bool valid_name(const std::string& name) {
   if (name.empty()) return false;
   for (const char c : name)
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
   return true;
+}
+
+// The entry of `name`, or null; entries stay where they are (see Registry).
+const Entry* find_entry(std::string_view name) {
+  Registry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  for (const Entry& e : r.entries)
+    if (e.info.name == name) return &e;
+  return nullptr;
 }
 
 const PlannerOption* find_option(const PlannerInfo& info, const std::string& name) {
@@ -113,7 +116,7 @@ void register_planner(PlannerInfo info) {
                                   "' is listed twice");
     if (!(o.min <= o.default_value && o.default_value <= o.max))
       throw std::invalid_argument("planner '" + info.name + "': option '" + o.name +
-                                  "' has its default " + num(o.default_value) +
+                                  "' has its default " + number_text(o.default_value) +
                                   " outside its range");
   }
   Registry& r = registry();
@@ -142,11 +145,8 @@ std::vector<std::string> planner_names() {
 }
 
 const PlannerInfo* find_planner(std::string_view name) {
-  Registry& r = registry();
-  const std::lock_guard lock(r.mutex);
-  for (const Entry& e : r.entries)
-    if (e.info.name == name) return &e.info;
-  return nullptr;
+  const Entry* e = find_entry(name);
+  return e ? &e->info : nullptr;
 }
 
 std::string planner_list(std::string_view separator, std::string_view last_separator) {
@@ -178,13 +178,14 @@ std::string planner_option_problem(const PlannerInfo& info, const std::string& n
     return "planner '" + info.name + "' has no option '" + name + "'" + did_you_mean(name, names) +
            " (its options: " + list + ")";
   }
-  if (!std::isfinite(value)) return "must be a finite number, got " + num(value);
+  if (!std::isfinite(value)) return "must be a finite number, got " + number_text(value);
   if (value < o->min || value > o->max) {
-    std::string range = std::isinf(o->min)   ? "at most " + num(o->max)
-                        : std::isinf(o->max) ? "at least " + num(o->min)
-                                             : "in [" + num(o->min) + ", " + num(o->max) + "]";
+    std::string range = std::isinf(o->min) ? "at most " + number_text(o->max)
+                        : std::isinf(o->max)
+                            ? "at least " + number_text(o->min)
+                            : "in [" + number_text(o->min) + ", " + number_text(o->max) + "]";
     return "planner '" + info.name + "': option '" + name + "' must be " + range + ", got " +
-           num(value);
+           number_text(value);
   }
   return "";
 }
@@ -204,13 +205,7 @@ std::map<std::string, double> resolve_planner_options(const PlannerInfo& info,
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const Scene& scene,
                                       const FormationEntry& f, const Formation& formation) {
-  Registry& r = registry();
-  const Entry* entry = nullptr;
-  {
-    const std::lock_guard lock(r.mutex);
-    for (const Entry& e : r.entries)
-      if (e.info.name == name) entry = &e;
-  }
+  const Entry* entry = find_entry(name);
   if (!entry) throw std::invalid_argument(unknown_planner_message(name));
   // The scene's options are its own planner's; another one (--planner) runs
   // with its defaults.

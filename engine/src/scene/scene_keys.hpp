@@ -7,6 +7,8 @@
 // motion's kind) is read and written by hand around them.
 #pragma once
 
+#include "formsim/io/number_text.hpp"
+
 #include "formsim/scene/scene.hpp"
 #include "yaml_reader.hpp"
 
@@ -64,6 +66,6 @@ void add_scalar_keys(Block block, const std::string& path,
                      std::set<std::string>& maps);
 
 // Shortest text that parses back to exactly `v`; emitted as a plain scalar.
-std::string number_text(double v);
+using formsim::number_text;
 
 }  // namespace formsim::detail

@@ -4,6 +4,7 @@
 // path was not in the file, e.g. a default value).
 #include "scene_validate_detail.hpp"
 
+#include "formsim/io/number_text.hpp"
 #include "formsim/planning/planner_registry.hpp"
 #include "formsim/scene/geometry.hpp"
 #include "formsim/scene/obstacle_motion.hpp"
@@ -13,7 +14,6 @@
 #include <box2d/b2_common.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -21,12 +21,6 @@
 namespace formsim {
 
 namespace {
-
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 using detail::line_for;
 
@@ -38,15 +32,15 @@ class Checker {
     throw SceneError(file_, line_for(lines_, path), path, message);
   }
   void finite(const std::string& path, double v) const {
-    if (!std::isfinite(v)) fail(path, "must be a finite number, got " + num(v));
+    if (!std::isfinite(v)) fail(path, "must be a finite number, got " + number_text(v));
   }
   void positive(const std::string& path, double v) const {
     finite(path, v);
-    if (!(v > 0)) fail(path, "must be > 0, got " + num(v));
+    if (!(v > 0)) fail(path, "must be > 0, got " + number_text(v));
   }
   void non_negative(const std::string& path, double v) const {
     finite(path, v);
-    if (!(v >= 0)) fail(path, "must be >= 0, got " + num(v));
+    if (!(v >= 0)) fail(path, "must be >= 0, got " + number_text(v));
   }
   // Names and ids are written back by the saver and printed in traces, tables
   // and messages: a control character in one (a stray carriage return) would
@@ -76,7 +70,7 @@ class Checker {
 // Appended, not "(" + ...: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
 std::string pt(double x, double y) {
   std::string out = "(";
-  return out.append(num(x)).append(", ").append(num(y)).append(")");
+  return out.append(number_text(x)).append(", ").append(number_text(y)).append(")");
 }
 
 // The desired shape must leave every follower law well defined: no two
@@ -98,8 +92,8 @@ void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
       if ((slots[i] - slots[j]).norm() <= 2 * f.agent_radius)
         c.fail(a.slot ? p + ".slot" : p + ".pose",
                "the desired positions of '" + a.id + "' and '" + agents[j].id + "' are " +
-                   num((slots[i] - slots[j]).norm()) + " apart, closer than two agent radii (" +
-                   num(2 * f.agent_radius) + ")");
+                   number_text((slots[i] - slots[j]).norm()) +
+                   " apart, closer than two agent radii (" + number_text(2 * f.agent_radius) + ")");
     if (a.role != Role::Ssc) continue;
     const std::size_t li = index_of(a.leaders[0]), lj = index_of(a.leaders[1]);
     const double sin_g = ssc_conditioning(slots[li], slots[lj], slots[i], f.offset);
@@ -109,7 +103,7 @@ void check_desired_shape(const Checker& c, const std::vector<AgentSpec>& agents,
       char sin_text[32];
       std::snprintf(sin_text, sizeof sin_text, "%.3f", std::abs(sin_g));
       msg.append("' are (nearly) collinear, |sin(g_jk - g_ik)| = ").append(sin_text);
-      msg.append(" < ").append(num(kSscGuard)).append("; make '").append(a.id);
+      msg.append(" < ").append(number_text(kSscGuard)).append("; make '").append(a.id);
       msg.append("' an sbc follower of one of them (role: sbc, leader: ")
           .append(a.leaders[0])
           .append(")");
@@ -125,9 +119,10 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
   const double max_translation = static_cast<double>(b2_maxTranslation);
   auto not_too_fast = [&](const std::string& path, double speed) {
     if (speed * dt > max_translation)
-      c.fail(path, "is too fast for the step: " + num(speed) + " * dt = " + num(speed * dt) +
+      c.fail(path, "is too fast for the step: " + number_text(speed) +
+                       " * dt = " + number_text(speed * dt) +
                        " units per step exceeds Box2D's b2_maxTranslation (" +
-                       num(max_translation) + ")");
+                       number_text(max_translation) + ")");
   };
   if (m.kind == ObstacleMotion::Kind::Velocity) {
     if (!m.velocity.allFinite()) c.fail(p + ".velocity", "must be finite");
@@ -140,7 +135,7 @@ void check_motion(const Checker& c, const Obstacle& o, const std::string& p, dou
   for (std::size_t k = 0; k < m.waypoints.size(); ++k)
     if (!(m.waypoints[k].cwiseAbs().maxCoeff() <= kFar))
       c.fail(p + ".waypoints[" + std::to_string(k) + "]",
-             "must be finite and within " + num(kFar) + " of the origin");
+             "must be finite and within " + number_text(kFar) + " of the origin");
   c.positive(p + ".speed", m.speed);
   not_too_fast(p + ".speed", m.speed);
   if (!(motion_path_length(o) > 1e-9))
@@ -177,7 +172,7 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   c.positive("time.dt", s.time.dt);
   c.positive("time.duration", s.time.duration);
   if (s.time.duration < s.time.dt)
-    c.fail("time.duration", "is shorter than one step (dt = " + num(s.time.dt) + ")");
+    c.fail("time.duration", "is shorter than one step (dt = " + number_text(s.time.dt) + ")");
 
   // bounds
   if (s.bounds) {
@@ -187,11 +182,11 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
     c.finite("bounds", b.xmax);
     c.finite("bounds", b.ymax);
     if (!(b.xmax > b.xmin))
-      c.fail("bounds",
-             "xmax (" + num(b.xmax) + ") must be greater than xmin (" + num(b.xmin) + ")");
+      c.fail("bounds", "xmax (" + number_text(b.xmax) + ") must be greater than xmin (" +
+                           number_text(b.xmin) + ")");
     if (!(b.ymax > b.ymin))
-      c.fail("bounds",
-             "ymax (" + num(b.ymax) + ") must be greater than ymin (" + num(b.ymin) + ")");
+      c.fail("bounds", "ymax (" + number_text(b.ymax) + ") must be greater than ymin (" +
+                           number_text(b.ymin) + ")");
   }
 
   // formation
@@ -210,18 +205,19 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   c.non_negative("formation.start_jitter", f.start_jitter);
   // Jitter is noise on the start, not a different formation.
   if (f.start_jitter > 0.25 * f.spacing)
-    c.fail("formation.start_jitter",
-           "must be at most a quarter of formation.spacing (" + num(0.25 * f.spacing) + ")");
+    c.fail("formation.start_jitter", "must be at most a quarter of formation.spacing (" +
+                                         number_text(0.25 * f.spacing) + ")");
 
   if (f.min_spacing) {
     // Shrunk that far, two neighbours' disks still keep epsilon between them.
     if (*f.min_spacing < 2 * f.agent_radius + f.epsilon)
       c.fail("formation.min_spacing", "must be at least 2 agent_radius + epsilon (" +
-                                          num(2 * f.agent_radius + f.epsilon) + "), got " +
-                                          num(*f.min_spacing));
+                                          number_text(2 * f.agent_radius + f.epsilon) + "), got " +
+                                          number_text(*f.min_spacing));
     else if (*f.min_spacing > f.spacing)
-      c.fail("formation.min_spacing", "must be at most formation.spacing (" + num(f.spacing) +
-                                          "), got " + num(*f.min_spacing));
+      c.fail("formation.min_spacing", "must be at most formation.spacing (" +
+                                          number_text(f.spacing) + "), got " +
+                                          number_text(*f.min_spacing));
   }
   c.non_negative("formation.reshape_gain", f.reshape_gain);
   if (f.reshape != ReshapeKind::None && fe.leader.route != RouteKind::Grid)
@@ -232,17 +228,17 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   // b2_maxRotation; faster bodies are silently clamped.
   const double max_translation = static_cast<double>(b2_maxTranslation);
   if (f.max_speed * s.time.dt > max_translation)
-    c.fail("time.dt", "is too large: max_speed * dt = " + num(f.max_speed) + " * " +
-                          num(s.time.dt) + " = " + num(f.max_speed * s.time.dt) +
+    c.fail("time.dt", "is too large: max_speed * dt = " + number_text(f.max_speed) + " * " +
+                          number_text(s.time.dt) + " = " + number_text(f.max_speed * s.time.dt) +
                           " units per step exceeds Box2D's b2_maxTranslation (" +
-                          num(max_translation) +
-                          "); use dt <= " + num(max_translation / f.max_speed));
+                          number_text(max_translation) +
+                          "); use dt <= " + number_text(max_translation / f.max_speed));
   const double max_rotation_deg =
       static_cast<double>(b2_maxRotation) * 180.0 / 3.14159265358979323846;
   if (f.max_turn_rate_deg * s.time.dt > max_rotation_deg)
-    c.fail("time.dt",
-           "is too large: max_turn_rate_deg * dt = " + num(f.max_turn_rate_deg * s.time.dt) +
-               " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
+    c.fail("time.dt", "is too large: max_turn_rate_deg * dt = " +
+                          number_text(f.max_turn_rate_deg * s.time.dt) +
+                          " degrees per step exceeds Box2D's b2_maxRotation (90 degrees)");
 
   // agents
   if (fe.agents.empty()) c.fail("agents", "must list at least the leader");
@@ -309,8 +305,8 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   const LeaderSpec& L = fe.leader;
   c.positive("leader.speed", L.speed);
   if (L.speed > f.max_speed)
-    c.fail("leader.speed",
-           num(L.speed) + " exceeds formation.max_speed (" + num(f.max_speed) + ")");
+    c.fail("leader.speed", number_text(L.speed) + " exceeds formation.max_speed (" +
+                               number_text(f.max_speed) + ")");
   c.finite("leader.goal", L.goal.x());
   c.finite("leader.goal", L.goal.y());
   c.positive("leader.goal_tolerance", L.goal_tolerance);
@@ -323,10 +319,11 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   c.non_negative("leader.sensor.noise", L.sensor.noise);
   c.non_negative("leader.sensor.bearing_noise_deg", L.sensor.bearing_noise_deg);
   if (L.sensor.bearing_noise_deg > 30)
-    c.fail("leader.sensor.bearing_noise_deg", "at most 30, got " + num(L.sensor.bearing_noise_deg));
+    c.fail("leader.sensor.bearing_noise_deg",
+           "at most 30, got " + number_text(L.sensor.bearing_noise_deg));
   c.non_negative("leader.sensor.dropout", L.sensor.dropout);
   if (L.sensor.dropout >= 1)
-    c.fail("leader.sensor.dropout", "a probability below 1, got " + num(L.sensor.dropout));
+    c.fail("leader.sensor.dropout", "a probability below 1, got " + number_text(L.sensor.dropout));
   c.positive("leader.stall_time", L.stall_time);
   const PlannerInfo* planner = find_planner(L.planner);
   if (!planner) c.fail("leader.planner", unknown_planner_message(L.planner));
@@ -366,14 +363,15 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
     if (s.bounds) {
       const Bounds& b = *s.bounds;
       if (a.x - r <= b.xmin || a.x + r >= b.xmax || a.y - r <= b.ymin || a.y + r >= b.ymax)
-        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " with radius " + num(r) +
-                      " is outside or touching the bounds walls [" + num(b.xmin) + ", " +
-                      num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) + "]");
+        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " with radius " + number_text(r) +
+                      " is outside or touching the bounds walls [" + number_text(b.xmin) + ", " +
+                      number_text(b.ymin) + ", " + number_text(b.xmax) + ", " +
+                      number_text(b.ymax) + "]");
     }
     for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
       const Obstacle& o = s.obstacles[j];
       if (geom::disk_overlaps_obstacle(pos, r, o))
-        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " (disk radius " + num(r) +
+        c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " (disk radius " + number_text(r) +
                       ") starts overlapping obstacles[" + std::to_string(j) + "] (" +
                       geom::to_string(o.kind) + ")");
     }
@@ -381,7 +379,7 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
       const AgentSpec& b = fe.agents[j];
       if ((Vec2(b.x, b.y) - pos).norm() <= 2 * r)
         c.fail(p, "agent '" + a.id + "' at " + pt(a.x, a.y) + " starts overlapping agent '" + b.id +
-                      "' (radius " + num(r) + ")");
+                      "' (radius " + number_text(r) + ")");
     }
   }
   check_desired_shape(c, fe.agents, f, "");
@@ -389,8 +387,9 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
     const Bounds& b = *s.bounds;
     const Vec2 g = L.goal;
     if (g.x() < b.xmin + r || g.x() > b.xmax - r || g.y() < b.ymin + r || g.y() > b.ymax - r)
-      c.fail("leader.goal", "goal " + pt(g.x(), g.y()) + " is outside the bounds [" + num(b.xmin) +
-                                ", " + num(b.ymin) + ", " + num(b.xmax) + ", " + num(b.ymax) +
+      c.fail("leader.goal", "goal " + pt(g.x(), g.y()) + " is outside the bounds [" +
+                                number_text(b.xmin) + ", " + number_text(b.ymin) + ", " +
+                                number_text(b.xmax) + ", " + number_text(b.ymax) +
                                 "] (or closer than agent_radius to a wall)");
   }
 
