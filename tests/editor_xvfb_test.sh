@@ -31,10 +31,20 @@ XVFB_PID=""
 EDITOR_PID=""
 cleanup() {
   [ -n "$EDITOR_PID" ] && kill "$EDITOR_PID" 2>/dev/null
-  [ -n "$XVFB_PID" ] && kill "$XVFB_PID" 2>/dev/null
-  [ -n "$XVFB_PID" ] && wait "$XVFB_PID" 2>/dev/null
+  if [ -n "$XVFB_PID" ]; then
+    # A server that does not leave on TERM within 5 s is killed: the test
+    # ends either way, rather than at ctest's timeout.
+    kill "$XVFB_PID" 2>/dev/null
+    for _ in $(seq 50); do kill -0 "$XVFB_PID" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$XVFB_PID" 2>/dev/null
+    wait "$XVFB_PID" 2>/dev/null
+  fi
   rm -rf "$WORK"
 }
+
+# Every call to the X server is bounded, so a stuck one fails the test in
+# seconds instead of hanging it.
+xdo() { timeout 10 xdotool "$@"; }
 trap cleanup EXIT
 
 # wait_for SECONDS COMMAND...: polls every 0.1 s.
@@ -108,23 +118,23 @@ echo "Xvfb on $DISPLAY"
 timeout 60 "$FORMSIM" edit "$SCENE" >"$WORK/editor.out" 2>"$WORK/editor.err" &
 EDITOR_PID=$!
 
-find_window() { xdotool search --name '^formsim' 2>/dev/null | head -1; }
+find_window() { xdo search --name '^formsim' 2>/dev/null | head -1; }
 has_window() { [ -n "$(find_window)" ]; }
 wait_for 20 has_window || fail "no window named formsim appeared"
 WIN=$(find_window)
-echo "window $WIN: $(xdotool getwindowname "$WIN")"
+echo "window $WIN: $(xdo getwindowname "$WIN")"
 sleep 1  # let it draw its first frames
 
-key() { xdotool key --window "$WIN" "$@"; sleep 0.3; }
-move() { xdotool mousemove --window "$WIN" $(px "$1" "$2"); sleep 0.15; }
+key() { xdo key --window "$WIN" "$@"; sleep 0.3; }
+move() { xdo mousemove --window "$WIN" $(px "$1" "$2"); sleep 0.15; }
 
 # 1. Drag the circle at (100, 170) to (130, 150).
 move 100 170
-xdotool mousedown 1; sleep 0.15
+xdo mousedown 1; sleep 0.15
 move 110 165
 move 120 157
 move 130 150
-xdotool mouseup 1; sleep 0.3
+xdo mouseup 1; sleep 0.3
 # 2. Add a circle at (220, 180).
 move 220 180
 key c
@@ -133,7 +143,7 @@ move 150 50
 key Delete
 # 4. Delete the circle at (200, 110) with a right-click.
 move 200 110
-xdotool click 3; sleep 0.3
+xdo click 3; sleep 0.3
 # 5. Save.
 key s
 wait_for 10 grep -q "center: \[220" "$SCENE" || fail "s did not save the scene: $(cat "$SCENE")"
@@ -156,7 +166,7 @@ awk -v p="$added" 'BEGIN { split(p, a, " "); dx = a[1] - 220; dy = a[2] - 180;
   exit !(dx * dx + dy * dy < 1.5 * 1.5) }' || fail "the added circle is at ($added), not (220, 180)"
 
 # --- the screenshot: the window was drawn, not blank.
-import -window "$WIN" "$WORK/shot.png" || fail "import could not grab the window"
+timeout 20 import -window "$WIN" "$WORK/shot.png" || fail "import could not grab the window"
 size=$(identify -format '%wx%h' "$WORK/shot.png")
 [ "$size" = "1280x720" ] || fail "screenshot is $size, expected 1280x720"
 colours=$(convert "$WORK/shot.png" -format '%k' info:)
