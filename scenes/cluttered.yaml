@@ -58,7 +58,4 @@ expect:
   contacts: 0
   reached_goal: true
   max_formation_error_rms: 0.03
-  max_time_to_goal: 200
-  circle_region:
-    reached_goal: false
-    reason: "the circular region is wider than the rectangle; among these 32 posts the local free-region search finds no way through it before duration"
+  max_time_to_goal: 120

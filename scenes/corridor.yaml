@@ -31,6 +31,3 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.03
   max_time_to_goal: 85
-  circle_region:
-    reached_goal: false
-    reason: "the circular region cannot turn the corridor's corner from its end, and the local free-region search does not back out to take the corner wider"

@@ -346,7 +346,7 @@ TEST(RouteLayer, LongestStallShowsTheStandBeforeADoor) {
 // agent touch a post; predicting each follower by its own law keeps them all
 // clear, and the formation gets through.
 TEST(FollowerPrediction, KeepsAChainedWedgesRearRankOffThePosts) {
-  Scene scene = registry::shapes_scene(521);
+  Scene scene = registry::shapes_scene(515);
   ASSERT_EQ(scene.formations[0].agents.size(), 5u);
   ASSERT_EQ(scene.formations[0].agents[3].leaders,
             std::vector<std::string>{"A2"});  // the SBC rear rank
@@ -357,6 +357,21 @@ TEST(FollowerPrediction, KeepsAChainedWedgesRearRankOffThePosts) {
   scene.formations[0].leader.predict_followers = false;
   const Metrics rigid = run(scene);
   EXPECT_GT(rigid.contacts_agent_obstacle, 0);
+}
+
+// The escape: a diamond whose leader turned in place beside a post stands
+// with its SSC rear bent off the slots; no heading is clear for the inner
+// regions about the slots, in the open, and the recovery stands still too.
+// The agents' own predicted disks find the way on, and the goal is reached.
+TEST(Escape, ABentDiamondGetsGoingInTheOpen) {
+  const Scene scene = registry::shapes_scene(507);
+  ASSERT_EQ(scene.formations[0].agents.size(), 4u);
+  ASSERT_EQ(scene.formations[0].agents[3].role, Role::Ssc);
+  const Metrics m = run(scene);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.outcome, "reached");
+  EXPECT_LT(m.longest_stall, 30.0);
+  EXPECT_GT(m.longest_stall, 6.0);  // it did stand: recovery, then the escape
 }
 
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the

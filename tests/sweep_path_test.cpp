@@ -43,11 +43,12 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
   const double v = std::clamp(scene.formations[0].leader.speed, 0.0, lim.max_speed);
   const TurnRates rates = turn_rates(lim, v);
   const double dt = 0.2, segment = FreeRegionParams{}.segment;
+  const double max_turn = FreeRegionParams{}.segment_turn_deg * kDeg;
   std::vector<Vec2> left, right;
   Pose pose{from.p, from.theta};
   region.append_flanks(pose, left, right);
   UnicycleState s = from;
-  double travelled = 0, since = 0, last_w = from.w;
+  double travelled = 0, since = 0, turned = 0, last_w = from.w;
   while (travelled < length && std::abs(wrap_angle(psi - s.theta)) > 1e-3) {
     Command u = steer_towards(s, psi, v, rates, lim.heading_gain);
     if (turn_accel > 0) u.w = std::clamp(u.w, last_w - turn_accel * dt, last_w + turn_accel * dt);
@@ -56,9 +57,11 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
     s.theta = pose.theta;
     travelled += u.v * dt;
     since += u.v * dt;
-    if (since >= segment || travelled >= length) {
+    turned += std::abs(u.w) * dt;
+    // A segment ends after `segment` of travel or `segment_turn_deg` of turn.
+    if (since >= segment || turned >= max_turn || travelled >= length) {
       region.append_flanks(pose, left, right);
-      since = 0;
+      since = turned = 0;
     }
   }
   if (travelled < length)

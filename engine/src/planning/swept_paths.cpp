@@ -138,6 +138,12 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   // only the headings and distances are stepped (as the steering law sees
   // them), and the pose is placed once, in closed form, when a test is due
   // or the rate changes.
+  // A segment also ends after a few degrees of turn: the hull of its two
+  // placements then stays within a few hundredths of the true sweep, where a
+  // long turning segment both bridges the inside of the bend (blocking a way
+  // that is clear) and cuts the outside corner's arc.
+  const double max_turn = params_.segment_turn_deg * kDeg;
+  double turned = 0;
   auto extend = [&]() -> bool {
     if (complete) return false;
     while (turning && travelled < length && continues(s.theta)) {
@@ -151,11 +157,13 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       // Only a saturated rate can hold for the next step: a proportional one
       // changes with the heading error at every step.
       const bool saturated = u.w == rates.left || u.w == -rates.right;
-      while (saturated && u.v > 0 && since_test < ds_max && travelled < length &&
-             continues(theta)) {
+      turned += std::abs(u.w) * dt;
+      while (saturated && u.v > 0 && since_test < ds_max && turned < max_turn &&
+             travelled < length && continues(theta)) {
         s.theta = theta;
         if (steer(s).w != u.w) break;
         theta += u.w * dt;
+        turned += std::abs(u.w) * dt;
         travelled += ds;
         since_test += ds;
         ++steps;
@@ -172,9 +180,10 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       s.p = pose.p;
       s.theta = pose.theta;
       if (u.v <= 0) turning = false;
-      if (since_test >= ds_max || travelled >= length) {
+      if (since_test >= ds_max || turned >= max_turn || travelled >= length) {
         segments_.push_back({pose, pose, std::max(0.0, travelled - since_test), 0, true, false});
         since_test = 0;
+        turned = 0;
         return true;
       }
     }

@@ -194,12 +194,74 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
     return;
   }
   if (stopped_since_ < 0) stopped_since_ = at.in.time;
-  if (!recovering_ && at.in.time - stopped_since_ >= params_.recover_after) {
+  if (at.in.time - stopped_since_ < params_.recover_after) return;
+  stopped_since_ = -1;
+  if (!recovering_) {
     recovering_ = true;
     ++recoveries_;
     recover_from_ = at.in.leader.p;
-    stopped_since_ = -1;
+  } else if (!escaping_ && agents_ && static_cast<int>(agents_->size()) == formation_.size()) {
+    // The inner regions are about the slots; a formation bent off them (a
+    // turn in place leaves a chain behind) can find nothing clear for them
+    // even in the open. Then only the agents' own disks, as they stand and
+    // will drive, decide, until the leader has moved a region's length.
+    escaping_ = true;
+    escape_from_ = at.in.leader.p;
   }
+}
+
+void FreeRegionPlanner::escape(const Situation& at) {
+  // The heading of smallest deviation from the goal direction along which
+  // every agent's disk, predicted by its own law (eqs. 1-3) from where it
+  // stands, stays clear of what is known (the one held first); else a turn
+  // in place to it; else the heading clear the longest.
+  const double slow = params_.slow_factor * speed_;
+  const double length = std::min(at.look, 2 * region_length_ + params_.segment);
+  const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
+  gather_movers(at.in.leader.p, 0, at.memory);
+  auto clear_for = [&](double psi, double v, double len) {
+    return predicted_clear({&region_, v}, at.in.leader, psi, len, at.memory, true);
+  };
+  step_ = TableStep::LookForFreeRegion;
+  avoiding_ = true;
+  command_speed_ = slow;
+  // A turn in place under way is finished while it stays clear (hysteresis:
+  // choosing afresh from the swinging heading flips between two).
+  if (rotation_held_ && std::abs(wrap_angle(chosen_ - at.in.leader.theta)) > 2 * kDeg &&
+      clear_for(chosen_, 0.0, 1.0) >= 1.0) {
+    rotating_ = true;
+    command_speed_ = 0;
+    return;
+  }
+  if (clear_for(chosen_, slow, length) >= length) return;
+  double best_len = 0, best_psi = chosen_;
+  for (int k = 0; k <= n; ++k)
+    for (double sgn : {1.0, -1.0}) {
+      if (k == 0 && sgn < 0) continue;
+      const double psi = wrap_angle(at.goal_dir + sgn * k * params_.heading_step_deg * kDeg);
+      const double len = clear_for(psi, slow, length);
+      if (len >= length) {
+        chosen_ = psi;
+        return;
+      }
+      if (len > best_len) {
+        best_len = len;
+        best_psi = psi;
+      }
+    }
+  for (int k = 0; k <= n; ++k)
+    for (double sgn : {1.0, -1.0}) {
+      const double psi = wrap_angle(at.goal_dir + sgn * k * params_.heading_step_deg * kDeg);
+      if (std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg ||
+          clear_for(psi, 0.0, 1.0) < 1.0)
+        continue;
+      chosen_ = psi;
+      rotating_ = true;
+      command_speed_ = 0;
+      return;
+    }
+  chosen_ = best_psi;
+  command_speed_ = best_len > params_.segment ? slow : 0.0;
 }
 
 }  // namespace formsim

@@ -31,6 +31,7 @@ struct FreeRegionParams {
   double max_deviation_deg = 180;  // widest search
   double hold_time = 1.0;          // s the goal direction must stay clear to return
   double segment = 6.0;            // path sampling for the swept region, scene units
+  double segment_turn_deg = 6.0;   // ... and the most one segment of it turns
   double slow_factor = 0.5;        // speed while following the boundary
   double commit_turn_deg = 30;  // a turn in place this close to its end is finished (25 flickers)
   double repulsion_gain = 2.0;  // potential field, measured to the free region
@@ -136,6 +137,14 @@ class FreeRegionPlanner : public Planner {
   // plus a hair); `length` when none would.
   double followers_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
                          double length, const ObstacleMemory& memory) const;
+  // The prediction itself, from the agents as they stand at this decision:
+  // how far the leader may go before a follower's disk (and the leader's,
+  // `with_leader`) would meet a known shape or a mover.
+  double predicted_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
+                         double length, const ObstacleMemory& memory, bool with_leader) const;
+  // The last resort when the recovery has stood still too: the heading the
+  // agents' own disks, predicted as they will drive, keep clear the longest.
+  void escape(const Situation& at);
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   // The moving tracks within `reach` of c, as disks moving at constant
@@ -167,7 +176,7 @@ class FreeRegionPlanner : public Planner {
   FreeRegionParams params_;
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
-  double hard_grow_ = 0, body_grow_ = 0;
+  double hard_grow_ = 0, body_grow_ = 0, agent_radius_ = 0;
   // formation.reshape: the reshaped slots (empty: rigid), the commanded
   // blend toward them and its rate, the one chosen, the regions' own.
   std::vector<Vec2> reshaped_;
@@ -249,6 +258,8 @@ class FreeRegionPlanner : public Planner {
   double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
   bool recovering_ = false;
   Vec2 recover_from_{0, 0};
+  bool escaping_ = false;  // recovery stood still too: escape() decides
+  Vec2 escape_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
   // The agents at this decision (PlannerInput::agents), and followers_clear's
