@@ -40,3 +40,6 @@ expect:
   circle_region:
     reached_goal: false
     reason: "the circle about the column's slots is 49.6 across: it never fits the 18-wide corridor"
+  paper_test:
+    reached_goal: false
+    reason: "under eq. (7) the leader does not line up with the corridor's mouth: it circles before the block until duration"

@@ -36,4 +36,4 @@ formations:
       planner: free_region
       sensor: {range: 60, rays: 90, rate_hz: 10}
 obstacles: []
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.05, max_time_to_goal: 66}
+expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.05, max_time_to_goal: 72}

@@ -44,6 +44,3 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.05
   max_time_to_goal: 66
-  paper_test:
-    reached_goal: false
-    reason: "under eq. (7) the slow formation gives way to the overtaking one for longer: both arrive at 78 s, past the duration of 70"

@@ -317,7 +317,7 @@ TEST(CliTest, ShippedScenesPassAndAFailingExpectationFails) {
       run_formsim("test " + quote(d.path.string()) + " --junit " + quote(junit.string()));
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("FAIL " + (d.path / "tight.yaml").string() +
-                       ": time_to_goal 38.94 s, expected at most 30 s\n"),
+                       ": time_to_goal 39.35 s, expected at most 30 s\n"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(r.out.find("FAIL "), r.out.rfind("FAIL ")) << r.out;  // one FAIL line

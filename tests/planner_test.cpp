@@ -145,6 +145,10 @@ TEST(FreeRegionPlanner, FinishesATurnInPlaceInsteadOfFlickering) {
   // once nearly done, is finished.
   Scene scene = registry::shipped("cluttered");
   scene.formations[0].leader.sensor.model = SensorModel::Oracle;
+  // The paper's leader, whose command changes at once: under the default
+  // rate limits it threads these posts without turning in place.
+  scene.formations[0].formation.max_turn_accel_deg = 0;
+  scene.formations[0].formation.max_accel = 0;
   const Outcome o = run(scene);
   EXPECT_EQ(o.metrics.contacts, 0);
   EXPECT_TRUE(o.metrics.reached_goal);
@@ -178,12 +182,16 @@ TEST(FreeRegionPlanner, AWallBehindTheFormationLeavesNewHeadingsOpen) {
   // wall once blocked every new heading and held the leader at half speed
   // for its first second. A shape the margin already meets is held only to
   // the touch margin, so the start runs at full speed.
+  // (The speed ramps from rest at formation.max_accel, then holds.)
   const Scene scene = registry::shipped("paper");
+  const double speed = scene.formations[0].leader.speed;
   Simulation sim(scene);
   while (sim.frame().time < 3.0) {
     sim.step();
-    ASSERT_EQ(sim.frame().agents.front().v, scene.formations[0].leader.speed)
-        << "at t = " << sim.frame().time;
+    const double t = sim.frame().time;
+    ASSERT_NEAR(sim.frame().agents.front().v,
+                std::min(speed, leader_accel(scene.formations[0].formation, false) * t), 1e-9)
+        << "at t = " << t;
     ASSERT_NE(sim.frame().planners.front().step, TableStep::LookForFreeRegion)
         << "at t = " << sim.frame().time;
   }

@@ -81,8 +81,10 @@ TEST(Simulation, OpenFieldReachesTheGoalInFormation) {
   EXPECT_LE(m.path_length, 1.5 * straight);
   EXPECT_GT(m.path_length,
             straight - scene.formations[0].leader.goal_tolerance + 0.5);  // the arc costs
-  // Distance driven at constant speed 5.
-  EXPECT_NEAR(m.path_length, scene.formations[0].leader.speed * m.sim_time, 0.01 * m.path_length);
+  // Distance driven at constant speed 5, after the ramp from rest at
+  // formation.max_accel, which costs v^2 / (2 a).
+  const double v = scene.formations[0].leader.speed, a = kPlannerAccel;
+  EXPECT_NEAR(m.path_length, v * m.sim_time - v * v / (2 * a), 0.01 * m.path_length);
 
   // Clearance: only walls here. The nearest any agent comes to one is at the
   // start: A2 and A3 at x = 5, 5 - r = 3.2 from the left wall's surface.
@@ -215,7 +217,7 @@ TEST(Simulation, TimeLimitBeforeTheGoal) {
   EXPECT_FALSE(m.time_to_goal.has_value());
   EXPECT_EQ(m.steps, 1000u);
   EXPECT_NEAR(m.sim_time, 10.0, 1e-9);
-  EXPECT_NEAR(m.path_length, 50.0, 0.05);
+  EXPECT_NEAR(m.path_length, 50.0 - 5.0 * 5.0 / (2 * kPlannerAccel), 0.05);
   // Further steps do nothing once finished.
   sim.step();
   EXPECT_EQ(sim.metrics().steps, 1000u);
@@ -309,6 +311,8 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
   // moves from step to step by at most accel * dt, from rest; the weave
   // stays clean and arrives, and its turn rate varies less than unlimited.
   Scene s = weave();
+  s.formations[0].formation.max_accel = 0;  // 0: unlimited
+  s.formations[0].formation.max_turn_accel_deg = 0;
   Simulation free_run(s, {});
   free_run.run();
   s.formations[0].formation.max_accel = 4;
@@ -332,6 +336,23 @@ TEST(Simulation, TheLeadersCommandChangesWithinItsAccelerations) {
   EXPECT_EQ(m.contacts, 0);
   EXPECT_TRUE(m.reached_goal);
   EXPECT_LT(m.omega_tv_per_s, free_run.metrics().omega_tv_per_s);
+}
+
+// Without the keys a planner's command ramps (5 units/s^2 from rest); 0
+// turns the limits off, and the command is taken at once, as the paper's
+// leader's is.
+TEST(Simulation, ZeroAccelerationsTakeTheCommandAtOnce) {
+  Scene ramped = open_field();
+  ASSERT_FALSE(ramped.formations[0].formation.max_accel.has_value());
+  Simulation r(ramped);
+  r.step();
+  EXPECT_NEAR(r.frame().agents[0].v, kPlannerAccel * ramped.time.dt, 1e-12);
+  Scene at_once = open_field();
+  at_once.formations[0].formation.max_accel = 0;
+  at_once.formations[0].formation.max_turn_accel_deg = 0;
+  Simulation a(at_once);
+  a.step();
+  EXPECT_EQ(a.frame().agents[0].v, at_once.formations[0].leader.speed);
 }
 
 TEST(Simulation, PlannerOptionOverridesTheScenes) {

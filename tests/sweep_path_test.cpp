@@ -72,7 +72,8 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
 }
 
 TEST(SweepPath, TurnFootprintMatchesFineIntegration) {
-  const Scene scene = registry::paper_triangle_base();
+  Scene scene = registry::paper_triangle_base();
+  scene.formations[0].formation.max_turn_accel_deg = 0;  // the turn at once
   const Formation formation(scene.formations[0]);
   const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
   const ObstacleMemory empty(0, 0);
@@ -101,7 +102,8 @@ TEST(SweepPath, UnderATurnAccelerationLimitTheRateRampsFromTheLeaders) {
   scene.formations[0].formation.max_turn_accel_deg = 20;
   const Formation formation(scene.formations[0]);
   const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
-  const Scene plain_scene = registry::paper_triangle_base();
+  Scene plain_scene = registry::paper_triangle_base();
+  plain_scene.formations[0].formation.max_turn_accel_deg = 0;
   const FreeRegionPlanner plain(plain_scene, plain_scene.formations[0], formation, false);
   const ObstacleMemory empty(0, 0);
   const UnicycleState from{{50, 80}, 10 * kDeg, 5, -6 * kDeg};

@@ -135,14 +135,21 @@ TEST(PlannerRegistry, TheScenesOptionDrivesThePlanner) {
   const double half = leader_distance();
   const double full = leader_distance({"leader.planner_options.speed_share=1"});
   EXPECT_NEAR(half, 0.5 * 5 * 10, 1.0);
-  EXPECT_NEAR(full, 5 * 10, 2.0);
-  // Its commands are saturated as a shipped planner's: a huge turn gain
-  // turns at formation.max_turn_rate_deg.
-  Simulation fast(load_scene_file(kScene, {"leader.planner_options.turn_gain=1000"}).scene);
+  // (Less the ramp from rest at formation.max_accel's default: v^2 / 2a.)
+  EXPECT_NEAR(full, 5 * 10 - 5.0 * 5 / (2 * kPlannerAccel), 1.0);
+  // Its commands are limited as a shipped planner's: a huge turn gain turns
+  // at formation.max_turn_rate_deg, reached at the default turn acceleration.
+  Simulation fast(load_scene_file(kScene, {"leader.planner_options.turn_gain=1000",
+                                           "formation.max_turn_accel_deg=0"})
+                      .scene);
   fast.step();
   EXPECT_NEAR(fast.frame().agents[0].w,
               fast.scene().formations[0].formation.max_turn_rate_deg * std::numbers::pi / 180,
               1e-9);
+  Simulation ramped(load_scene_file(kScene, {"leader.planner_options.turn_gain=1000"}).scene);
+  ramped.step();
+  EXPECT_NEAR(ramped.frame().agents[0].w,
+              kPlannerTurnAccelDeg * std::numbers::pi / 180 * ramped.scene().time.dt, 1e-12);
   // Without the option it has its default, 1.
   Scene s = load_scene_file(kScene).scene;
   s.formations[0].leader.planner_options.clear();
@@ -216,7 +223,7 @@ TEST(PlannerRegistry, TheExampleProgramRunsItsScene) {
   EXPECT_EQ(seconds, 10);
   const test::Result full = run_formsim(quote(kScene) + " leader.planner_options.speed_share=1");
   ASSERT_EQ(std::sscanf(full.out.c_str(), "beeline: the leader drove %lf", &driven), 1) << full.out;
-  EXPECT_NEAR(driven, 50, 2.0);
+  EXPECT_NEAR(driven, 50 - 5.0 * 5 / (2 * kPlannerAccel), 1.0);
   const test::Result bad = run_formsim(quote(kScene) + " leader.planner_options.turn_gian=1");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;

@@ -116,7 +116,8 @@ def test_simulation_steps_and_shows_its_state():
     assert poses.shape == (3, 3) and poses.dtype == np.float64
     assert poses[0, 0] > start[0, 0]  # the leader drives toward its goal (+x)
     v = sim.velocities()
-    assert v.shape == (3, 2) and v[0, 0] == pytest.approx(5.0)
+    # 0.1 s into its ramp from rest at 5 units/s^2 (formation.max_accel's default)
+    assert v.shape == (3, 2) and v[0, 0] == pytest.approx(0.5)
     sim.step(100000)  # stops where the run finishes
     assert sim.done and sim.contacts == 0
     assert without_wall_time(sim.metrics()) == without_wall_time(formsim.run("paper"))

@@ -141,12 +141,6 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // leader meets it then.
   gather_movers(from.p, length + kSwingReach + reach_, memory);
   if (movers_.empty() && !chained_ && !off_slot(0.5 * epsilon_)) return length;
-  return predicted_clear(spec, from, psi, length, memory, false);
-}
-
-double FreeRegionPlanner::predicted_clear(const SweepSpec& spec, const UnicycleState& from,
-                                          double psi, double length, const ObstacleMemory& memory,
-                                          bool with_leader) const {
   // Nothing within reach of the path and the followers' swing: nothing to meet.
   if (movers_.empty() && nothing_near(from.p, length + kSwingReach, memory)) return length;
   // v = 0 is the turn in place toward psi (plan()), followed while the
@@ -167,21 +161,12 @@ double FreeRegionPlanner::predicted_clear(const SweepSpec& spec, const UnicycleS
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);
   // The margins are the free region's: a follower's own disk need only stay
-  // clear of the shapes, by a hair. One within the hair already is held to
-  // its body alone (it may not come nearer than touching); one that touches
-  // already is not tested (a contact is under way).
-  // The escape (with_leader), whose prediction alone keeps the agents clear,
-  // holds them to eps/3 first, as the recovery's inner region does.
+  // clear of the shapes, by a hair. One that touches one already is not
+  // tested (it can only move away).
   follower_radius_.assign(predicted_.size(), 0.0f);
-  const std::size_t first = with_leader ? 0 : 1;
-  const float tiers[] = {static_cast<float>(with_leader ? hard_grow_ : body_grow_),
-                         static_cast<float>(body_grow_), static_cast<float>(agent_radius_)};
-  for (std::size_t i = first; i < predicted_.size(); ++i)
-    for (const float r : tiers)
-      if (!meets_shape(predicted_[i].p, r, memory, near_followers_)) {
-        follower_radius_[i] = r;
-        break;
-      }
+  const float body = static_cast<float>(body_grow_);
+  for (std::size_t i = 1; i < predicted_.size(); ++i)
+    if (!meets_shape(predicted_[i].p, body, memory, near_followers_)) follower_radius_[i] = body;
 
   const TurnRates rates = rates_at(v);
   const double horizon =
@@ -219,7 +204,7 @@ double FreeRegionPlanner::predicted_clear(const SweepSpec& spec, const UnicycleS
       for (std::size_t m = 0; m < movers_.size(); ++m)
         if (meets_mover(i, m, predicted_[i].p, at_t))
           return std::max(0.0, v * (at_t - kStepsPerTest * kPredictDt));
-    for (std::size_t i = first; i < predicted_.size(); ++i) {
+    for (std::size_t i = 1; i < predicted_.size(); ++i) {
       if (follower_radius_[i] <= 0) continue;
       const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
       const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();

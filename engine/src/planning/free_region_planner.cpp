@@ -42,8 +42,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   // formation is already closer to than epsilon (it may still move away from them).
   hard_grow_ = f.formation.agent_radius + f.formation.epsilon / 3;
   body_grow_ = f.formation.agent_radius + kBodyMargin;
-  agent_radius_ = f.formation.agent_radius;
-  turn_accel_ = f.formation.max_turn_accel_deg.value_or(0) * std::numbers::pi / 180;
+  turn_accel_ = leader_turn_accel_deg(f.formation, false) * std::numbers::pi / 180;
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
@@ -209,10 +208,8 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   rotation_held_ = was_rotating;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
-  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_ && !escaping_)
+  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
     recovering_ = false;
-  if (escaping_ && (in.leader.p - escape_from_).norm() > region_length_)
-    escaping_ = recovering_ = false;
   // Eq. (7) holds the points already within its threshold here instead.
   eq7_.here = at.here;
   eq7_.hold = recovering_ ? paper_threshold_ + kRecoverReach : 0;
@@ -220,22 +217,20 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     hold_shapes(at.here, at.memory, recovering_ ? recover_region_ : touch_region_);
 
   const bool goal_clear = detect(at);
-  if (escaping_) {
-    escape(at);
-  } else if (finishing_turn(at, was_rotating)) {
+  if (finishing_turn(at, was_rotating)) {
     rotating_ = true;
     command_speed_ = 0;
   } else if (goal_clear && (!avoiding_ || in.time - goal_clear_since_ >= params_.hold_time)) {
     go_to_destination(at);
   } else if (avoiding_ && goal_clear && heading_clear(at, chosen_, at.look, true, speed_)) {
-    // Hysteresis: the goal direction is clear, but not yet for long; hold the course.
+    // Hysteresis: the goal direction is clear, but not yet for long; hold the
+    // course, which is clear at cruising speed (a stop is not held).
     step_ = TableStep::Avoid;
+    if (command_speed_ == 0) command_speed_ = speed_;
   } else {
     look_for_free_region(at);
   }
   avoid(at, view);
-  // The escape's prediction steers straight at its heading, as it is driven.
-  if (escaping_) steer_heading_ = chosen_;
   watch_for_standstill(at);
 }
 

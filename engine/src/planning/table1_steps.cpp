@@ -94,11 +94,15 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   };
   int phase = 0;
   for (double scale : {1.0, 0.6, 0.35}) {
-    const double l = std::max(look * scale, 0.5 * region_length_ + params_.segment);
+    // Never longer than the full look-ahead, which stops at the goal.
+    const double l = std::min(look, std::max(look * scale, 0.5 * region_length_ + params_.segment));
     // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
     const double v = scale == 1.0 ? speed_ : slow;
     each_heading([&](double psi, int k, double sgn) {
-      const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 1e-9;
+      // The candidates move with the goal direction: the one within half a
+      // step of the heading followed is that heading, still held.
+      const bool held =
+          avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
       if (!heading_clear(at, psi, l, held, v, hint_for(phase, k, sgn))) return false;
       best_psi = psi;
       found = true;
@@ -118,7 +122,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // let it pass rather than edge toward its way.
   const bool wait_here = !found && !threatened && !movers_.empty();
   if (!found && !threatened && !wait_here) {
-    const double l = std::max(look * 0.6, 0.5 * region_length_ + params_.segment);
+    const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
     auto can_turn_to = [&](double psi, int* hint) {
       UnicycleState turned = at.in.leader;
       turned.theta = psi;
@@ -175,6 +179,22 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
 
 void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
   steer_heading_ = desired_with_repulsion(at.in, chosen_);
+  // The push turns the formation about the leader, and its rear swings the
+  // other way, toward what the front is pushed from: it is taken only where
+  // the pushed heading's swept path (and the followers' prediction) stays as
+  // clear as the chosen one's. Taking it anew needs the switch region's
+  // margin, keeping it the region's (hysteresis: else it flips every scan).
+  const bool pushed = steer_heading_ != chosen_ && command_speed_ > 0 && !rotating_;
+  if (pushed) {
+    const double v = command_speed_, look = at.look;
+    const double bar = verdict({&region_, v}, at.in.leader, chosen_, look, look, at.memory, false);
+    const FreeRegion* held = push_held_ ? &region_ : &switch_region_;
+    push_held_ =
+        verdict({held, v}, at.in.leader, steer_heading_, look, look, at.memory, false) >= bar;
+    if (!push_held_) steer_heading_ = chosen_;
+  } else {
+    push_held_ = false;
+  }
   view.chosen_heading = chosen_;
   if (at.in.overlays) {
     const double v = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
@@ -194,74 +214,12 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
     return;
   }
   if (stopped_since_ < 0) stopped_since_ = at.in.time;
-  if (at.in.time - stopped_since_ < params_.recover_after) return;
-  stopped_since_ = -1;
-  if (!recovering_) {
+  if (!recovering_ && at.in.time - stopped_since_ >= params_.recover_after) {
     recovering_ = true;
     ++recoveries_;
     recover_from_ = at.in.leader.p;
-  } else if (!escaping_ && agents_ && static_cast<int>(agents_->size()) == formation_.size()) {
-    // The inner regions are about the slots; a formation bent off them (a
-    // turn in place leaves a chain behind) can find nothing clear for them
-    // even in the open. Then only the agents' own disks, as they stand and
-    // will drive, decide, until the leader has moved a region's length.
-    escaping_ = true;
-    escape_from_ = at.in.leader.p;
+    stopped_since_ = -1;
   }
-}
-
-void FreeRegionPlanner::escape(const Situation& at) {
-  // The heading of smallest deviation from the goal direction along which
-  // every agent's disk, predicted by its own law (eqs. 1-3) from where it
-  // stands, stays clear of what is known (the one held first); else a turn
-  // in place to it; else the heading clear the longest.
-  const double slow = params_.slow_factor * speed_;
-  const double length = std::min(at.look, 2 * region_length_ + params_.segment);
-  const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
-  gather_movers(at.in.leader.p, 0, at.memory);
-  auto clear_for = [&](double psi, double v, double len) {
-    return predicted_clear({&region_, v}, at.in.leader, psi, len, at.memory, true);
-  };
-  step_ = TableStep::LookForFreeRegion;
-  avoiding_ = true;
-  command_speed_ = slow;
-  // A turn in place under way is finished while it stays clear (hysteresis:
-  // choosing afresh from the swinging heading flips between two).
-  if (rotation_held_ && std::abs(wrap_angle(chosen_ - at.in.leader.theta)) > 2 * kDeg &&
-      clear_for(chosen_, 0.0, 1.0) >= 1.0) {
-    rotating_ = true;
-    command_speed_ = 0;
-    return;
-  }
-  if (clear_for(chosen_, slow, length) >= length) return;
-  double best_len = 0, best_psi = chosen_;
-  for (int k = 0; k <= n; ++k)
-    for (double sgn : {1.0, -1.0}) {
-      if (k == 0 && sgn < 0) continue;
-      const double psi = wrap_angle(at.goal_dir + sgn * k * params_.heading_step_deg * kDeg);
-      const double len = clear_for(psi, slow, length);
-      if (len >= length) {
-        chosen_ = psi;
-        return;
-      }
-      if (len > best_len) {
-        best_len = len;
-        best_psi = psi;
-      }
-    }
-  for (int k = 0; k <= n; ++k)
-    for (double sgn : {1.0, -1.0}) {
-      const double psi = wrap_angle(at.goal_dir + sgn * k * params_.heading_step_deg * kDeg);
-      if (std::abs(wrap_angle(psi - at.in.leader.theta)) < 10 * kDeg ||
-          clear_for(psi, 0.0, 1.0) < 1.0)
-        continue;
-      chosen_ = psi;
-      rotating_ = true;
-      command_speed_ = 0;
-      return;
-    }
-  chosen_ = best_psi;
-  command_speed_ = best_len > params_.segment ? slow : 0.0;
 }
 
 }  // namespace formsim

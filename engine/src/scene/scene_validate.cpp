@@ -197,8 +197,8 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   c.positive("formation.agent_radius", f.agent_radius);
   c.positive("formation.max_speed", f.max_speed);
   c.positive("formation.max_turn_rate_deg", f.max_turn_rate_deg);
-  if (f.max_turn_accel_deg) c.positive("formation.max_turn_accel_deg", *f.max_turn_accel_deg);
-  if (f.max_accel) c.positive("formation.max_accel", *f.max_accel);
+  if (f.max_turn_accel_deg) c.non_negative("formation.max_turn_accel_deg", *f.max_turn_accel_deg);
+  if (f.max_accel) c.non_negative("formation.max_accel", *f.max_accel);
   c.positive("formation.gains.k1", f.gains.k1);
   c.positive("formation.gains.k2", f.gains.k2);
   c.non_negative("formation.settle_time", f.settle_time);

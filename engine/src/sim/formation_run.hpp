@@ -84,12 +84,14 @@ struct FormationRun {
   Command last_lead{0, 0};
   void limit_change(Command& u, double dt) {
     const FormationSpec& f = entry.formation;
-    if (f.max_accel) {
-      const double dv = *f.max_accel * dt;
+    const double accel = leader_accel(f, external != nullptr);
+    const double turn_accel = leader_turn_accel_deg(f, external != nullptr);
+    if (accel > 0) {
+      const double dv = accel * dt;
       u.v = std::clamp(u.v, last_lead.v - dv, last_lead.v + dv);
     }
-    if (f.max_turn_accel_deg) {
-      const double dw = *f.max_turn_accel_deg * std::numbers::pi / 180.0 * dt;
+    if (turn_accel > 0) {
+      const double dw = turn_accel * std::numbers::pi / 180.0 * dt;
       u.w = std::clamp(u.w, last_lead.w - dw, last_lead.w + dw);
     }
     last_lead = u;

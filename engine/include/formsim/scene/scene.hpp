@@ -39,7 +39,8 @@ struct FormationSpec {
   double max_speed = 10;
   double max_turn_rate_deg = 300;
   // The leader's command changes by at most these a second: its turn rate
-  // (deg/s^2) and its speed (units/s^2). Absent: at once.
+  // (deg/s^2) and its speed (units/s^2) (docs/design.md §4.7); 0: at once,
+  // as the paper's leader. Absent: see leader_turn_accel_deg / leader_accel.
   std::optional<double> max_turn_accel_deg;
   std::optional<double> max_accel;
   Gains gains;
@@ -53,6 +54,17 @@ struct FormationSpec {
   double reshape_gain = 0.2;  // reshape only when going round is longer by more than this share
   double min_spacing_or_default() const { return min_spacing.value_or(2 * agent_radius + epsilon); }
 };
+
+// The limits in force: the scene's, or when it sets none, 20 deg/s^2 and
+// 5 units/s^2 for a planner's commands and none (at once) for a caller's
+// own (leader.planner: external), which are applied as given.
+inline constexpr double kPlannerTurnAccelDeg = 20, kPlannerAccel = 5;
+inline double leader_turn_accel_deg(const FormationSpec& f, bool external) {
+  return f.max_turn_accel_deg.value_or(external ? 0 : kPlannerTurnAccelDeg);
+}
+inline double leader_accel(const FormationSpec& f, bool external) {
+  return f.max_accel.value_or(external ? 0 : kPlannerAccel);
+}
 
 struct AgentSpec {
   std::string id;

@@ -137,14 +137,6 @@ class FreeRegionPlanner : public Planner {
   // plus a hair); `length` when none would.
   double followers_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
                          double length, const ObstacleMemory& memory) const;
-  // The prediction itself, from the agents as they stand at this decision:
-  // how far the leader may go before a follower's disk (and the leader's,
-  // `with_leader`) would meet a known shape or a mover.
-  double predicted_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
-                         double length, const ObstacleMemory& memory, bool with_leader) const;
-  // The last resort when the recovery has stood still too: the heading the
-  // agents' own disks, predicted as they will drive, keep clear the longest.
-  void escape(const Situation& at);
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   // The moving tracks within `reach` of c, as disks moving at constant
@@ -176,7 +168,7 @@ class FreeRegionPlanner : public Planner {
   FreeRegionParams params_;
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
-  double hard_grow_ = 0, body_grow_ = 0, agent_radius_ = 0;
+  double hard_grow_ = 0, body_grow_ = 0;
   // formation.reshape: the reshaped slots (empty: rigid), the commanded
   // blend toward them and its rate, the one chosen, the regions' own.
   std::vector<Vec2> reshaped_;
@@ -258,10 +250,9 @@ class FreeRegionPlanner : public Planner {
   double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
   bool recovering_ = false;
   Vec2 recover_from_{0, 0};
-  bool escaping_ = false;  // recovery stood still too: escape() decides
-  Vec2 escape_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
+  bool push_held_ = false;    // the repulsion's push was taken at the last decision
   // The agents at this decision (PlannerInput::agents), and followers_clear's
   // scratch copy of them.
   const std::vector<UnicycleState>* agents_ = nullptr;

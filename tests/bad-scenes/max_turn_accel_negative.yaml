@@ -6,7 +6,7 @@ bounds: [0, 0, 100, 100]
 formation:
   spacing: 20
   epsilon: 3
-  max_turn_accel_deg: 0
+  max_turn_accel_deg: -20
 agents:
   - {id: A1, role: leader, pose: [30, 50, 0]}
   - {id: A2, role: sbc, leader: A1, pose: [13, 60, 0]}
