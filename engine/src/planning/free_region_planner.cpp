@@ -205,6 +205,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     if (!reshaped_.empty()) choose_reshape(at);
   }
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
+  verified_ = {};
   rotation_held_ = was_rotating;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
@@ -227,6 +228,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     // course, which is clear at cruising speed (a stop is not held).
     step_ = TableStep::Avoid;
     if (command_speed_ == 0) command_speed_ = speed_;
+    verified_ = {at.look, speed_};
   } else {
     look_for_free_region(at);
   }

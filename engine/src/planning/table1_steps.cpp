@@ -56,7 +56,9 @@ void FreeRegionPlanner::go_to_destination(const Situation& at) {
   avoiding_ = false;
   chosen_ = at.goal_dir;
   command_speed_ = speed_;
+  verified_ = {at.look, speed_};  // detect()'s test
   if (goal_reachable(at.in.leader, speed_)) return;
+  verified_ = {};
   // The goal lies inside the turning circle: at full speed the leader would
   // orbit it. Slow down to turn tighter, or else turn in place to face it.
   const double slow = params_.slow_factor * speed_;
@@ -64,6 +66,7 @@ void FreeRegionPlanner::go_to_destination(const Situation& at) {
   turned.theta = at.goal_dir;
   if (goal_reachable(at.in.leader, slow) && heading_clear(at, at.goal_dir, at.look, true, slow)) {
     command_speed_ = slow;
+    verified_ = {at.look, slow};
   } else if (verdict({&region_, slow}, turned, at.goal_dir, at.look, at.look, at.memory, false) >=
                  at.look &&
              rotation_clear(at.here, at.goal_dir, at.memory)) {
@@ -107,6 +110,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
       best_psi = psi;
       found = true;
       found_look = l;
+      verified_ = {l, v};
       return true;
     });
     if (found) break;
@@ -187,7 +191,12 @@ void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
   const bool pushed = steer_heading_ != chosen_ && command_speed_ > 0 && !rotating_;
   if (pushed) {
     const double v = command_speed_, look = at.look;
-    const double bar = verdict({&region_, v}, at.in.leader, chosen_, look, look, at.memory, false);
+    // A heading found clear over the whole look-ahead at this speed (held or
+    // new) is clear for the region over all of it.
+    const double bar =
+        verified_.length >= look && verified_.speed == v
+            ? look
+            : verdict({&region_, v}, at.in.leader, chosen_, look, look, at.memory, false);
     const FreeRegion* held = push_held_ ? &region_ : &switch_region_;
     push_held_ =
         verdict({held, v}, at.in.leader, steer_heading_, look, look, at.memory, false) >= bar;

@@ -253,6 +253,11 @@ class FreeRegionPlanner : public Planner {
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
   bool push_held_ = false;    // the repulsion's push was taken at the last decision
+  // This decision's test that found chosen_ clear over `length` at `speed`
+  // (length 0: none), which the push's gate reuses instead of testing again.
+  struct Verified {
+    double length = 0, speed = 0;
+  } verified_;
   // The agents at this decision (PlannerInput::agents), and followers_clear's
   // scratch copy of them.
   const std::vector<UnicycleState>* agents_ = nullptr;
