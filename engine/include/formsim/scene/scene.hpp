@@ -57,7 +57,7 @@ struct FormationSpec {
 
 // The limits in force: the scene's, or when it sets none, 20 deg/s^2 and
 // 5 units/s^2 for a planner's commands and none (at once) for a caller's
-// own (leader.planner: external), which are applied as given.
+// own (SimOptions::external), which are applied as given.
 inline constexpr double kPlannerTurnAccelDeg = 20, kPlannerAccel = 5;
 inline double leader_turn_accel_deg(const FormationSpec& f, bool external) {
   return f.max_turn_accel_deg.value_or(external ? 0 : kPlannerTurnAccelDeg);
