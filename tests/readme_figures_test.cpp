@@ -1,6 +1,6 @@
-// The README's scene table states each shipped scene's contacts and time to
-// goal under free_region: each row is run here and must say what the run
-// does, so the figures cannot go stale.
+// The README's tables (the shipped scenes, the paper's result, the
+// generated families) state what runs do: each row is run here and must say
+// what the run does, so the figures cannot go stale.
 #include "formsim/generator.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/sim/simulation.hpp"
