@@ -179,10 +179,9 @@ int compare(const CompareOptions& o) {
         const double w = std::chrono::duration<double>(Clock::now() - t0).count();
         if (w - last_progress > 0.2) {
           last_progress = w;
-          double way = 0;  // the planner farthest behind sets the pace
+          double way = 1;  // the planner farthest behind sets the pace
           for (std::size_t i = 0; i < n; ++i)
-            way = i ? std::min(way, goal_progress(sims[i]->scene(), sims[i]->frame()))
-                    : goal_progress(sims[i]->scene(), sims[i]->frame());
+            way = std::min(way, goal_progress(sims[i]->scene(), sims[i]->frame()));
           std::fprintf(stderr,
                        "\rformsim: compare t = %.1f / %.0f s, slowest %3.0f%% of the way to the "
                        "goal\033[K",
