@@ -161,6 +161,19 @@ void hit(Scan& s, int ray, double range) {
   s.hit[static_cast<std::size_t>(ray)] = 1;
 }
 
+// A scan from the origin of one disk (centre c, radius r) and nothing else.
+Scan disk_scan(double time, const Vec2& c, double r, int rays) {
+  Scan s = empty_scan(time, Vec2(0, 0), rays);
+  for (int ray = 0; ray < rays; ++ray) {
+    // The ray's first crossing of the disk, if any.
+    const Vec2 u(std::cos(s.bearings[static_cast<std::size_t>(ray)]),
+                 std::sin(s.bearings[static_cast<std::size_t>(ray)]));
+    const double along = c.dot(u), off2 = c.squaredNorm() - along * along;
+    if (along > 0 && off2 < r * r) hit(s, ray, along - std::sqrt(r * r - off2));
+  }
+  return s;
+}
+
 TEST(PointMap, WhatTheRaysSeeThroughIsForgotten) {
   ObstacleMemory memory(0, 0);
   PointMap map(memory, 0);
@@ -184,16 +197,7 @@ TEST(PointMap, SomethingWhereFreeSpaceWasSeenIsTrackedNotMapped) {
   for (int k = 10; k < 40; ++k) {
     const double t = 0.1 * k;
     const Vec2 c(20, 3 * (t - 1.0));
-    Scan s = empty_scan(t, Vec2(0, 0));
-    const double step = 2 * std::numbers::pi / 90;
-    for (int ray = 0; ray < 90; ++ray) {
-      const double b = ray * step;
-      // A disk of radius 2 at c: the ray's first crossing, if any.
-      const Vec2 u(std::cos(b), std::sin(b));
-      const double along = c.dot(u), off2 = c.squaredNorm() - along * along;
-      if (along > 0 && off2 < 4) hit(s, ray, along - std::sqrt(4 - off2));
-    }
-    map.integrate(s, 5);
+    map.integrate(disk_scan(t, c, 2, 90), 5);
   }
   EXPECT_EQ(memory.grid().size(), 0u) << "a moving thing's returns entered the static map";
   const auto& tracks = map.tracker().tracks();
@@ -204,6 +208,30 @@ TEST(PointMap, SomethingWhereFreeSpaceWasSeenIsTrackedNotMapped) {
   // The planner sees its predicted sweep, not the thing where it was.
   ASSERT_EQ(memory.motion().tracks().size(), 1u);
   EXPECT_FALSE(memory.moving_points().empty());
+}
+
+// A patrol of radius 6 passing 1.5 from the sensor shows only a narrow arc
+// of its near face; taken at face value, the track would shrink and its
+// centre would fall short toward the sensor and follow it round.
+TEST(PointMap, ADiskPassingCloseKeepsItsSizeAndCourse) {
+  ObstacleMemory memory(0, 0);
+  PointMap map(memory, 0);
+  for (int k = 0; k < 10; ++k) map.integrate(empty_scan(0.1 * k, Vec2(0, 0), 180), 5);
+  auto centre = [](double t) { return Vec2(7.5, 3 * (t - 4.0)); };  // nearest at t = 4 s
+  for (int k = 10; k < 70; ++k) {
+    const double t = 0.1 * k;
+    map.integrate(disk_scan(t, centre(t), 6, 180), 5);
+    const auto& tracks = map.tracker().tracks();
+    if (t < 3.5 || tracks.size() != 1) continue;
+    // From half a second before the nearest point on.
+    const auto& track = tracks[0];
+    // Read as a disk seen from afar, its size came out near 3 and its
+    // centre some 4 units short here.
+    EXPECT_GT(track.radius, 4.5) << "at t = " << t;
+    EXPECT_LT((track.x.head<2>() - centre(t)).norm(), 2.0) << "at t = " << t;
+    EXPECT_NEAR(track.x(2), 0, 0.6) << "at t = " << t;
+  }
+  ASSERT_EQ(map.tracker().tracks().size(), 1u);
 }
 
 TEST(PointTracker, ConvergesOnAConstantVelocityAndGrowsUnseen) {

@@ -93,6 +93,25 @@ double pairs_reach(const Scan& s, int lo, int hi) {
   return reach;
 }
 
+// The radius R of a disk whose returns, seen from `range` before its nearest
+// point, span `width` either side of the line of sight: the tangents from
+// the sensor touch it R sqrt(1 - (R / D)^2) from that line, D = range + R,
+// which grows with R (so bisection finds it). The returns nearest the
+// tangents fall short of them, so a disk seen close still looks a little
+// small.
+double disk_seen_from(double width, double range) {
+  auto span = [&](double r) {
+    const double d = range + r;
+    return r * std::sqrt(std::max(0.0, 1.0 - (r / d) * (r / d)));
+  };
+  double lo = width, hi = std::max(4 * width, width + 1.0);
+  if (span(hi) < width) return hi;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (span(mid) < width ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 }  // namespace
 
 PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams params)
@@ -269,11 +288,17 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     const Vec2 side(-u.y(), u.x());
     double half = 0;
     for (const Vec2& p : cl.pts) half = std::max(half, std::abs((p - m).dot(side)));
-    // Seen from one side, a body's returns lie on its near face: its centre
-    // is further on, by about 2/pi of its radius for a disk.
-    cl.radius = std::max(half + 0.5 * (m - scan.origin).norm() * step, 1.0);
-    cl.centre = m + (2 / std::numbers::pi) * cl.radius * u;
-    const bool small = 2 * half <= params_.max_mover;
+    // Seen from one side, a body's returns lie on its near face. Taken for a
+    // disk, its nearest return lies on the line to its centre, and the face
+    // it shows narrows as the sensor comes near (disk_seen_from).
+    const Vec2* nearest = &cl.pts.front();
+    for (const Vec2& p : cl.pts)
+      if ((p - scan.origin).squaredNorm() < (*nearest - scan.origin).squaredNorm()) nearest = &p;
+    const double range = (*nearest - scan.origin).norm();
+    const double width = half + 0.5 * (m - scan.origin).norm() * step;
+    cl.radius = std::max(disk_seen_from(width, range), 1.0);
+    cl.centre = *nearest + cl.radius * (*nearest - scan.origin) / std::max(range, 1e-9);
+    const bool small = 2 * cl.radius <= params_.max_mover;
     cl.fresh = free_count_[c];
     const bool appeared = 2 * free_count_[c] > static_cast<int>(cl.pts.size());
     if (small && (appeared || tracker_.match(cl) >= 0)) {

@@ -64,7 +64,8 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
       // Two clusters of one thing (a body seen in two pieces): the second
       // only widens the radius.
       Track& t = tracks_[static_cast<std::size_t>(i)];
-      t.radius = std::max(t.radius, (c.centre - t.x.head<2>()).norm() + c.radius);
+      t.radius = std::min(std::max(t.radius, (c.centre - t.x.head<2>()).norm() + c.radius),
+                          params_.max_radius);
       t.hits.insert(t.hits.end(), c.pts.begin(), c.pts.end());
       continue;
     }
@@ -94,7 +95,10 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     t.x += K * (c.centre - t.x.head<2>());
     t.P = (Eigen::Matrix4d::Identity() - K * Eigen::Matrix<double, 2, 4>::Identity()) * t.P;
     t.P = 0.5 * (t.P + t.P.transpose());
-    t.radius = std::max(0.9 * t.radius, c.radius);
+    // A body keeps its size: the largest of its recent sightings (each
+    // corrected for the viewpoint, point_map.cpp), slowly let go so that a
+    // surface once taken for part of it does not stay.
+    t.radius = std::min(std::max(0.98 * t.radius, c.radius), params_.max_radius);
     t.sigma_meas = sm;
     t.last_seen = time;
     ++t.updates;

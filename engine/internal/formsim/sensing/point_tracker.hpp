@@ -28,6 +28,7 @@ struct TrackerParams {
   double accel_sigma = 3.0;   // units/s^2: how fast a tracked thing may change its velocity
   double speed_sigma0 = 4.0;  // units/s: a new track's velocity uncertainty
   double gate = 3.0;          // units beyond both radii and 3 sigma: the association gate
+  double max_radius = 10.0;   // units: no tracked thing is larger (half PointMap's max_mover)
   double forget_after = 2.0;  // s without a matching cluster
   double settle_speed = 0.4;  // units/s: a track slower than this (with confidence, or on
                               // average since it was first seen)...
