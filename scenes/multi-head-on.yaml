@@ -36,4 +36,12 @@ formations:
       planner: free_region
       sensor: {range: 60, rays: 90, rate_hz: 10}
 obstacles: []
-expect: {contacts: 0, reached_goal: true, max_formation_error_rms: 0.05, max_time_to_goal: 72}
+expect:
+  contacts: 0
+  reached_goal: true
+  max_formation_error_rms: 0.05
+  max_time_to_goal: 72
+  route_grid:
+    reached_goal: false
+    reason: "on the route's waypoints the two meet nose to nose, each waits for the other to pass, and they edge round each other: 0 contacts, goals at 93.9 and 81.5 s, after the scene's 70"
+

@@ -253,14 +253,16 @@ TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
 }
 
 // Three patrols back and forth across the way (generate --family moving,
-// seed 549). Their swept shapes let a follower cross a lane behind the
-// leader as a patrol comes down it, and the formation wait where one
-// arrives; leader.predict_movers tests every agent against each patrol at
-// the time it is there (docs/design.md §4.9).
+// seed 516), with the speed at Table 1's (leader.speed_for_movers off).
+// Their swept shapes let a follower cross a lane behind the leader as a
+// patrol comes down it, and the formation wait where one arrives;
+// leader.predict_movers tests every agent against each patrol at the time
+// it is there (docs/design.md §4.9).
 TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
-  Scene scene = registry::moving_scene(549);
+  Scene scene = registry::moving_scene(516);
   scene.time.seed = 1;
   ASSERT_FALSE(scene.formations[0].leader.predict_movers);  // off unless asked for
+  scene.formations[0].leader.speed_for_movers = false;
   auto run = [&](bool predict) {
     Scene s = scene;
     s.formations[0].leader.predict_movers = predict;
@@ -273,6 +275,41 @@ TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
   EXPECT_EQ(on.contacts, 0);
   EXPECT_TRUE(on.reached_goal);
   EXPECT_LT(on.longest_stall, 15.0);
+}
+
+// The same family, seed 504: a patrol comes down its lane as the formation
+// crosses it, and Table 1's speed takes the rear rank into it. Timed against
+// the patrols (leader.speed_for_movers, on by default), the formation slows,
+// waits or hurries and crosses clear (docs/design.md §4.10).
+TEST(SpeedForMovers, TimesTheCrossingOfAPatrolsLane) {
+  Scene scene = registry::moving_scene(504);
+  scene.time.seed = 1;
+  ASSERT_TRUE(scene.formations[0].leader.speed_for_movers);  // on unless turned off
+  auto run = [&](bool timed) {
+    Scene s = scene;
+    s.formations[0].leader.speed_for_movers = timed;
+    Simulation sim(s, SimOptions{{}, false});
+    sim.run();
+    return sim.metrics();
+  };
+  const Metrics off = run(false), on = run(true);
+  EXPECT_GT(off.contacts, 0);
+  EXPECT_EQ(on.contacts, 0);
+  EXPECT_TRUE(on.reached_goal);
+  EXPECT_EQ(on.outcome, "reached");
+}
+
+// A scene without anything that moves never engages the timing: the paper
+// scene's run is the same with it off.
+TEST(SpeedForMovers, LeavesAStaticSceneAsItIs) {
+  const Scene scene = registry::shipped("paper");
+  Scene off = scene;
+  off.formations[0].leader.speed_for_movers = false;
+  Simulation a(scene, SimOptions{{}, false}), b(off, SimOptions{{}, false});
+  a.run();
+  b.run();
+  EXPECT_EQ(a.metrics().steps, b.metrics().steps);
+  EXPECT_EQ(a.frame().agents.front().p, b.frame().agents.front().p);
 }
 
 }  // namespace

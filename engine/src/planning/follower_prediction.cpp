@@ -7,10 +7,12 @@
 
 #include "formsim/sensing/obstacle_memory.hpp"
 
+#include "free_region_margins.hpp"
 #include "region_overlap.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace formsim {
 
@@ -28,36 +30,22 @@ constexpr double kSwingReach = 20.0;
 constexpr double kStandHorizon = 8.0;
 constexpr double kStandStep = 0.25;
 constexpr double kMaxMoverSpeed = 15.0;
-
-// Does the disk meet any of the shapes `near` (indices into the memory)?
-// As region_overlap::disk_overlaps, over a list gathered once per prediction.
-bool meets_shape(const Vec2& c, float radius, const ObstacleMemory& memory,
-                 const std::vector<int>& near) {
-  using namespace region_overlap;
-  b2CircleShape disk;
-  disk.m_p = to_b2(c);
-  disk.m_radius = radius;
-  const Vec2 centre = to_vec(disk.m_p);
-  for (const int index : near) {
-    const KnownShape& k = memory.shape(index);
-    if (boxes_apart(centre, centre, radius, k.exact)) continue;
-    Verdict v = classify(centre, radius, k.exact);
-    if (v == Verdict::Unsure)
-      v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
-    if (v == Verdict::Overlap) return true;
-  }
-  return false;
-}
+// The most a mover's predicted disk grows with its uncertainty.
+constexpr double kMaxMoverGrowth = 5.0;
 }  // namespace
 
-void FreeRegionPlanner::gather_movers(const Vec2& c, double reach,
-                                      const ObstacleMemory& memory) const {
+void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const ObstacleMemory& memory,
+                                      bool timing) const {
   movers_.clear();
-  if (!predict_movers_) return;
   for (const MotionTracker::Track& t : memory.motion().tracks()) {
-    if (!t.moving_known || t.velocity.squaredNorm() < 1e-6) continue;
+    // For the timing, a track moves while its speed is told from a
+    // standstill now; one whose estimate wanders about a surface (under
+    // sensor noise) stands.
+    const bool moves = t.moving_known && t.velocity.squaredNorm() >= 1e-6 &&
+                       (!timing || t.velocity.norm() - 2 * t.sigma_vel > margins::kStandingSpeed);
+    if (!moves && !timing) continue;
     Mover m;
-    const Vec2 seen_shift = t.velocity * (now_ - t.seen_time);
+    const Vec2 seen_shift = moves ? Vec2(t.velocity * (now_ - t.seen_time)) : Vec2(0, 0);
     if (t.circle) {
       m.c = region_overlap::to_vec(b2Mul(t.seen, t.disk.m_p)) + seen_shift;
       m.r = t.disk.m_radius;
@@ -68,28 +56,41 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach,
             m.r, static_cast<double>((t.polygon.m_vertices[i] - t.polygon.m_centroid).Length()));
     }
     if ((m.c - c).norm() - m.r > reach) continue;
-    m.v = t.velocity;
+    m.v = moves ? t.velocity : Vec2(0, 0);
+    if (timing && t.estimated) {
+      // Two standard deviations of the position, as the swept shapes have
+      // it, and one of the velocity for every second ahead (two walled a
+      // patrol's lane off for seconds longer than it needed).
+      m.grow0 = 2 * t.sigma_pos;
+      m.grow_rate = t.sigma_vel;
+    }
     movers_.push_back(m);
   }
 }
 
-bool FreeRegionPlanner::meets_mover(std::size_t agent, std::size_t m, const Vec2& p,
-                                    double t) const {
+double FreeRegionPlanner::mover_excess(std::size_t agent, std::size_t m, const Vec2& p,
+                                       double t) const {
   // The mover where the tracker's mean estimate puts it t seconds on. Its
-  // uncertainty is the swept shapes' to carry (motion_tracker.cpp): grown
-  // here too, it made a formation standing well aside flee from a body that
-  // would pass it by.
+  // uncertainty is the swept shapes' to carry (motion_tracker.cpp), but for
+  // the movers time_for_movers gathers: grown for followers_clear, it made a
+  // formation standing well aside flee from a body that would pass it by.
   const Mover& o = movers_[m];
-  const double gap = (p - (o.c + t * o.v)).norm() - body_grow_ - o.r;
+  const double grow = t > 0 ? std::min(o.grow0 + o.grow_rate * t, kMaxMoverGrowth) : 0.0;
+  const double gap = (p - (o.c + t * o.v)).norm() - body_grow_ - o.r - grow;
   const std::size_t k = agent * movers_.size() + m;
   if (t <= 0) {
     mover_start_gap_[k] = gap;
-    return false;
+    return std::numeric_limits<double>::infinity();
   }
   // The margin is half the epsilon band; one already within it may not lose
   // more than half of what it has, so it can still get out of the way.
   const double floor = std::min(0.5 * epsilon_, 0.5 * std::max(mover_start_gap_[k], 0.0));
-  return gap < floor;
+  return gap - floor;
+}
+
+bool FreeRegionPlanner::meets_mover(std::size_t agent, std::size_t m, const Vec2& p,
+                                    double t) const {
+  return mover_excess(agent, m, p, t) < 0;
 }
 
 bool FreeRegionPlanner::standing_threatened(const ObstacleMemory& memory) const {
@@ -139,7 +140,10 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // What moves is predicted whatever the shape: the swept shapes say where a
   // body will pass, not when, and a follower crossing its way behind the
   // leader meets it then.
-  gather_movers(from.p, length + kSwingReach + reach_, memory);
+  if (predict_movers_)
+    gather_movers(from.p, length + kSwingReach + reach_, memory);
+  else
+    movers_.clear();
   if (movers_.empty() && !chained_ && !off_slot(0.5 * epsilon_)) return length;
   // Nothing within reach of the path and the followers' swing: nothing to meet.
   if (movers_.empty() && nothing_near(from.p, length + kSwingReach, memory)) return length;
@@ -166,7 +170,8 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   follower_radius_.assign(predicted_.size(), 0.0f);
   const float body = static_cast<float>(body_grow_);
   for (std::size_t i = 1; i < predicted_.size(); ++i)
-    if (!meets_shape(predicted_[i].p, body, memory, near_followers_)) follower_radius_[i] = body;
+    if (!region_overlap::disk_meets(predicted_[i].p, body, memory, near_followers_))
+      follower_radius_[i] = body;
 
   const TurnRates rates = rates_at(v);
   const double horizon =
@@ -209,7 +214,8 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
       const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
       const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
       tested_[i] = predicted_[i].p;
-      if (meets_shape(mid, follower_radius_[i] + static_cast<float>(half), memory, near_followers_))
+      if (region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
+                                     near_followers_))
         return std::max(0.0, v * (t - kStepsPerTest * kPredictDt));
     }
   }

@@ -15,5 +15,9 @@ inline constexpr double kBodyMargin = 0.1;
 // In recovery, what is this much nearer than the free region's edge (or eq.
 // (7)'s threshold) is held to the inner regions.
 inline constexpr double kRecoverReach = 10.0;
+// A moving track slower than this (units/s) stands: another formation
+// stopped, or a post that flickered in and out of the map (the trackers'
+// own threshold for a standstill).
+inline constexpr double kStandingSpeed = 0.4;
 
 }  // namespace formsim::margins

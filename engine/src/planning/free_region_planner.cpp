@@ -43,6 +43,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   hard_grow_ = f.formation.agent_radius + f.formation.epsilon / 3;
   body_grow_ = f.formation.agent_radius + kBodyMargin;
   turn_accel_ = leader_turn_accel_deg(f.formation, false) * std::numbers::pi / 180;
+  accel_ = leader_accel(f.formation, false);
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.
   slots_ = leader_only_ ? std::vector<Vec2>{Vec2(0, 0)} : formation.slots();
@@ -52,6 +53,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   build_regions(0.0);
   predict_ = f.leader.predict_followers;
   predict_movers_ = f.leader.predict_movers;
+  speed_for_movers_ = f.leader.speed_for_movers;
   for (int i = 1; i < formation.size(); ++i) {
     const FollowerLaw& law = formation.law(i);
     chained_ = chained_ || (law.leader_i != 0 && law.leader_j != 0);
@@ -234,6 +236,8 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   }
   avoid(at, view);
   watch_for_standstill(at);
+  timed_speed_ = -1;
+  if (speed_for_movers_) time_for_movers(at);
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
@@ -252,7 +256,8 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
     command_speed_ = params_.slow_factor * speed_;
     steer_heading_ = chosen_;
   }
-  const double v = std::clamp(command_speed_, 0.0, limits_.max_speed);
+  const double v =
+      std::clamp(timed_speed_ >= 0 ? timed_speed_ : command_speed_, 0.0, limits_.max_speed);
   return steer_towards(in.leader, steer_heading_, v, rates_at(v), limits_.heading_gain);
 }
 

@@ -235,4 +235,21 @@ Verdict RectSweep::classify(const convex::Shape& s) {
   return gap - skins > kBand ? Verdict::Clear : Verdict::Unsure;
 }
 
+bool disk_meets(const Vec2& c, float radius, const ObstacleMemory& memory,
+                const std::vector<int>& near) {
+  b2CircleShape disk;
+  disk.m_p = to_b2(c);
+  disk.m_radius = radius;
+  const Vec2 centre = to_vec(disk.m_p);
+  for (const int index : near) {
+    const KnownShape& k = memory.shape(index);
+    if (boxes_apart(centre, centre, radius, k.exact)) continue;
+    Verdict v = classify(centre, radius, k.exact);
+    if (v == Verdict::Unsure)
+      v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
+    if (v == Verdict::Overlap) return true;
+  }
+  return false;
+}
+
 }  // namespace formsim::region_overlap

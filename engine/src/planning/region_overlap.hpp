@@ -117,6 +117,11 @@ template <class OnOverlap>
 void disk_overlaps(const Vec2& centre, float radius, const ObstacleMemory& memory,
                    const ShapeFilter& filter, OnOverlap&& on);
 
+// Does the disk meet any of the known shapes `near` (indices into the
+// memory)? As disk_overlaps, over a list gathered once for many disks.
+bool disk_meets(const Vec2& c, float radius, const ObstacleMemory& memory,
+                const std::vector<int>& near);
+
 // --- implementation of the templates ---
 
 // A shape whose box is this far from the region's box is clear (a lower bound).

@@ -18,6 +18,15 @@ namespace formsim {
 namespace {
 using namespace margins;
 constexpr double kDeg = std::numbers::pi / 180.0;
+// Does anything in sight move? A track that stands (another formation
+// stopped, or a post that flickered in and out of the map) is waited for in
+// vain.
+bool something_moves(const ObstacleMemory& memory) {
+  return std::any_of(memory.motion().tracks().begin(), memory.motion().tracks().end(),
+                     [](const MotionTracker::Track& t) {
+                       return t.moving_known && t.velocity.norm() > kStandingSpeed;
+                     });
+}
 }  // namespace
 
 bool FreeRegionPlanner::heading_clear(const Situation& at, double psi, double length, bool held,
@@ -123,8 +132,18 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // drives the way that stays clear the longest.
   const bool threatened = !found && standing_threatened(at.memory);
   // Something moving is near but would not meet the formation standing here:
-  // let it pass rather than edge toward its way.
-  const bool wait_here = !found && !threatened && !movers_.empty();
+  // let it pass rather than edge toward its way. With the speed timed
+  // against movers (mover_timing.cpp), waiting is tested there the same way:
+  // a formation coming head-on is no patrol that passes.
+  // Waiting has a limit (params_.max_wait), until a free region is found
+  // again: a slow mover that takes its time to pass (another formation
+  // edging round this one) is gone round instead.
+  if (found) waiting_since_ = -1;
+  const bool patient = waiting_since_ < 0 || at.in.time - waiting_since_ < params_.max_wait;
+  const bool wait_here =
+      !found && !threatened &&
+      (predict_movers_ ? !movers_.empty() : speed_for_movers_ && patient && waiting_clear(at));
+  if (wait_here && waiting_since_ < 0) waiting_since_ = at.in.time;
   if (!found && !threatened && !wait_here) {
     const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
     auto can_turn_to = [&](double psi, int* hint) {
@@ -217,7 +236,10 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
   // recovery then holds everything within reach to the inner regions (as a
   // navigation stack's recovery clears its inflation): the formation may
   // pass nearer than epsilon, never through a body, until it has moved on.
-  const bool stopped = command_speed_ == 0 && !rotating_ && at.memory.motion().tracks().empty();
+  // Waiting for a mover counts once it has lasted params_.max_wait.
+  const bool waited_out = waiting_since_ >= 0 && at.in.time - waiting_since_ >= params_.max_wait;
+  const bool stopped =
+      command_speed_ == 0 && !rotating_ && (waited_out || !something_moves(at.memory));
   if (!stopped) {
     stopped_since_ = -1;
     return;

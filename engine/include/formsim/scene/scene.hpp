@@ -110,6 +110,11 @@ struct LeaderSpec {
   // track in time, not only its swept shape, and does not wait where a track
   // would meet it (docs/design.md §4.9); false: the swept shapes alone.
   bool predict_movers = false;
+  // The free-region planner times its speed along the heading it chose
+  // against each moving track: it slows, waits or hurries so that no agent
+  // meets one over the next seconds (docs/design.md §4.10); false: at the
+  // speed Table 1 chose.
+  bool speed_for_movers = true;
 };
 
 // How an obstacle moves; it translates and never turns. Either a

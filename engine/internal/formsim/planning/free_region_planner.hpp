@@ -36,6 +36,7 @@ struct FreeRegionParams {
   double commit_turn_deg = 30;  // a turn in place this close to its end is finished (25 flickers)
   double repulsion_gain = 2.0;  // potential field, measured to the free region
   double recover_after = 3.0;   // s stopped with nothing clear (and nothing moving) before recovery
+  double max_wait = 5.0;        // s waiting for a mover to pass before going round it
 };
 
 class FreeRegionPlanner : public Planner {
@@ -140,14 +141,41 @@ class FreeRegionPlanner : public Planner {
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   // The moving tracks within `reach` of c, as disks moving at constant
-  // velocity from this decision's time (follower_prediction.cpp).
-  void gather_movers(const Vec2& c, double reach, const ObstacleMemory& memory) const;
+  // velocity from this decision's time (follower_prediction.cpp). With
+  // `timing`, as time_for_movers wants them: every track, those not clearly
+  // moving now as disks that stand, each growing with its uncertainty.
+  void gather_movers(const Vec2& c, double reach, const ObstacleMemory& memory,
+                     bool timing = false) const;
   // Would an agent's disk at p, t seconds ahead, come nearer to mover m than
   // the margin allows (or, already within it, nearer than it started)?
   bool meets_mover(std::size_t agent, std::size_t m, const Vec2& p, double t) const;
+  // How much more than the margin the agent keeps from mover m there
+  // (negative: nearer); at t = 0 it records the starting gap instead.
+  double mover_excess(std::size_t agent, std::size_t m, const Vec2& p, double t) const;
   // Would something moving meet the formation if it stood where it is for
   // the next few seconds? Then stopping to wait is no option.
   bool standing_threatened(const ObstacleMemory& memory) const;
+  // leader.speed_for_movers (mover_timing.cpp): the speed along the steered
+  // heading at which no agent meets a moving track over the next seconds.
+  void time_for_movers(const Situation& at);
+  // The moving tracks that could meet the formation within that function's
+  // horizon (movers_), and the known shapes near it (near_followers_):
+  // false when no such track moves.
+  bool gather_timed(const Situation& at) const;
+  // Would the formation, waiting here, stay clear of every moving track
+  // over that horizon (false also when none is near)?
+  bool waiting_clear(const Situation& at) const;
+  // What time_clear finds.
+  struct Timing {
+    double clear = 0;  // s before the first agent comes too near (the horizon: never)
+    // The least excess over the margin (mover_excess) over the horizon;
+    // -inf when an agent meets a known shape.
+    double score = 0;
+  };
+  // The formation predicted with the leader steering at steer_heading_, its
+  // speed ramped toward v (or, with `turn`, turning in place toward
+  // chosen_), against the movers and the known shapes time_for_movers gathered.
+  Timing time_clear(double v, bool turn, double horizon, const ObstacleMemory& memory) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
@@ -162,9 +190,10 @@ class FreeRegionPlanner : public Planner {
 
   bool leader_only_;
   const Formation& formation_;
-  bool chained_ = false;         // some follower follows followers only (a chain)
-  bool predict_ = true;          // leader.predict_followers
-  bool predict_movers_ = false;  // leader.predict_movers
+  bool chained_ = false;          // some follower follows followers only (a chain)
+  bool predict_ = true;           // leader.predict_followers
+  bool predict_movers_ = false;   // leader.predict_movers
+  bool speed_for_movers_ = true;  // leader.speed_for_movers
   FreeRegionParams params_;
   std::vector<Vec2> slots_;  // leader frame, at scale 1
   FreeRegion::Shape shape_ = FreeRegion::Shape::Rectangle;
@@ -220,6 +249,7 @@ class FreeRegionPlanner : public Planner {
   // formation.max_turn_accel_deg (rad/s^2), 0 without: the swept paths ramp
   // the turn rate as the leader's command does.
   double turn_accel_ = 0;
+  double accel_ = 0;  // formation.max_accel, as turn_accel_
   struct RatesAt {
     double v = -1;
     TurnRates rates;
@@ -243,11 +273,16 @@ class FreeRegionPlanner : public Planner {
   TableStep step_ = TableStep::Detect;
   double chosen_ = 0;  // heading being followed, world frame
   double command_speed_ = 0;
+  double timed_speed_ = -1;  // time_for_movers' speed (-1: command_speed_ stands)
+  bool escaping_ = false;    // time_for_movers drives out of a mover's way
+  double escape_heading_ = 0;
+  double held_speed_ = -1;  // time_for_movers' speed when nothing was clear (-1: none)
   double goal_clear_since_ = -1;
   bool avoiding_ = false;
   bool rotating_ = false;       // turning in place toward chosen_
   bool rotation_held_ = false;  // it was at the start of this decision
   double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
+  double waiting_since_ = -1;   // waiting for a mover to pass since then (-1: not)
   bool recovering_ = false;
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
@@ -273,6 +308,7 @@ class FreeRegionPlanner : public Planner {
     Vec2 c{0, 0};  // centre at decision time
     Vec2 v{0, 0};
     double r = 0;  // enclosing radius
+    double grow0 = 0, grow_rate = 0;
   };
   double now_ = 0;  // this decision's time
   mutable std::vector<Mover> movers_;

@@ -92,6 +92,9 @@ class ObstacleMemory {
   // The same indices for `box` alone, into `out`, leaving shapes_near's
   // answer as it is.
   void shapes_in(const b2AABB& box, std::vector<int>& out) const;
+  // Is shape `index` a moving thing's predicted sweep (or its disk where it
+  // stands, until its motion is known), not a part of the map?
+  static bool is_sweep(int index) { return index >= kSweepBase; }
   // Changes whenever the set of known shapes (or of predicted sweeps) does:
   // an answer about the shapes computed at one version holds until the next.
   // Versions are unique across memories, so no two memories ever share one.

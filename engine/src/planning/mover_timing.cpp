@@ -1,0 +1,204 @@
+// FreeRegionPlanner's speed against what moves (leader.speed_for_movers):
+// Table 1 chooses where to go from the map and the movers' swept shapes,
+// which say where a body will pass, not when. The speed along that heading
+// is then chosen in time, as a path-velocity decomposition does: the
+// formation, driven by its own laws (eqs. 1-3) from where it stands, is
+// predicted at a few speeds, and the one nearest Table 1's at which no agent
+// meets a moving track's predicted disk is taken (docs/design.md §4.10).
+#include "formsim/planning/free_region_planner.hpp"
+
+#include "free_region_margins.hpp"
+#include "region_overlap.hpp"
+
+#include "formsim/sensing/obstacle_memory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace formsim {
+
+namespace {
+using margins::kStandingSpeed;
+// Far enough ahead for the whole formation to cross a patrol's lane at
+// cruising speed, with the time to stop before it.
+constexpr double kHorizon = 8.0;
+constexpr double kDt = 0.05;
+constexpr int kStepsPerTest = 4;
+// Slower speeds tried, as fractions of Table 1's, nearest first.
+constexpr std::array<double, 4> kSlower = {0.75, 0.5, 0.25, 0.0};
+// Headings tried to get out of a mover's way, round from the steered one,
+// and what the one already taken is worth over a new one (hysteresis).
+constexpr int kEscapeSteps = 6;
+constexpr double kEscapeStepDeg = 30;
+constexpr double kEscapeHold = 0.5;  // units of excess
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, double horizon,
+                                                        const ObstacleMemory& memory) const {
+  predicted_ = *agents_;
+  predicted_saturated_.assign(predicted_.size(), 0);
+  // An agent's disk already on a known shape is not tested against shapes
+  // (it can only move away), as in followers_clear.
+  const float body = static_cast<float>(body_grow_);
+  follower_radius_.assign(predicted_.size(), 0.0f);
+  for (std::size_t i = 0; i < predicted_.size(); ++i)
+    if (!region_overlap::disk_meets(predicted_[i].p, body, memory, near_followers_))
+      follower_radius_[i] = body;
+  tested_.resize(predicted_.size());
+  for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
+  mover_start_gap_.assign(predicted_.size() * movers_.size(), 0.0);
+  for (std::size_t i = 0; i < predicted_.size(); ++i)
+    for (std::size_t m = 0; m < movers_.size(); ++m) meets_mover(i, m, predicted_[i].p, 0.0);
+  const double w_in_place = limits_.in_place_turn_rate();
+  Timing out{horizon, std::numeric_limits<double>::infinity()};
+  double last_v = predicted_[0].v, last_w = predicted_[0].w;
+  int step = 0;
+  for (double t = 0; t < horizon; t += kDt) {
+    UnicycleState& lead = predicted_[0];
+    // The command as plan() gives it, limited as the run limits it
+    // (formation.max_accel, max_turn_accel_deg).
+    const double vt = accel_ > 0 ? std::clamp(v, last_v - accel_ * kDt, last_v + accel_ * kDt) : v;
+    Command u = turn
+                    ? Command{0, std::clamp(limits_.heading_gain * wrap_angle(chosen_ - lead.theta),
+                                            -w_in_place, w_in_place)}
+                    : steer_towards(lead, steer_heading_, vt, rates_at(vt), limits_.heading_gain);
+    if (!turn) u.v = vt;
+    if (turn_accel_ > 0)
+      u.w = std::clamp(u.w, last_w - turn_accel_ * kDt, last_w + turn_accel_ * kDt);
+    last_v = u.v;
+    last_w = u.w;
+    lead.v = u.v;
+    lead.w = u.w;
+    formation_.command_followers(predicted_, predicted_saturated_);
+    for (UnicycleState& a : predicted_) {
+      const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, kDt);
+      a.p = p.p;
+      a.theta = p.theta;
+    }
+    if (++step % kStepsPerTest != 0) continue;
+    const double at_t = t + kDt;
+    for (std::size_t i = 0; i < predicted_.size(); ++i) {
+      for (std::size_t m = 0; m < movers_.size(); ++m) {
+        const double excess = mover_excess(i, m, predicted_[i].p, at_t);
+        if (excess < 0 && out.clear >= horizon) out.clear = at_t;
+        out.score = std::min(out.score, excess);
+      }
+      if (follower_radius_[i] <= 0) continue;
+      const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
+      const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
+      tested_[i] = predicted_[i].p;
+      if (region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
+                                     near_followers_)) {
+        out.clear = std::min(out.clear, at_t);
+        out.score = -std::numeric_limits<double>::infinity();
+        return out;
+      }
+    }
+  }
+  return out;
+}
+
+bool FreeRegionPlanner::gather_timed(const Situation& at) const {
+  if (!agents_ || static_cast<int>(agents_->size()) != formation_.size() ||
+      at.memory.motion().tracks().empty())
+    return false;
+  // The tracks that could come near the formation within the horizon. They
+  // are tested here in time, their swept shapes not at all.
+  const Vec2& c = at.in.leader.p;
+  gather_movers(c, std::numeric_limits<double>::infinity(), at.memory, true);
+  std::erase_if(movers_, [&](const Mover& m) {
+    return (m.c - c).norm() - m.r - reach_ > kHorizon * (limits_.max_speed + m.v.norm());
+  });
+  if (std::none_of(movers_.begin(), movers_.end(),
+                   [](const Mover& m) { return m.v.squaredNorm() > 0; }))
+    return false;
+  const double reach = kHorizon * limits_.max_speed + reach_;
+  b2AABB box;
+  box.lowerBound.Set(static_cast<float>(c.x() - reach), static_cast<float>(c.y() - reach));
+  box.upperBound.Set(static_cast<float>(c.x() + reach), static_cast<float>(c.y() + reach));
+  at.memory.shapes_in(box, near_followers_);
+  std::erase_if(near_followers_, [](int i) { return ObstacleMemory::is_sweep(i); });
+  return true;
+}
+
+bool FreeRegionPlanner::waiting_clear(const Situation& at) const {
+  return gather_timed(at) && time_clear(0, false, kHorizon, at.memory).clear >= kHorizon;
+}
+
+void FreeRegionPlanner::time_for_movers(const Situation& at) {
+  const bool was_escaping = escaping_;
+  escaping_ = false;
+  if (!gather_timed(at)) return;
+
+  // Table 1's command first (its turn in place, or its speed, then slower
+  // ones nearest first, then faster ones up to the formation's limit): the
+  // first clear over the horizon is taken; when none is, the one that keeps
+  // the most of its margin (then the one clear the longest).
+  const bool turning = rotating_;
+  const double nominal = command_speed_;
+  double best_v = nominal;
+  Timing best{-1, -std::numeric_limits<double>::infinity()};
+  auto better = [](const Timing& a, const Timing& b) {
+    return a.score > b.score + 1e-9 || (a.score >= b.score - 1e-9 && a.clear > b.clear + 1e-9);
+  };
+  const double held_v = held_speed_;
+  held_speed_ = -1;
+  auto consider = [&](double v) {
+    Timing t = time_clear(v, turning, kHorizon, at.memory);
+    // When nothing is clear, Table 1's own speed and the one taken at the
+    // last decision are worth a little more: a patrol coming head-on is
+    // Table 1's to steer round, and without hysteresis the choice flips
+    // between going and standing.
+    if (v == nominal || std::abs(v - held_v) < 1e-9) t.score += kEscapeHold;
+    if (best.clear < 0 || better(t, best)) {
+      best = t;
+      best_v = v;
+    }
+    return t.clear >= kHorizon;
+  };
+  bool done = consider(nominal);
+  if (!turning) {
+    for (std::size_t k = 0; !done && k < kSlower.size(); ++k)
+      if (nominal > 0) done = consider(kSlower[k] * nominal);
+    for (double v : {speed_, 1.5 * speed_, limits_.max_speed})
+      if (!done && v > nominal + 1e-9 && v <= limits_.max_speed) done = consider(v);
+    timed_speed_ = best_v;
+  }
+  if (done) return;
+  if (!turning) held_speed_ = best_v;
+  // Nothing Table 1 would do here keeps clear: something moving would reach
+  // the formation. Drive out of its way at cruising speed, on the heading
+  // that stays clear the longest (the one taken at the last decision,
+  // unless another is clearly better).
+  const double along = turning ? at.in.leader.theta : steer_heading_;
+  double best_psi = along;
+  Timing best_escape = best;
+  bool escape = false;
+  for (int k = 1 - kEscapeSteps; k <= kEscapeSteps; ++k) {
+    const bool held = k == 0 && was_escaping;
+    if (k == 0 && !held && !turning) continue;  // tried above
+    steer_heading_ = held ? escape_heading_ : wrap_angle(along + k * kEscapeStepDeg * kDeg);
+    Timing t = time_clear(speed_, false, kHorizon, at.memory);
+    // What is already being done is worth a little more (hysteresis).
+    if (!held) t.score -= kEscapeHold;
+    if (better(t, best_escape)) {
+      best_escape = t;
+      best_psi = steer_heading_;
+      escape = true;
+    }
+  }
+  steer_heading_ = along;
+  escaping_ = escape;
+  if (escaping_) {
+    rotating_ = false;
+    steer_heading_ = escape_heading_ = best_psi;
+    timed_speed_ = speed_;
+    held_speed_ = -1;
+  }
+}
+
+}  // namespace formsim
