@@ -174,6 +174,25 @@ void BM_PaperRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperRun)->Unit(benchmark::kMillisecond);
 
+// A whole run across patrols (generate --family moving, seed 504), the
+// speed timed against them (leader.speed_for_movers) or not: what the
+// timing's predictions cost where something moves.
+void BM_MovingRun(benchmark::State& state) {
+  Scene scene = registry::moving_scene(504);
+  scene.time.seed = 1;
+  scene.formations[0].leader.speed_for_movers = state.range(0) != 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    Simulation sim(scene, SimOptions{{}, false});
+    sim.run();
+    steps += static_cast<std::int64_t>(sim.frame().step);
+  }
+  state.counters["steps_per_s"] = rate(static_cast<double>(steps));
+  state.counters["us_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MovingRun)->ArgName("timed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace formsim::bench
 
