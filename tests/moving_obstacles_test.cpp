@@ -258,17 +258,25 @@ TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
 // patrol comes down it, and the formation wait where one arrives;
 // leader.predict_movers tests every agent against each patrol at the time
 // it is there (docs/design.md §4.9).
-TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
-  Scene scene = registry::moving_scene(516);
+// A patrol scene of the moving family run to its end, its leader set by `set`.
+template <class Set>
+Metrics run_patrols(std::uint64_t seed, Set&& set) {
+  Scene scene = registry::moving_scene(seed);
   scene.time.seed = 1;
-  ASSERT_FALSE(scene.formations[0].leader.predict_movers);  // off unless asked for
-  scene.formations[0].leader.speed_for_movers = false;
-  auto run = [&](bool predict) {
-    Scene s = scene;
-    s.formations[0].leader.predict_movers = predict;
-    Simulation sim(s, SimOptions{{}, false});
-    sim.run();
-    return sim.metrics();
+  set(scene.formations[0].leader);
+  Simulation sim(scene, SimOptions{{}, false});
+  sim.run();
+  return sim.metrics();
+}
+
+TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
+  ASSERT_FALSE(
+      registry::moving_scene(516).formations[0].leader.predict_movers);  // off unless asked
+  auto run = [](bool predict) {
+    return run_patrols(516, [&](LeaderSpec& l) {
+      l.speed_for_movers = false;
+      l.predict_movers = predict;
+    });
   };
   const Metrics off = run(false), on = run(true);
   EXPECT_GT(off.contacts, 0);
@@ -282,15 +290,9 @@ TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
 // the patrols (leader.speed_for_movers, on by default), the formation slows,
 // waits or hurries and crosses clear (docs/design.md §4.10).
 TEST(SpeedForMovers, TimesTheCrossingOfAPatrolsLane) {
-  Scene scene = registry::moving_scene(504);
-  scene.time.seed = 1;
-  ASSERT_TRUE(scene.formations[0].leader.speed_for_movers);  // on unless turned off
-  auto run = [&](bool timed) {
-    Scene s = scene;
-    s.formations[0].leader.speed_for_movers = timed;
-    Simulation sim(s, SimOptions{{}, false});
-    sim.run();
-    return sim.metrics();
+  ASSERT_TRUE(registry::moving_scene(504).formations[0].leader.speed_for_movers);  // on by default
+  auto run = [](bool timed) {
+    return run_patrols(504, [&](LeaderSpec& l) { l.speed_for_movers = timed; });
   };
   const Metrics off = run(false), on = run(true);
   EXPECT_GT(off.contacts, 0);

@@ -108,6 +108,26 @@ bool FreeRegionPlanner::standing_threatened(const ObstacleMemory& memory) const 
   return false;
 }
 
+void FreeRegionPlanner::advance_predicted(const Command& u, double dt) const {
+  predicted_[0].v = u.v;
+  predicted_[0].w = u.w;
+  formation_.command_followers(predicted_, predicted_saturated_);
+  for (UnicycleState& a : predicted_) {
+    const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, dt);
+    a.p = p.p;
+    a.theta = p.theta;
+  }
+}
+
+bool FreeRegionPlanner::predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const {
+  if (follower_radius_[i] <= 0) return false;
+  const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
+  const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
+  tested_[i] = predicted_[i].p;
+  return region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
+                                    near_followers_);
+}
+
 bool FreeRegionPlanner::off_slot(double tolerance) const {
   const UnicycleState& leader = (*agents_)[0];
   const double c = std::cos(leader.theta), sn = std::sin(leader.theta);
@@ -194,14 +214,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
     if (turn_accel_ > 0)
       u.w = std::clamp(u.w, last_w - turn_accel_ * kPredictDt, last_w + turn_accel_ * kPredictDt);
     last_w = u.w;
-    lead.v = u.v;
-    lead.w = u.w;
-    formation_.command_followers(predicted_, predicted_saturated_);
-    for (UnicycleState& a : predicted_) {
-      const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, kPredictDt);
-      a.p = p.p;
-      a.theta = p.theta;
-    }
+    advance_predicted(u, kPredictDt);
     if (++step % kStepsPerTest != 0) continue;
     // Every agent, the leader too, against what moves, at the time it is there.
     const double at_t = t + kPredictDt;
@@ -209,15 +222,9 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
       for (std::size_t m = 0; m < movers_.size(); ++m)
         if (meets_mover(i, m, predicted_[i].p, at_t))
           return std::max(0.0, v * (at_t - kStepsPerTest * kPredictDt));
-    for (std::size_t i = 1; i < predicted_.size(); ++i) {
-      if (follower_radius_[i] <= 0) continue;
-      const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
-      const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
-      tested_[i] = predicted_[i].p;
-      if (region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
-                                     near_followers_))
+    for (std::size_t i = 1; i < predicted_.size(); ++i)
+      if (predicted_meets_shape(i, memory))
         return std::max(0.0, v * (t - kStepsPerTest * kPredictDt));
-    }
   }
   return length;
 }

@@ -71,14 +71,7 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
       u.w = std::clamp(u.w, last_w - turn_accel_ * kDt, last_w + turn_accel_ * kDt);
     last_v = u.v;
     last_w = u.w;
-    lead.v = u.v;
-    lead.w = u.w;
-    formation_.command_followers(predicted_, predicted_saturated_);
-    for (UnicycleState& a : predicted_) {
-      const Pose p = integrate_unicycle({a.p, a.theta}, {a.v, a.w}, kDt);
-      a.p = p.p;
-      a.theta = p.theta;
-    }
+    advance_predicted(u, kDt);
     if (++step % kStepsPerTest != 0) continue;
     const double at_t = t + kDt;
     for (std::size_t i = 0; i < predicted_.size(); ++i) {
@@ -87,12 +80,7 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
         if (excess < 0 && out.clear >= horizon) out.clear = at_t;
         out.score = std::min(out.score, excess);
       }
-      if (follower_radius_[i] <= 0) continue;
-      const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
-      const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
-      tested_[i] = predicted_[i].p;
-      if (region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
-                                     near_followers_)) {
+      if (predicted_meets_shape(i, memory)) {
         out.clear = std::min(out.clear, at_t);
         out.score = -std::numeric_limits<double>::infinity();
         return out;

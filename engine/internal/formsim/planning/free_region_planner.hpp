@@ -138,6 +138,13 @@ class FreeRegionPlanner : public Planner {
   // plus a hair); `length` when none would.
   double followers_clear(const SweepSpec& spec, const UnicycleState& from, double psi,
                          double length, const ObstacleMemory& memory) const;
+  // One step of dt of the prediction (predicted_): the leader on command u,
+  // the followers by their own laws (eqs. 2-3), each moved by eq. (1).
+  void advance_predicted(const Command& u, double dt) const;
+  // Does predicted agent i's disk (follower_radius_; 0: not tested), swept
+  // from where it was last tested (tested_, then moved on), meet one of the
+  // known shapes near_followers_ lists?
+  bool predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const;
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   // The moving tracks within `reach` of c, as disks moving at constant
