@@ -38,7 +38,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 }  // namespace
 
 FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, double horizon,
-                                                        const ObstacleMemory& memory) const {
+                                                        const ObstacleMemory& memory,
+                                                        bool first_only) const {
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);
   // An agent's disk already on a known shape is not tested against shapes
@@ -77,7 +78,10 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
     for (std::size_t i = 0; i < predicted_.size(); ++i) {
       for (std::size_t m = 0; m < movers_.size(); ++m) {
         const double excess = mover_excess(i, m, predicted_[i].p, at_t);
-        if (excess < 0 && out.clear >= horizon) out.clear = at_t;
+        if (excess < 0 && out.clear >= horizon) {
+          out.clear = at_t;
+          if (first_only) return out;
+        }
         out.score = std::min(out.score, excess);
       }
       if (predicted_meets_shape(i, memory)) {
@@ -114,7 +118,7 @@ bool FreeRegionPlanner::gather_timed(const Situation& at) const {
 }
 
 bool FreeRegionPlanner::waiting_clear(const Situation& at) const {
-  return gather_timed(at) && time_clear(0, false, kHorizon, at.memory).clear >= kHorizon;
+  return gather_timed(at) && time_clear(0, false, kHorizon, at.memory, true).clear >= kHorizon;
 }
 
 void FreeRegionPlanner::time_for_movers(const Situation& at) {
@@ -128,35 +132,40 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
   // the most of its margin (then the one clear the longest).
   const bool turning = rotating_;
   const double nominal = command_speed_;
-  double best_v = nominal;
-  Timing best{-1, -std::numeric_limits<double>::infinity()};
+  std::array<double, 1 + kSlower.size() + 3> speeds{};
+  std::size_t count = 0;
+  speeds[count++] = nominal;
+  if (!turning) {
+    if (nominal > 0)
+      for (const double f : kSlower) speeds[count++] = f * nominal;
+    for (const double v : {speed_, 1.5 * speed_, limits_.max_speed})
+      if (v > nominal + 1e-9 && v <= limits_.max_speed) speeds[count++] = v;
+  }
+  const double held_v = held_speed_;
+  held_speed_ = -1;
+  for (std::size_t k = 0; k < count; ++k)
+    if (time_clear(speeds[k], turning, kHorizon, at.memory, true).clear >= kHorizon) {
+      if (!turning) timed_speed_ = speeds[k];
+      return;
+    }
+  // None is clear: the one that keeps the most of its margin. Table 1's own
+  // speed and the one taken at the last decision are worth a little more: a
+  // patrol coming head-on is Table 1's to steer round, and without
+  // hysteresis the choice flips between going and standing.
   auto better = [](const Timing& a, const Timing& b) {
     return a.score > b.score + 1e-9 || (a.score >= b.score - 1e-9 && a.clear > b.clear + 1e-9);
   };
-  const double held_v = held_speed_;
-  held_speed_ = -1;
-  auto consider = [&](double v) {
-    Timing t = time_clear(v, turning, kHorizon, at.memory);
-    // When nothing is clear, Table 1's own speed and the one taken at the
-    // last decision are worth a little more: a patrol coming head-on is
-    // Table 1's to steer round, and without hysteresis the choice flips
-    // between going and standing.
-    if (v == nominal || std::abs(v - held_v) < 1e-9) t.score += kEscapeHold;
+  double best_v = nominal;
+  Timing best{-1, -std::numeric_limits<double>::infinity()};
+  for (std::size_t k = 0; k < count; ++k) {
+    Timing t = time_clear(speeds[k], turning, kHorizon, at.memory, false);
+    if (speeds[k] == nominal || std::abs(speeds[k] - held_v) < 1e-9) t.score += kEscapeHold;
     if (best.clear < 0 || better(t, best)) {
       best = t;
-      best_v = v;
+      best_v = speeds[k];
     }
-    return t.clear >= kHorizon;
-  };
-  bool done = consider(nominal);
-  if (!turning) {
-    for (std::size_t k = 0; !done && k < kSlower.size(); ++k)
-      if (nominal > 0) done = consider(kSlower[k] * nominal);
-    for (double v : {speed_, 1.5 * speed_, limits_.max_speed})
-      if (!done && v > nominal + 1e-9 && v <= limits_.max_speed) done = consider(v);
-    timed_speed_ = best_v;
   }
-  if (done) return;
+  if (!turning) timed_speed_ = best_v;
   if (!turning) held_speed_ = best_v;
   // Nothing Table 1 would do here keeps clear: something moving would reach
   // the formation. Drive out of its way at cruising speed, on the heading
@@ -170,7 +179,7 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
     const bool held = k == 0 && was_escaping;
     if (k == 0 && !held && !turning) continue;  // tried above
     steer_heading_ = held ? escape_heading_ : wrap_angle(along + k * kEscapeStepDeg * kDeg);
-    Timing t = time_clear(speed_, false, kHorizon, at.memory);
+    Timing t = time_clear(speed_, false, kHorizon, at.memory, false);
     // What is already being done is worth a little more (hysteresis).
     if (!held) t.score -= kEscapeHold;
     if (better(t, best_escape)) {

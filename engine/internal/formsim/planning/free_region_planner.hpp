@@ -182,7 +182,10 @@ class FreeRegionPlanner : public Planner {
   // The formation predicted with the leader steering at steer_heading_, its
   // speed ramped toward v (or, with `turn`, turning in place toward
   // chosen_), against the movers and the known shapes time_for_movers gathered.
-  Timing time_clear(double v, bool turn, double horizon, const ObstacleMemory& memory) const;
+  // With `first_only`, it stops where an agent first comes too near (the
+  // score is then not the least over the horizon).
+  Timing time_clear(double v, bool turn, double horizon, const ObstacleMemory& memory,
+                    bool first_only) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
