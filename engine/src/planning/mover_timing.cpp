@@ -165,11 +165,10 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
       best_v = speeds[k];
     }
   }
-  if (!turning) timed_speed_ = best_v;
-  if (!turning) held_speed_ = best_v;
+  if (!turning) timed_speed_ = held_speed_ = best_v;
   // Nothing Table 1 would do here keeps clear: something moving would reach
   // the formation. Drive out of its way at cruising speed, on the heading
-  // that stays clear the longest (the one taken at the last decision,
+  // that keeps the most of its margin (the one taken at the last decision,
   // unless another is clearly better).
   const double along = turning ? at.in.leader.theta : steer_heading_;
   double best_psi = along;

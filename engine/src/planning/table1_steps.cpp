@@ -133,11 +133,10 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   const bool threatened = !found && standing_threatened(at.memory);
   // Something moving is near but would not meet the formation standing here:
   // let it pass rather than edge toward its way. With the speed timed
-  // against movers (mover_timing.cpp), waiting is tested there the same way:
-  // a formation coming head-on is no patrol that passes.
-  // Waiting has a limit (params_.max_wait), until a free region is found
-  // again: a slow mover that takes its time to pass (another formation
-  // edging round this one) is gone round instead.
+  // against movers (mover_timing.cpp), waiting is tested there the same way
+  // (a formation coming head-on is no patrol that passes), and lasts at most
+  // params_.max_wait until a free region is found again: a slow mover taking
+  // its time to pass (another formation edging round this one) is gone round.
   if (found) waiting_since_ = -1;
   const bool patient = waiting_since_ < 0 || at.in.time - waiting_since_ < params_.max_wait;
   const bool wait_here =
