@@ -7,7 +7,6 @@
 // meets a moving track's predicted disk is taken (docs/design.md §4.10).
 #include "formsim/planning/free_region_planner.hpp"
 
-#include "free_region_margins.hpp"
 #include "region_overlap.hpp"
 
 #include "formsim/sensing/obstacle_memory.hpp"
@@ -21,7 +20,6 @@
 namespace formsim {
 
 namespace {
-using margins::kStandingSpeed;
 // Far enough ahead for the whole formation to cross a patrol's lane at
 // cruising speed, with the time to stop before it.
 constexpr double kHorizon = 8.0;

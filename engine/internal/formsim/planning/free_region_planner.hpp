@@ -318,6 +318,8 @@ class FreeRegionPlanner : public Planner {
     Vec2 c{0, 0};  // centre at decision time
     Vec2 v{0, 0};
     double r = 0;  // enclosing radius
+    // The disk grows by grow0 + grow_rate * t over time t ahead (the timing's
+    // uncertainty; 0 for followers_clear).
     double grow0 = 0, grow_rate = 0;
   };
   double now_ = 0;  // this decision's time
