@@ -27,31 +27,24 @@ constexpr double kDt = 0.05;
 constexpr int kStepsPerTest = 4;
 // Slower speeds tried, as fractions of Table 1's, nearest first.
 constexpr std::array<double, 4> kSlower = {0.75, 0.5, 0.25, 0.0};
-// Headings tried to get out of a mover's way, round from the steered one,
-// and what the one already taken is worth over a new one (hysteresis).
+// Headings tried to get out of a mover's way, round from the steered one.
 constexpr int kEscapeSteps = 6;
 constexpr double kEscapeStepDeg = 30;
-constexpr double kEscapeHold = 0.5;  // units of excess
+// What a choice already held (or Table 1's own speed) is worth over a new
+// one when nothing is clear, in units of excess (hysteresis).
+constexpr double kHold = 0.5;
 constexpr double kDeg = std::numbers::pi / 180.0;
 }  // namespace
 
 FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, double horizon,
                                                         const ObstacleMemory& memory,
                                                         bool first_only) const {
+  // From where the agents stand; which of them are tested against shapes,
+  // and their starting gaps to the movers, are gather_timed's.
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);
-  // An agent's disk already on a known shape is not tested against shapes
-  // (it can only move away), as in followers_clear.
-  const float body = static_cast<float>(body_grow_);
-  follower_radius_.assign(predicted_.size(), 0.0f);
-  for (std::size_t i = 0; i < predicted_.size(); ++i)
-    if (!region_overlap::disk_meets(predicted_[i].p, body, memory, near_followers_))
-      follower_radius_[i] = body;
   tested_.resize(predicted_.size());
   for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
-  mover_start_gap_.assign(predicted_.size() * movers_.size(), 0.0);
-  for (std::size_t i = 0; i < predicted_.size(); ++i)
-    for (std::size_t m = 0; m < movers_.size(); ++m) meets_mover(i, m, predicted_[i].p, 0.0);
   const double w_in_place = limits_.in_place_turn_rate();
   Timing out{horizon, std::numeric_limits<double>::infinity()};
   double last_v = predicted_[0].v, last_w = predicted_[0].w;
@@ -112,6 +105,18 @@ bool FreeRegionPlanner::gather_timed(const Situation& at) const {
   box.upperBound.Set(static_cast<float>(c.x() + reach), static_cast<float>(c.y() + reach));
   at.memory.shapes_in(box, near_followers_);
   std::erase_if(near_followers_, [](int i) { return ObstacleMemory::is_sweep(i); });
+  // What every candidate of this decision starts from (time_clear): an
+  // agent's disk already on a known shape is not tested against shapes (it
+  // can only move away), as in followers_clear; each agent's gap to each mover.
+  const std::vector<UnicycleState>& agents = *agents_;
+  const float body = static_cast<float>(body_grow_);
+  follower_radius_.assign(agents.size(), 0.0f);
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    if (!region_overlap::disk_meets(agents[i].p, body, at.memory, near_followers_))
+      follower_radius_[i] = body;
+  mover_start_gap_.assign(agents.size() * movers_.size(), 0.0);
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    for (std::size_t m = 0; m < movers_.size(); ++m) mover_excess(i, m, agents[i].p, 0.0);
   return true;
 }
 
@@ -157,7 +162,7 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
   Timing best{-1, -std::numeric_limits<double>::infinity()};
   for (std::size_t k = 0; k < count; ++k) {
     Timing t = time_clear(speeds[k], turning, kHorizon, at.memory, false);
-    if (speeds[k] == nominal || std::abs(speeds[k] - held_v) < 1e-9) t.score += kEscapeHold;
+    if (speeds[k] == nominal || std::abs(speeds[k] - held_v) < 1e-9) t.score += kHold;
     if (best.clear < 0 || better(t, best)) {
       best = t;
       best_v = speeds[k];
@@ -178,7 +183,7 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
     steer_heading_ = held ? escape_heading_ : wrap_angle(along + k * kEscapeStepDeg * kDeg);
     Timing t = time_clear(speed_, false, kHorizon, at.memory, false);
     // What is already being done is worth a little more (hysteresis).
-    if (!held) t.score -= kEscapeHold;
+    if (!held) t.score -= kHold;
     if (better(t, best_escape)) {
       best_escape = t;
       best_psi = steer_heading_;

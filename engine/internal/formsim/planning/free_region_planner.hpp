@@ -166,8 +166,9 @@ class FreeRegionPlanner : public Planner {
   // heading at which no agent meets a moving track over the next seconds.
   void time_for_movers(const Situation& at);
   // The moving tracks that could meet the formation within that function's
-  // horizon (movers_), and the known shapes near it (near_followers_):
-  // false when no such track moves.
+  // horizon (movers_), the known shapes near it (near_followers_), and what
+  // time_clear starts from (follower_radius_, mover_start_gap_): false when
+  // no such track moves.
   bool gather_timed(const Situation& at) const;
   // Would the formation, waiting here, stay clear of every moving track
   // over that horizon (false also when none is near)?
