@@ -210,6 +210,25 @@ TEST(PointMap, SomethingWhereFreeSpaceWasSeenIsTrackedNotMapped) {
   EXPECT_FALSE(memory.moving_points().empty());
 }
 
+// A large body that stood in view, then moves slowly across it: only its
+// leading edge comes where the rays ran free before, far from most of its
+// returns. A few such returns, and a fifth of all, tell it moves.
+TEST(PointMap, ALargeSlowBodyMovingAcrossIsTracked) {
+  ObstacleMemory memory(0, 0);
+  PointMap map(memory, 0);
+  auto centre = [](double t) { return Vec2(22, t < 1.0 ? 0.0 : 3.5 * (t - 1.0)); };
+  int tracked_at = -1;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.1 * k;
+    map.integrate(disk_scan(t, centre(t), 6.4, 180), 5);
+    if (tracked_at < 0 && !map.tracker().tracks().empty()) tracked_at = k;
+  }
+  EXPECT_GE(tracked_at, 10) << "tracked while it stood";
+  EXPECT_LE(tracked_at, 20) << "a body moving at 3.5 units/s took over a second to track";
+  ASSERT_EQ(map.tracker().tracks().size(), 1u);
+  EXPECT_NEAR(map.tracker().tracks()[0].x(3), 3.5, 0.8);
+}
+
 // A patrol of radius 6 passing 1.5 from the sensor shows only a narrow arc
 // of its near face; taken at face value, the track would shrink and its
 // centre would fall short toward the sensor and follow it round.
@@ -306,6 +325,36 @@ TEST(PointTracker, AMoverIsConfirmedAndNeverSettles) {
   EXPECT_GE(at, 1) << "confirmed before any velocity was measured";
   EXPECT_LE(at, 20) << "3 units/s took over 2 s to tell from zero";
   EXPECT_TRUE(settled.empty());
+}
+
+// A thing moving at 3 units/s along x that stops at `stop_at` s (or turns
+// back, like a patrol at its lane's end): the time its track settles into
+// the static map (-1: never, within 12 s).
+double settles_at(double stop_at, bool turns_back) {
+  PointTracker tracker;
+  std::vector<Vec2> settled;
+  for (int k = 0; k < 120; ++k) {
+    const double t = 0.1 * k;
+    tracker.predict(t);
+    const double x = t < stop_at ? 3 * t : turns_back ? 3 * (2 * stop_at - t) : 3 * stop_at;
+    Cluster c;
+    c.centre = Vec2(30 + x, 12) + 0.2 * Vec2(k % 3 - 1, 0);
+    c.radius = 2;
+    c.pts = {c.centre};
+    c.fresh = t < stop_at || turns_back ? 1 : 0;
+    tracker.update(t, {c}, settled);
+    if (!settled.empty()) return t;
+  }
+  return -1;
+}
+
+// A formation parked at its goal is a standing thing within seconds; were
+// it kept as a track, its uncertain velocity would sweep its way for ever.
+TEST(PointTracker, AMoverThatStopsSettlesAndOneTurningBackDoesNot) {
+  const double at = settles_at(3.0, false);
+  EXPECT_GT(at, 3.0);
+  EXPECT_LT(at, 7.0) << "a thing standing for 4 s was still a track";
+  EXPECT_EQ(settles_at(3.0, true), -1) << "a patrol turning back was taken for standing";
 }
 
 // A surface whose centre seems to drift as the viewpoint moves, but which

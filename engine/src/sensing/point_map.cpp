@@ -18,6 +18,10 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 // rough_atan2 is within 2e-6 rad of atan2 (measured over the circle); the
 // bound it is trusted to is 500 times wider.
 constexpr double kRough = 1e-3;
+// A cluster with at least kFreshFew returns where the lagged scan saw free
+// space, and 1 / kFreshShare of all, is something that came there.
+constexpr int kFreshFew = 2;
+constexpr int kFreshShare = 5;
 
 // atan2 by a minimax polynomial of atan on [0, 1] (max error under 2e-6 rad).
 [[gnu::always_inline]] inline double rough_atan2(double y, double x) {
@@ -300,7 +304,10 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     cl.centre = *nearest + cl.radius * (*nearest - scan.origin) / std::max(range, 1e-9);
     const bool small = 2 * cl.radius <= params_.max_mover;
     cl.fresh = free_count_[c];
-    const bool appeared = 2 * free_count_[c] > static_cast<int>(cl.pts.size());
+    // Most of its returns, or (a large body moving slowly, whose leading
+    // edge alone comes where space was free) a few and a fifth of them.
+    const int fresh = free_count_[c], seen = static_cast<int>(cl.pts.size());
+    const bool appeared = 2 * fresh > seen || (fresh >= kFreshFew && kFreshShare * fresh >= seen);
     if (small && (appeared || tracker_.match(cl) >= 0)) {
       moving_[c] = 1;
       movers_.push_back(cl);

@@ -79,7 +79,8 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
       t.radius = c.radius;
       t.sigma_meas = sm;
       t.time = t.last_seen = t.born = time;
-      t.first = c.centre;
+      t.first = t.anchor = c.centre;
+      t.anchor_time = time;
       t.updates = 1;
       t.hits = c.pts;
       tracks_.push_back(std::move(t));
@@ -88,6 +89,7 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     }
     used[static_cast<std::size_t>(i)] = 1;
     Track& t = tracks_[static_cast<std::size_t>(i)];
+    if (c.fresh > 0) t.last_fresh = time;
     if (c.fresh > 0 && time - t.born >= params_.fresh_after) ++t.fresh_scans;
     // Kalman update with a position measurement (H = [I 0], R = sm^2 I).
     const Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>() + sm * sm * Eigen::Matrix2d::Identity();
@@ -114,9 +116,20 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     // The filter's velocity stays uncertain under measurement noise; what
     // has gone nowhere since it was first seen stands still all the same.
     const double age = time - t.born;
-    const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age;
+    // (Not while it keeps coming where space was free: a patrol back where
+    // it was first seen has been somewhere.)
+    const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age &&
+                        time - t.last_fresh >= params_.fresh_quiet;
+    // And what moved, then stopped (a formation parked at its goal), stands
+    // once it has stayed put for a while; a patrol turning back at its
+    // lane's end is there for well under that.
+    if ((t.x.head<2>() - t.anchor).norm() > params_.settle_speed * params_.settle_window) {
+      t.anchor = t.x.head<2>();
+      t.anchor_time = time;
+    }
+    const bool paused = time - t.anchor_time >= params_.settle_window;
     const bool still = t.updates >= params_.settle_updates &&
-                       (stayed || speed + 2 * speed_sigma < params_.settle_speed);
+                       (stayed || paused || speed + 2 * speed_sigma < params_.settle_speed);
     // A moving thing keeps coming where space was free; a surface whose
     // centre only seems to drift as the viewpoint moves does not.
     if (t.fresh_scans > 0 && speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;

@@ -25,15 +25,17 @@ struct Cluster {
 };
 
 struct TrackerParams {
-  double accel_sigma = 3.0;   // units/s^2: how fast a tracked thing may change its velocity
-  double speed_sigma0 = 4.0;  // units/s: a new track's velocity uncertainty
-  double gate = 3.0;          // units beyond both radii and 3 sigma: the association gate
-  double max_radius = 10.0;   // units: no tracked thing is larger (half PointMap's max_mover)
-  double forget_after = 2.0;  // s without a matching cluster
-  double settle_speed = 0.4;  // units/s: a track slower than this (with confidence, or on
-                              // average since it was first seen)...
-  int settle_updates = 20;    // ...after this many updates is something static
-  double fresh_after = 0.3;   // s: free-space evidence this long after a track began confirms it
+  double accel_sigma = 3.0;    // units/s^2: how fast a tracked thing may change its velocity
+  double speed_sigma0 = 4.0;   // units/s: a new track's velocity uncertainty
+  double gate = 3.0;           // units beyond both radii and 3 sigma: the association gate
+  double max_radius = 10.0;    // units: no tracked thing is larger (half PointMap's max_mover)
+  double forget_after = 2.0;   // s without a matching cluster
+  double settle_speed = 0.4;   // units/s: a track slower than this (with confidence, or on
+                               // average since it was first seen, or over the last
+  double settle_window = 3.0;  // ...this many seconds)...
+  int settle_updates = 20;     // ...after this many updates is something static
+  double fresh_after = 0.3;    // s: free-space evidence this long after a track began confirms it
+  double fresh_quiet = 1.0;    // s without that evidence before a track can stand where it began
 };
 
 class PointTracker {
@@ -61,8 +63,12 @@ class PointTracker {
     double time = 0;  // of x
     double last_seen = 0;
     int updates = 0;
-    Vec2 first{0, 0};        // where it was first seen
-    double born = 0;         // when
+    Vec2 first{0, 0};          // where it was first seen
+    double last_fresh = -1e9;  // when a scan last saw it come where space was free
+    double born = 0;           // when
+    // Where it has stayed, within settle_speed * settle_window, since when.
+    Vec2 anchor{0, 0};
+    double anchor_time = 0;
     bool confirmed = false;  // its speed has been told from zero
     int fresh_scans = 0;     // later scans that saw it come where space was free
     std::vector<Vec2> hits;
