@@ -41,7 +41,4 @@ expect:
   reached_goal: true
   max_formation_error_rms: 0.05
   max_time_to_goal: 72
-  route_grid:
-    reached_goal: false
-    reason: "on the route's waypoints the two meet nose to nose, each waits for the other to pass, and they edge round each other: 0 contacts, goals at 93.9 and 81.5 s, after the scene's 70"
 

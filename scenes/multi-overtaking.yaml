@@ -1,6 +1,3 @@
-# The oracle sensor model: with the points model the slow formation, moving
-# away from the fast one, is seen as a standing obstacle (nothing appears
-# where free space was seen), and the fast one stays behind it (docs/design.md).
 # Several formations: a faster formation (leader.speed 6) behind a
 # slower one (3) on the same line. The faster leader sees the slower
 # formation as a moving thing ahead, passes it to one side and goes on.
@@ -27,7 +24,7 @@ formations:
       goal: [240, 120]
       goal_tolerance: 2
       planner: free_region
-      sensor: {range: 60, rays: 90, rate_hz: 10, model: oracle}
+      sensor: {range: 60, rays: 90, rate_hz: 10}
   - agents:
       - {id: F1, role: leader, pose: [22.3, 110, 0]}
       - {id: F2, role: sbc, leader: F1, pose: [5, 120, 0]}
@@ -37,7 +34,7 @@ formations:
       goal: [280, 110]
       goal_tolerance: 2
       planner: free_region
-      sensor: {range: 60, rays: 90, rate_hz: 10, model: oracle}
+      sensor: {range: 60, rays: 90, rate_hz: 10}
 obstacles: []
 expect:
   contacts: 0

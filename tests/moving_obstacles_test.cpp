@@ -253,7 +253,7 @@ TEST(MovingObstacles, CrossingBehindTheDiskFromPointsAheadOfItWithTheOracle) {
 }
 
 // Three patrols back and forth across the way (generate --family moving,
-// seed 516), with the speed at Table 1's (leader.speed_for_movers off).
+// seed 519), with the speed at Table 1's (leader.speed_for_movers off).
 // Their swept shapes let a follower cross a lane behind the leader as a
 // patrol comes down it, and the formation wait where one arrives;
 // leader.predict_movers tests every agent against each patrol at the time
@@ -271,9 +271,9 @@ Metrics run_patrols(std::uint64_t seed, Set&& set) {
 
 TEST(PredictMovers, KeepsTheFormationClearOfPatrolsTheSweptShapesLetThrough) {
   ASSERT_FALSE(
-      registry::moving_scene(516).formations[0].leader.predict_movers);  // off unless asked
+      registry::moving_scene(519).formations[0].leader.predict_movers);  // off unless asked
   auto run = [](bool predict) {
-    return run_patrols(516, [&](LeaderSpec& l) {
+    return run_patrols(519, [&](LeaderSpec& l) {
       l.speed_for_movers = false;
       l.predict_movers = predict;
     });
@@ -299,6 +299,18 @@ TEST(SpeedForMovers, TimesTheCrossingOfAPatrolsLane) {
   EXPECT_EQ(on.contacts, 0);
   EXPECT_TRUE(on.reached_goal);
   EXPECT_EQ(on.outcome, "reached");
+}
+
+// Seed 505: a patrol comes up the lane the formation must cross, and its
+// swept shape blocks every heading for the 20 s it takes to come and go.
+// A heading clear of the map whose crossing the timing finds clear (behind
+// the patrol, or ahead of it) is taken instead of waiting (docs/design.md
+// §4.10).
+TEST(SpeedForMovers, CrossesAPatrolsLaneRatherThanWaitItOut) {
+  const Metrics m = run_patrols(505, [](LeaderSpec&) {});
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_LT(m.longest_stall, 10.0) << "waited for the patrol to pass";
 }
 
 // A scene without anything that moves never engages the timing: the paper

@@ -181,6 +181,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
                      static_cast<float>(from.p.y() + reach));
   // (Not shapes_near: its cache serves the swept paths' queries.)
   memory.shapes_in(box, near_followers_);
+  if (map_only_) std::erase_if(near_followers_, [](int i) { return ObstacleMemory::is_sweep(i); });
 
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);

@@ -63,7 +63,8 @@ bool in_sweep(const FreeRegion& r, const Pose& a, const Pose& b, const Vec2& pt)
 
 }  // namespace
 
-bool ShapeFilter::admits(const b2Fixture* f) const {
+bool ShapeFilter::admits(int index, const b2Fixture* f) const {
+  if (map_only && ObstacleMemory::is_sweep(index)) return false;
   if (!list) return true;
   const bool listed = std::find(list->begin(), list->end(), f) != list->end();
   return only ? listed : !listed;

@@ -51,10 +51,14 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
   int step = 0;
   for (double t = 0; t < horizon; t += kDt) {
     UnicycleState& lead = predicted_[0];
-    // The command as plan() gives it, limited as the run limits it
-    // (formation.max_accel, max_turn_accel_deg).
-    const double vt = accel_ > 0 ? std::clamp(v, last_v - accel_ * kDt, last_v + accel_ * kDt) : v;
-    Command u = turn
+    // The command as plan() gives it (a stop at the goal), limited as the
+    // run limits it (formation.max_accel, max_turn_accel_deg).
+    const bool arrived = (goal_ - lead.p).norm() <= tolerance_;
+    const double want = arrived ? 0.0 : v;
+    const double vt =
+        accel_ > 0 ? std::clamp(want, last_v - accel_ * kDt, last_v + accel_ * kDt) : want;
+    Command u = arrived ? Command{vt, 0}
+                : turn
                     ? Command{0, std::clamp(limits_.heading_gain * wrap_angle(chosen_ - lead.theta),
                                             -w_in_place, w_in_place)}
                     : steer_towards(lead, steer_heading_, vt, rates_at(vt), limits_.heading_gain);
@@ -85,7 +89,7 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
   return out;
 }
 
-bool FreeRegionPlanner::gather_timed(const Situation& at) const {
+bool FreeRegionPlanner::gather_timed(const Situation& at, bool standing_too) const {
   if (!agents_ || static_cast<int>(agents_->size()) != formation_.size() ||
       at.memory.motion().tracks().empty())
     return false;
@@ -99,6 +103,17 @@ bool FreeRegionPlanner::gather_timed(const Situation& at) const {
   if (std::none_of(movers_.begin(), movers_.end(),
                    [](const Mover& m) { return m.v.squaredNorm() > 0; }))
     return false;
+  // Each moving track also where it stands now: a track begun on a static
+  // thing's noisy returns (its points then taken from the map) moves only in
+  // its estimate.
+  if (standing_too)
+    for (std::size_t i = 0, n = movers_.size(); i < n; ++i)
+      if (movers_[i].v.squaredNorm() > 0) {
+        Mover m = movers_[i];
+        m.v = Vec2(0, 0);
+        m.grow_rate = 0;
+        movers_.push_back(m);
+      }
   const double reach = kHorizon * limits_.max_speed + reach_;
   b2AABB box;
   box.lowerBound.Set(static_cast<float>(c.x() - reach), static_cast<float>(c.y() - reach));
@@ -118,6 +133,32 @@ bool FreeRegionPlanner::gather_timed(const Situation& at) const {
   for (std::size_t i = 0; i < agents.size(); ++i)
     for (std::size_t m = 0; m < movers_.size(); ++m) mover_excess(i, m, agents[i].p, 0.0);
   return true;
+}
+
+double FreeRegionPlanner::timed_crossing(const Situation& at, double psi, double length, bool held,
+                                         bool& gathered) {
+  // The timing first, then the map. The swept paths' follower prediction
+  // shares the timing's scratch: after a test of the map it is gathered anew.
+  if (!gathered && !gather_timed(at, true)) return -1;
+  gathered = true;
+  const double steered = steer_heading_;
+  steer_heading_ = psi;
+  // Cruising speed, or hurried (not to the formation's limit: the followers
+  // need some to spare to keep their places).
+  double speed = -1;
+  for (const double v : {speed_, 1.5 * speed_})
+    if (v <= limits_.max_speed &&
+        time_clear(v, false, kHorizon, at.memory, true).clear >= kHorizon) {
+      speed = v;
+      break;
+    }
+  steer_heading_ = steered;
+  if (speed < 0) return -1;
+  gathered = false;
+  map_only_ = true;
+  const bool clear = heading_clear(at, psi, length, held, speed_);
+  map_only_ = false;
+  return clear ? speed : -1;
 }
 
 bool FreeRegionPlanner::waiting_clear(const Situation& at) const {

@@ -18,6 +18,10 @@ namespace formsim {
 namespace {
 using namespace margins;
 constexpr double kDeg = std::numbers::pi / 180.0;
+// The widest deviation from the goal direction a timed crossing takes, and
+// the candidates it tries: every kCrossingEvery-th of Table 1's.
+constexpr double kMaxCrossingDeg = 90;
+constexpr int kCrossingEvery = 2;
 // Does anything in sight move? A track that stands (another formation
 // stopped, or a post that flickered in and out of the map) is waited for in
 // vain.
@@ -125,6 +129,27 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     if (found) break;
     ++phase;
   }
+  // Nothing clear of the movers' swept shapes, which say where a body will
+  // pass but not when: with the speed timed against movers, a heading clear
+  // of the map whose crossing is timed clear (ahead of a patrol, or behind
+  // it) is taken at the speed that clears it, nearest the goal direction
+  // first. Farther round than kMaxCrossingDeg is no crossing but a retreat,
+  // time_for_movers' escape.
+  double timed_v = -1;
+  if (!found && speed_for_movers_ && test_ == RegionTest::Exact && something_moves(at.memory)) {
+    bool gathered = false;
+    each_heading([&](double psi, int k, double) {
+      if (k * params_.heading_step_deg > kMaxCrossingDeg) return true;
+      if (k % kCrossingEvery != 0) return false;
+      const bool held =
+          avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
+      timed_v = timed_crossing(at, psi, look, held, gathered);
+      best_psi = psi;
+      return timed_v >= 0;
+    });
+    found = timed_v >= 0;
+    if (!found) best_psi = chosen_;
+  }
   // Still nothing: turn in place toward the clear heading nearest the goal
   // direction, when the region can swing round there (the last resort before
   // following the boundary; it gets the formation out of corners and pockets).
@@ -190,7 +215,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     command_speed_ = 0;
   } else if (found) {
     step_ = TableStep::Avoid;
-    command_speed_ = found_look >= look ? speed_ : slow;
+    command_speed_ = timed_v >= 0 ? timed_v : found_look >= look ? speed_ : slow;
   } else {
     // No free region: follow the longest clear heading slowly, or stop and keep looking.
     step_ = TableStep::LookForFreeRegion;

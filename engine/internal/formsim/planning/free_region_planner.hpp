@@ -168,11 +168,18 @@ class FreeRegionPlanner : public Planner {
   // The moving tracks that could meet the formation within that function's
   // horizon (movers_), the known shapes near it (near_followers_), and what
   // time_clear starts from (follower_radius_, mover_start_gap_): false when
-  // no such track moves.
-  bool gather_timed(const Situation& at) const;
+  // no such track moves. With `standing_too`, each moving track is also
+  // taken as standing where it is now.
+  bool gather_timed(const Situation& at, bool standing_too = false) const;
   // Would the formation, waiting here, stay clear of every moving track
   // over that horizon (false also when none is near)?
   bool waiting_clear(const Situation& at) const;
+  // With nothing clear of the movers' swept shapes: is heading psi clear of
+  // the map over `length` (held: with the held region's margin), and its
+  // crossing timed clear of every mover at one of the speeds tried? That
+  // speed, or -1 (mover_timing.cpp). `gathered`: the movers are gathered
+  // for it (gather_timed), and stay so until a test of the map.
+  double timed_crossing(const Situation& at, double psi, double length, bool held, bool& gathered);
   // What time_clear finds.
   struct Timing {
     double clear = 0;  // s before the first agent comes too near (the horizon: never)
@@ -277,6 +284,9 @@ class FreeRegionPlanner : public Planner {
   };
   mutable std::array<NearAnswer, 2> near_answers_{};
   mutable std::size_t near_next_ = 0;
+  // The swept paths (and the followers' prediction) test the map's shapes
+  // only, no mover's sweep (timed_crossing).
+  mutable bool map_only_ = false;
 
   // The route layer (leader.route: grid), whose waypoints stand in for the goal.
   std::optional<Route> route_;
