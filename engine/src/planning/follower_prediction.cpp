@@ -68,6 +68,16 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const Obstacl
   }
 }
 
+Vec2 FreeRegionPlanner::nearest_centre(const Mover& o, const Vec2& p, double t) {
+  const Vec2 mean = o.c + t * o.v;
+  if (o.spread <= 0 || t <= 0) return mean;
+  // The centres at speeds |v| -/+ spread (none backwards), nearest p.
+  const double speed = o.v.norm();
+  const Vec2 u = o.v / speed;
+  const double lo = std::max(0.0, speed - o.spread) * t, hi = (speed + o.spread) * t;
+  return o.c + std::clamp((p - o.c).dot(u), lo, hi) * u;
+}
+
 double FreeRegionPlanner::mover_excess(std::size_t agent, std::size_t m, const Vec2& p,
                                        double t) const {
   // The mover where the tracker's mean estimate puts it t seconds on. Its
@@ -76,7 +86,7 @@ double FreeRegionPlanner::mover_excess(std::size_t agent, std::size_t m, const V
   // formation standing well aside flee from a body that would pass it by.
   const Mover& o = movers_[m];
   const double grow = t > 0 ? std::min(o.grow0 + o.grow_rate * t, kMaxMoverGrowth) : 0.0;
-  const double gap = (p - (o.c + t * o.v)).norm() - body_grow_ - o.r - grow;
+  const double gap = (p - nearest_centre(o, p, t)).norm() - body_grow_ - o.r - grow;
   const std::size_t k = agent * movers_.size() + m;
   if (t <= 0) {
     mover_start_gap_[k] = gap;
@@ -181,7 +191,10 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
                      static_cast<float>(from.p.y() + reach));
   // (Not shapes_near: its cache serves the swept paths' queries.)
   memory.shapes_in(box, near_followers_);
-  if (map_only_) std::erase_if(near_followers_, [](int i) { return ObstacleMemory::is_sweep(i); });
+  if (map_only_)
+    std::erase_if(near_followers_, [&](int i) {
+      return ObstacleMemory::is_sweep(i) && crossed_tracks_[memory.sweep_track(i)];
+    });
 
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);

@@ -63,8 +63,9 @@ bool in_sweep(const FreeRegion& r, const Pose& a, const Pose& b, const Vec2& pt)
 
 }  // namespace
 
-bool ShapeFilter::admits(int index, const b2Fixture* f) const {
-  if (map_only && ObstacleMemory::is_sweep(index)) return false;
+bool ShapeFilter::admits(const ObstacleMemory& memory, int index, const b2Fixture* f) const {
+  if (skip_tracks && ObstacleMemory::is_sweep(index) && (*skip_tracks)[memory.sweep_track(index)])
+    return false;
   if (!list) return true;
   const bool listed = std::find(list->begin(), list->end(), f) != list->end();
   return only ? listed : !listed;

@@ -209,6 +209,8 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   const bool was_rotating = rotating_;  // plan() clears it once the turn is done
   verified_ = {};
   rotation_held_ = was_rotating;
+  crossing_held_ = crossing_;
+  crossing_ = false;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
   if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
@@ -237,7 +239,12 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   avoid(at, view);
   watch_for_standstill(at);
   timed_speed_ = -1;
-  if (speed_for_movers_) time_for_movers(at);
+  if (crossing_) {
+    // A timed crossing's speed is timed already, on its own heading.
+    escaping_ = false;
+  } else if (speed_for_movers_) {
+    time_for_movers(at);
+  }
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {

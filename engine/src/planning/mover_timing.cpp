@@ -7,6 +7,7 @@
 // meets a moving track's predicted disk is taken (docs/design.md §4.10).
 #include "formsim/planning/free_region_planner.hpp"
 
+#include "free_region_margins.hpp"
 #include "region_overlap.hpp"
 
 #include "formsim/sensing/obstacle_memory.hpp"
@@ -34,11 +35,14 @@ constexpr double kEscapeStepDeg = 30;
 // one when nothing is clear, in units of excess (hysteresis).
 constexpr double kHold = 0.5;
 constexpr double kDeg = std::numbers::pi / 180.0;
+// The largest track a crossing is timed against (the points model's tracks
+// are at most 10).
+constexpr double kMaxCrossedRadius = 8.0;
 }  // namespace
 
 FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, double horizon,
                                                         const ObstacleMemory& memory,
-                                                        bool first_only) const {
+                                                        bool first_only, double slack) const {
   // From where the agents stand; which of them are tested against shapes,
   // and their starting gaps to the movers, are gather_timed's.
   predicted_ = *agents_;
@@ -73,7 +77,7 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
     for (std::size_t i = 0; i < predicted_.size(); ++i) {
       for (std::size_t m = 0; m < movers_.size(); ++m) {
         const double excess = mover_excess(i, m, predicted_[i].p, at_t);
-        if (excess < 0 && out.clear >= horizon) {
+        if (excess < -slack && out.clear >= horizon) {
           out.clear = at_t;
           if (first_only) return out;
         }
@@ -103,15 +107,18 @@ bool FreeRegionPlanner::gather_timed(const Situation& at, bool standing_too) con
   if (std::none_of(movers_.begin(), movers_.end(),
                    [](const Mover& m) { return m.v.squaredNorm() > 0; }))
     return false;
-  // Each moving track also where it stands now: a track begun on a static
-  // thing's noisy returns (its points then taken from the map) moves only in
-  // its estimate.
+  // Each moving track at any speed along its way within a standard
+  // deviation of its estimate (a crossing behind a patrol taken for faster
+  // than it is meets it), and also where it stands now: a track begun on a
+  // static thing's noisy returns (its points then taken from the map)
+  // moves only in its estimate.
   if (standing_too)
     for (std::size_t i = 0, n = movers_.size(); i < n; ++i)
       if (movers_[i].v.squaredNorm() > 0) {
+        movers_[i].spread = movers_[i].grow_rate;
         Mover m = movers_[i];
         m.v = Vec2(0, 0);
-        m.grow_rate = 0;
+        m.grow_rate = m.spread = 0;
         movers_.push_back(m);
       }
   const double reach = kHorizon * limits_.max_speed + reach_;
@@ -135,6 +142,29 @@ bool FreeRegionPlanner::gather_timed(const Situation& at, bool standing_too) con
   return true;
 }
 
+bool FreeRegionPlanner::find_crossed(const ObstacleMemory& memory) const {
+  // A track whose speed is told from a standstill and which is no larger
+  // than a body the tracker follows well: one nearly as large as it
+  // follows at all is more often a surface whose centre drifts with the
+  // viewpoint under noise, taken for a mover, and its sweep stays.
+  const auto& tracks = memory.motion().tracks();
+  crossed_tracks_.assign(tracks.size(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const MotionTracker::Track& t = tracks[i];
+    double r = t.disk.m_radius;
+    if (!t.circle)
+      for (int k = 0; k < t.polygon.m_count; ++k)
+        r = std::max(
+            r, static_cast<double>((t.polygon.m_vertices[k] - t.polygon.m_centroid).Length()));
+    const bool moves =
+        t.moving_known && t.velocity.norm() - 2 * t.sigma_vel > margins::kStandingSpeed;
+    crossed_tracks_[i] = moves && r < kMaxCrossedRadius ? 1 : 0;
+    any = any || crossed_tracks_[i];
+  }
+  return any;
+}
+
 double FreeRegionPlanner::timed_crossing(const Situation& at, double psi, double length, bool held,
                                          bool& gathered) {
   // The timing first, then the map. The swept paths' follower prediction
@@ -146,12 +176,17 @@ double FreeRegionPlanner::timed_crossing(const Situation& at, double psi, double
   // Cruising speed, or hurried (not to the formation's limit: the followers
   // need some to spare to keep their places).
   double speed = -1;
-  for (const double v : {speed_, 1.5 * speed_})
-    if (v <= limits_.max_speed &&
-        time_clear(v, false, kHorizon, at.memory, true).clear >= kHorizon) {
+  // The crossing already driven may come kHold nearer than the margin, a
+  // new one must keep kHold more (hysteresis: the estimate wavers).
+  const bool kept = held && crossing_held_;
+  for (const double v : {speed_, 1.5 * speed_}) {
+    if (v > limits_.max_speed) continue;
+    const Timing t = time_clear(v, false, kHorizon, at.memory, true, kept ? kHold : 0.0);
+    if (t.clear >= kHorizon && (kept || t.score >= kHold)) {
       speed = v;
       break;
     }
+  }
   steer_heading_ = steered;
   if (speed < 0) return -1;
   gathered = false;

@@ -148,7 +148,7 @@ void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
     const KnownShape& k = memory.shape(index);
     // The box bound holds for set_hull's polygon too: it lies in the points'
     // box, or in that box grown by b2_linearSlop when degenerate.
-    if (boxes_apart(lo, hi, kSkin, k.exact) || !filter.admits(index, k.fixture)) continue;
+    if (boxes_apart(lo, hi, kSkin, k.exact) || !filter.admits(memory, index, k.fixture)) continue;
     Verdict v = Verdict::Unsure;
     if (fast && sweep) v = sweep->classify(k.exact);
     if (fast && v == Verdict::Unsure) {
@@ -181,7 +181,7 @@ void disk_overlaps(const Vec2& centre, float radius, const ObstacleMemory& memor
   box.upperBound = disk.m_p + b2Vec2(radius, radius);
   for (const int index : memory.shapes_near(box, kQuerySlack)) {
     const KnownShape& k = memory.shape(index);
-    if (boxes_apart(c, c, radius, k.exact) || !filter.admits(index, k.fixture)) continue;
+    if (boxes_apart(c, c, radius, k.exact) || !filter.admits(memory, index, k.fixture)) continue;
     Verdict v = classify(c, radius, k.exact);
     if (v == Verdict::Unsure)
       v = box2d_overlap(disk, *k.fixture) ? Verdict::Overlap : Verdict::Clear;

@@ -71,23 +71,23 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
     if (switching) t.threshold = paper_switch_threshold_;
     return points_clear(region_, a, b, memory, t);
   }
-  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false, map_only_}))
+  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false, crossed()}))
     return false;
   // A shape the switch margin already meets here cannot be blamed on the new
   // heading; it is held to the touch region, so a switch never brings it nearer.
   if (switching && !switch_band_.empty() &&
-      !sweep_clear(touch_region_, a, b, memory, {&switch_band_, true, map_only_}))
+      !sweep_clear(touch_region_, a, b, memory, {&switch_band_, true, crossed()}))
     return false;
   // Shapes already inside the epsilon band only have to stay clear of the bodies.
   if (!(hold_hard_.empty() ||
-        sweep_clear(hard_region_, a, b, memory, {&hold_hard_, true, map_only_})) ||
+        sweep_clear(hard_region_, a, b, memory, {&hold_hard_, true, crossed()})) ||
       !(hold_body_.empty() ||
-        sweep_clear(body_region_, a, b, memory, {&hold_body_, true, map_only_})))
+        sweep_clear(body_region_, a, b, memory, {&hold_body_, true, crossed()})))
     return false;
   // Shapes between the bodies only have to stay clear of each agent's disk.
   if (!hold_disks_.empty())
     for (const FreeRegion& disk : slot_disks_)
-      if (!sweep_clear(disk, a, b, memory, {&hold_disks_, true, map_only_})) return false;
+      if (!sweep_clear(disk, a, b, memory, {&hold_disks_, true, crossed()})) return false;
   return true;
 }
 

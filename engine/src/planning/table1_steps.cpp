@@ -136,7 +136,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // first. Farther round than kMaxCrossingDeg is no crossing but a retreat,
   // time_for_movers' escape.
   double timed_v = -1;
-  if (!found && speed_for_movers_ && test_ == RegionTest::Exact && something_moves(at.memory)) {
+  if (!found && speed_for_movers_ && test_ == RegionTest::Exact && find_crossed(at.memory)) {
     bool gathered = false;
     each_heading([&](double psi, int k, double) {
       if (k * params_.heading_step_deg > kMaxCrossingDeg) return true;
@@ -147,7 +147,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
       best_psi = psi;
       return timed_v >= 0;
     });
-    found = timed_v >= 0;
+    found = crossing_ = timed_v >= 0;
     if (!found) best_psi = chosen_;
   }
   // Still nothing: turn in place toward the clear heading nearest the goal

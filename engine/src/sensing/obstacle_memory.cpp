@@ -128,10 +128,12 @@ void ObstacleMemory::refresh_sweeps() {
   // The sweeps are shapes like the recognised ones, for the planner's exact
   // tests, but indexed apart (kSweepBase + i): they are rebuilt every scan.
   sweep_shapes_.clear();
-  for (const MotionTracker::Track& t : tracker_.tracks())
-    for (b2Fixture* f : t.fixtures) {
+  sweep_track_.clear();
+  for (std::size_t i = 0; i < tracker_.tracks().size(); ++i)
+    for (b2Fixture* f : tracker_.tracks()[i].fixtures) {
       f->GetUserData().pointer = static_cast<uintptr_t>(kSweepBase + sweep_shapes_.size());
       sweep_shapes_.push_back({f, exact_shape(*f->GetShape())});
+      sweep_track_.push_back(i);
     }
   near_valid_ = false;
   shapes_version_ = new_version();

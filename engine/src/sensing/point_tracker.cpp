@@ -89,7 +89,6 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     }
     used[static_cast<std::size_t>(i)] = 1;
     Track& t = tracks_[static_cast<std::size_t>(i)];
-    if (c.fresh > 0) t.last_fresh = time;
     if (c.fresh > 0 && time - t.born >= params_.fresh_after) ++t.fresh_scans;
     // Kalman update with a position measurement (H = [I 0], R = sm^2 I).
     const Eigen::Matrix2d S = t.P.topLeftCorner<2, 2>() + sm * sm * Eigen::Matrix2d::Identity();
@@ -116,10 +115,7 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     // The filter's velocity stays uncertain under measurement noise; what
     // has gone nowhere since it was first seen stands still all the same.
     const double age = time - t.born;
-    // (Not while it keeps coming where space was free: a patrol back where
-    // it was first seen has been somewhere.)
-    const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age &&
-                        time - t.last_fresh >= params_.fresh_quiet;
+    const bool stayed = age > 0 && (t.x.head<2>() - t.first).norm() < params_.settle_speed * age;
     // And what moved, then stopped (a formation parked at its goal), stands
     // once it has stayed put for a while; a patrol turning back at its
     // lane's end is there for well under that.

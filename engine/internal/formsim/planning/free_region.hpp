@@ -40,9 +40,9 @@ FreeRegion make_free_region(const std::vector<Vec2>& slots, double grow, FreeReg
 struct ShapeFilter {
   const std::vector<const b2Fixture*>* list = nullptr;
   bool only = false;
-  // The map's shapes only: no moving thing's predicted sweep.
-  bool map_only = false;
-  bool admits(int index, const b2Fixture* f) const;
+  // Per track (ObstacleMemory::sweep_track): its sweep is left out.
+  const std::vector<char>* skip_tracks = nullptr;
+  bool admits(const ObstacleMemory& memory, int index, const b2Fixture* f) const;
 };
 
 // Does the region, swept from leader pose a to leader pose b (a short move),

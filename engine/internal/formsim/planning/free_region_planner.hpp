@@ -177,9 +177,13 @@ class FreeRegionPlanner : public Planner {
   // With nothing clear of the movers' swept shapes: is heading psi clear of
   // the map over `length` (held: with the held region's margin), and its
   // crossing timed clear of every mover at one of the speeds tried? That
-  // speed, or -1 (mover_timing.cpp). `gathered`: the movers are gathered
-  // for it (gather_timed), and stay so until a test of the map.
+  // speed, or -1 (mover_timing.cpp). A crossing not held must keep a
+  // margin more (hysteresis). `gathered`: the movers are gathered for it
+  // (gather_timed), and stay so until a test of the map.
   double timed_crossing(const Situation& at, double psi, double length, bool held, bool& gathered);
+  // Which tracks a crossing may be timed against (crossed_tracks_); false
+  // when none.
+  bool find_crossed(const ObstacleMemory& memory) const;
   // What time_clear finds.
   struct Timing {
     double clear = 0;  // s before the first agent comes too near (the horizon: never)
@@ -191,9 +195,10 @@ class FreeRegionPlanner : public Planner {
   // speed ramped toward v (or, with `turn`, turning in place toward
   // chosen_), against the movers and the known shapes time_for_movers gathered.
   // With `first_only`, it stops where an agent first comes too near (the
-  // score is then not the least over the horizon).
+  // score is then not the least over the horizon); too near is `slack`
+  // nearer than the margin.
   Timing time_clear(double v, bool turn, double horizon, const ObstacleMemory& memory,
-                    bool first_only) const;
+                    bool first_only, double slack = 0) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
   int* hint_for(int phase, int k, double sgn) const;
   // The region `outer` swept from a to b, with the holds of this decision.
@@ -284,9 +289,11 @@ class FreeRegionPlanner : public Planner {
   };
   mutable std::array<NearAnswer, 2> near_answers_{};
   mutable std::size_t near_next_ = 0;
-  // The swept paths (and the followers' prediction) test the map's shapes
-  // only, no mover's sweep (timed_crossing).
+  // While timed_crossing tests the map: per track, whether its sweep is
+  // left out (the crossing is timed against it instead).
   mutable bool map_only_ = false;
+  mutable std::vector<char> crossed_tracks_;
+  const std::vector<char>* crossed() const { return map_only_ ? &crossed_tracks_ : nullptr; }
 
   // The route layer (leader.route: grid), whose waypoints stand in for the goal.
   std::optional<Route> route_;
@@ -302,6 +309,8 @@ class FreeRegionPlanner : public Planner {
   bool avoiding_ = false;
   bool rotating_ = false;       // turning in place toward chosen_
   bool rotation_held_ = false;  // it was at the start of this decision
+  bool crossing_ = false;       // chosen_ is a timed crossing (timed_crossing)
+  bool crossing_held_ = false;  // it was at the start of this decision
   double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
   double waiting_since_ = -1;   // waiting for a mover to pass since then (-1: not)
   bool recovering_ = false;
@@ -332,7 +341,12 @@ class FreeRegionPlanner : public Planner {
     // The disk grows by grow0 + grow_rate * t over time t ahead (the timing's
     // uncertainty; 0 for followers_clear).
     double grow0 = 0, grow_rate = 0;
+    // Its speed along v may be this much more or less (a segment of
+    // centres, not one).
+    double spread = 0;
   };
+  // Where mover o's centre may be t seconds on, nearest p.
+  static Vec2 nearest_centre(const Mover& o, const Vec2& p, double t);
   double now_ = 0;  // this decision's time
   mutable std::vector<Mover> movers_;
   mutable std::vector<double> mover_start_gap_;  // agent-major: gap at t = 0 to each mover

@@ -95,6 +95,10 @@ class ObstacleMemory {
   // Is shape `index` a moving thing's predicted sweep (or its disk where it
   // stands, until its motion is known), not a part of the map?
   static bool is_sweep(int index) { return index >= kSweepBase; }
+  // The track (its place in motion().tracks()) whose sweep shape `index` is.
+  std::size_t sweep_track(int index) const {
+    return sweep_track_[static_cast<std::size_t>(index - kSweepBase)];
+  }
   // Changes whenever the set of known shapes (or of predicted sweeps) does:
   // an answer about the shapes computed at one version holds until the next.
   // Versions are unique across memories, so no two memories ever share one.
@@ -110,7 +114,8 @@ class ObstacleMemory {
   // The moving things' predicted sweeps (update_motion), from index kSweepBase.
   static constexpr int kSweepBase = 1 << 30;
   std::vector<KnownShape> sweep_shapes_;
-  std::vector<int> free_slots_;  // put_shape's slots whose shape was removed
+  std::vector<std::size_t> sweep_track_;  // per sweep shape
+  std::vector<int> free_slots_;           // put_shape's slots whose shape was removed
   PointGrid grid_;
   MotionTracker tracker_;
   std::vector<Vec2> moving_points_;

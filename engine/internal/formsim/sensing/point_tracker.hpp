@@ -35,7 +35,6 @@ struct TrackerParams {
   double settle_window = 3.0;  // ...this many seconds)...
   int settle_updates = 20;     // ...after this many updates is something static
   double fresh_after = 0.3;    // s: free-space evidence this long after a track began confirms it
-  double fresh_quiet = 1.0;    // s without that evidence before a track can stand where it began
 };
 
 class PointTracker {
@@ -63,9 +62,8 @@ class PointTracker {
     double time = 0;  // of x
     double last_seen = 0;
     int updates = 0;
-    Vec2 first{0, 0};          // where it was first seen
-    double last_fresh = -1e9;  // when a scan last saw it come where space was free
-    double born = 0;           // when
+    Vec2 first{0, 0};  // where it was first seen
+    double born = 0;   // when
     // Where it has stayed, within settle_speed * settle_window, since when.
     Vec2 anchor{0, 0};
     double anchor_time = 0;
