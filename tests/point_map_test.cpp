@@ -350,13 +350,16 @@ double settles_at(double stop_at, bool turns_back) {
 
 // A formation parked at its goal is a standing thing within seconds; were
 // it kept as a track, its uncertain velocity would sweep its way for ever.
-// A patrol turning back at its lane's end stays a track while it goes on.
-TEST(PointTracker, AMoverThatStopsSettlesAndOneTurningBackDoesNot) {
+// A patrol turning back at its lane's end stays a track while it goes on,
+// until it comes back near where its track began (docs/limits.md): it has
+// then gone slower than 0.4 units/s on average.
+TEST(PointTracker, AMoverThatStopsSettlesAndOneTurningBackOnlyWhereItBegan) {
   const double at = settles_at(6.0, false);
   EXPECT_GT(at, 6.0);
   EXPECT_LT(at, 10.0) << "a thing standing for 4 s was still a track";
   const double back = settles_at(6.0, true);
-  EXPECT_TRUE(back < 0 || back > 9.0) << "a patrol turning back was taken for standing at " << back;
+  EXPECT_GT(back, 10.0) << "a patrol turning back was taken for standing";
+  EXPECT_LT(back, 12.0) << "back where its track began, on average it stood";
 }
 
 // A surface whose centre seems to drift as the viewpoint moves, but which
