@@ -41,20 +41,14 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const Obstacl
     // For the timing, a track moves while its speed is told from a
     // standstill now; one whose estimate wanders about a surface (under
     // sensor noise) stands.
-    const bool moves = t.moving_known && t.velocity.squaredNorm() >= 1e-6 &&
-                       (!timing || t.velocity.norm() - 2 * t.sigma_vel > margins::kStandingSpeed);
+    const bool moves =
+        timing ? margins::told_moving(t) : t.moving_known && t.velocity.squaredNorm() >= 1e-6;
     if (!moves && !timing) continue;
     Mover m;
     const Vec2 seen_shift = moves ? Vec2(t.velocity * (now_ - t.seen_time)) : Vec2(0, 0);
-    if (t.circle) {
-      m.c = region_overlap::to_vec(b2Mul(t.seen, t.disk.m_p)) + seen_shift;
-      m.r = t.disk.m_radius;
-    } else {
-      m.c = region_overlap::to_vec(b2Mul(t.seen, t.polygon.m_centroid)) + seen_shift;
-      for (int i = 0; i < t.polygon.m_count; ++i)
-        m.r = std::max(
-            m.r, static_cast<double>((t.polygon.m_vertices[i] - t.polygon.m_centroid).Length()));
-    }
+    m.c = region_overlap::to_vec(b2Mul(t.seen, t.circle ? t.disk.m_p : t.polygon.m_centroid)) +
+          seen_shift;
+    m.r = t.enclosing_radius();
     if ((m.c - c).norm() - m.r > reach) continue;
     m.v = moves ? t.velocity : Vec2(0, 0);
     if (timing && t.estimated) {

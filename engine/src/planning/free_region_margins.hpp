@@ -2,6 +2,8 @@
 // (free_region_planner.cpp builds them, reshape.cpp rebuilds them).
 #pragma once
 
+#include "formsim/sensing/motion_tracker.hpp"
+
 namespace formsim::margins {
 
 // A shape this close to the free region counts as touching it: sliding along
@@ -19,5 +21,10 @@ inline constexpr double kRecoverReach = 10.0;
 // stopped, or a post that flickered in and out of the map (the trackers'
 // own threshold for a standstill).
 inline constexpr double kStandingSpeed = 0.4;
+// Is a track's speed, less two standard deviations, over a standstill's
+// (a mover the timing predicts, one a crossing is timed against)?
+inline bool told_moving(const MotionTracker::Track& t) {
+  return t.moving_known && t.velocity.norm() - 2 * t.sigma_vel > kStandingSpeed;
+}
 
 }  // namespace formsim::margins

@@ -151,15 +151,8 @@ bool FreeRegionPlanner::find_crossed(const ObstacleMemory& memory) const {
   crossed_tracks_.assign(tracks.size(), 0);
   bool any = false;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const MotionTracker::Track& t = tracks[i];
-    double r = t.disk.m_radius;
-    if (!t.circle)
-      for (int k = 0; k < t.polygon.m_count; ++k)
-        r = std::max(
-            r, static_cast<double>((t.polygon.m_vertices[k] - t.polygon.m_centroid).Length()));
-    const bool moves =
-        t.moving_known && t.velocity.norm() - 2 * t.sigma_vel > margins::kStandingSpeed;
-    crossed_tracks_[i] = moves && r < kMaxCrossedRadius ? 1 : 0;
+    crossed_tracks_[i] =
+        margins::told_moving(tracks[i]) && tracks[i].enclosing_radius() < kMaxCrossedRadius ? 1 : 0;
     any = any || crossed_tracks_[i];
   }
   return any;

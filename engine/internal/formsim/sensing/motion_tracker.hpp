@@ -19,6 +19,7 @@
 #include <box2d/b2_math.h>
 #include <box2d/b2_polygon_shape.h>
 
+#include <algorithm>
 #include <vector>
 
 class b2Body;
@@ -75,6 +76,15 @@ class MotionTracker {
     std::vector<Vec2> outline;         // the sweep's outline, for drawing
     bool estimated = false;            // from estimate(): the disk grows with the uncertainty
     double sigma_pos = 0, sigma_vel = 0;
+    // The radius about its centre (the disk's, or the polygon's centroid)
+    // that holds it.
+    double enclosing_radius() const {
+      if (circle) return disk.m_radius;
+      double r = 0;
+      for (int i = 0; i < polygon.m_count; ++i)
+        r = std::max(r, static_cast<double>((polygon.m_vertices[i] - polygon.m_centroid).Length()));
+      return r;
+    }
   };
   const std::vector<Track>& tracks() const { return tracks_; }
   const MotionParams& params() const { return params_; }
