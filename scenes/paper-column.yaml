@@ -49,9 +49,6 @@ expect:
   reached_goal: true
   outcome: reached
   max_time_to_goal: 75
-  paper_test:
-    reached_goal: false
-    reason: "under eq. (7) the leader, between the route's waypoints, turns in place half a turn one way and then back, again and again, and does not arrive before duration"
   circle_region:
     reached_goal: false
     reason: "the circle about the column goes round the gates by the top; before the goal, which then lies inside its turning circle, the leader turns in place and arrives after duration"

@@ -68,10 +68,15 @@ TEST(Steering, InPlaceTurnKeepsTheOuterSlotSlow) {
   const Scene scene = registry::paper_triangle_base();
   const Formation formation(scene.formations[0]);
   const SteeringLimits lim = steering_limits(scene.formations[0].formation, formation);
-  const double w = lim.in_place_turn_rate();
-  EXPECT_GT(w, 0);
-  EXPECT_LE(fastest_slot(formation.slots(), 0, w),
-            0.5 * lim.slot_speed_share * lim.max_speed + 1e-9);
+  // Among movers the outer slot keeps half its share in hand.
+  const double among = lim.in_place_turn_rate(true);
+  EXPECT_GT(among, 0);
+  EXPECT_NEAR(fastest_slot(formation.slots(), 0, among), 0.5 * lim.slot_speed_share * lim.max_speed,
+              1e-9);
+  // With nothing moving in sight it may use the whole share.
+  const double alone = lim.in_place_turn_rate(false);
+  EXPECT_NEAR(fastest_slot(formation.slots(), 0, alone), lim.slot_speed_share * lim.max_speed,
+              1e-9);
 }
 
 // The paper's triangle in a walled field, no obstacles, free_region planner.

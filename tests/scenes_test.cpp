@@ -343,6 +343,19 @@ TEST(RouteLayer, LongestStallShowsTheStandBeforeAWall) {
   EXPECT_NE(to_json(stood).find("\"longest_stall\""), std::string::npos);
 }
 
+// In a maze's corner (generate --family mazes, seed 509) Table 1 alone
+// turns round in place, with nothing moving in sight: at the followers'
+// whole speed share the turn takes 5.5 s, where at half of it the
+// formation stood 19 s.
+TEST(Table1Recovery, ATurnRoundInPlaceWithNothingMovingIsNoStall) {
+  Scene maze = registry::mazes_scene(509);
+  maze.time.seed = 1;
+  const Metrics m = run(maze);
+  ASSERT_TRUE(m.reached_goal);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_LT(m.longest_stall, 10.0);
+}
+
 // Followers as they are: a wedge whose rear rank follows the front rank by
 // SBC swings off its slots in turns. The rigid free region alone lets a rear
 // agent touch a post; predicting each follower by its own law keeps them all

@@ -174,7 +174,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
   // v = 0 is the turn in place toward psi (plan()), followed while the
   // followers settle; `length` is then returned unless a follower meets a shape.
   const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
-  const double w_in_place = limits_.in_place_turn_rate();
+  const double w_in_place = in_place_rate_;
 
   // The shapes any follower could reach on this path, gathered once.
   const double reach = length + kSwingReach + reach_;

@@ -111,6 +111,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   const AgentSpec& lead = f.agents.front();
   chosen_ = steer_heading_ = lead.theta_deg * kDeg;
   command_speed_ = speed_;
+  in_place_rate_ = limits_.in_place_turn_rate(true);
 }
 
 bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) const {
@@ -189,6 +190,7 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   agents_ = in.agents;
   now_ = in.time;
+  in_place_rate_ = limits_.in_place_turn_rate(!in.memory->motion().tracks().empty());
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
   // With a route, the goal direction is its next waypoint's.
@@ -256,7 +258,7 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   if (rotating_) {
     const double err = wrap_angle(chosen_ - in.leader.theta);
     if (std::abs(err) > 2 * kDeg) {
-      const double w = limits_.in_place_turn_rate();
+      const double w = in_place_rate_;
       return {0, std::clamp(limits_.heading_gain * err, -w, w)};
     }
     rotating_ = false;  // facing the free heading: drive on it slowly

@@ -34,10 +34,11 @@ double SteeringLimits::turn_rate_limit(double v, double side) const {
   return w;
 }
 
-double SteeringLimits::in_place_turn_rate() const {
+double SteeringLimits::in_place_turn_rate(bool among_movers) const {
   double reach = 0;
   for (const Vec2& r : slot_hull) reach = std::max(reach, r.norm());
-  const double w = 0.5 * slot_speed_share * max_speed / std::max(reach, 1e-9);
+  const double share = among_movers ? 0.5 * slot_speed_share : slot_speed_share;
+  const double w = share * max_speed / std::max(reach, 1e-9);
   return std::min(max_turn_rate, w);
 }
 

@@ -269,6 +269,9 @@ class FreeRegionPlanner : public Planner {
   double speed_;
   double tolerance_;
   SteeringLimits limits_;
+  // The turn rate in place at the last decision (faster with nothing
+  // tracked in sight): plan() turns at it and the predictions assume it.
+  double in_place_rate_ = 0;
   // formation.max_turn_accel_deg (rad/s^2), 0 without: the swept paths ramp
   // the turn rate as the leader's command does.
   double turn_accel_ = 0;

@@ -78,8 +78,10 @@ struct SteeringLimits {
   std::vector<Vec2> slot_hull;
   // The largest turn rate at forward speed v, left (side > 0) or right.
   double turn_rate_limit(double v, double side) const;
-  // Turning in place (v = 0): the outermost slot moves at half its speed share.
-  double in_place_turn_rate() const;
+  // Turning in place (v = 0): the outermost slot moves at its speed share,
+  // or among moving things at half of it, so that the followers keep speed
+  // in hand to get out of a mover's way.
+  double in_place_turn_rate(bool among_movers) const;
 };
 SteeringLimits steering_limits(const FormationSpec& spec, const Formation& formation);
 // The turn-rate limits at one speed, for callers that steer many times at it.
