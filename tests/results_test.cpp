@@ -189,23 +189,24 @@ TEST(Sweep, ChooseEpsilonSaysWhatSafeMeansAndWhereTheGridBoundsIt) {
   EXPECT_GT(colour_stats(img).first, 20u);
 }
 
-// Safety need not grow with epsilon: in `corridor` the region at epsilon 14
-// no longer fits between the walls, and the formation never arrives. The
-// answer names the larger values that are not safe.
+// Safety need not grow with epsilon: in `corridor` the region at epsilon 20
+// no longer fits between the walls, and the formation never arrives (nor
+// keeps epsilon/2 from them). The answer names the larger values that are
+// not safe.
 TEST(Sweep, ChooseEpsilonNamesLargerValuesThatAreNotSafe) {
   TempDir d;
   const Result r = run_formsim(
       std::string("sweep ") + scene("corridor") +
-      " --choose-epsilon --set formation.epsilon=1,14 --seeds 1..1 -q --out " + quote(d / "eps"));
+      " --choose-epsilon --set formation.epsilon=1,20 --seeds 1..1 -q --out " + quote(d / "eps"));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::regex wide(
-      R"(  epsilon 14: 0/1 reached, contacts at most 0, clearance at least ([0-9.]+): )"
-      R"(not safe \(1 missed the goal\)\n)");
+      R"(  epsilon 20: 0/1 reached, contacts at most 0, clearance at least ([0-9.]+): )"
+      R"(not safe \(1 missed the goal; clearance below epsilon/2\)\n)");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.out, m, wide)) << r.out;
   EXPECT_NE(r.out.find("smallest safe epsilon over all 1 runs: 1 (the lowest value swept: a "
                        "smaller one may do too; sweep lower to find the edge); larger but not "
-                       "safe: 14\n"),
+                       "safe: 20\n"),
             std::string::npos)
       << r.out;
 }

@@ -152,7 +152,7 @@ TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlways) {
 // The same with the noise of a real range sensor on other seeds: the map
 // built from noisy, dropping returns keeps every run clean.
 TEST(GeneratedScenes, ZeroContactsAndTheGoalNearlyAlwaysWithSensorNoise) {
-  // 90%; over 100 other scenes times five seeds, 484 of 500 (docs/limits.md).
+  // 90%; over 100 other scenes times five seeds, 489 of 500 (docs/limits.md).
   EXPECT_GE(reached_cleanly(301, 60, 0.5, 0.5, 0.02), 54);
 }
 
@@ -354,6 +354,23 @@ TEST(Table1Recovery, ATurnRoundInPlaceWithNothingMovingIsNoStall) {
   ASSERT_TRUE(m.reached_goal);
   EXPECT_EQ(m.contacts, 0);
   EXPECT_LT(m.longest_stall, 10.0);
+}
+
+// Formations that Table 1's recovery alone left standing for the rest of the
+// run: a triangle facing the end of a pocket's arm 11 beyond its free region
+// (generate --family pockets, seed 629), where any turn in place swings the
+// region's front corners over the arm; a diamond with its rear agent 3.2 from
+// the arena's wall and a post ahead (--family shapes, seed 699). Still
+// stopped a recover_after into the recovery, the deep recovery holds all a
+// turn could swing over, and both go on.
+TEST(Table1Recovery, ADeepRecoveryFreesWhatTheRegionsTurnSwingsOver) {
+  for (Scene scene : {registry::pockets_scene(629), registry::shapes_scene(699)}) {
+    scene.time.seed = 1;
+    const Metrics m = run(scene);
+    EXPECT_TRUE(m.reached_goal) << scene.name;
+    EXPECT_EQ(m.contacts, 0) << scene.name;
+    EXPECT_LT(m.longest_stall, 20.0) << scene.name;  // 15.3 and 8.5 s
+  }
 }
 
 // Followers as they are: a wedge whose rear rank follows the front rank by

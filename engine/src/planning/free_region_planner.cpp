@@ -216,12 +216,17 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   rotating_ = false;
   // Recovery ends once the formation has got going again.
   if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
-    recovering_ = false;
+    recovering_ = recovering_deep_ = false;
   // Eq. (7) holds the points already within its threshold here instead.
   eq7_.here = at.here;
-  eq7_.hold = recovering_ ? paper_threshold_ + kRecoverReach : 0;
+  eq7_.hold = recovering_deep_ ? paper_threshold_ + deep_reach_
+              : recovering_    ? paper_threshold_ + kRecoverReach
+                               : 0;
   if (test_ == RegionTest::Exact)
-    hold_shapes(at.here, at.memory, recovering_ ? recover_region_ : touch_region_);
+    hold_shapes(at.here, at.memory,
+                recovering_deep_ ? deep_region_
+                : recovering_    ? recover_region_
+                                 : touch_region_);
 
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {

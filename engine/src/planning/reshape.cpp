@@ -40,6 +40,15 @@ void FreeRegionPlanner::build_regions(double beta) {
   reach_ = 0;
   for (const Vec2& q : corners) reach_ = std::max(reach_, q.norm());
   reach_ += 0.5;
+  // A turn in place swings the region's far corners round the leader, past
+  // the recovery's reach beyond the region's near edges: a deep recovery
+  // reaches as far as the region's farthest corner from the leader (the
+  // region so grown holds the disk the turn sweeps).
+  corners.clear();
+  region_.outline({Vec2(0, 0), 0}, corners);
+  deep_reach_ = kRecoverReach;
+  for (const Vec2& q : corners) deep_reach_ = std::max(deep_reach_, q.norm());
+  deep_region_ = grown(grow_ + deep_reach_);
   region_length_ =
       region_.shape == FreeRegion::Shape::Circle ? 2 * region_.radius : region_.xmax - region_.xmin;
   paper_threshold_ = eq7_threshold(region_);

@@ -274,6 +274,13 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
     ++recoveries_;
     recover_from_ = at.in.leader.p;
     stopped_since_ = -1;
+  } else if (recovering_ && !recovering_deep_ && at.memory.motion().tracks().empty() &&
+             at.in.time - stopped_since_ >= params_.recover_after) {
+    // Still stopped, with nothing tracked in sight: what blocks lies beyond
+    // the recovery's reach, where a turn in place swings the region's far
+    // corners. The deep recovery holds all of that.
+    recovering_deep_ = true;
+    stopped_since_ = -1;
   }
 }
 

@@ -233,6 +233,8 @@ class FreeRegionPlanner : public Planner {
   FreeRegion touch_region_;    // the free region plus a touching margin
   FreeRegion switch_region_;   // what a heading not yet held must clear
   FreeRegion recover_region_;  // in recovery, the shapes it meets are held
+  FreeRegion deep_region_;     // in a deep recovery, the same
+  double deep_reach_ = 0;      // how far beyond the free region that reaches
   // Known shapes the free region grazes at the decision's pose, and which of
   // them are held to the hard or the body region instead (see decide()).
   std::vector<const b2Fixture*> near_, hold_hard_, hold_body_, hold_disks_;
@@ -317,6 +319,9 @@ class FreeRegionPlanner : public Planner {
   double stopped_since_ = -1;   // stopped with nothing clear since then (-1: moving)
   double waiting_since_ = -1;   // waiting for a mover to pass since then (-1: not)
   bool recovering_ = false;
+  // Still stopped a recover_after into the recovery: all the region could
+  // swing over in a turn in place is held (watch_for_standstill).
+  bool recovering_deep_ = false;
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
