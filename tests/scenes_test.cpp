@@ -325,11 +325,11 @@ TEST(RouteLayer, AWalledInGoalEndsTheRunAsUnreachable) {
   EXPECT_EQ(m.contacts, 0);
 }
 
-// longest_stall: in a maze (generate --family mazes, seed 503) Table 1
-// alone stands before a wall until its own recovery gets it going; the
-// route leads round without a stop.
-TEST(RouteLayer, LongestStallShowsTheStandBeforeAWall) {
-  Scene routed = registry::mazes_scene(503);
+// longest_stall: in a maze (generate --family mazes, seed 543) Table 1
+// alone drives into a dead end and turns round in place there, 11 s without
+// progress; the route leads round it without a stop.
+TEST(RouteLayer, LongestStallShowsTheTurnRoundInADeadEnd) {
+  Scene routed = registry::mazes_scene(543);
   routed.time.seed = 1;
   routed.formations[0].leader.route = RouteKind::Grid;
   const Metrics m = run(routed);
@@ -354,6 +354,27 @@ TEST(Table1Recovery, ATurnRoundInPlaceWithNothingMovingIsNoStall) {
   ASSERT_TRUE(m.reached_goal);
   EXPECT_EQ(m.contacts, 0);
   EXPECT_LT(m.longest_stall, 10.0);
+}
+
+// A turn round in place in a maze's dead end (generate --family mazes, seed
+// 522) is finished on its heading: left 40 degrees short for an arc onto the
+// same heading, the formation soon stopped again to turn the rest. The
+// leader now comes to rest once in the whole run, where it stopped twice.
+TEST(Table1Recovery, ATurnRoundInPlaceIsOneStop) {
+  Scene maze = registry::mazes_scene(522);
+  maze.time.seed = 1;
+  Simulation sim(maze);
+  int stops = 0;
+  double last_v = 0;  // starting from rest is no stop
+  while (!sim.finished()) {
+    sim.step();
+    const double v = sim.frame().agents[0].v;
+    if (v == 0 && last_v > 0) ++stops;
+    last_v = v;
+  }
+  EXPECT_TRUE(sim.metrics().reached_goal);
+  EXPECT_EQ(sim.metrics().contacts, 0);
+  EXPECT_EQ(stops, 1);
 }
 
 // Formations that Table 1's recovery alone left standing for the rest of the

@@ -129,6 +129,28 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     if (found) break;
     ++phase;
   }
+  // Turning in place, from heading psi after the turn.
+  auto can_turn_to = [&](double psi, int* hint) {
+    const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
+    UnicycleState turned = at.in.leader;
+    turned.theta = psi;
+    return verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint) >= l &&
+           rotation_clear(at.here, psi, at.memory);
+  };
+  // A turn in place under way is finished rather than left for an arc onto
+  // its own heading or a worse one: the arc, begun from a heading still far
+  // round, soon stops to turn the rest (two stops instead of one). A heading
+  // nearer the goal direction is taken at once, and so is any while
+  // something moves.
+  if (found && rotation_held_ && at.memory.motion().tracks().empty() &&
+      std::abs(wrap_angle(best_psi - goal_dir)) + 0.5 * params_.heading_step_deg * kDeg >
+          std::abs(wrap_angle(chosen_ - goal_dir)) &&
+      can_turn_to(chosen_, nullptr)) {
+    found = false;
+    rotating_ = true;
+    best_psi = chosen_;
+    verified_ = {};
+  }
   // Nothing clear of the movers' swept shapes, which say where a body will
   // pass but not when: with the speed timed against movers, a heading clear
   // of the map whose crossing is timed clear (ahead of a patrol, or behind
@@ -136,7 +158,8 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // first. Farther round than kMaxCrossingDeg is no crossing but a retreat,
   // time_for_movers' escape.
   double timed_v = -1;
-  if (!found && speed_for_movers_ && test_ == RegionTest::Exact && find_crossed(at.memory)) {
+  if (!found && !rotating_ && speed_for_movers_ && test_ == RegionTest::Exact &&
+      find_crossed(at.memory)) {
     bool gathered = false;
     each_heading([&](double psi, int k, double) {
       if (k * params_.heading_step_deg > kMaxCrossingDeg) return true;
@@ -155,7 +178,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // following the boundary; it gets the formation out of corners and pockets).
   // Not when something moving would meet the formation standing: then it
   // drives the way that stays clear the longest.
-  const bool threatened = !found && standing_threatened(at.memory);
+  const bool threatened = !found && !rotating_ && standing_threatened(at.memory);
   // Something moving is near but would not meet the formation standing here:
   // let it pass rather than edge toward its way. With the speed timed
   // against movers (mover_timing.cpp), waiting is tested there the same way
@@ -165,17 +188,10 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   if (found) waiting_since_ = -1;
   const bool patient = waiting_since_ < 0 || at.in.time - waiting_since_ < params_.max_wait;
   const bool wait_here =
-      !found && !threatened &&
+      !found && !rotating_ && !threatened &&
       (predict_movers_ ? !movers_.empty() : speed_for_movers_ && patient && waiting_clear(at));
   if (wait_here && waiting_since_ < 0) waiting_since_ = at.in.time;
-  if (!found && !threatened && !wait_here) {
-    const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
-    auto can_turn_to = [&](double psi, int* hint) {
-      UnicycleState turned = at.in.leader;
-      turned.theta = psi;
-      return verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint) >= l &&
-             rotation_clear(at.here, psi, at.memory);
-    };
+  if (!found && !rotating_ && !threatened && !wait_here) {
     // Hysteresis: a turn in place already under way keeps its heading while
     // that stays open; choosing afresh from the swinging heading would
     // flip between the two sides at every scan. While something moves, what was
