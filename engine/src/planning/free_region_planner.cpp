@@ -188,6 +188,8 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
 }
 
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
+  deciding_ = true;
+  segment_count_ = segment_next_ = 0;
   agents_ = in.agents;
   now_ = in.time;
   in_place_rate_ = limits_.in_place_turn_rate(!in.memory->motion().tracks().empty());
@@ -252,6 +254,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   } else if (speed_for_movers_) {
     time_for_movers(at);
   }
+  deciding_ = false;
 }
 
 Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {

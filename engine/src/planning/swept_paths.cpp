@@ -91,6 +91,23 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
   return true;
 }
 
+bool FreeRegionPlanner::segment_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
+                                   const ObstacleMemory& memory) const {
+  // Between decisions, or while a crossing's test leaves tracks out, the
+  // holds are not this decision's: no answer is kept.
+  if (!deciding_ || map_only_) return sweep_ok(outer, a, b, memory);
+  auto same = [](const Pose& x, const Pose& y) { return x.p == y.p && x.theta == y.theta; };
+  for (std::size_t i = 0; i < segment_count_; ++i) {
+    const SegmentAnswer& s = segment_answers_[i];
+    if (s.region == &outer && same(s.a, a) && same(s.b, b)) return s.ok;
+  }
+  const bool ok = sweep_ok(outer, a, b, memory);
+  segment_answers_[segment_next_] = {&outer, a, b, ok};
+  segment_next_ = (segment_next_ + 1) % kSegmentAnswers;
+  segment_count_ = std::min(segment_count_ + 1, kSegmentAnswers);
+  return ok;
+}
+
 double FreeRegionPlanner::clear_length(const UnicycleState& from, double psi, double length,
                                        const ObstacleMemory& memory,
                                        std::vector<Vec2>* footprint) const {
@@ -215,8 +232,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   };
   const Pose start{from.p, from.theta};
   auto clear = [&](std::size_t i) {
-    return open ||
-           sweep_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end, memory);
+    return open || segment_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end,
+                              memory);
   };
   // A blocked segment's length, or for the straight run when measuring, how
   // far it is clear, by halving.

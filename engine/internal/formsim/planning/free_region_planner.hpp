@@ -204,6 +204,11 @@ class FreeRegionPlanner : public Planner {
   // The region `outer` swept from a to b, with the holds of this decision.
   bool sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
                 const ObstacleMemory& memory) const;
+  // sweep_ok, remembered within one decision: the candidates' first segments
+  // coincide wherever their turn is saturated from the start, and those are
+  // most of a search that finds nothing clear.
+  bool segment_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
+                  const ObstacleMemory& memory) const;
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
@@ -294,6 +299,17 @@ class FreeRegionPlanner : public Planner {
   };
   mutable std::array<NearAnswer, 2> near_answers_{};
   mutable std::size_t near_next_ = 0;
+  // segment_ok's answers in the decision under way (deciding_; cleared at
+  // its start, as the holds they depend on are set anew).
+  struct SegmentAnswer {
+    const FreeRegion* region = nullptr;
+    Pose a, b;
+    bool ok = false;
+  };
+  static constexpr std::size_t kSegmentAnswers = 16;
+  mutable std::array<SegmentAnswer, kSegmentAnswers> segment_answers_{};
+  mutable std::size_t segment_count_ = 0, segment_next_ = 0;
+  bool deciding_ = false;
   // While timed_crossing tests the map: per track, whether its sweep is
   // left out (the crossing is timed against it instead).
   mutable bool map_only_ = false;
