@@ -284,10 +284,14 @@ bool FreeRegionPlanner::has_exit(const SweepSpec& spec, const Pose& end, double 
   UnicycleState s;
   s.p = end.p;
   s.theta = end.theta;
-  for (double dev :
-       {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0, -90.0})
-    if (sweep_path(spec, s, end.theta + dev * kDeg, exit_len, memory, nullptr, nullptr, nullptr,
-                   false) >= exit_len)
+  // Each deviation's blocking segment is tested first (a witness hint, as
+  // the candidates'): the exits of one decision's candidates, and of the
+  // next decision's, end near each other and are mostly blocked alike.
+  static constexpr double kDevs[kExitHeadings] = {0.0,  15.0,  -15.0, 30.0,  -30.0, 45.0, -45.0,
+                                                  60.0, -60.0, 75.0,  -75.0, 90.0,  -90.0};
+  for (std::size_t i = 0; i < kExitHeadings; ++i)
+    if (sweep_path(spec, s, end.theta + kDevs[i] * kDeg, exit_len, memory, nullptr, nullptr,
+                   nullptr, false, &exit_hints_[i]) >= exit_len)
       return true;
   return false;
 }

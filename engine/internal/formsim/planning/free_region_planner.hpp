@@ -264,6 +264,13 @@ class FreeRegionPlanner : public Planner {
   // it at the last decision (sweep_path's hint).
   static constexpr int kPhases = 4;
   mutable std::vector<int> hints_;
+  // has_exit's witness hints, one per exit heading.
+  static constexpr std::size_t kExitHeadings = 13;
+  mutable std::array<int, kExitHeadings> exit_hints_ = [] {
+    std::array<int, kExitHeadings> h{};
+    h.fill(-1);
+    return h;
+  }();
   RegionTest test_;
   double paper_threshold_;
   double paper_switch_threshold_;  // what a heading not yet held must clear
