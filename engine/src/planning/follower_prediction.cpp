@@ -132,16 +132,19 @@ bool FreeRegionPlanner::predicted_meets_shape(std::size_t i, const ObstacleMemor
                                     near_followers_);
 }
 
-bool FreeRegionPlanner::off_slot(double tolerance) const {
+bool FreeRegionPlanner::off_slot(double tolerance) const { return off_slot_by() > tolerance; }
+
+double FreeRegionPlanner::off_slot_by() const {
   const UnicycleState& leader = (*agents_)[0];
   const double c = std::cos(leader.theta), sn = std::sin(leader.theta);
   const std::vector<Vec2>& slots = formation_.slots();
+  double worst = 0;
   for (std::size_t i = 1; i < agents_->size() && i < slots.size(); ++i) {
     const Vec2 d = (*agents_)[i].p - leader.p;
     const Vec2 local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
-    if ((local - slots[i]).squaredNorm() > tolerance * tolerance) return true;
+    worst = std::max(worst, (local - slots[i]).squaredNorm());
   }
-  return false;
+  return std::sqrt(worst);
 }
 
 double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleState& from,

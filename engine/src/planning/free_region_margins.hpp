@@ -17,6 +17,8 @@ inline constexpr double kBodyMargin = 0.1;
 // In recovery, what is this much nearer than the free region's edge (or eq.
 // (7)'s threshold) is held to the inner regions.
 inline constexpr double kRecoverReach = 10.0;
+// The shortest back-out worth driving (scene units).
+inline constexpr double kMinBackOut = 2.0;
 // A moving track slower than this (units/s) stands: another formation
 // stopped, or a post that flickered in and out of the map (the trackers'
 // own threshold for a standstill).

@@ -217,7 +217,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   crossing_ = false;
   rotating_ = false;
   // Recovery ends once the formation has got going again.
-  if (recovering_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
+  if (recovering_ && !backing_out_ && (in.leader.p - recover_from_).norm() > 0.5 * region_length_)
     recovering_ = recovering_deep_ = false;
   // Eq. (7) holds the points already within its threshold here instead.
   eq7_.here = at.here;
@@ -230,6 +230,28 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
                 : recovering_    ? recover_region_
                                  : touch_region_);
 
+  if (backing_out_) {
+    // Until back_out_len_ is behind, or what lies behind is no longer clear.
+    const double left = back_out_len_ - (in.leader.p - back_out_from_).norm();
+    const Vec2 back = -heading(in.leader.theta);
+    // Backing, a follower's heading under eqs. (2)-(3) is unstable (the
+    // point it steers is then behind its axle): the back-out ends once one
+    // is off its slot by half the epsilon band more than as it began.
+    const bool settled = !agents_ || static_cast<int>(agents_->size()) != formation_.size() ||
+                         off_slot_by() <= back_out_off_slot_ + 0.5 * epsilon_;
+    backing_out_ =
+        left > 0.05 && settled &&
+        sweep_ok(region_, at.here, {in.leader.p + left * back, in.leader.theta}, at.memory);
+    // The recovery goes on from here: backing out is no progress.
+    if (!backing_out_) recover_from_ = in.leader.p;
+    if (backing_out_) {
+      step_ = TableStep::LookForFreeRegion;
+      command_speed_ = 0;
+      view.chosen_heading = chosen_;
+      deciding_ = false;
+      return;
+    }
+  }
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {
     rotating_ = true;
@@ -263,6 +285,7 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   view.step = step_;
   if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
+  if (backing_out_) return {-params_.slow_factor * speed_, 0};
   if (rotating_) {
     const double err = wrap_angle(chosen_ - in.leader.theta);
     if (std::abs(err) > 2 * kDeg) {

@@ -297,7 +297,29 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
     // corners. The deep recovery holds all of that.
     recovering_deep_ = true;
     stopped_since_ = -1;
+  } else if (recovering_deep_ && at.memory.motion().tracks().empty() &&
+             at.in.time - stopped_since_ >= params_.recover_after) {
+    // Still stopped: no heading forward, no turn in place. A unicycle backs
+    // out (the followers' laws, eqs. 2-3, back with it), and decides again
+    // from there.
+    const double len = back_out_clear(at);
+    if (len > 0) {
+      backing_out_ = true;
+      back_out_from_ = at.in.leader.p;
+      back_out_len_ = len;
+      back_out_off_slot_ =
+          agents_ && static_cast<int>(agents_->size()) == formation_.size() ? off_slot_by() : 0;
+    }
+    stopped_since_ = -1;
   }
+}
+
+double FreeRegionPlanner::back_out_clear(const Situation& at) const {
+  // Straight back is a translation: the hull of the two placements is its sweep.
+  const Vec2 back = -heading(at.here.theta);
+  for (double d = 0.5 * region_length_; d >= kMinBackOut; d *= 0.5)
+    if (sweep_ok(region_, at.here, {at.here.p + d * back, at.here.theta}, at.memory)) return d;
+  return 0;
 }
 
 }  // namespace formsim

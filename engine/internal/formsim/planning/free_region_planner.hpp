@@ -112,6 +112,9 @@ class FreeRegionPlanner : public Planner {
   void ramp_reshape(double dt);
   // Starts the recovery when Table 1 has stood still too long.
   void watch_for_standstill(const Situation& at);
+  // How far straight back the region's sweep (with this decision's holds)
+  // stays clear, up to half the region's length; 0 below kMinBackOut.
+  double back_out_clear(const Situation& at) const;
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
                       const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
   // `hint`, when given, is the index of the segment that blocked this
@@ -147,6 +150,7 @@ class FreeRegionPlanner : public Planner {
   bool predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const;
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
+  double off_slot_by() const;  // the farthest follower's distance from its slot
   // The moving tracks within `reach` of c, as disks moving at constant
   // velocity from this decision's time (follower_prediction.cpp). With
   // `timing`, as time_for_movers wants them: every track, those not clearly
@@ -345,6 +349,12 @@ class FreeRegionPlanner : public Planner {
   // Still stopped a recover_after into the recovery: all the region could
   // swing over in a turn in place is held (watch_for_standstill).
   bool recovering_deep_ = false;
+  // Still stopped a recover_after into the deep recovery: the leader backs
+  // out straight, slowly, back_out_len_ from back_out_from_ (plan()).
+  bool backing_out_ = false;
+  Vec2 back_out_from_{0, 0};
+  double back_out_len_ = 0;
+  double back_out_off_slot_ = 0;  // off_slot_by() as it began
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
