@@ -10,6 +10,7 @@
 #include "formsim/sensing/range_sensor.hpp"
 
 #include <cmath>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -38,7 +39,8 @@ struct PaperPlanning {
 void BM_PlannerDecide(benchmark::State& state) {
   const double x = static_cast<double>(state.range(0)) + (state.range(0) == 22 ? 0.3 : 0.0);
   PaperPlanning p(x);
-  FreeRegionPlanner planner(p.scene, p.scene.formations[0], p.formation, false);
+  auto planner =
+      std::make_unique<FreeRegionPlanner>(p.scene, p.scene.formations[0], p.formation, false);
   PlannerInput in;
   in.dt = p.scene.time.dt;
   in.leader.p = Vec2(x, p.scene.formations[0].agents.front().y);
@@ -47,11 +49,21 @@ void BM_PlannerDecide(benchmark::State& state) {
   in.memory = &p.memory;
   in.scanned = true;
   PlannerView view;
+  // The leader does not move here: a planner kept past recover_after (3 s)
+  // would time its recovery and back-out instead of Table 1's search, so it
+  // starts afresh (untimed) every 2 s of decisions.
   double t = 0;
   for (auto _ : state) {
+    if (t >= 2.0 - 1e-9) {
+      state.PauseTiming();
+      planner =
+          std::make_unique<FreeRegionPlanner>(p.scene, p.scene.formations[0], p.formation, false);
+      t = 0;
+      state.ResumeTiming();
+    }
     in.time = t;
     t += 0.1;
-    benchmark::DoNotOptimize(planner.plan(in, view));
+    benchmark::DoNotOptimize(planner->plan(in, view));
   }
   state.counters["known_shapes"] = p.memory.known_shapes();
   state.counters["decisions_per_s"] = rate(static_cast<double>(state.iterations()));
