@@ -119,9 +119,15 @@ timeout 60 "$FORMSIM" edit "$SCENE" >"$WORK/editor.out" 2>"$WORK/editor.err" &
 EDITOR_PID=$!
 
 find_window() { xdo search --name '^formsim' 2>/dev/null | head -1; }
-has_window() { [ -n "$(find_window)" ]; }
-wait_for 20 has_window || fail "no window named formsim appeared"
-WIN=$(find_window)
+# The id is kept from the search that found it: a second search on a loaded
+# host can time out and leave it empty.
+WIN=""
+for _ in $(seq 200); do
+    WIN=$(find_window)
+    [ -n "$WIN" ] && break
+    sleep 0.1
+done
+[ -n "$WIN" ] || fail "no window named formsim appeared"
 echo "window $WIN: $(xdo getwindowname "$WIN")"
 sleep 1  # let it draw its first frames
 
