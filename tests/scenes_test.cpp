@@ -358,8 +358,8 @@ TEST(Table1Recovery, ATurnRoundInPlaceWithNothingMovingIsNoStall) {
 
 // A turn round in place in a maze's dead end (generate --family mazes, seed
 // 522) is finished on its heading: left 40 degrees short for an arc onto the
-// same heading, the formation soon stopped again to turn the rest. The
-// leader now comes to rest once in the whole run, where it stopped twice.
+// same heading, the formation soon stops again to turn the rest (two stops).
+// The leader comes to rest once in the whole run.
 TEST(Table1Recovery, ATurnRoundInPlaceIsOneStop) {
   Scene maze = registry::mazes_scene(522);
   maze.time.seed = 1;
@@ -394,16 +394,16 @@ TEST(Table1Recovery, ADeepRecoveryFreesWhatTheRegionsTurnSwingsOver) {
   }
 }
 
-// Formations that could neither drive on nor turn in place where they
-// stood, and stood there for the rest of the run: a chained wedge of five
-// beside a post 8 from its goal (generate --family shapes, seed 676), a
-// triangle at the end of a corridor, against its walls (--family mazes,
-// seed 603, under the route). Still stopped a recover_after into the deep
-// recovery, the leader backs out straight, and they go on. A wedge whose
-// rear rank follows the front rank by SBC (--family shapes, seed 521)
-// backs out only while its followers stay near their slots: backing, a
-// follower's heading under eqs. (2)-(3) is unstable, and backing on, its
-// rear agents met each other.
+// Formations that can neither drive on nor turn in place where they stand,
+// and without a back-out stand there for the rest of the run: a chained
+// wedge of five beside a post 8 from its goal (generate --family shapes,
+// seed 676), a triangle at the end of a corridor, against its walls
+// (--family mazes, seed 603, under the route). Still stopped a
+// recover_after into the deep recovery, the leader backs out straight, and
+// they go on. A wedge whose rear rank follows the front rank by SBC
+// (--family shapes, seed 521) backs out only while its followers stay near
+// their slots: backing, a follower's heading under eqs. (2)-(3) is
+// unstable, and backed on, its rear agents meet each other.
 TEST(Table1Recovery, BacksOutWhereItCanNeitherDriveNorTurn) {
   Scene maze = registry::mazes_scene(603);
   maze.formations[0].leader.route = RouteKind::Grid;
