@@ -135,6 +135,8 @@ bool FreeRegionPlanner::predicted_meets_shape(std::size_t i, const ObstacleMemor
 bool FreeRegionPlanner::off_slot(double tolerance) const { return off_slot_by() > tolerance; }
 
 double FreeRegionPlanner::off_slot_by() const {
+  // Without this decision's agents, or other than the formation's, nothing to measure.
+  if (!agents_ || static_cast<int>(agents_->size()) != formation_.size()) return 0;
   const UnicycleState& leader = (*agents_)[0];
   const double c = std::cos(leader.theta), sn = std::sin(leader.theta);
   const std::vector<Vec2>& slots = formation_.slots();

@@ -237,13 +237,9 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     // Backing, a follower's heading under eqs. (2)-(3) is unstable (the
     // point it steers is then behind its axle): the back-out ends once one
     // is off its slot by half the epsilon band more than as it began.
-    const bool settled = !agents_ || static_cast<int>(agents_->size()) != formation_.size() ||
-                         off_slot_by() <= back_out_off_slot_ + 0.5 * epsilon_;
     backing_out_ =
-        left > 0.05 && settled &&
+        left > 0.05 && off_slot_by() <= back_out_off_slot_ + 0.5 * epsilon_ &&
         sweep_ok(region_, at.here, {in.leader.p + left * back, in.leader.theta}, at.memory);
-    // The recovery goes on from here: backing out is no progress.
-    if (!backing_out_) recover_from_ = in.leader.p;
     if (backing_out_) {
       step_ = TableStep::LookForFreeRegion;
       command_speed_ = 0;
@@ -251,6 +247,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
       deciding_ = false;
       return;
     }
+    recover_from_ = in.leader.p;  // the recovery goes on from here: backing out is no progress
   }
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {

@@ -307,8 +307,7 @@ void FreeRegionPlanner::watch_for_standstill(const Situation& at) {
       backing_out_ = true;
       back_out_from_ = at.in.leader.p;
       back_out_len_ = len;
-      back_out_off_slot_ =
-          agents_ && static_cast<int>(agents_->size()) == formation_.size() ? off_slot_by() : 0;
+      back_out_off_slot_ = off_slot_by();
     }
     stopped_since_ = -1;
   }

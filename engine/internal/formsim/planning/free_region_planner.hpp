@@ -150,7 +150,7 @@ class FreeRegionPlanner : public Planner {
   bool predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const;
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
-  double off_slot_by() const;  // the farthest follower's distance from its slot
+  double off_slot_by() const;  // the farthest follower's distance from its slot (0: unknown)
   // The moving tracks within `reach` of c, as disks moving at constant
   // velocity from this decision's time (follower_prediction.cpp). With
   // `timing`, as time_for_movers wants them: every track, those not clearly
