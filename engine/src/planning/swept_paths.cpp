@@ -46,17 +46,7 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
     if (a.memory == &memory && a.version == memory.shapes_version() && a.c == c &&
         a.length == length)
       return a.nothing;
-  const double r = length + reach_;
-  b2AABB box;
-  box.lowerBound.Set(static_cast<float>(c.x() - r), static_cast<float>(c.y() - r));
-  box.upperBound.Set(static_cast<float>(c.x() + r), static_cast<float>(c.y() + r));
-  bool any = false;
-  memory.for_each_shape_in(box, [&](const b2Fixture& f) {
-    const b2AABB& a = f.GetAABB(0);
-    const double dx = std::max({a.lowerBound.x - c.x(), 0.0, c.x() - a.upperBound.x});
-    const double dy = std::max({a.lowerBound.y - c.y(), 0.0, c.y() - a.upperBound.y});
-    any = any || dx * dx + dy * dy <= r * r;
-  });
+  const bool any = memory.any_shape_within(c, length + reach_);
   near_answers_[near_next_] = {&memory, memory.shapes_version(), c, length, !any};
   near_next_ = (near_next_ + 1) % near_answers_.size();
   return !any;

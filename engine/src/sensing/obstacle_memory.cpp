@@ -44,7 +44,7 @@ ObstacleMemory::ObstacleMemory(int obstacles, int walls, double point_cell)
   // memory fills (points beyond kPointReserve only grow the buffers, rarely).
   const std::size_t shapes = static_cast<std::size_t>(obstacles + walls);
   shapes_.reserve(shapes);
-  near_.reserve(shapes);
+  for (NearQuery& q : near_) q.shapes.reserve(shapes);
 }
 
 ObstacleMemory::~ObstacleMemory() = default;
@@ -61,7 +61,7 @@ void ObstacleMemory::record_hit(bool wall, int index, const b2Shape& shape, cons
     const b2Fixture* f = body_->CreateFixture(&def);
     shapes_.push_back({f, exact_shape(*f->GetShape())});
     ++known_;
-    near_valid_ = false;
+    near_count_ = near_next_ = 0;
     shapes_version_ = new_version();
   }
   grid_.add(point, 1);
@@ -86,7 +86,7 @@ int ObstacleMemory::put_shape(int slot, const b2Shape& shape) {
   def.userData.pointer = static_cast<uintptr_t>(slot);
   const b2Fixture* f = body_->CreateFixture(&def);
   shapes_[static_cast<std::size_t>(slot)] = {f, exact_shape(*f->GetShape())};
-  near_valid_ = false;
+  near_count_ = near_next_ = 0;
   shapes_version_ = new_version();
   return slot;
 }
@@ -98,7 +98,7 @@ void ObstacleMemory::remove_shape(int slot) {
   k = KnownShape{};
   free_slots_.push_back(slot);
   --known_;
-  near_valid_ = false;
+  near_count_ = near_next_ = 0;
   shapes_version_ = new_version();
 }
 
@@ -135,7 +135,7 @@ void ObstacleMemory::refresh_sweeps() {
       sweep_shapes_.push_back({f, exact_shape(*f->GetShape())});
       sweep_track_.push_back(i);
     }
-  near_valid_ = false;
+  near_count_ = near_next_ = 0;
   shapes_version_ = new_version();
   // The world never steps, but fixtures made and destroyed every scan leave
   // their proxies in the broadphase's move buffer until it does: a zero step
@@ -143,16 +143,26 @@ void ObstacleMemory::refresh_sweeps() {
   world_->Step(0.0f, 0, 0);
 }
 
-void ObstacleMemory::query(const b2AABB& box, std::vector<const b2Fixture*>& out) const {
+bool ObstacleMemory::any_shape_within(const Vec2& c, double r) const {
   struct Cb : b2QueryCallback {
-    std::vector<const b2Fixture*>* out;
+    Vec2 c;
+    double r2 = 0;
+    bool found = false;
     bool ReportFixture(b2Fixture* f) override {
-      out->push_back(f);
-      return true;
+      const b2AABB& a = f->GetAABB(0);
+      const double dx = std::max({a.lowerBound.x - c.x(), 0.0, c.x() - a.upperBound.x});
+      const double dy = std::max({a.lowerBound.y - c.y(), 0.0, c.y() - a.upperBound.y});
+      found = dx * dx + dy * dy <= r2;
+      return !found;  // false ends the query
     }
   } cb;
-  cb.out = &out;
+  cb.c = c;
+  cb.r2 = r * r;
+  b2AABB box;
+  box.lowerBound.Set(static_cast<float>(c.x() - r), static_cast<float>(c.y() - r));
+  box.upperBound.Set(static_cast<float>(c.x() + r), static_cast<float>(c.y() + r));
   world_->QueryAABB(&cb, box);
+  return cb.found;
 }
 
 void ObstacleMemory::shapes_in(const b2AABB& box, std::vector<int>& out) const {
@@ -169,21 +179,24 @@ void ObstacleMemory::shapes_in(const b2AABB& box, std::vector<int>& out) const {
 }
 
 const std::vector<int>& ObstacleMemory::shapes_near(const b2AABB& box, float slack) const {
-  const bool inside = near_valid_ && box.lowerBound.x >= near_box_[0] &&
-                      box.lowerBound.y >= near_box_[1] && box.upperBound.x <= near_box_[2] &&
-                      box.upperBound.y <= near_box_[3];
-  if (!inside) {
-    b2AABB grown = box;
-    grown.lowerBound -= b2Vec2(slack, slack);
-    grown.upperBound += b2Vec2(slack, slack);
-    shapes_in(grown, near_);
-    near_box_[0] = grown.lowerBound.x;
-    near_box_[1] = grown.lowerBound.y;
-    near_box_[2] = grown.upperBound.x;
-    near_box_[3] = grown.upperBound.y;
-    near_valid_ = true;
+  for (std::size_t i = 0; i < near_count_; ++i) {
+    const float* b = near_[i].box;
+    if (box.lowerBound.x >= b[0] && box.lowerBound.y >= b[1] && box.upperBound.x <= b[2] &&
+        box.upperBound.y <= b[3])
+      return near_[i].shapes;
   }
-  return near_;
+  NearQuery& q = near_[near_next_];
+  near_next_ = (near_next_ + 1) % kNearQueries;
+  near_count_ = std::min(near_count_ + 1, kNearQueries);
+  b2AABB grown = box;
+  grown.lowerBound -= b2Vec2(slack, slack);
+  grown.upperBound += b2Vec2(slack, slack);
+  shapes_in(grown, q.shapes);
+  q.box[0] = grown.lowerBound.x;
+  q.box[1] = grown.lowerBound.y;
+  q.box[2] = grown.upperBound.x;
+  q.box[3] = grown.upperBound.y;
+  return q.shapes;
 }
 
 }  // namespace formsim

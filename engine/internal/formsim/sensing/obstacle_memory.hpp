@@ -13,6 +13,7 @@
 #include "formsim/sensing/motion_tracker.hpp"
 #include "formsim/sensing/point_grid.hpp"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -79,15 +80,15 @@ class ObstacleMemory {
     return index >= kSweepBase ? sweep_shapes_[static_cast<std::size_t>(index - kSweepBase)]
                                : shapes_[static_cast<std::size_t>(index)];
   }
-  // Calls f(const b2Fixture&) for every known shape whose AABB meets `box`.
-  template <class F>
-  void for_each_shape_in(const b2AABB& box, F&& f) const;
-  void query(const b2AABB& box, std::vector<const b2Fixture*>& out) const;
+  // Does the AABB of a known shape come within r of c? The query stops at
+  // the first that does.
+  bool any_shape_within(const Vec2& c, double r) const;
   // Indices (for shape()) of the known shapes whose broadphase bounds meet
   // `box`, in the broadphase's order, and maybe a few more nearby (callers
   // test every shape exactly). A planner's decision asks for many boxes close
   // together, so one query over `box` grown by `slack` answers every later
-  // box inside it, until a new shape is recorded. Valid until the next call.
+  // box inside it, until a new shape is recorded; the last few such queries
+  // are kept. Valid until the next call.
   const std::vector<int>& shapes_near(const b2AABB& box, float slack) const;
   // The same indices for `box` alone, into `out`, leaving shapes_near's
   // answer as it is.
@@ -119,21 +120,19 @@ class ObstacleMemory {
   PointGrid grid_;
   MotionTracker tracker_;
   std::vector<Vec2> moving_points_;
-  // shapes_near's last query: its box (lower x, y, upper x, y) and its answer.
-  mutable float near_box_[4] = {0, 0, 0, 0};
-  mutable bool near_valid_ = false;
-  mutable std::vector<int> near_;
+  // shapes_near's last few queries: each one's box (lower x, y, upper x, y)
+  // and its answer. A decision's sweeps go round the leader and out to the
+  // ends of its paths: one box alone is missed at every other query.
+  struct NearQuery {
+    float box[4] = {0, 0, 0, 0};
+    std::vector<int> shapes;
+  };
+  static constexpr std::size_t kNearQueries = 4;
+  mutable std::array<NearQuery, kNearQueries> near_;
+  mutable std::size_t near_count_ = 0, near_next_ = 0;
   std::uint64_t shapes_version_ = new_version();
   static std::uint64_t new_version();
   void refresh_sweeps();
 };
-
-template <class F>
-void ObstacleMemory::for_each_shape_in(const b2AABB& box, F&& f) const {
-  thread_local std::vector<const b2Fixture*> hits;
-  hits.clear();
-  query(box, hits);
-  for (const b2Fixture* fx : hits) f(*fx);
-}
 
 }  // namespace formsim
