@@ -6,6 +6,7 @@
 #include "formsim/registry.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 #include "formsim/sensing/range_sensor.hpp"
+#include "formsim/sim/rng.hpp"
 #include "formsim/sim/simulation.hpp"
 #include "formsim/sim/trace_recorder.hpp"
 #include "test_support.hpp"
@@ -172,6 +173,74 @@ Scan disk_scan(double time, const Vec2& c, double r, int rays) {
     if (along > 0 && off2 < r * r) hit(s, ray, along - std::sqrt(r * r - off2));
   }
   return s;
+}
+
+// A scan from `origin` of one disk (centre c, radius r), with the sensor's
+// noise: range sigma 0.5, bearing sigma 0.5 degrees, dropout 0.02.
+Scan noisy_disk_scan(double time, const Vec2& origin, const Vec2& c, double r, Rng& rng) {
+  Scan s = empty_scan(time, origin, 90);
+  for (std::size_t ray = 0; ray < s.bearings.size(); ++ray) {
+    const Vec2 u(std::cos(s.bearings[ray]), std::sin(s.bearings[ray]));
+    const Vec2 to = c - origin;
+    const double along = to.dot(u), off2 = to.squaredNorm() - along * along;
+    if (along <= 0 || off2 >= r * r || rng.uniform() < 0.02) continue;
+    hit(s, static_cast<int>(ray),
+        std::max(0.0, along - std::sqrt(r * r - off2) + 0.5 * rng.normal()));
+    s.bearings[ray] += 0.5 * std::numbers::pi / 180 * rng.normal();
+  }
+  return s;
+}
+
+// Posts near the tracker's size limit passed close by under the noise
+// above: a cluster's centre, placed by its nearest return, moves by half a
+// unit and more from scan to scan, the face the sensor sees turns with the
+// viewpoint, and now and then a return lands where a ray had just gone
+// past. None of it may read as a velocity, nor wipe the post from the map.
+TEST(PointMap, ANoisyPostPassedCloseIsNeverTakenForAMover) {
+  struct Pass {
+    double radius, off, speed;  // the post's; the sensor's way, off its surface, and speed
+    std::uint64_t seed;
+  };
+  for (const Pass& pass : {Pass{9.5, 9, 0.5, 1}, Pass{10, 9, 0.3, 1}, Pass{10, 9, 0.3, 3},
+                           Pass{9.5, 5, 0.3, 1}, Pass{9.5, 12, 1, 3}}) {
+    ObstacleMemory memory(0, 0);
+    PointMap map(memory, 0.5);
+    Rng rng(pass.seed);
+    const Vec2 post(60, 20);
+    bool confirmed = false;
+    for (int k = 0; k < 300; ++k) {
+      const double t = 0.1 * k;
+      const Vec2 at(60 + pass.speed * (t - 15), 20 - pass.radius - pass.off);
+      map.integrate(noisy_disk_scan(t, at, post, pass.radius, rng), 4);
+      for (const auto& track : map.tracker().tracks()) confirmed = confirmed || track.confirmed;
+    }
+    int mapped = 0;
+    for (const Vec2& p : memory.grid().all()) mapped += (p - post).norm() < pass.radius + 2;
+    EXPECT_FALSE(confirmed) << "radius " << pass.radius << ", seed " << pass.seed;
+    EXPECT_GT(mapped, 50) << "radius " << pass.radius << ", seed " << pass.seed;
+  }
+}
+
+// Under the same noise a patrol still is told from a post: a disk of
+// radius 3 or 6 crossing at 3 units/s is confirmed within 2 s of its track.
+TEST(PointMap, ANoisyPatrolIsStillConfirmed) {
+  for (const double radius : {3.0, 6.0}) {
+    ObstacleMemory memory(0, 0);
+    PointMap map(memory, 0.5);
+    Rng rng(7);
+    double tracked = -1, confirmed = -1;
+    for (int k = 0; k < 120 && confirmed < 0; ++k) {
+      const double t = 0.1 * k;
+      map.integrate(noisy_disk_scan(t, Vec2(0, 0), Vec2(3 * t - 15, 25), radius, rng), 0);
+      for (const auto& track : map.tracker().tracks()) {
+        if (tracked < 0) tracked = t;
+        if (track.confirmed) confirmed = t;
+      }
+    }
+    ASSERT_GE(tracked, 0) << radius;
+    ASSERT_GE(confirmed, 0) << radius;
+    EXPECT_LE(confirmed - tracked, 2.0) << radius;
+  }
 }
 
 TEST(PointMap, WhatTheRaysSeeThroughIsForgotten) {

@@ -119,7 +119,10 @@ double disk_seen_from(double width, double range) {
 }  // namespace
 
 PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams params)
-    : memory_(memory), params_(params), margin_(1.0 + 3 * range_sigma) {}
+    : memory_(memory),
+      params_(params),
+      margin_(1.0 + 3 * range_sigma),
+      tracker_(TrackerParams{.range_sigma = range_sigma}) {}
 
 bool PointMap::passed(const Scan& s, const Vec2& p, double over) const {
   const std::size_t n = s.size();
@@ -308,12 +311,14 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     // edge alone comes where space was free) a few and a fifth of them.
     const int fresh = free_count_[c], seen = static_cast<int>(cl.pts.size());
     const bool appeared = 2 * fresh > seen || (fresh >= kFreshFew && kFreshShare * fresh >= seen);
-    if (small && (appeared || tracker_.match(cl) >= 0)) {
+    const int track = small ? tracker_.match(cl) : -1;
+    if (small && (appeared || track >= 0)) {
       moving_[c] = 1;
       movers_.push_back(cl);
       // What stood where a moving thing is now was that thing, seen before
       // it was known to move.
-      memory_.grid().forget_within(cl.centre, cl.radius);
+      if (appeared || tracker_.tracks()[static_cast<std::size_t>(track)].confirmed)
+        memory_.grid().forget_within(cl.centre, cl.radius);
     }
   }
 

@@ -12,8 +12,11 @@ namespace formsim {
 namespace {
 
 // The measurement's standard deviation: the centre of a cluster moves with
-// the viewpoint by a fraction of the thing's size.
-double measurement_sigma(double radius) { return 0.3 + 0.1 * radius; }
+// the viewpoint by a fraction of the thing's size, and with its nearest
+// return's range noise (3 sigma, as the map's margins).
+double measurement_sigma(double radius, double range_sigma) {
+  return 0.3 + 0.1 * radius + 3 * range_sigma;
+}
 
 }  // namespace
 
@@ -69,7 +72,7 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
       t.hits.insert(t.hits.end(), c.pts.begin(), c.pts.end());
       continue;
     }
-    const double sm = measurement_sigma(c.radius);
+    const double sm = measurement_sigma(c.radius, params_.range_sigma);
     if (i < 0) {
       Track t;
       t.key = next_key_++;
@@ -126,9 +129,12 @@ void PointTracker::update(double time, const std::vector<Cluster>& movers,
     const bool paused = time - t.anchor_time >= params_.settle_window;
     const bool still = t.updates >= params_.settle_updates &&
                        (stayed || paused || speed + 2 * speed_sigma < params_.settle_speed);
-    // A moving thing keeps coming where space was free; a surface whose
-    // centre only seems to drift as the viewpoint moves does not.
-    if (t.fresh_scans > 0 && speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;
+    // A moving thing keeps coming where space was free, in a good share of
+    // its scans; a surface whose centre only seems to drift as the viewpoint
+    // moves does not, and under noise one does so now and then.
+    const bool keeps_coming = t.fresh_scans >= params_.confirm_scans &&
+                              t.fresh_scans >= params_.confirm_share * t.updates;
+    if (keeps_coming && speed - 2 * speed_sigma > params_.settle_speed) t.confirmed = true;
     if (lost || still) {
       if (still) settled.insert(settled.end(), t.hits.begin(), t.hits.end());
       dropped_.push_back(t.key);
