@@ -49,3 +49,6 @@ expect:
   reached_goal: true
   outcome: reached
   max_time_to_goal: 75
+  circle_region:
+    reached_goal: false
+    reason: "the circle about the column goes round the gates by the top; before the goal, which then lies inside its turning circle, the leader turns in place and arrives after duration"

@@ -122,7 +122,13 @@ PointMap::PointMap(ObstacleMemory& memory, double range_sigma, PointMapParams pa
     : memory_(memory),
       params_(params),
       margin_(1.0 + 3 * range_sigma),
-      tracker_(TrackerParams{.range_sigma = range_sigma}) {}
+      exact_(range_sigma <= 0),
+      // With exact ranges, one scan's returns where a ray had just passed
+      // tell motion; under noise a return lands there now and then.
+      tracker_(exact_
+                   ? TrackerParams{}
+                   : TrackerParams{
+                         .confirm_scans = 3, .confirm_share = 0.25, .range_sigma = range_sigma}) {}
 
 bool PointMap::passed(const Scan& s, const Vec2& p, double over) const {
   const std::size_t n = s.size();
@@ -316,8 +322,9 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
       moving_[c] = 1;
       movers_.push_back(cl);
       // What stood where a moving thing is now was that thing, seen before
-      // it was known to move.
-      if (appeared || tracker_.tracks()[static_cast<std::size_t>(track)].confirmed)
+      // it was known to move. Under noise, not on the word of a track
+      // whose motion is not yet confirmed: noise alone may have begun it.
+      if (exact_ || appeared || tracker_.tracks()[static_cast<std::size_t>(track)].confirmed)
         memory_.grid().forget_within(cl.centre, cl.radius);
     }
   }

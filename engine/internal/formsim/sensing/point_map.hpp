@@ -74,6 +74,7 @@ class PointMap {
   ObstacleMemory& memory_;
   PointMapParams params_;
   double margin_;  // range margin: a return this much beyond a point passed it
+  bool exact_;     // no range noise
   PointTracker tracker_;
   std::deque<Scan> past_;  // recent scans, oldest first
   double last_erase_ = -1e9;

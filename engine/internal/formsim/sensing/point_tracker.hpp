@@ -25,19 +25,19 @@ struct Cluster {
 };
 
 struct TrackerParams {
-  double accel_sigma = 3.0;     // units/s^2: how fast a tracked thing may change its velocity
-  double speed_sigma0 = 4.0;    // units/s: a new track's velocity uncertainty
-  double gate = 3.0;            // units beyond both radii and 3 sigma: the association gate
-  double max_radius = 10.0;     // units: no tracked thing is larger (half PointMap's max_mover)
-  double forget_after = 2.0;    // s without a matching cluster
-  double settle_speed = 0.4;    // units/s: a track slower than this (with confidence, or on
-                                // average since it was first seen, or over the last
-  double settle_window = 3.0;   // ...this many seconds)...
-  int settle_updates = 20;      // ...after this many updates is something static
-  double fresh_after = 0.3;     // s: free-space evidence this long after a track began...
-  int confirm_scans = 3;        // ...in this many of its scans...
-  double confirm_share = 0.25;  // ...and this share of its updates confirms it
-  double range_sigma = 0;       // units: the sensor's range noise, which each centre carries
+  double accel_sigma = 3.0;    // units/s^2: how fast a tracked thing may change its velocity
+  double speed_sigma0 = 4.0;   // units/s: a new track's velocity uncertainty
+  double gate = 3.0;           // units beyond both radii and 3 sigma: the association gate
+  double max_radius = 10.0;    // units: no tracked thing is larger (half PointMap's max_mover)
+  double forget_after = 2.0;   // s without a matching cluster
+  double settle_speed = 0.4;   // units/s: a track slower than this (with confidence, or on
+                               // average since it was first seen, or over the last
+  double settle_window = 3.0;  // ...this many seconds)...
+  int settle_updates = 20;     // ...after this many updates is something static
+  double fresh_after = 0.3;    // s: free-space evidence this long after a track began...
+  int confirm_scans = 1;       // ...in this many of its scans...
+  double confirm_share = 0;    // ...and this share of its updates confirms it
+  double range_sigma = 0;      // units: the sensor's range noise, which each centre carries
 };
 
 class PointTracker {
