@@ -2,6 +2,7 @@
 // matters, what no ray can see stays unknown, and moving things are tracked
 // from their points by a Kalman filter.
 #include "formsim/sensing/point_map.hpp"
+#include "formsim/generator.hpp"
 #include "formsim/physics/world.hpp"
 #include "formsim/registry.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
@@ -56,6 +57,21 @@ TEST(SensorNoise, ChangesThePointsModelsTraceAndTheRunStaysClean) {
   Scene other = noisy;
   other.time.seed += 1;
   EXPECT_NE(trace_of(noisy, 1500), trace_of(other, 1500));
+}
+
+// Traps 905 under noise: its posts of radius 10 were once taken for
+// movers, wiped from the map, and a follower turning in place swung into
+// one it no longer knew (6 contacts).
+TEST(SensorNoise, ATrapsPostStaysMappedAndUntouched) {
+  Scene scene = registry::traps_scene(905);
+  scene.time.seed = 905;
+  SensorSpec& sensor = scene.formations[0].leader.sensor;
+  sensor.noise = 0.5;
+  sensor.bearing_noise_deg = 0.5;
+  sensor.dropout = 0.02;
+  const Metrics m = run_to_end(scene);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
 }
 
 TEST(SensorNoise, DropoutLosesReturns) {
