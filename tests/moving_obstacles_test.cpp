@@ -313,6 +313,20 @@ TEST(SpeedForMovers, CrossesAPatrolsLaneRatherThanWaitItOut) {
   EXPECT_LT(m.longest_stall, 10.0) << "waited for the patrol to pass";
 }
 
+// Seed 809 under sensor noise (range 0.5, bearing 0.5 degrees, dropout
+// 0.02): the formation waits beside a lane with a patrol coming on, and no
+// speed or heading forward keeps clear of it; backing straight out of its
+// way does. Without that escape a follower met the patrol (7 contacts).
+TEST(SpeedForMovers, BacksOutOfAPatrolsWayWhenNothingForwardKeepsClear) {
+  const Metrics m = run_patrols(809, [](LeaderSpec& l) {
+    l.sensor.noise = 0.5;
+    l.sensor.bearing_noise_deg = 0.5;
+    l.sensor.dropout = 0.02;
+  });
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_TRUE(m.reached_goal);
+}
+
 // A scene without anything that moves never engages the timing: the paper
 // scene's run is the same with it off.
 TEST(SpeedForMovers, LeavesAStaticSceneAsItIs) {

@@ -269,7 +269,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   timed_speed_ = -1;
   if (crossing_) {
     // A timed crossing's speed is timed already, on its own heading.
-    escaping_ = false;
+    escaping_ = escape_back_ = false;
   } else if (speed_for_movers_) {
     time_for_movers(at);
   }
@@ -282,7 +282,7 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   view.step = step_;
   if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
-  if (backing_out_) return {-params_.slow_factor * speed_, 0};
+  if (backing_out_ || escape_back_) return {-params_.slow_factor * speed_, 0};
   if (rotating_) {
     const double err = wrap_angle(chosen_ - in.leader.theta);
     if (std::abs(err) > 2 * kDeg) {

@@ -61,7 +61,8 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
     const double want = arrived ? 0.0 : v;
     const double vt =
         accel_ > 0 ? std::clamp(want, last_v - accel_ * kDt, last_v + accel_ * kDt) : want;
-    Command u = arrived ? Command{vt, 0}
+    // A negative speed backs straight (an escape, time_for_movers).
+    Command u = arrived || v < 0 ? Command{vt, 0}
                 : turn
                     ? Command{0, std::clamp(limits_.heading_gain * wrap_angle(chosen_ - lead.theta),
                                             -w_in_place, w_in_place)}
@@ -194,8 +195,8 @@ bool FreeRegionPlanner::waiting_clear(const Situation& at) const {
 }
 
 void FreeRegionPlanner::time_for_movers(const Situation& at) {
-  const bool was_escaping = escaping_;
-  escaping_ = false;
+  const bool was_escaping = escaping_, was_backing = escape_back_;
+  escaping_ = escape_back_ = false;
   if (!gather_timed(at)) return;
 
   // Table 1's command first (its turn in place, or its speed, then slower
@@ -260,6 +261,16 @@ void FreeRegionPlanner::time_for_movers(const Situation& at) {
     }
   }
   steer_heading_ = along;
+  // Or back straight out of its way: a formation waiting beside a patrol's
+  // lane, the patrol coming on, may have no turn forward that keeps clear.
+  Timing back = time_clear(-params_.slow_factor * speed_, false, kHorizon, at.memory, false);
+  if (!was_backing) back.score -= kHold;
+  if (better(back, best_escape)) {
+    escape_back_ = true;
+    rotating_ = false;
+    held_speed_ = -1;
+    return;
+  }
   escaping_ = escape;
   if (escaping_) {
     rotating_ = false;

@@ -333,8 +333,9 @@ class FreeRegionPlanner : public Planner {
   TableStep step_ = TableStep::Detect;
   double chosen_ = 0;  // heading being followed, world frame
   double command_speed_ = 0;
-  double timed_speed_ = -1;  // time_for_movers' speed (-1: command_speed_ stands)
-  bool escaping_ = false;    // time_for_movers drives out of a mover's way
+  double timed_speed_ = -1;   // time_for_movers' speed (-1: command_speed_ stands)
+  bool escaping_ = false;     // time_for_movers drives out of a mover's way
+  bool escape_back_ = false;  // ... backing straight
   double escape_heading_ = 0;
   double held_speed_ = -1;  // time_for_movers' speed when nothing was clear (-1: none)
   double goal_clear_since_ = -1;
