@@ -316,7 +316,7 @@ TEST(SpeedForMovers, CrossesAPatrolsLaneRatherThanWaitItOut) {
 // Seed 809 under sensor noise (range 0.5, bearing 0.5 degrees, dropout
 // 0.02): the formation waits beside a lane with a patrol coming on, and no
 // speed or heading forward keeps clear of it; backing straight out of its
-// way does. Without that escape a follower met the patrol (7 contacts).
+// way does, and every other escape brings a follower onto the patrol.
 TEST(SpeedForMovers, BacksOutOfAPatrolsWayWhenNothingForwardKeepsClear) {
   const Metrics m = run_patrols(809, [](LeaderSpec& l) {
     l.sensor.noise = 0.5;

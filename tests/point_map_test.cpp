@@ -59,9 +59,9 @@ TEST(SensorNoise, ChangesThePointsModelsTraceAndTheRunStaysClean) {
   EXPECT_NE(trace_of(noisy, 1500), trace_of(other, 1500));
 }
 
-// Traps 905 under noise: its posts of radius 10 were once taken for
-// movers, wiped from the map, and a follower turning in place swung into
-// one it no longer knew (6 contacts).
+// Traps 905 under noise: the formation stands and turns close beside posts
+// of radius 10. Were their noisy returns taken for movers, the posts would
+// be wiped from the map and a follower turning in place would swing into one.
 TEST(SensorNoise, ATrapsPostStaysMappedAndUntouched) {
   Scene scene = registry::traps_scene(905);
   scene.time.seed = 905;
