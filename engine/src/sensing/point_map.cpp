@@ -317,7 +317,8 @@ void PointMap::integrate(const Scan& scan, double leader_speed) {
     // edge alone comes where space was free) a few and a fifth of them.
     const int fresh = free_count_[c], seen = static_cast<int>(cl.pts.size());
     const bool appeared = 2 * fresh > seen || (fresh >= kFreshFew && kFreshShare * fresh >= seen);
-    const int track = small ? tracker_.match(cl) : -1;
+    // The track it matches matters only for a cluster that did not appear.
+    const int track = small && !appeared ? tracker_.match(cl) : -1;
     if (small && (appeared || track >= 0)) {
       moving_[c] = 1;
       movers_.push_back(cl);
