@@ -377,6 +377,33 @@ TEST(Table1Recovery, ATurnRoundInPlaceIsOneStop) {
   EXPECT_EQ(stops, 1);
 }
 
+// A limit of Table 1 alone (docs/limits.md): just through a maze's first
+// door (generate --family mazes, seeds 612, 628 and 663), the formation
+// goes back through it, and the run times out. In 612 its rear is still in
+// the door, no turn toward the next door is clear yet, and the clear turn
+// in place nearest the goal's direction is a turn round. With the route
+// each reaches the goal.
+TEST(Table1Limits, JustThroughADoorTheFormationCanTurnBackThroughIt) {
+  for (std::uint64_t seed : {612, 628, 663}) {
+    Scene maze = registry::mazes_scene(seed);
+    maze.time.seed = 1;
+    const double wall = maze.obstacles.front().center.x();
+    Simulation sim(maze);
+    bool through = false, back = false;
+    while (!sim.finished()) {
+      sim.step();
+      const double x = sim.frame().agents[0].p.x();
+      through = through || x > wall + 5;
+      back = back || (through && x < wall);
+    }
+    EXPECT_TRUE(back) << maze.name;
+    EXPECT_EQ(sim.metrics().outcome, "timed_out") << maze.name;
+    EXPECT_EQ(sim.metrics().contacts, 0) << maze.name;
+    maze.formations[0].leader.route = RouteKind::Grid;
+    EXPECT_TRUE(run(maze).reached_goal) << maze.name;
+  }
+}
+
 // Formations that Table 1's recovery alone left standing for the rest of the
 // run: a triangle facing the end of a pocket's arm 11 beyond its free region
 // (generate --family pockets, seed 629), where any turn in place swings the
