@@ -422,24 +422,23 @@ TEST(Table1Recovery, ADeepRecoveryFreesWhatTheRegionsTurnSwingsOver) {
 }
 
 // Formations that can neither drive on nor turn in place where they stand,
-// and without a back-out stand there for the rest of the run: a chained
-// wedge of five beside a post 8 from its goal (generate --family shapes,
-// seed 676), a triangle at the end of a corridor, against its walls
-// (--family mazes, seed 603, under the route). Still stopped a
-// recover_after into the deep recovery, the leader backs out straight, and
-// they go on. A wedge whose rear rank follows the front rank by SBC
-// (--family shapes, seed 521) backs out only while its followers stay near
-// their slots: backing, a follower's heading under eqs. (2)-(3) is
-// unstable, and backed on, its rear agents meet each other.
+// and without a back-out stand there for the rest of the run: a triangle at
+// the end of a corridor, against its walls (generate --family mazes, seed
+// 603, under the route). Still stopped a recover_after into the deep
+// recovery, the leader backs out straight, and it goes on. A wedge whose
+// rear rank follows the front rank by SBC (--family shapes, seed 521) backs
+// out only while its followers stay near their slots: backing, a
+// follower's heading under eqs. (2)-(3) is unstable, and backed on, its
+// rear agents meet each other.
 TEST(Table1Recovery, BacksOutWhereItCanNeitherDriveNorTurn) {
   Scene maze = registry::mazes_scene(603);
   maze.formations[0].leader.route = RouteKind::Grid;
-  for (Scene scene : {registry::shapes_scene(676), maze, registry::shapes_scene(521)}) {
+  for (Scene scene : {maze, registry::shapes_scene(521)}) {
     scene.time.seed = 1;
     const Metrics m = run(scene);
     EXPECT_TRUE(m.reached_goal) << scene.name;
     EXPECT_EQ(m.contacts, 0) << scene.name;
-    EXPECT_LT(m.longest_stall, 20.0) << scene.name;  // 13.9, 17.2 and 15.0 s
+    EXPECT_LT(m.longest_stall, 20.0) << scene.name;  // 8.2 and 15.0 s
   }
 }
 

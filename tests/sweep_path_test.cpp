@@ -64,6 +64,8 @@ std::vector<Vec2> reference_footprint(const Scene& scene, const Formation& forma
       since = turned = 0;
     }
   }
+  // The turn's end, when the turn ended between segments' ends.
+  if (since > 0 && travelled < length) region.append_flanks(pose, left, right);
   if (travelled < length)
     region.append_flanks({pose.p + (length - travelled) * heading(pose.theta), pose.theta}, left,
                          right);
@@ -121,6 +123,45 @@ TEST(SweepPath, UnderATurnAccelerationLimitTheRateRampsFromTheLeaders) {
       if (i < unlimited.size()) apart = std::max(apart, (drawn[i] - unlimited[i]).norm());
     }
     EXPECT_GT(apart, 0.1) << "turn " << turn;  // the ramp is not the instant turn
+  }
+}
+
+// A measured length is one the tests found clear. A path that turns a few
+// degrees, less than a segment's travel, then runs straight: its straight
+// run was measured by halving from the end of the turn, with the turn
+// itself never tested on its own. With a wall just beyond the region's
+// front, the length came out as the turn's travel, past the wall (a line
+// abreast drove into the arena's wall so).
+TEST(SweepPath, AMeasuredLengthEndsBeforeAWallMetInTheTurn) {
+  Scene scene = registry::paper_triangle_base();
+  scene.formations[0].leader.speed = 2.5;  // the turn ends within a segment's travel
+  const Formation formation(scene.formations[0]);
+  const FreeRegionPlanner planner(scene, scene.formations[0], formation, false);
+  const UnicycleState from{{50, 80}, 0, 2.5, 0};
+  std::vector<Vec2> outline;
+  planner.region().outline({from.p, from.theta}, outline);
+  double front = 0;
+  for (const Vec2& q : outline) front = std::max(front, q.x());
+  for (double gap : {1.0, 2.0, 3.0, 20.0}) {
+    Obstacle wall;
+    wall.kind = Obstacle::Kind::Box;
+    wall.center = {front + gap + 2, 80};
+    wall.size = {4, 120};
+    Scene walled = scene;
+    walled.obstacles = {wall};
+    const PhysicsWorld world(walled);
+    ObstacleMemory memory(1, 4);
+    RangeSensor sensor(walled.formations[0].leader.sensor, walled.time.dt);
+    std::vector<Vec2> scan;
+    sensor.scan(world, {from.p, from.theta}, memory, scan);
+    ASSERT_GT(memory.known_shapes(), 0);
+    for (double turn : {2.0, -3.0, 4.0}) {
+      const double len = planner.clear_length(from, turn * kDeg, 60, memory, nullptr);
+      EXPECT_LE(len, gap + 0.05) << "gap " << gap << " turn " << turn;
+      if (gap > 10) {
+        EXPECT_GT(len, gap - 2) << "turn " << turn;  // and no shorter than halving finds
+      }
+    }
   }
 }
 

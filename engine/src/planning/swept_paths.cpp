@@ -197,6 +197,16 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
         return true;
       }
     }
+    // Measuring, the end of the turn is a test of its own: the straight
+    // run's length is found by halving from there, which assumes all
+    // before it clear (a yes-or-no verdict tests the two as one sweep).
+    if (measure && turning && since_test > 0 && travelled < length) {
+      turning = false;
+      segments_.push_back({pose, pose, travelled - since_test, 0, true, false});
+      since_test = 0;
+      turned = 0;
+      return true;
+    }
     turning = false;
     complete = true;
     if (travelled >= length) return false;
