@@ -81,8 +81,14 @@ TEST(Cli, CheckShippedScenesPrintsOk) {
       << r.err;
   EXPECT_NE(
       r.err.find("formation-column.yaml: warning: agents[3] (A4) follows A3, not the leader: its "
-                 "error adds to A3's (3 links from the leader)"),
+                 "error adds to A3's (3 links from the leader)\n"),
       std::string::npos)
+      << r.err;
+  // The wedge's SSC rear rank holds separations alone: it swings off its slots in turns.
+  EXPECT_NE(r.err.find("formation-wedge.yaml: warning: agents[3] (A4) follows A2, A3, neither the "
+                       "leader: its error adds to theirs (2 links from the leader), and it swings "
+                       "wide in turns"),
+            std::string::npos)
       << r.err;
 }
 

@@ -412,6 +412,69 @@ INSTANTIATE_TEST_SUITE_P(Gains, SbcDecay,
                          ::testing::Values(Gains{1.0, 1.0}, Gains{2.0, 2.0}, Gains{1.0, 2.0},
                                            Gains{2.0, 1.0}));
 
+// The bearing kept in another frame than the leader's (a follower of a
+// follower, in the formation leader's): with the leader's own frame it is
+// eq. (2) itself.
+TEST(SbcInFrame, InTheLeadersOwnFrameItIsEq2) {
+  const SbcTarget t{2.1, 2.4, 0.05, -0.02};
+  for (int i = 0; i < 8; ++i) {
+    UnicycleState lead, f;
+    lead.p = Vec2(0.3 * i, -0.7 * i);
+    lead.theta = -2.5 + 0.7 * i;
+    lead.v = 0.4 + 0.3 * i;
+    lead.w = 0.6 - 0.2 * i;
+    f.p = lead.p + Vec2(-1.5 + 0.2 * i, 1.1 - 0.4 * i);
+    f.theta = 1.9 - 0.5 * i;
+    const Command eq2 = sbc_command(lead, f, t, kDelta, {1.0, 2.0});
+    const Command framed = sbc_command_in_frame(lead, heading(lead.theta), f, heading(f.theta),
+                                                heading(lead.theta), lead.w, t, kDelta, {1.0, 2.0});
+    EXPECT_NEAR(framed.v, eq2.v, 1e-12) << i;
+    EXPECT_NEAR(framed.w, eq2.w, 1e-12) << i;
+  }
+}
+
+// In a frame turning steadily while the leader's own heading swings back and
+// forth (a front-rank agent turning about the formation leader), the
+// separation and the bearing in that frame decay at the gains' rates.
+TEST(SbcInFrame, ErrorsInTheFrameDecayWhileTheLeadersHeadingSwings) {
+  const Gains g{1.0, 2.0};
+  const SbcTarget t{2.0, 2.6, 0, 0};
+  UnicycleState lead = leader_start();
+  double frame = 0.2;
+  UnicycleState f;
+  f.p = lead.p + Vec2(-1.2, 0.9);
+  f.theta = lead.theta + 0.4;
+  auto errors = [&] {
+    const Vec2 r = f.p + kDelta * heading(f.theta) - lead.p;
+    const Vec2 e = heading(frame);
+    const double psi = std::atan2(e.x() * r.y() - e.y() * r.x(), e.dot(r));
+    return Errors{t.l_d - r.norm(), wrap_angle(t.psi_d - psi)};
+  };
+  const Errors e0 = errors();
+  ASSERT_GT(std::abs(e0.el), 0.2);
+  ASSERT_GT(std::abs(e0.epsi), 0.1);
+  const int n = static_cast<int>(std::lround(10 / kDt));
+  double swing = 0;
+  for (int i = 1; i <= n; ++i) {
+    lead.w = 1.5 * std::sin(2.0 * i * kDt);  // its heading swings by 0.75 rad either way
+    const Command u = sbc_command_in_frame(lead, heading(lead.theta), f, heading(f.theta),
+                                           heading(frame), kW, t, kDelta, g);
+    f.v = u.v;
+    f.w = u.w;
+    step(lead, kDt);
+    step(f, kDt);
+    frame += kW * kDt;
+    swing = std::max(swing, std::abs(wrap_angle(lead.theta - frame)));
+    if (i == std::lround(1.0 / kDt)) {
+      EXPECT_NEAR(errors().el / (e0.el * std::exp(-g.k1 * 1.0)), 1.0, 0.02);
+      EXPECT_NEAR(errors().epsi / (e0.epsi * std::exp(-g.k2 * 1.0)), 1.0, 0.02);
+    }
+  }
+  EXPECT_GT(swing, 0.5);
+  EXPECT_LT(std::abs(errors().el), 1e-3);
+  EXPECT_LT(std::abs(errors().epsi), 1e-3);
+}
+
 class SscDecay : public ::testing::TestWithParam<Gains> {};
 
 TEST_P(SscDecay, BothSeparationsDecayAtGainRatesBehindCurvingLeader) {

@@ -291,17 +291,22 @@ double hardest_turn_swing(const Scene& scene) {
 }  // namespace
 
 // docs/design.md §4.8: followers of the leader itself swing in its hardest
-// turns by less than the epsilon band (so the rigid region holds them and
-// the prediction is left out); a chain swings far beyond it.
-TEST(FollowerSwing, DirectFollowersStayWithinEpsilonAChainDoesNot) {
+// turns by less than the epsilon band, and so does a column whose followers
+// keep their bearings in the leader's frame (formation.chain_bearing:
+// formation); with each bearing to its own leader's heading (eq. 2 as
+// written), the column's tail swings far beyond it.
+TEST(FollowerSwing, WithinEpsilonUnlessAChainKeepsEachLeadersBearing) {
   for (const char* name : {"paper", "formation-wedge", "formation-diamond"}) {
     const Scene scene = registry::shipped(name);
     const double swing = hardest_turn_swing(scene);
     EXPECT_GT(swing, 0.5) << name;
     EXPECT_LT(swing, scene.formations[0].formation.epsilon) << name;
   }
-  const Scene column = registry::shipped("formation-column");
-  EXPECT_GT(hardest_turn_swing(column), 3 * column.formations[0].formation.epsilon);
+  Scene column = registry::shipped("formation-column");
+  const double eps = column.formations[0].formation.epsilon;
+  EXPECT_LT(hardest_turn_swing(column), eps);  // 1.96
+  column.formations[0].formation.chain_bearing = ChainBearing::Leader;
+  EXPECT_GT(hardest_turn_swing(column), 3 * eps);  // 14.8
 }
 
 }  // namespace formsim

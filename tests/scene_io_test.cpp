@@ -524,6 +524,7 @@ TEST(SceneFormatDoc, ListsEveryVocabularysNames) {
   expect_documented<SensorModel>(doc, "leader.sensor.model");
   expect_documented<RouteKind>(doc, "leader.route");
   expect_documented<ReshapeKind>(doc, "formation.reshape");
+  expect_documented<ChainBearing>(doc, "formation.chain_bearing");
   expect_documented<Role>(doc, "agents[].role");
   expect_documented<Outcome>(doc, "expect.outcome");
 }
@@ -546,6 +547,7 @@ TEST(Vocabulary, NamesRoundTrip) {
   expect_round_trip<SensorModel>();
   expect_round_trip<RouteKind>();
   expect_round_trip<ReshapeKind>();
+  expect_round_trip<ChainBearing>();
   expect_round_trip<Role>();
   expect_round_trip<Outcome>();
   // The shipped planners come first, in the order messages have always listed them.

@@ -443,21 +443,48 @@ TEST(Table1Recovery, BacksOutWhereItCanNeitherDriveNorTurn) {
 }
 
 // Followers as they are: a wedge whose rear rank follows the front rank by
-// SBC swings off its slots in turns. The rigid free region alone lets a rear
-// agent touch a post; predicting each follower by its own law keeps them all
-// clear, and the formation gets through.
+// SBC, its bearing to the front agent's own heading (eq. 2 as written,
+// formation.chain_bearing: leader), swings off its slots in turns. The rigid
+// free region alone lets a rear agent touch a post; predicting each
+// follower by its own law keeps them all clear, and the formation gets
+// through.
 TEST(FollowerPrediction, KeepsAChainedWedgesRearRankOffThePosts) {
   Scene scene = registry::shapes_scene(539);
   ASSERT_EQ(scene.formations[0].agents.size(), 5u);
   ASSERT_EQ(scene.formations[0].agents[3].leaders,
             std::vector<std::string>{"A2"});  // the SBC rear rank
   ASSERT_TRUE(scene.formations[0].leader.predict_followers);
+  scene.formations[0].formation.chain_bearing = ChainBearing::Leader;
   const Metrics predicted = run(scene);
   EXPECT_EQ(predicted.contacts, 0);
   EXPECT_TRUE(predicted.reached_goal);
   scene.formations[0].leader.predict_followers = false;
   const Metrics rigid = run(scene);
   EXPECT_GT(rigid.contacts_agent_obstacle, 0);
+}
+
+// A wedge whose rear rank follows the front rank by SBC (generate --family
+// shapes, seed 521). Eq. (2) leaves a follower's heading free: in a turn in
+// place a front agent moves sideways about the leader, and standing, its
+// heading stays wherever the turn left it. A rear agent keeping its bearing
+// to that heading swings round with it (formation error up to 0.94 d); kept
+// in the formation leader's frame, the rear rank holds its slots.
+TEST(ChainBearing, AWedgesRearRankHoldsItsSlotsInTheFormationLeadersFrame) {
+  Scene scene = registry::shapes_scene(521);
+  scene.time.seed = 1;
+  ASSERT_EQ(scene.formations[0].agents[3].leaders, std::vector<std::string>{"A2"});
+  ASSERT_EQ(scene.formations[0].formation.chain_bearing, ChainBearing::Formation);
+  const Metrics framed = run(scene);
+  scene.formations[0].formation.chain_bearing = ChainBearing::Leader;
+  const Metrics eq2 = run(scene);
+  for (const Metrics* m : {&framed, &eq2}) {
+    EXPECT_TRUE(m->reached_goal);
+    EXPECT_EQ(m->contacts, 0);
+  }
+  EXPECT_LT(framed.formation_error_rms, 0.05);  // 0.022
+  EXPECT_LT(framed.formation_error_max, 0.3);   // 0.17
+  EXPECT_GT(eq2.formation_error_rms, 0.05);     // 0.083
+  EXPECT_GT(eq2.formation_error_max, 0.5);      // 0.94
 }
 
 // The scaling benchmarks' formations (3, 30, 300 agents) must pass the

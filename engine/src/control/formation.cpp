@@ -42,6 +42,8 @@ Formation::Formation(const FormationEntry& f)
     if (law.role == Role::Leader) continue;
     law.leader_i = index.at(agents[k].leaders.at(0));
     if (law.role == Role::Ssc) law.leader_j = index.at(agents[k].leaders.at(1));
+    law.formation_frame = law.role == Role::Sbc && law.leader_i != 0 &&
+                          f.formation.chain_bearing == ChainBearing::Formation;
   }
   for (int i = 0; i < size(); ++i)
     for (int j = i + 1; j < size(); ++j) pairs_.push_back({i, j, 0});
@@ -120,7 +122,10 @@ int Formation::command_followers(std::vector<UnicycleState>& states,
     const FollowerLaw& law = laws_[k];
     const int i = law.leader_i, j = law.leader_j;
     Command u;
-    if (law.role == Role::Sbc) {
+    if (law.formation_frame) {
+      u = sbc_command_in_frame(states[i], headings_[i], states[k], headings_[k], headings_[0],
+                               states[0].w, law.target_i, delta_, gains_);
+    } else if (law.role == Role::Sbc) {
       u = sbc_command(states[i], headings_[i], states[k], headings_[k], law.target_i, delta_,
                       gains_);
     } else {

@@ -23,15 +23,24 @@ Relative relative_to(const UnicycleState& leader, const Vec2& e_leader,
   return rel;
 }
 
-Command sbc_with(const UnicycleState& leader, const Relative& rel, const SbcTarget& t, double delta,
-                 const Gains& gains) {
+// Eq. (2) with the bearing psi measured in a frame turning at w_frame: the
+// leader's own (sbc_with), or the formation leader's for a follower of a
+// follower (sbc_command_in_frame). The leader's velocity enters through
+// rel's angles to the leader's heading either way.
+Command sbc_from(const UnicycleState& leader, const Relative& rel, double psi, double w_frame,
+                 const SbcTarget& t, double delta, const Gains& gains) {
   const double cg = rel.cos_gamma, sg = rel.sin_gamma;
   // docs/design.md §3: b1 makes l' = k1 (l_d - l) + l_d'; b2 makes psi' = k2 e_psi + psi_d'.
   const double b1 = gains.k1 * (t.l_d - rel.l) + t.l_d_dot + leader.v * rel.cos_psi;
-  const double b2 = rel.l * (gains.k2 * wrap_angle(t.psi_d - rel.psi()) + t.psi_d_dot) -
-                    leader.v * rel.sin_psi + rel.l * leader.w;
+  const double b2 = rel.l * (gains.k2 * wrap_angle(t.psi_d - psi) + t.psi_d_dot) -
+                    leader.v * rel.sin_psi + rel.l * w_frame;
   // [cos g, sin g; -sin g, cos g] [v; delta w] = [b1; b2] is a rotation: invert by transpose.
   return {b1 * cg - b2 * sg, (b1 * sg + b2 * cg) / delta};
+}
+
+Command sbc_with(const UnicycleState& leader, const Relative& rel, const SbcTarget& t, double delta,
+                 const Gains& gains) {
+  return sbc_from(leader, rel, rel.psi(), leader.w, t, delta, gains);
 }
 
 }  // namespace
@@ -51,6 +60,17 @@ Command sbc_command(const UnicycleState& leader, const Vec2& e_leader,
                     double delta, const Gains& gains) {
   return sbc_with(leader, relative_to(leader, e_leader, follower, e_follower, delta), t, delta,
                   gains);
+}
+
+Command sbc_command_in_frame(const UnicycleState& leader, const Vec2& e_leader,
+                             const UnicycleState& follower, const Vec2& e_follower,
+                             const Vec2& e_frame, double w_frame, const SbcTarget& t, double delta,
+                             const Gains& gains) {
+  const Relative rel = relative_to(leader, e_leader, follower, e_follower, delta);
+  const Vec2 r = follower.p + delta * e_follower - leader.p;
+  const double psi = std::atan2(e_frame.x() * r.y() - e_frame.y() * r.x(),
+                                e_frame.x() * r.x() + e_frame.y() * r.y());
+  return sbc_from(leader, rel, psi, w_frame, t, delta, gains);
 }
 
 SscResult ssc_command(const UnicycleState& li, const UnicycleState& lj, const UnicycleState& f,

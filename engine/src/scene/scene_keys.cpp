@@ -258,6 +258,7 @@ constexpr Field<FormationSpec> kFormationKeys[] = {
     if_set<&FormationSpec::max_turn_accel_deg>("max_turn_accel_deg"),
     if_set<&FormationSpec::max_accel>("max_accel"),
     block<&FormationSpec::gains, kGainsKeys>("gains"),
+    if_changed<&FormationSpec::chain_bearing>("chain_bearing"),
     always<&FormationSpec::settle_time>("settle_time"),
     if_changed<&FormationSpec::start_jitter>("start_jitter"),
     if_changed<&FormationSpec::reshape>("reshape"),

@@ -34,10 +34,15 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
           single ? "agents[" + std::to_string(i) + "]"
                  : "formations[" + std::to_string(k) + "].agents[" + std::to_string(i) + "]";
       const bool one = a.leaders.size() == 1;
+      // An SBC follower keeping its bearing in the formation leader's frame
+      // holds its slot through turns (docs/design.md §3); one keeping it to
+      // its own leader's heading, or separations alone, swings off it.
+      const bool framed =
+          a.role == Role::Sbc && entry.formation.chain_bearing == ChainBearing::Formation;
       out.push_back(path + " (" + a.id + ") follows " + refs +
                     (one ? ", not the leader" : ", neither the leader") + ": its error adds to " +
                     (one ? refs + "'s" : "theirs") + " (" + std::to_string(nearest + 1) +
-                    " links from the leader), and it swings wide in turns");
+                    " links from the leader)" + (framed ? "" : ", and it swings wide in turns"));
     }
     // The shape is the start poses'; formation.spacing is d, the unit of the
     // formation error and of the turn radius, and should be their side: the

@@ -44,6 +44,10 @@ struct FormationSpec {
   std::optional<double> max_turn_accel_deg;
   std::optional<double> max_accel;
   Gains gains;
+  // An SBC follower whose leader is itself a follower keeps its bearing in
+  // the formation leader's frame (docs/design.md §3), or, `leader`, in its
+  // own leader's as eq. (2) has it.
+  ChainBearing chain_bearing = ChainBearing::Formation;
   double settle_time = 5;   // formation error is measured after this
   double start_jitter = 0;  // followers start up to this far off their poses (seeded)
   // scale: for a passage the route finds too narrow for the formation, it

@@ -56,6 +56,13 @@ inline constexpr VocabularyEntry<ReshapeKind> kReshapeKinds[] = {
     {ReshapeKind::Column, "column", "each follower min_spacing behind the one ahead, back after"},
 };
 
+// Which heading an SBC follower of a follower takes its bearing from.
+enum class ChainBearing { Formation, Leader };
+inline constexpr VocabularyEntry<ChainBearing> kChainBearings[] = {
+    {ChainBearing::Formation, "formation", "the formation leader's heading, as its slot has it"},
+    {ChainBearing::Leader, "leader", "its own leader's heading, eq. (2) as written"},
+};
+
 // An agent's part in the formation (eqs. 2 and 3).
 enum class Role { Leader, Sbc, Ssc };
 inline constexpr VocabularyEntry<Role> kRoles[] = {
@@ -85,6 +92,9 @@ constexpr std::span<const VocabularyEntry<SensorModel>> vocabulary(SensorModel) 
 constexpr std::span<const VocabularyEntry<RouteKind>> vocabulary(RouteKind) { return kRouteKinds; }
 constexpr std::span<const VocabularyEntry<ReshapeKind>> vocabulary(ReshapeKind) {
   return kReshapeKinds;
+}
+constexpr std::span<const VocabularyEntry<ChainBearing>> vocabulary(ChainBearing) {
+  return kChainBearings;
 }
 constexpr std::span<const VocabularyEntry<Role>> vocabulary(Role) { return kRoles; }
 constexpr std::span<const VocabularyEntry<Outcome>> vocabulary(Outcome) { return kOutcomes; }

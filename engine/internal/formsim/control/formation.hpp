@@ -18,6 +18,9 @@ struct FollowerLaw {
   int leader_j = -1;   // ssc: the second leader
   SbcTarget target_i;  // desired (l, psi) from leader_i (also the SSC fallback)
   SbcTarget target_j;  // ssc: desired (l, psi) from leader_j
+  // sbc after a follower: the bearing in the formation leader's frame
+  // (formation.chain_bearing: formation).
+  bool formation_frame = false;
 };
 
 class Formation {

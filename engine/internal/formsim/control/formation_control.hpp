@@ -60,6 +60,16 @@ SscResult ssc_command(const UnicycleState& leader_i, const Vec2& e_i, const Unic
                       const SbcTarget& fallback_j, double delta, const Gains& gains,
                       double guard = kSscGuard);
 
+// SBC keeping the bearing in another frame than the leader's: that of heading
+// e_frame, turning at w_frame (docs/design.md §3). A follower of a follower
+// takes the formation leader's, so that its slot does not swing with its
+// own leader's heading (which eq. 2 leaves free: standing, or turning in
+// place, a follower's heading stays wherever it is).
+Command sbc_command_in_frame(const UnicycleState& leader, const Vec2& e_leader,
+                             const UnicycleState& follower, const Vec2& e_follower,
+                             const Vec2& e_frame, double w_frame, const SbcTarget& target,
+                             double delta, const Gains& gains);
+
 // Clips v to [-max_v, max_v] and w to [-max_w, max_w]; says whether it clipped.
 bool saturate(Command& u, double max_v, double max_w);
 
