@@ -127,11 +127,11 @@ TEST(SweepPath, UnderATurnAccelerationLimitTheRateRampsFromTheLeaders) {
 }
 
 // A measured length is one the tests found clear. A path that turns a few
-// degrees, less than a segment's travel, then runs straight: its straight
-// run was measured by halving from the end of the turn, with the turn
-// itself never tested on its own. With a wall just beyond the region's
-// front, the length came out as the turn's travel, past the wall (a line
-// abreast drove into the arena's wall so).
+// degrees, within a segment's travel, then runs straight: its straight run
+// is measured by halving from the end of the turn, which holds only once
+// the turn itself is tested. With a wall just beyond the region's front, a
+// length counting the untested turn reaches past the wall, and a formation
+// following the boundary on it drives into the wall.
 TEST(SweepPath, AMeasuredLengthEndsBeforeAWallMetInTheTurn) {
   Scene scene = registry::paper_triangle_base();
   scene.formations[0].leader.speed = 2.5;  // the turn ends within a segment's travel
