@@ -421,6 +421,24 @@ TEST(Table1Recovery, ADeepRecoveryFreesWhatTheRegionsTurnSwingsOver) {
   }
 }
 
+// A diamond starting with its rear agent 3.2 from the arena's wall and a
+// box 25 ahead (generate --family shapes, seeds 2031 and 2283): no free
+// region, no turn in place, no way back. A region's length is 44, and the
+// longest clear way ahead 21 of it, so following the boundary it stood for
+// the whole run. In the deep recovery it drives on a segment's length or
+// more, and goes on.
+TEST(Table1Recovery, ALongFormationAgainstTheArenasWallDrivesOnInTheDeepRecovery) {
+  for (std::uint64_t seed : {2031, 2283}) {
+    Scene scene = registry::shapes_scene(seed);
+    scene.time.seed = 1;
+    ASSERT_EQ(scene.formations[0].agents.size(), 4u);  // the diamond
+    const Metrics m = run(scene);
+    EXPECT_TRUE(m.reached_goal) << scene.name;
+    EXPECT_EQ(m.contacts, 0) << scene.name;
+    EXPECT_LT(m.longest_stall, 20.0) << scene.name;  // 11.7 and 15.4 s
+  }
+}
+
 // Formations that can neither drive on nor turn in place where they stand,
 // and without a back-out stand there for the rest of the run: a triangle at
 // the end of a corridor, against its walls (generate --family mazes, seed

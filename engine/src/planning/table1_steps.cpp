@@ -234,9 +234,16 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     command_speed_ = timed_v >= 0 ? timed_v : found_look >= look ? speed_ : slow;
   } else {
     // No free region: follow the longest clear heading slowly, or stop and keep looking.
+    // A long formation (a diamond's rear a wall's breadth from the arena's
+    // edge) can have most of a region's length clear ahead, and nothing
+    // else: in the deep recovery, with no way back either, it drives on a
+    // segment's length or more. Where it can back out, it does (a dead
+    // end's way out lies behind).
+    const double enough = recovering_deep_ && back_out_clear(at) <= 0
+                              ? std::min(0.5 * region_length_, params_.segment)
+                              : 0.5 * region_length_;
     step_ = TableStep::LookForFreeRegion;
-    command_speed_ =
-        threatened ? (best_len > 0 ? flee : 0.0) : (best_len > 0.5 * region_length_ ? slow : 0.0);
+    command_speed_ = threatened ? (best_len > 0 ? flee : 0.0) : (best_len > enough ? slow : 0.0);
   }
 }
 
