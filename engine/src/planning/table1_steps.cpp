@@ -239,11 +239,13 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     // else: in the deep recovery, with no way back either, it drives on a
     // segment's length or more. Where it can back out, it does (a dead
     // end's way out lies behind).
-    const double enough = recovering_deep_ && back_out_clear(at) <= 0
-                              ? std::min(0.5 * region_length_, params_.segment)
-                              : 0.5 * region_length_;
+    // The back-out is tested only when that is all that decides.
+    auto drives_on = [&] {
+      return best_len > 0.5 * region_length_ ||
+             (recovering_deep_ && best_len > params_.segment && back_out_clear(at) <= 0);
+    };
     step_ = TableStep::LookForFreeRegion;
-    command_speed_ = threatened ? (best_len > 0 ? flee : 0.0) : (best_len > enough ? slow : 0.0);
+    command_speed_ = threatened ? (best_len > 0 ? flee : 0.0) : (drives_on() ? slow : 0.0);
   }
 }
 
