@@ -16,7 +16,10 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <limits>
 #include <set>
+#include <sstream>
+#include <utility>
 
 namespace formsim {
 namespace {
@@ -404,6 +407,29 @@ TEST(Table1Limits, JustThroughADoorTheFormationCanTurnBackThroughIt) {
   }
 }
 
+// A limit (docs/limits.md): five-agent wedges squeezed between the arena's
+// wall and a post beside their goal (generate --family shapes, seeds 2134,
+// 2212 and 2236) pass it just outside the tolerance, and time out: the arc
+// back onto it is not clear.
+TEST(Table1Limits, AWedgeSqueezedBesideItsGoalPassesItJustOutsideTheTolerance) {
+  for (std::uint64_t seed : {2134, 2212, 2236}) {
+    Scene scene = registry::shapes_scene(seed);
+    scene.time.seed = 1;
+    ASSERT_EQ(scene.formations[0].agents.size(), 5u) << scene.name;
+    const FormationEntry& f = scene.formations[0];
+    Simulation sim(scene);
+    double nearest = std::numeric_limits<double>::infinity();
+    while (!sim.finished()) {
+      sim.step();
+      nearest = std::min(nearest, (sim.frame().agents[0].p - f.leader.goal).norm());
+    }
+    EXPECT_GT(nearest, f.leader.goal_tolerance) << scene.name;
+    EXPECT_LT(nearest, 1.15 * f.leader.goal_tolerance) << scene.name;  // 2.1 to 2.2
+    EXPECT_EQ(sim.metrics().outcome, "timed_out") << scene.name;
+    EXPECT_EQ(sim.metrics().contacts, 0) << scene.name;
+  }
+}
+
 // Formations that Table 1's recovery alone left standing for the rest of the
 // run: a triangle facing the end of a pocket's arm 11 beyond its free region
 // (generate --family pockets, seed 629), where any turn in place swings the
@@ -436,6 +462,51 @@ TEST(Table1Recovery, ALongFormationAgainstTheArenasWallDrivesOnInTheDeepRecovery
     EXPECT_TRUE(m.reached_goal) << scene.name;
     EXPECT_EQ(m.contacts, 0) << scene.name;
     EXPECT_LT(m.longest_stall, 20.0) << scene.name;  // 11.7 and 15.4 s
+  }
+}
+
+// A goal just passed, beside the arena's wall: a line abreast whose wings
+// reach 15 either side of the leader, 11 from the wall, cannot turn round,
+// and stood for the whole run. With the goal behind it, straight or 14-15
+// degrees off, the leader backs onto it along the circle through it.
+TEST(Table1Reverse, BacksOntoAGoalJustPassedWhereItCannotTurnRound) {
+  auto scene = [](double gx, double gy) {
+    std::ostringstream yaml;
+    yaml << R"(version: 1
+name: goal-behind
+time: {dt: 0.01, duration: 30, seed: 1}
+bounds: [0, 0, 271, 200]
+formation: {spacing: 15, epsilon: 3, agent_radius: 1.8, max_speed: 10}
+agents:
+  - {id: A1, role: leader, pose: [260, 100, 0]}
+  - {id: A2, role: sbc, leader: A1, pose: [260, 115, 0]}
+  - {id: A3, role: sbc, leader: A1, pose: [260, 85, 0]}
+leader: {speed: 5, goal: [)"
+         << gx << ", " << gy << "], goal_tolerance: 2, planner: free_region}\n";
+    return load_scene_string(yaml.str()).scene;
+  };
+  for (const auto& [gx, gy] : {std::pair{248.0, 100.0}, {248.0, 103.0}, {238.0, 106.0}}) {
+    const Metrics m = run(scene(gx, gy));
+    EXPECT_TRUE(m.reached_goal) << gx << ", " << gy;
+    EXPECT_LT(m.time_to_goal, 10.0) << gx << ", " << gy;  // 4.3, 4.5 and 8.7 s
+    EXPECT_EQ(m.contacts, 0);
+    EXPECT_LT(m.formation_error_max, 0.1);  // 0, 0 and 0.07
+  }
+}
+
+// The same on generated scenes (--family shapes, seeds 2042, 2114 and 2132):
+// a line abreast whose goal lies 20 from the arena's wall passed it, missing
+// it by 2.1 to 3 units, ended beside the wall unable to turn round, and
+// timed out backing out and driving in again.
+TEST(Table1Reverse, ALineAbreastBacksOntoTheGoalItPassedBesideTheWall) {
+  for (std::uint64_t seed : {2042, 2114, 2132}) {
+    Scene scene = registry::shapes_scene(seed);
+    scene.time.seed = 1;
+    ASSERT_EQ(scene.formations[0].agents.size(), 3u);
+    const Metrics m = run(scene);
+    EXPECT_TRUE(m.reached_goal) << scene.name;
+    EXPECT_EQ(m.contacts, 0) << scene.name;
+    EXPECT_LT(m.longest_stall, 10.0) << scene.name;  // 4.9, 3.6 and 2.7 s
   }
 }
 

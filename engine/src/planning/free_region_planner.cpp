@@ -249,6 +249,15 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     }
     recover_from_ = in.leader.p;  // the recovery goes on from here: backing out is no progress
   }
+  if (command_speed_ > 0) reverse_cut_ = false;
+  reversing_ = reverses_onto_goal(at);
+  if (reversing_) {
+    step_ = TableStep::GoToDestination;
+    command_speed_ = 0;
+    view.chosen_heading = chosen_;
+    deciding_ = false;
+    return;
+  }
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {
     rotating_ = true;
@@ -283,6 +292,10 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   if (in.overlays) region_.outline({in.leader.p, in.leader.theta}, view.free_region);
   if ((goal_ - in.leader.p).norm() <= tolerance_) return {0, 0};
   if (backing_out_ || escape_back_) return {-params_.slow_factor * speed_, 0};
+  if (reversing_) {
+    const double v = -params_.slow_factor * speed_;
+    return {v, v * reverse_curvature_};
+  }
   if (rotating_) {
     const double err = wrap_angle(chosen_ - in.leader.theta);
     if (std::abs(err) > 2 * kDeg) {

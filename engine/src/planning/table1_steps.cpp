@@ -22,6 +22,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // the candidates it tries: every kCrossingEvery-th of Table 1's.
 constexpr double kMaxCrossingDeg = 90;
 constexpr int kCrossingEvery = 2;
+// A goal passed within this of straight behind the leader is backed onto.
+constexpr double kReverseConeDeg = 20;
 // Does anything in sight move? A track that stands (another formation
 // stopped, or a post that flickered in and out of the map) is waited for in
 // vain.
@@ -277,6 +279,54 @@ void FreeRegionPlanner::avoid(const Situation& at, PlannerView& view) {
     const double v = command_speed_ > 0 ? command_speed_ : params_.slow_factor * speed_;
     clear_length({&region_, v}, at.in.leader, chosen_, at.look, at.memory, &view.swept_region);
   }
+}
+
+bool FreeRegionPlanner::reverses_onto_goal(const Situation& at) {
+  // A goal the leader has just passed, within kReverseConeDeg of straight
+  // behind it, is reached backing along the circle through it, tangent to
+  // the leader's heading, where that is quicker than turning round (pi at
+  // the in-place rate) and driving back: a line abreast beside a wall cannot
+  // turn round at all. As in the back-out, the followers' laws back with the
+  // leader, unstably (their steered points are then behind their axles): it
+  // ends once one is off its slot by half the epsilon band more than as it
+  // began, and is not begun again before the leader has driven on.
+  const double c = std::cos(at.here.theta), sn = std::sin(at.here.theta);
+  const Vec2 d = goal_ - at.here.p;
+  const double behind = -(c * d.x() + sn * d.y());
+  const double left = -sn * d.x() + c * d.y();
+  const double back = params_.slow_factor * speed_;
+  if (behind <= 0 || back <= 0 || std::atan2(std::abs(left), behind) > kReverseConeDeg * kDeg)
+    return false;
+  // Curvature of that circle, signed to the left, and the arc's length.
+  const double chord2 = behind * behind + left * left;
+  const double k = 2 * left / chord2;
+  const double chord = std::sqrt(chord2);
+  const double arc =
+      std::abs(k) < 1e-9 ? chord : 2 * std::asin(0.5 * chord * std::abs(k)) / std::abs(k);
+  if (arc / back >= std::numbers::pi / in_place_rate_ + chord / speed_) return false;
+  if (!reversing_) {
+    if (reverse_cut_) return false;
+    reverse_off_slot_ = off_slot_by();
+  } else if (off_slot_by() > reverse_off_slot_ + 0.5 * epsilon_) {
+    reverse_cut_ = true;
+    return false;
+  }
+  // The arc, in pieces that neither run nor turn further than a swept path's
+  // segments: the hull of two placements then covers the piece's sweep.
+  const double turn = std::abs(k) * arc;
+  const int n = std::max({1, static_cast<int>(std::ceil(arc / params_.segment)),
+                          static_cast<int>(std::ceil(turn / (params_.segment_turn_deg * kDeg)))});
+  Pose last = at.here;
+  for (int i = 1; i <= n; ++i) {
+    const double u = -arc * i / n;  // backwards
+    const double sx = std::abs(k) < 1e-9 ? u : std::sin(k * u) / k;
+    const double sy = std::abs(k) < 1e-9 ? 0.0 : (1 - std::cos(k * u)) / k;
+    const Pose next{at.here.p + Vec2(c * sx - sn * sy, sn * sx + c * sy), at.here.theta + k * u};
+    if (!sweep_ok(region_, last, next, at.memory)) return false;
+    last = next;
+  }
+  reverse_curvature_ = k;
+  return true;
 }
 
 void FreeRegionPlanner::watch_for_standstill(const Situation& at) {

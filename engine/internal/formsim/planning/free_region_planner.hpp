@@ -96,6 +96,9 @@ class FreeRegionPlanner : public Planner {
   // Step 4: turn back toward the goal, slower (or in place) when the goal
   // lies inside the turning circle.
   void go_to_destination(const Situation& at);
+  // Step 4 backwards: is the goal just behind, nearer backing than turning
+  // round would make it, with the region's way back clear?
+  bool reverses_onto_goal(const Situation& at);
   // The last part of a turn in place is finished before anything else is chosen.
   bool finishing_turn(const Situation& at, bool was_rotating) const;
   // Is heading psi clear over `length` at `speed`? A heading not yet `held`
@@ -356,6 +359,13 @@ class FreeRegionPlanner : public Planner {
   Vec2 back_out_from_{0, 0};
   double back_out_len_ = 0;
   double back_out_off_slot_ = 0;  // off_slot_by() as it began
+  // Backing onto a goal just behind, along a circle of this curvature
+  // (reverses_onto_goal); cut short by the followers, not again until the
+  // leader has driven on.
+  bool reversing_ = false;
+  double reverse_curvature_ = 0;
+  double reverse_off_slot_ = 0;  // off_slot_by() as it began
+  bool reverse_cut_ = false;
   Vec2 recover_from_{0, 0};
   int recoveries_ = 0;
   double steer_heading_ = 0;  // chosen_ with the repulsion applied
