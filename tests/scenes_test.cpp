@@ -494,6 +494,32 @@ leader: {speed: 5, goal: [)"
   }
 }
 
+// A chain is not backed (its followers settle off their slots backing): a
+// column in the same spot stands where the line abreast backed.
+TEST(Table1Reverse, AChainIsNotBacked) {
+  const Scene scene = load_scene_string(R"(version: 1
+name: column-goal-behind
+time: {dt: 0.01, duration: 5, seed: 1}
+bounds: [0, 0, 271, 200]
+formation: {spacing: 12, epsilon: 3, agent_radius: 1.8, max_speed: 10}
+agents:
+  - {id: A1, role: leader, pose: [260, 100, 0]}
+  - {id: A2, role: sbc, leader: A1, pose: [248, 100, 0]}
+  - {id: A3, role: sbc, leader: A2, pose: [236, 100, 0]}
+leader: {speed: 5, goal: [228, 100], goal_tolerance: 2, planner: free_region}
+)")
+                          .scene;
+  Simulation sim(scene);
+  double slowest = 0;
+  while (!sim.finished()) {
+    sim.step();
+    slowest = std::min(slowest, sim.frame().agents[0].v);
+  }
+  EXPECT_GE(slowest, 0.0);
+  EXPECT_FALSE(sim.metrics().reached_goal);
+  EXPECT_EQ(sim.metrics().contacts, 0);
+}
+
 // The same on generated scenes (--family shapes, seeds 2042, 2114 and 2132):
 // a line abreast whose goal lies 20 from the arena's wall passed it, missing
 // it by 2.1 to 3 units, ended beside the wall unable to turn round, and

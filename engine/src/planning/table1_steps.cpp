@@ -289,13 +289,16 @@ bool FreeRegionPlanner::reverses_onto_goal(const Situation& at) {
   // turn round at all. As in the back-out, the followers' laws back with the
   // leader, unstably (their steered points are then behind their axles): it
   // ends once one is off its slot by half the epsilon band more than as it
-  // began, and is not begun again before the leader has driven on.
+  // began, and is not begun again before the leader has driven on. A chain
+  // (a follower of followers only) is not backed: it settles off its slots
+  // (a column by a sixth of its spacing a link, under sensor noise).
   const double c = std::cos(at.here.theta), sn = std::sin(at.here.theta);
   const Vec2 d = goal_ - at.here.p;
   const double behind = -(c * d.x() + sn * d.y());
   const double left = -sn * d.x() + c * d.y();
   const double back = params_.slow_factor * speed_;
-  if (behind <= 0 || back <= 0 || std::atan2(std::abs(left), behind) > kReverseConeDeg * kDeg)
+  if (chained_ || behind <= 0 || back <= 0 ||
+      std::atan2(std::abs(left), behind) > kReverseConeDeg * kDeg)
     return false;
   // Curvature of that circle, signed to the left, and the arc's length.
   const double chord2 = behind * behind + left * left;
