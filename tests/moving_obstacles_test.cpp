@@ -327,6 +327,27 @@ TEST(SpeedForMovers, BacksOutOfAPatrolsWayWhenNothingForwardKeepsClear) {
   EXPECT_TRUE(m.reached_goal);
 }
 
+// Seed 810 under sensor noise, at three noise seeds: the formation stops
+// between two patrols' lanes, its rear in the first. Told moving only while
+// its speed less two standard deviations stays over a standstill's, the
+// first lane's patrol was timed as a disk that stands every few scans,
+// waiting looked clear, and the patrol came up its lane into the formation
+// (11 to 17 contacts). Told moving, it stays so while its speed does.
+TEST(SpeedForMovers, APatrolToldMovingStaysMovingUnderNoise) {
+  for (std::uint64_t noise_seed : {2, 4, 5}) {
+    Scene scene = registry::moving_scene(810);
+    scene.time.seed = noise_seed;
+    LeaderSpec& l = scene.formations[0].leader;
+    l.sensor.noise = 0.5;
+    l.sensor.bearing_noise_deg = 0.5;
+    l.sensor.dropout = 0.02;
+    Simulation sim(scene, SimOptions{{}, false});
+    sim.run();
+    EXPECT_EQ(sim.metrics().contacts, 0) << "time.seed " << noise_seed;
+    EXPECT_TRUE(sim.metrics().reached_goal) << "time.seed " << noise_seed;
+  }
+}
+
 // A scene without anything that moves never engages the timing: the paper
 // scene's run is the same with it off.
 TEST(SpeedForMovers, LeavesAStaticSceneAsItIs) {

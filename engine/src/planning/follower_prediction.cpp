@@ -42,7 +42,7 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const Obstacl
     // standstill now; one whose estimate wanders about a surface (under
     // sensor noise) stands.
     const bool moves =
-        timing ? margins::told_moving(t) : t.moving_known && t.velocity.squaredNorm() >= 1e-6;
+        timing ? told_moving(t.key) : t.moving_known && t.velocity.squaredNorm() >= 1e-6;
     if (!moves && !timing) continue;
     Mover m;
     const Vec2 seen_shift = moves ? Vec2(t.velocity * (now_ - t.seen_time)) : Vec2(0, 0);
@@ -60,6 +60,23 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const Obstacl
     }
     movers_.push_back(m);
   }
+}
+
+void FreeRegionPlanner::update_told_moving(const ObstacleMemory& memory) {
+  std::vector<int>& keys = told_moving_keys_;
+  std::vector<int> kept;
+  for (const MotionTracker::Track& t : memory.motion().tracks()) {
+    const bool before = std::binary_search(keys.begin(), keys.end(), t.key);
+    if (margins::told_moving(t) ||
+        (before && t.moving_known && t.velocity.norm() > margins::kStandingSpeed))
+      kept.push_back(t.key);
+  }
+  std::sort(kept.begin(), kept.end());
+  keys.swap(kept);
+}
+
+bool FreeRegionPlanner::told_moving(int track_key) const {
+  return std::binary_search(told_moving_keys_.begin(), told_moving_keys_.end(), track_key);
 }
 
 Vec2 FreeRegionPlanner::nearest_centre(const Mover& o, const Vec2& p, double t) {

@@ -193,6 +193,7 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   agents_ = in.agents;
   now_ = in.time;
   in_place_rate_ = limits_.in_place_turn_rate(!in.memory->motion().tracks().empty());
+  update_told_moving(*in.memory);
   const Vec2 to_goal = goal_ - in.leader.p;
   const double full = speed_ * params_.horizon + region_length_;
   // With a route, the goal direction is its next waypoint's.

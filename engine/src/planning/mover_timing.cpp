@@ -153,7 +153,7 @@ bool FreeRegionPlanner::find_crossed(const ObstacleMemory& memory) const {
   bool any = false;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     crossed_tracks_[i] =
-        margins::told_moving(tracks[i]) && tracks[i].enclosing_radius() < kMaxCrossedRadius ? 1 : 0;
+        told_moving(tracks[i].key) && tracks[i].enclosing_radius() < kMaxCrossedRadius ? 1 : 0;
     any = any || crossed_tracks_[i];
   }
   return any;

@@ -154,6 +154,14 @@ class FreeRegionPlanner : public Planner {
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   double off_slot_by() const;  // the farthest follower's distance from its slot (0: unknown)
+  // Is the track of this key told moving (margins::told_moving), or, told
+  // so before, is its estimated speed still above a standstill's? Under
+  // sensor noise the two standard deviations come and go with the
+  // estimate: without the hysteresis a patrol coming up its lane is timed
+  // as a disk that stands every few scans.
+  bool told_moving(int track_key) const;
+  // Keeps the tracks told moving (told_moving_keys_) at each decision.
+  void update_told_moving(const ObstacleMemory& memory);
   // The moving tracks within `reach` of c, as disks moving at constant
   // velocity from this decision's time (follower_prediction.cpp). With
   // `timing`, as time_for_movers wants them: every track, those not clearly
@@ -355,6 +363,8 @@ class FreeRegionPlanner : public Planner {
   bool recovering_deep_ = false;
   // Still stopped a recover_after into the deep recovery: the leader backs
   // out straight, slowly, back_out_len_ from back_out_from_ (plan()).
+  // The keys of the tracks told moving (told_moving), sorted.
+  std::vector<int> told_moving_keys_;
   bool backing_out_ = false;
   Vec2 back_out_from_{0, 0};
   double back_out_len_ = 0;
