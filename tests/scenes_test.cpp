@@ -465,28 +465,30 @@ TEST(Table1Recovery, ALongFormationAgainstTheArenasWallDrivesOnInTheDeepRecovery
   }
 }
 
+// A formation facing the arena's wall 11 ahead (at x = 271), its leader at
+// (260, 100), `agents` its YAML list, its goal (gx, gy).
+Scene beside_the_wall(double spacing, const std::string& agents, double gx, double gy) {
+  std::ostringstream yaml;
+  yaml << "version: 1\nname: goal-behind\ntime: {dt: 0.01, duration: 30, seed: 1}\n"
+       << "bounds: [0, 0, 271, 200]\n"
+       << "formation: {spacing: " << spacing
+       << ", epsilon: 3, agent_radius: 1.8, max_speed: 10}\nagents:\n"
+       << agents << "leader: {speed: 5, goal: [" << gx << ", " << gy
+       << "], goal_tolerance: 2, planner: free_region}\n";
+  return load_scene_string(yaml.str()).scene;
+}
+
 // A goal just passed, beside the arena's wall: a line abreast whose wings
 // reach 15 either side of the leader, 11 from the wall, cannot turn round,
 // and stood for the whole run. With the goal behind it, straight or 14-15
 // degrees off, the leader backs onto it along the circle through it.
 TEST(Table1Reverse, BacksOntoAGoalJustPassedWhereItCannotTurnRound) {
-  auto scene = [](double gx, double gy) {
-    std::ostringstream yaml;
-    yaml << R"(version: 1
-name: goal-behind
-time: {dt: 0.01, duration: 30, seed: 1}
-bounds: [0, 0, 271, 200]
-formation: {spacing: 15, epsilon: 3, agent_radius: 1.8, max_speed: 10}
-agents:
-  - {id: A1, role: leader, pose: [260, 100, 0]}
+  const std::string abreast = R"(  - {id: A1, role: leader, pose: [260, 100, 0]}
   - {id: A2, role: sbc, leader: A1, pose: [260, 115, 0]}
   - {id: A3, role: sbc, leader: A1, pose: [260, 85, 0]}
-leader: {speed: 5, goal: [)"
-         << gx << ", " << gy << "], goal_tolerance: 2, planner: free_region}\n";
-    return load_scene_string(yaml.str()).scene;
-  };
+)";
   for (const auto& [gx, gy] : {std::pair{248.0, 100.0}, {248.0, 103.0}, {238.0, 106.0}}) {
-    const Metrics m = run(scene(gx, gy));
+    const Metrics m = run(beside_the_wall(15, abreast, gx, gy));
     EXPECT_TRUE(m.reached_goal) << gx << ", " << gy;
     EXPECT_LT(m.time_to_goal, 10.0) << gx << ", " << gy;  // 4.3, 4.5 and 8.7 s
     EXPECT_EQ(m.contacts, 0);
@@ -497,18 +499,12 @@ leader: {speed: 5, goal: [)"
 // A chain is not backed (its followers settle off their slots backing): a
 // column in the same spot stands where the line abreast backed.
 TEST(Table1Reverse, AChainIsNotBacked) {
-  const Scene scene = load_scene_string(R"(version: 1
-name: column-goal-behind
-time: {dt: 0.01, duration: 5, seed: 1}
-bounds: [0, 0, 271, 200]
-formation: {spacing: 12, epsilon: 3, agent_radius: 1.8, max_speed: 10}
-agents:
-  - {id: A1, role: leader, pose: [260, 100, 0]}
+  Scene scene = beside_the_wall(12, R"(  - {id: A1, role: leader, pose: [260, 100, 0]}
   - {id: A2, role: sbc, leader: A1, pose: [248, 100, 0]}
   - {id: A3, role: sbc, leader: A2, pose: [236, 100, 0]}
-leader: {speed: 5, goal: [228, 100], goal_tolerance: 2, planner: free_region}
-)")
-                          .scene;
+)",
+                                228, 100);
+  scene.time.duration = 5;
   Simulation sim(scene);
   double slowest = 0;
   while (!sim.finished()) {

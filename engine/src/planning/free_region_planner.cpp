@@ -231,6 +231,13 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
                 : recovering_    ? recover_region_
                                  : touch_region_);
 
+  // Backing (out, or onto the goal) holds the decision: plan() drives it.
+  auto end_early = [&](TableStep step) {
+    step_ = step;
+    command_speed_ = 0;
+    view.chosen_heading = chosen_;
+    deciding_ = false;
+  };
   if (backing_out_) {
     // Until back_out_len_ is behind, or what lies behind is no longer clear.
     const double left = back_out_len_ - (in.leader.p - back_out_from_).norm();
@@ -241,24 +248,12 @@ void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
     backing_out_ =
         left > 0.05 && off_slot_by() <= back_out_off_slot_ + 0.5 * epsilon_ &&
         sweep_ok(region_, at.here, {in.leader.p + left * back, in.leader.theta}, at.memory);
-    if (backing_out_) {
-      step_ = TableStep::LookForFreeRegion;
-      command_speed_ = 0;
-      view.chosen_heading = chosen_;
-      deciding_ = false;
-      return;
-    }
+    if (backing_out_) return end_early(TableStep::LookForFreeRegion);
     recover_from_ = in.leader.p;  // the recovery goes on from here: backing out is no progress
   }
   if (command_speed_ > 0) reverse_cut_ = false;
   reversing_ = reverses_onto_goal(at);
-  if (reversing_) {
-    step_ = TableStep::GoToDestination;
-    command_speed_ = 0;
-    view.chosen_heading = chosen_;
-    deciding_ = false;
-    return;
-  }
+  if (reversing_) return end_early(TableStep::GoToDestination);
   const bool goal_clear = detect(at);
   if (finishing_turn(at, was_rotating)) {
     rotating_ = true;
