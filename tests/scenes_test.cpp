@@ -409,8 +409,8 @@ TEST(Table1Limits, JustThroughADoorTheFormationCanTurnBackThroughIt) {
 
 // A limit (docs/limits.md): five-agent wedges squeezed between the arena's
 // wall and a post beside their goal (generate --family shapes, seeds 2134,
-// 2212 and 2236) pass it just outside the tolerance, and time out: the arc
-// back onto it is not clear.
+// 2212 and 2236) pass it just outside the tolerance, and time out: their
+// rear rank follows the front rank, and a chain is not backed onto its goal.
 TEST(Table1Limits, AWedgeSqueezedBesideItsGoalPassesItJustOutsideTheTolerance) {
   for (std::uint64_t seed : {2134, 2212, 2236}) {
     Scene scene = registry::shapes_scene(seed);

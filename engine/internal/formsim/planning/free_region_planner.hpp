@@ -361,10 +361,10 @@ class FreeRegionPlanner : public Planner {
   // Still stopped a recover_after into the recovery: all the region could
   // swing over in a turn in place is held (watch_for_standstill).
   bool recovering_deep_ = false;
-  // Still stopped a recover_after into the deep recovery: the leader backs
-  // out straight, slowly, back_out_len_ from back_out_from_ (plan()).
   // The keys of the tracks told moving (told_moving), sorted.
   std::vector<int> told_moving_keys_;
+  // Still stopped a recover_after into the deep recovery: the leader backs
+  // out straight, slowly, back_out_len_ from back_out_from_ (plan()).
   bool backing_out_ = false;
   Vec2 back_out_from_{0, 0};
   double back_out_len_ = 0;
