@@ -330,9 +330,10 @@ TEST(SpeedForMovers, BacksOutOfAPatrolsWayWhenNothingForwardKeepsClear) {
 // Seed 810 under sensor noise, at three noise seeds: the formation stops
 // between two patrols' lanes, its rear in the first. Told moving only while
 // its speed less two standard deviations stays over a standstill's, the
-// first lane's patrol was timed as a disk that stands every few scans,
-// waiting looked clear, and the patrol came up its lane into the formation
-// (11 to 17 contacts). Told moving, it stays so while its speed does.
+// first lane's patrol would be timed as a disk that stands every few scans,
+// waiting would look clear, and the patrol would come up its lane into the
+// formation (11 to 17 contacts). Told moving, it stays so while its speed
+// does.
 TEST(SpeedForMovers, APatrolToldMovingStaysMovingUnderNoise) {
   for (std::uint64_t noise_seed : {2, 4, 5}) {
     Scene scene = registry::moving_scene(810);

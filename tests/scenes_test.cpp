@@ -479,9 +479,10 @@ Scene beside_the_wall(double spacing, const std::string& agents, double gx, doub
 }
 
 // A goal just passed, beside the arena's wall: a line abreast whose wings
-// reach 15 either side of the leader, 11 from the wall, cannot turn round,
-// and stood for the whole run. With the goal behind it, straight or 14-15
-// degrees off, the leader backs onto it along the circle through it.
+// reach 15 either side of the leader, 11 from the wall, cannot turn round;
+// without backing it stands for the whole run. With the goal behind it,
+// straight or 14-15 degrees off, the leader backs onto it along the circle
+// through it.
 TEST(Table1Reverse, BacksOntoAGoalJustPassedWhereItCannotTurnRound) {
   const std::string abreast = R"(  - {id: A1, role: leader, pose: [260, 100, 0]}
   - {id: A2, role: sbc, leader: A1, pose: [260, 115, 0]}
@@ -517,9 +518,9 @@ TEST(Table1Reverse, AChainIsNotBacked) {
 }
 
 // The same on generated scenes (--family shapes, seeds 2042, 2114 and 2132):
-// a line abreast whose goal lies 20 from the arena's wall passed it, missing
-// it by 2.1 to 3 units, ended beside the wall unable to turn round, and
-// timed out backing out and driving in again.
+// a line abreast whose goal lies 20 from the arena's wall passes it, missing
+// it by 2.1 to 3 units, and ends beside the wall unable to turn round;
+// without backing onto the goal it times out backing out and driving in.
 TEST(Table1Reverse, ALineAbreastBacksOntoTheGoalItPassedBesideTheWall) {
   for (std::uint64_t seed : {2042, 2114, 2132}) {
     Scene scene = registry::shapes_scene(seed);
