@@ -63,8 +63,9 @@ void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const Obstacl
 }
 
 void FreeRegionPlanner::update_told_moving(const ObstacleMemory& memory) {
-  std::vector<int>& keys = told_moving_keys_;
-  std::vector<int> kept;
+  const std::vector<int>& keys = told_moving_keys_;
+  std::vector<int>& kept = told_moving_next_;  // its storage kept from decision to decision
+  kept.clear();
   for (const MotionTracker::Track& t : memory.motion().tracks()) {
     const bool before = std::binary_search(keys.begin(), keys.end(), t.key);
     if (margins::told_moving(t) ||
@@ -72,7 +73,7 @@ void FreeRegionPlanner::update_told_moving(const ObstacleMemory& memory) {
       kept.push_back(t.key);
   }
   std::sort(kept.begin(), kept.end());
-  keys.swap(kept);
+  told_moving_keys_.swap(kept);
 }
 
 bool FreeRegionPlanner::told_moving(int track_key) const {

@@ -316,15 +316,13 @@ bool FreeRegionPlanner::reverses_onto_goal(const Situation& at) {
   }
   // The arc, in pieces that neither run nor turn further than a swept path's
   // segments: the hull of two placements then covers the piece's sweep.
+  // Backing a unit a second along it is eq. (1) with v = -1, w = -k.
   const double turn = std::abs(k) * arc;
   const int n = std::max({1, static_cast<int>(std::ceil(arc / params_.segment)),
                           static_cast<int>(std::ceil(turn / (params_.segment_turn_deg * kDeg)))});
   Pose last = at.here;
   for (int i = 1; i <= n; ++i) {
-    const double u = -arc * i / n;  // backwards
-    const double sx = std::abs(k) < 1e-9 ? u : std::sin(k * u) / k;
-    const double sy = std::abs(k) < 1e-9 ? 0.0 : (1 - std::cos(k * u)) / k;
-    const Pose next{at.here.p + Vec2(c * sx - sn * sy, sn * sx + c * sy), at.here.theta + k * u};
+    const Pose next = integrate_unicycle(at.here, {-1.0, -k}, arc * i / n);
     if (!sweep_ok(region_, last, next, at.memory)) return false;
     last = next;
   }

@@ -361,8 +361,9 @@ class FreeRegionPlanner : public Planner {
   // Still stopped a recover_after into the recovery: all the region could
   // swing over in a turn in place is held (watch_for_standstill).
   bool recovering_deep_ = false;
-  // The keys of the tracks told moving (told_moving), sorted.
-  std::vector<int> told_moving_keys_;
+  // The keys of the tracks told moving (told_moving), sorted, and the next
+  // decision's being gathered.
+  std::vector<int> told_moving_keys_, told_moving_next_;
   // Still stopped a recover_after into the deep recovery: the leader backs
   // out straight, slowly, back_out_len_ from back_out_from_ (plan()).
   bool backing_out_ = false;
