@@ -100,21 +100,29 @@ double pairs_reach(const Scan& s, int lo, int hi) {
 // The radius R of a disk whose returns, seen from `range` before its nearest
 // point, span `width` either side of the line of sight: the tangents from
 // the sensor touch it R sqrt(1 - (R / D)^2) from that line, D = range + R,
-// which grows with R (so bisection finds it). The returns nearest the
-// tangents fall short of them, so a disk seen close still looks a little
-// small.
+// which grows with R. Squared and multiplied out, that span equals `width`
+// where f(R) = 2 range R^3 + (range^2 - width^2) R^2 - 2 width^2 range R
+// - width^2 range^2 = 0 (f < 0 below the root, > 0 above it), which Newton's
+// method solves, kept inside a bracket [width, hi] by halving. The returns
+// nearest the tangents fall short of them, so a disk seen close still looks
+// a little small. Capped at hi: seen from a hair away, a disk shows little.
 double disk_seen_from(double width, double range) {
-  auto span = [&](double r) {
-    const double d = range + r;
-    return r * std::sqrt(std::max(0.0, 1.0 - (r / d) * (r / d)));
-  };
+  const double rho = range, w2 = width * width;
+  const double c2 = rho * rho - w2, c1 = -2 * w2 * rho, c0 = -w2 * rho * rho;
+  auto f = [&](double r) { return ((2 * rho * r + c2) * r + c1) * r + c0; };
+  auto df = [&](double r) { return (6 * rho * r + 2 * c2) * r + c1; };
   double lo = width, hi = std::max(4 * width, width + 1.0);
-  if (span(hi) < width) return hi;
-  for (int i = 0; i < 30; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (span(mid) < width ? lo : hi) = mid;
+  if (f(hi) < 0) return hi;
+  double r = lo;
+  for (int i = 0; i < 60; ++i) {
+    const double fr = f(r);
+    (fr < 0 ? lo : hi) = r;
+    const double d = df(r);
+    const double next = d > 0 ? r - fr / d : 0.5 * (lo + hi);
+    if (std::abs(next - r) <= 1e-12 * r) return next;
+    r = next > lo && next < hi ? next : 0.5 * (lo + hi);
   }
-  return 0.5 * (lo + hi);
+  return r;
 }
 }  // namespace
 
