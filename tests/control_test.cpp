@@ -59,6 +59,27 @@ TEST(Unicycle, SincIsSinOverHOnBothSidesOfItsSeries) {
     EXPECT_NEAR(sinc(h), std::sin(h) / h, 2e-14) << h;
 }
 
+TEST(Unicycle, HeadingAgreesWithLibmsCosAndSin) {
+  // Every quadrant, the reduction's seams at multiples of pi / 2, and the
+  // turns a long run's headings reach; beyond 1e6 rad libm answers.
+  std::vector<double> xs = {0.0, -0.0, 1e-300, 1e6, -2e6, 1e12};
+  for (int k = -40; k <= 40; ++k)
+    for (double d : {-1e-9, 0.0, 1e-9, 0.3, 0.7853981633974483}) xs.push_back(k * 0.5 * kPi + d);
+  for (int i = 0; i < 20000; ++i) xs.push_back(-100.0 + 0.01 * i + 1e-4 * std::sin(i));
+  // Within an ulp, but near a zero of the function within 2^-53 absolute:
+  // the reduction by pi / 2 in two parts leaves an error of about 1e-26 k.
+  auto agrees = [](double got, double want) {
+    const double err = std::abs(got - want);
+    return std::abs(want) >= 1e-6 ? err <= std::abs(want) * 0x1p-52 : err <= 0x1p-53;
+  };
+  for (double x : xs) {
+    const Vec2 h = heading(x);
+    EXPECT_TRUE(agrees(h.x(), std::cos(x))) << x << ": " << h.x() << " vs " << std::cos(x);
+    EXPECT_TRUE(agrees(h.y(), std::sin(x))) << x << ": " << h.y() << " vs " << std::sin(x);
+  }
+  EXPECT_EQ(heading(0.0), Vec2(1.0, 0.0));
+}
+
 TEST(Unicycle, StraightLine) {
   const Pose start{Vec2(-3, 4), 2.0};
   const Pose end = integrate_unicycle(start, {1.5, 0.0}, 4.0);

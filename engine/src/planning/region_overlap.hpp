@@ -6,6 +6,7 @@
 // only then does b2TestOverlap decide, so every verdict is Box2D's own.
 #pragma once
 
+#include "formsim/control/sincos.hpp"
 #include "formsim/planning/convex.hpp"
 #include "formsim/planning/free_region.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
@@ -44,7 +45,9 @@ struct Placement {
   }
 };
 inline Placement placement(const Pose& pose) {
-  return {pose.p, std::cos(pose.theta), std::sin(pose.theta)};
+  Placement at{pose.p};
+  sincos_of(pose.theta, at.s, at.c);
+  return at;
 }
 // The same, remembering the last few rotations: the planner tests each pose
 // several times (nested regions; consecutive sweeps share an end).

@@ -5,6 +5,7 @@
 // in free_region_planner.cpp.
 #include "formsim/planning/free_region_planner.hpp"
 
+#include "formsim/control/sincos.hpp"
 #include "formsim/sensing/obstacle_memory.hpp"
 
 #include <box2d/box2d.h>
@@ -140,7 +141,8 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       u.w = std::clamp(u.w, last_w - turn_accel_ * dt, last_w + turn_accel_ * dt);
     return u;
   };
-  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
+  double sin_psi = 0, cos_psi = 0;
+  sincos_of(psi, sin_psi, cos_psi);
   // Appends the path's next tested segments; false once the path is complete.
   // The turn is integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.

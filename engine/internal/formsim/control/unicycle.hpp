@@ -1,6 +1,7 @@
 // The unicycle model of eq. (1): x' = v cos(theta), y' = v sin(theta), theta' = w.
 #pragma once
 
+#include "formsim/control/sincos.hpp"
 #include "formsim/scene/scene.hpp"
 
 #include <cmath>
@@ -26,7 +27,11 @@ struct Command {
   double w = 0;
 };
 
-inline Vec2 heading(double theta) { return {std::cos(theta), std::sin(theta)}; }
+inline Vec2 heading(double theta) {
+  double s = 0, c = 0;
+  sincos_of(theta, s, c);
+  return {c, s};
+}
 
 // Wraps an angle to (-pi, pi]. Inline: the planner's sweeps wrap at every
 // integration step, and most angles are in range already (fmod would return
@@ -41,7 +46,10 @@ inline double wrap_angle(double a) {
 inline double sinc(double h) {
   // The next term of the series is h^6 / 5040.
   const double h2 = h * h;
-  return std::abs(h) < 0.02 ? 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0) : std::sin(h) / h;
+  if (std::abs(h) < 0.02) return 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0);
+  double s = 0, c = 0;
+  sincos_of(h, s, c);
+  return s / h;
 }
 
 // Exact integral of eq. (1) over dt with constant (v, w): arcs, or a line for w = 0.
