@@ -288,13 +288,18 @@ bool FreeRegionPlanner::has_exit(const SweepSpec& spec, const Pose& end, double 
   s.theta = end.theta;
   // Each deviation's blocking segment is tested first (a witness hint, as
   // the candidates'): the exits of one decision's candidates, and of the
-  // next decision's, end near each other and are mostly blocked alike.
+  // next decision's, end near each other and are mostly blocked alike, and
+  // mostly open alike, so the deviation that was open last is tried first.
   static constexpr double kDevs[kExitHeadings] = {0.0,  15.0,  -15.0, 30.0,  -30.0, 45.0, -45.0,
                                                   60.0, -60.0, 75.0,  -75.0, 90.0,  -90.0};
-  for (std::size_t i = 0; i < kExitHeadings; ++i)
+  for (std::size_t j = 0; j < kExitHeadings; ++j) {
+    const std::size_t i = j == 0 ? exit_first_ : j <= exit_first_ ? j - 1 : j;
     if (sweep_path(spec, s, end.theta + kDevs[i] * kDeg, exit_len, memory, nullptr, nullptr,
-                   nullptr, false, &exit_hints_[i]) >= exit_len)
+                   nullptr, false, &exit_hints_[i]) >= exit_len) {
+      exit_first_ = i;
       return true;
+    }
+  }
   return false;
 }
 

@@ -286,6 +286,9 @@ class FreeRegionPlanner : public Planner {
     h.fill(-1);
     return h;
   }();
+  // The exit heading that found the last way out, tried first by the next
+  // has_exit (the answer is whether any heading is clear, so the order is free).
+  mutable std::size_t exit_first_ = 0;
   RegionTest test_;
   double paper_threshold_;
   double paper_switch_threshold_;  // what a heading not yet held must clear
