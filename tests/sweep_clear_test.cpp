@@ -131,6 +131,43 @@ TEST(SweepClear, RectangleSweepAgreesWithBox2D) {
   }
 }
 
+// A witness (the shape that blocked a sweep like this before) is tested
+// first and changes no verdict, whatever it names: a shape that blocks, one
+// that does not, or none at all; after a blocked sweep it names a shape that
+// blocks that sweep alone, and a sweep left out of a filter is not blamed.
+TEST(SweepClear, AWitnessChangesNoVerdict) {
+  Rng rng(3);
+  Field field(rng, 40);
+  const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, 4.8);
+  int witness = -1, blocked = 0, named = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const Pose a = random_pose(rng), b = moved(rng, a);
+    const bool clear = sweep_clear(region, a, b, *field.memory);
+    // Now and then a name that is no shape: a stale index, or a sweep's.
+    constexpr int kNoSweep = (1 << 30) + 5;  // a sweep's index, and there are none
+    static_assert(ObstacleMemory::is_sweep(kNoSweep));
+    if (t % 7 == 3) witness = t % 2 ? 100000 : kNoSweep;
+    const int before = witness;
+    EXPECT_EQ(sweep_clear(region, a, b, *field.memory, {}, &witness), clear) << "case " << t;
+    if (clear) {
+      EXPECT_EQ(witness, before) << "case " << t;
+      continue;
+    }
+    ++blocked;
+    const KnownShape* k = field.memory->shape_if(witness);
+    ASSERT_NE(k, nullptr) << "case " << t;
+    const std::vector<const b2Fixture*> alone = {k->fixture};
+    EXPECT_FALSE(sweep_clear(region, a, b, *field.memory, {&alone, true, nullptr})) << "case " << t;
+    int left_out = witness;
+    named += left_out != before;
+    EXPECT_EQ(sweep_clear(region, a, b, *field.memory, {&alone, false, nullptr}, &left_out),
+              sweep_clear(region, a, b, *field.memory, {&alone, false, nullptr}))
+        << "case " << t;
+  }
+  EXPECT_GT(blocked, 500);
+  EXPECT_GT(named, 100);  // the witness was taken up from the sweeps
+}
+
 TEST(SweepClear, CircleSweepAgreesWithBox2D) {
   Rng rng(2);  // seeded: every run tests the same shapes
   Field field(rng, 40);

@@ -264,7 +264,7 @@ bool points_clear(const FreeRegion& region, const Pose& a, const Pose& b,
 }
 
 bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
-                 const ObstacleMemory& memory, ShapeFilter filter) {
+                 const ObstacleMemory& memory, ShapeFilter filter, int* witness) {
   const Placement pa = cached_placement(a), pb = cached_placement(b);
   bool clear = true;
   auto blocked = [&](const b2Fixture*) { return clear = false; };
@@ -275,7 +275,7 @@ bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
     rect_corners(region, pb, pts + 4);
     const bool fast = region.xmax - region.xmin > kThin && region.ymax - region.ymin > kThin;
     RectSweep sweep(region, pa, pb, pts);
-    polygon_overlaps(pts, 8, fast, &sweep, memory, filter, blocked);
+    polygon_overlaps(pts, 8, fast, &sweep, memory, filter, blocked, witness);
     return clear;
   }
   // Circle: a capsule, as two disks and the box between them.

@@ -67,7 +67,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   right_.reserve(kFootprintReserve);
   segments_.reserve(kFootprintReserve / 2);
   const int n = static_cast<int>(params_.max_deviation_deg / params_.heading_step_deg);
-  hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), -1);
+  hints_.assign(static_cast<std::size_t>(kPhases * (n + 1) * 2), Witness{});
   if (!leader_only_ && f.leader.route == RouteKind::Grid) {
     // The half-widths across the leader's path that the route keeps clear:
     // the free region's (eq. (7)'s circle under the paper test), and the bodies'.
@@ -127,7 +127,7 @@ bool FreeRegionPlanner::goal_reachable(const UnicycleState& from, double v) cons
   return (goal_ - centre).norm() >= r - 0.5 * tolerance_;
 }
 
-int* FreeRegionPlanner::hint_for(int phase, int k, double sgn) const {
+FreeRegionPlanner::Witness* FreeRegionPlanner::hint_for(int phase, int k, double sgn) const {
   const int n = static_cast<int>(hints_.size()) / (2 * kPhases) - 1;
   const int i = (phase * (n + 1) + std::clamp(k, 0, n)) * 2 + (sgn > 0 ? 1 : 0);
   return &hints_[static_cast<std::size_t>(i)];

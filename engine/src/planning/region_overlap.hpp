@@ -111,9 +111,13 @@ class RectSweep {
 // on set_hull's polygon built only when needed. `fast` false leaves every
 // shape the boxes do not separate to Box2D. on(fixture) is called for each
 // overlapping shape, in the broadphase's order, until it returns false.
+// With a witness, the shape it names (one that overlapped a sweep like this
+// before) is tested first, and the witness names each shape then found to
+// overlap.
 template <class OnOverlap>
 void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
-                      const ObstacleMemory& memory, const ShapeFilter& filter, OnOverlap&& on);
+                      const ObstacleMemory& memory, const ShapeFilter& filter, OnOverlap&& on,
+                      int* witness = nullptr);
 
 // The same for a disk of the region.
 template <class OnOverlap>
@@ -136,7 +140,8 @@ bool box2d_overlap(const b2Shape& region, const b2Fixture& f);
 
 template <class OnOverlap>
 void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
-                      const ObstacleMemory& memory, const ShapeFilter& filter, OnOverlap&& on) {
+                      const ObstacleMemory& memory, const ShapeFilter& filter, OnOverlap&& on,
+                      int* witness) {
   const b2AABB tight = aabb_of(pts, n, 0.0f);
   const Vec2 lo = to_vec(tight.lowerBound), hi = to_vec(tight.upperBound);
   // The broadphase box: the points' box grown by b2_aabbExtension.
@@ -147,11 +152,11 @@ void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
   bool hull_made = false;
   b2PolygonShape exact;
   bool exact_made = false;
-  for (const int index : memory.shapes_near(box, kQuerySlack)) {
-    const KnownShape& k = memory.shape(index);
+  auto overlaps = [&](int index, const KnownShape& k) {
     // The box bound holds for set_hull's polygon too: it lies in the points'
     // box, or in that box grown by b2_linearSlop when degenerate.
-    if (boxes_apart(lo, hi, kSkin, k.exact) || !filter.admits(memory, index, k.fixture)) continue;
+    if (boxes_apart(lo, hi, kSkin, k.exact) || !filter.admits(memory, index, k.fixture))
+      return false;
     Verdict v = Verdict::Unsure;
     if (fast && sweep) v = sweep->classify(k.exact);
     if (fast && v == Verdict::Unsure) {
@@ -168,7 +173,20 @@ void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
       }
       v = box2d_overlap(exact, *k.fixture) ? Verdict::Overlap : Verdict::Clear;
     }
-    if (v == Verdict::Overlap && !on(k.fixture)) return;
+    return v == Verdict::Overlap;
+  };
+  int tested = -1;
+  if (witness && *witness >= 0)
+    if (const KnownShape* k = memory.shape_if(*witness)) {
+      tested = *witness;
+      if (overlaps(tested, *k) && !on(k->fixture)) return;
+    }
+  for (const int index : memory.shapes_near(box, kQuerySlack)) {
+    if (index == tested) continue;
+    const KnownShape& k = memory.shape(index);
+    if (!overlaps(index, k)) continue;
+    if (witness) *witness = index;
+    if (!on(k.fixture)) return;
   }
 }
 

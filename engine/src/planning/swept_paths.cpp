@@ -54,7 +54,7 @@ bool FreeRegionPlanner::nothing_near(const Vec2& c, double length,
 }
 
 bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
-                                 const ObstacleMemory& memory) const {
+                                 const ObstacleMemory& memory, int* shape) const {
   const bool switching = &outer == &switch_region_;
   if (test_ == RegionTest::Paper) {
     // Eq. (7) on the points alone; a heading not yet held needs a wider berth.
@@ -62,7 +62,8 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
     if (switching) t.threshold = paper_switch_threshold_;
     return points_clear(region_, a, b, memory, t);
   }
-  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false, crossed()}))
+  if (!sweep_clear(outer, a, b, memory, {switching ? &near_switch_ : &near_, false, crossed()},
+                   shape))
     return false;
   // A shape the switch margin already meets here cannot be blamed on the new
   // heading; it is held to the touch region, so a switch never brings it nearer.
@@ -83,16 +84,16 @@ bool FreeRegionPlanner::sweep_ok(const FreeRegion& outer, const Pose& a, const P
 }
 
 bool FreeRegionPlanner::segment_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
-                                   const ObstacleMemory& memory) const {
+                                   const ObstacleMemory& memory, int* shape) const {
   // Between decisions, or while a crossing's test leaves tracks out, the
   // holds are not this decision's: no answer is kept.
-  if (!deciding_ || map_only_) return sweep_ok(outer, a, b, memory);
+  if (!deciding_ || map_only_) return sweep_ok(outer, a, b, memory, shape);
   auto same = [](const Pose& x, const Pose& y) { return x.p == y.p && x.theta == y.theta; };
   for (std::size_t i = 0; i < segment_count_; ++i) {
     const SegmentAnswer& s = segment_answers_[i];
     if (s.region == &outer && same(s.a, a) && same(s.b, b)) return s.ok;
   }
-  const bool ok = sweep_ok(outer, a, b, memory);
+  const bool ok = sweep_ok(outer, a, b, memory, shape);
   segment_answers_[segment_next_] = {&outer, a, b, ok};
   segment_next_ = (segment_next_ + 1) % kSegmentAnswers;
   segment_count_ = std::min(segment_count_ + 1, kSegmentAnswers);
@@ -121,7 +122,7 @@ double FreeRegionPlanner::clear_length(const SweepSpec& spec, const UnicycleStat
 double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi,
                                      double length, const ObstacleMemory& memory,
                                      std::vector<Vec2>* left, std::vector<Vec2>* right,
-                                     Pose* end_pose, bool measure, int* hint) const {
+                                     Pose* end_pose, bool measure, Witness* hint) const {
   const bool open = !left && nothing_near(from.p, length, memory);
   const double v = std::clamp(spec.speed, 0.0, limits_.max_speed);
   const TurnRates rates = rates_at(v);
@@ -233,9 +234,9 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
     if (left) region_.append_flanks(p, *left, *right);
   };
   const Pose start{from.p, from.theta};
-  auto clear = [&](std::size_t i) {
+  auto clear = [&](std::size_t i, int* shape) {
     return open || segment_ok(*spec.region, i == 0 ? start : segments_[i - 1].end, segments_[i].end,
-                              memory);
+                              memory, shape);
   };
   // A blocked segment's length, or for the straight run when measuring, how
   // far it is clear, by halving.
@@ -254,26 +255,28 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
 
   // Witness first: a yes-or-no verdict holds whichever segment blocks, so the
   // segment that blocked this candidate last time is tested before the rest.
+  // And in it, the shape that blocked it is tested first.
   std::size_t tested = segments_.max_size();
-  if (hint && *hint >= 0 && !open && !measure) {
-    const auto h = static_cast<std::size_t>(*hint);
+  if (hint && hint->segment >= 0 && !open && !measure) {
+    const auto h = static_cast<std::size_t>(hint->segment);
     while (segments_.size() <= h && extend()) {
     }
     if (h < segments_.size()) {
-      if (!clear(h)) return segments_[h].clear_before;
+      if (!clear(h, &hint->shape)) return segments_[h].clear_before;
       tested = h;
     }
   }
   record(start);
   for (std::size_t i = 0;; ++i) {
     if (i >= segments_.size() && !extend()) break;
-    if (i != tested && !clear(i)) {
-      if (hint) *hint = static_cast<int>(i);
+    int blocker = -1;
+    if (i != tested && !clear(i, hint ? &blocker : nullptr)) {
+      if (hint) *hint = {static_cast<int>(i), blocker};
       return blocked_at(i);
     }
     if (segments_[i].record) record(segments_[i].end);
   }
-  if (hint) *hint = -1;
+  if (hint) *hint = {};
   if (end_pose) *end_pose = segments_.empty() ? start : segments_.back().end;
   return length;
 }
@@ -327,7 +330,7 @@ bool FreeRegionPlanner::rotation_clear(const Pose& from, double psi,
 
 double FreeRegionPlanner::verdict(const SweepSpec& spec, const UnicycleState& from, double psi,
                                   double look, double full_look, const ObstacleMemory& memory,
-                                  bool measure, int* hint) const {
+                                  bool measure, Witness* hint) const {
   Pose end;
   const double len =
       sweep_path(spec, from, psi, look, memory, nullptr, nullptr, &end, measure, hint);

@@ -36,7 +36,7 @@ bool something_moves(const ObstacleMemory& memory) {
 }  // namespace
 
 bool FreeRegionPlanner::heading_clear(const Situation& at, double psi, double length, bool held,
-                                      double speed, int* hint) const {
+                                      double speed, Witness* hint) const {
   // A new heading must be clear a little further than the one being held, so
   // that the choice does not flicker at the edge of an obstacle.
   const SweepSpec spec{held ? &region_ : &switch_region_, speed};
@@ -132,7 +132,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     ++phase;
   }
   // Turning in place, from heading psi after the turn.
-  auto can_turn_to = [&](double psi, int* hint) {
+  auto can_turn_to = [&](double psi, Witness* hint) {
     const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
     UnicycleState turned = at.in.leader;
     turned.theta = psi;

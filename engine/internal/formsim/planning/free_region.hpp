@@ -46,9 +46,11 @@ struct ShapeFilter {
 };
 
 // Does the region, swept from leader pose a to leader pose b (a short move),
-// stay clear of the (filtered) shapes in `memory`?
+// stay clear of the (filtered) shapes in `memory`? A rectangle's sweep
+// tests the shape a witness names first, and names in it a shape that
+// blocks (polygon_overlaps in region_overlap.hpp).
 bool sweep_clear(const FreeRegion& region, const Pose& a, const Pose& b,
-                 const ObstacleMemory& memory, ShapeFilter filter = {});
+                 const ObstacleMemory& memory, ShapeFilter filter = {}, int* witness = nullptr);
 
 // Eq. (7)'s circles for a region: a rectangle cut into a lattice of cells at
 // most `spacing` on a side, each held by the least circle about its centre;

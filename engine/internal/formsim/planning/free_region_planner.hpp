@@ -62,6 +62,12 @@ class FreeRegionPlanner : public Planner {
                       const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
 
  private:
+  // What blocked a candidate's path at the last decision: the segment, and
+  // the known shape that met its sweep (both tested first the next time).
+  struct Witness {
+    int segment = -1;
+    int shape = -1;
+  };
   // What a swept path is tested with: the outer region its sweep must keep
   // clear, and the speed it is driven at (which sets the turn rate).
   struct SweepSpec {
@@ -104,7 +110,7 @@ class FreeRegionPlanner : public Planner {
   // Is heading psi clear over `length` at `speed`? A heading not yet `held`
   // must clear the switch region (hysteresis).
   bool heading_clear(const Situation& at, double psi, double length, bool held, double speed,
-                     int* hint = nullptr) const;
+                     Witness* hint = nullptr) const;
   // The exact test's holds at the decision's pose: which known shapes the
   // region grazes already, and the inner region each is held to instead.
   // Shapes `touching` meets count as grazed (the touch region; in recovery a wider one).
@@ -120,12 +126,12 @@ class FreeRegionPlanner : public Planner {
   double back_out_clear(const Situation& at) const;
   double clear_length(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
                       const ObstacleMemory& memory, std::vector<Vec2>* footprint) const;
-  // `hint`, when given, is the index of the segment that blocked this
-  // candidate last time (-1: none), tested first when only a yes-or-no
-  // verdict is wanted (not `measure`); it is updated on return.
+  // `hint`, when given, names the segment that blocked this candidate last
+  // time (-1: none), and the shape that blocked it: tested first when only
+  // a yes-or-no verdict is wanted (not `measure`); it is updated on return.
   double sweep_path(const SweepSpec& spec, const UnicycleState& from, double psi, double length,
                     const ObstacleMemory& memory, std::vector<Vec2>* left, std::vector<Vec2>* right,
-                    Pose* end_pose, bool measure, int* hint = nullptr) const;
+                    Pose* end_pose, bool measure, Witness* hint = nullptr) const;
   // Does steering at the goal at speed v pass within its tolerance?
   bool goal_reachable(const UnicycleState& from, double v) const;
   // Can the region swing about the leader from `from` to heading psi?
@@ -137,7 +143,7 @@ class FreeRegionPlanner : public Planner {
   // `measure` a blocked candidate gets some length under `look`, not the exact one.
   double verdict(const SweepSpec& spec, const UnicycleState& from, double psi, double look,
                  double full_look, const ObstacleMemory& memory, bool measure,
-                 int* hint = nullptr) const;
+                 Witness* hint = nullptr) const;
   // Followers as they are and will be (follower_prediction.cpp): how far the
   // leader may go toward psi before a follower, driven by its own law
   // (eqs. 2-3) from where it stands, would meet a known shape (its body
@@ -215,15 +221,16 @@ class FreeRegionPlanner : public Planner {
   Timing time_clear(double v, bool turn, double horizon, const ObstacleMemory& memory,
                     bool first_only, double slack = 0) const;
   // The witness hint of candidate heading goal + sgn * k steps in search `phase`.
-  int* hint_for(int phase, int k, double sgn) const;
-  // The region `outer` swept from a to b, with the holds of this decision.
-  bool sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
-                const ObstacleMemory& memory) const;
+  Witness* hint_for(int phase, int k, double sgn) const;
+  // The region `outer` swept from a to b, with the holds of this decision;
+  // `shape` as sweep_clear's witness, for the region's own sweep.
+  bool sweep_ok(const FreeRegion& outer, const Pose& a, const Pose& b, const ObstacleMemory& memory,
+                int* shape = nullptr) const;
   // sweep_ok, remembered within one decision: the candidates' first segments
   // coincide wherever their turn is saturated from the start, and those are
   // most of a search that finds nothing clear.
   bool segment_ok(const FreeRegion& outer, const Pose& a, const Pose& b,
-                  const ObstacleMemory& memory) const;
+                  const ObstacleMemory& memory, int* shape = nullptr) const;
   // No known shape within reach of any path of `length` from c.
   bool nothing_near(const Vec2& c, double length, const ObstacleMemory& memory) const;
   double desired_with_repulsion(const PlannerInput& in, double psi) const;
@@ -278,14 +285,10 @@ class FreeRegionPlanner : public Planner {
   // Per candidate (search phase, deviation k, side): the segment that blocked
   // it at the last decision (sweep_path's hint).
   static constexpr int kPhases = 4;
-  mutable std::vector<int> hints_;
+  mutable std::vector<Witness> hints_;
   // has_exit's witness hints, one per exit heading.
   static constexpr std::size_t kExitHeadings = 13;
-  mutable std::array<int, kExitHeadings> exit_hints_ = [] {
-    std::array<int, kExitHeadings> h{};
-    h.fill(-1);
-    return h;
-  }();
+  mutable std::array<Witness, kExitHeadings> exit_hints_{};
   // The exit heading that found the last way out, tried first by the next
   // has_exit (the answer is whether any heading is clear, so the order is free).
   mutable std::size_t exit_first_ = 0;

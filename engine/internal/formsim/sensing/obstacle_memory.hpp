@@ -80,6 +80,18 @@ class ObstacleMemory {
     return index >= kSweepBase ? sweep_shapes_[static_cast<std::size_t>(index - kSweepBase)]
                                : shapes_[static_cast<std::size_t>(index)];
   }
+  // shape(index) while it is there (a shape named at one decision may have
+  // gone by the next), else null.
+  const KnownShape* shape_if(int index) const {
+    const KnownShape* k = nullptr;
+    if (index >= kSweepBase) {
+      if (static_cast<std::size_t>(index - kSweepBase) < sweep_shapes_.size())
+        k = &sweep_shapes_[static_cast<std::size_t>(index - kSweepBase)];
+    } else if (index >= 0 && static_cast<std::size_t>(index) < shapes_.size()) {
+      k = &shapes_[static_cast<std::size_t>(index)];
+    }
+    return k && k->fixture ? k : nullptr;
+  }
   // Does the AABB of a known shape come within r of c? The query stops at
   // the first that does.
   bool any_shape_within(const Vec2& c, double r) const;
@@ -95,7 +107,7 @@ class ObstacleMemory {
   void shapes_in(const b2AABB& box, std::vector<int>& out) const;
   // Is shape `index` a moving thing's predicted sweep (or its disk where it
   // stands, until its motion is known), not a part of the map?
-  static bool is_sweep(int index) { return index >= kSweepBase; }
+  static constexpr bool is_sweep(int index) { return index >= kSweepBase; }
   // The track (its place in motion().tracks()) whose sweep shape `index` is.
   std::size_t sweep_track(int index) const {
     return sweep_track_[static_cast<std::size_t>(index - kSweepBase)];
