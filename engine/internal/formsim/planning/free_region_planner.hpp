@@ -282,8 +282,8 @@ class FreeRegionPlanner : public Planner {
     bool record = true, straight = false;
   };
   mutable std::vector<Segment> segments_;
-  // Per candidate (search phase, deviation k, side): the segment that blocked
-  // it at the last decision (sweep_path's hint).
+  // Per candidate (search phase, deviation k, side): the segment and the
+  // shape that blocked it at the last decision (sweep_path's hint).
   static constexpr int kPhases = 4;
   mutable std::vector<Witness> hints_;
   // has_exit's witness hints, one per exit heading.
