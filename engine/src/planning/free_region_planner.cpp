@@ -189,6 +189,7 @@ void FreeRegionPlanner::hold_shapes(const Pose& here, const ObstacleMemory& memo
 
 void FreeRegionPlanner::decide(const PlannerInput& in, PlannerView& view) {
   deciding_ = true;
+  ++decision_;
   segment_count_ = segment_next_ = 0;
   agents_ = in.agents;
   now_ = in.time;

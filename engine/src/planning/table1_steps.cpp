@@ -40,7 +40,21 @@ bool FreeRegionPlanner::heading_clear(const Situation& at, double psi, double le
   // A new heading must be clear a little further than the one being held, so
   // that the choice does not flicker at the edge of an obstacle.
   const SweepSpec spec{held ? &region_ : &switch_region_, speed};
-  return verdict(spec, at.in.leader, psi, length, at.look, at.memory, false, hint) >= length;
+  // Step 1's goal heading is mostly Step 2's first candidate too: within a
+  // decision (its holds fixed) the same question gets the same answer.
+  const bool keep = deciding_ && !map_only_;
+  if (keep)
+    for (const HeadingAnswer& a : heading_answers_)
+      if (a.decision == decision_ && a.region == spec.region && a.speed == speed && a.psi == psi &&
+          a.length == length)
+        return a.clear;
+  const bool clear =
+      verdict(spec, at.in.leader, psi, length, at.look, at.memory, false, hint) >= length;
+  if (keep) {
+    heading_answers_[heading_next_] = {decision_, spec.region, speed, psi, length, clear};
+    heading_next_ = (heading_next_ + 1) % heading_answers_.size();
+  }
+  return clear;
 }
 
 bool FreeRegionPlanner::detect(const Situation& at) {

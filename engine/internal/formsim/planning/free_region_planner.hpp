@@ -317,6 +317,16 @@ class FreeRegionPlanner : public Planner {
   };
   mutable std::array<RatesAt, 3> rates_cache_{};
   mutable std::size_t rates_next_ = 0;
+  // heading_clear's last answers in the decision numbered `decision`.
+  struct HeadingAnswer {
+    std::uint64_t decision = 0;
+    const FreeRegion* region = nullptr;
+    double speed = 0, psi = 0, length = 0;
+    bool clear = false;
+  };
+  mutable std::array<HeadingAnswer, 2> heading_answers_{};
+  mutable std::size_t heading_next_ = 0;
+  std::uint64_t decision_ = 0;  // decisions so far (the one under way, while deciding_)
   // nothing_near's last answers, with the memory state they hold for.
   struct NearAnswer {
     const ObstacleMemory* memory = nullptr;
