@@ -157,6 +157,7 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
   // that is clear) and cuts the outside corner's arc.
   const double max_turn = params_.segment_turn_deg * kDeg;
   double turned = 0;
+  double arc_half = 0, arc_sinc = 1;  // sinc(0) = 1
   auto extend = [&]() -> bool {
     if (complete) return false;
     while (turning && travelled < length && continues(s.theta)) {
@@ -182,7 +183,14 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
         ++steps;
       }
       if (saturated) {
-        pose.p = integrate_unicycle(pose, u, steps * dt).p;
+        // integrate_unicycle's arc; an arc's segments mostly take as many
+        // steps each, so its chord factor sinc(half) is mostly the last one.
+        const double t = steps * dt, half = 0.5 * u.w * t;
+        if (half != arc_half) {
+          arc_half = half;
+          arc_sinc = sinc(half);
+        }
+        pose.p = pose.p + (u.v * t * arc_sinc) * heading(pose.theta + half);
       } else {
         // integrate_unicycle's chord, its mid-step heading written from psi.
         const double half = 0.5 * u.w * dt;
