@@ -230,5 +230,39 @@ TEST(SweepClear, OverlappingShapesAndDistanceAgreeWithBox2D) {
   }
 }
 
+// A skinned polygon (the point map's tiles have a skin of 0.25) whose corner
+// faces the region's corner across the diagonal: along the faces' normals the
+// two look nearer than they are, and their skins need not meet.
+TEST(SweepClear, ACornerFacingACornerAgreesWithBox2D) {
+  const FreeRegion region = paper_region(FreeRegion::Shape::Rectangle, 4.8);
+  const Pose from{Vec2(-0.5, 0), 0}, to{Vec2(0, 0), 0};
+  b2Vec2 pts[4];
+  int k = 0;
+  for (const Vec2& l : {Vec2(region.xmax, region.ymax), Vec2(region.xmin, region.ymax),
+                        Vec2(region.xmin, region.ymin), Vec2(region.xmax, region.ymin)})
+    pts[k++] = to_b2(to_world(to, l));
+  b2PolygonShape placed;  // the sweep's front end, where the box comes nearest
+  placed.Set(pts, 4);
+  for (float skin : {0.25f, 0.6f}) {
+    int checked = 0, clear = 0;
+    for (double gap = 0; gap < 1.0; gap += 0.005) {
+      const Vec2 corner(region.xmax, region.ymax);
+      b2PolygonShape box;  // axis-aligned: its corner points back at the region's
+      box.SetAsBox(1, 1, to_b2(corner + Vec2(gap, gap) / std::sqrt(2.0) + Vec2(1, 1)), 0);
+      box.m_radius = skin;
+      const double core = test::box2d_distance(placed, box, false);
+      if (std::abs(core - placed.m_radius - skin) < 0.05) continue;
+      ObstacleMemory memory(1, 0);
+      memory.record_hit(false, 0, box, Vec2(0, 0));
+      const bool ref = !b2TestOverlap(&placed, 0, &box, 0, kId, kId);
+      ++checked;
+      clear += ref ? 1 : 0;
+      EXPECT_EQ(sweep_clear(region, from, to, memory), ref) << "skin " << skin << " gap " << gap;
+    }
+    EXPECT_GT(checked, 150);
+    EXPECT_GT(clear, 50);
+  }
+}
+
 }  // namespace
 }  // namespace formsim

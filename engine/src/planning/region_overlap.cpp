@@ -188,6 +188,17 @@ double RectSweep::rect_gap(const Rect& r, const convex::Shape& s) const {
   return std::max(sep, std::max(ymin - y1_, y0_ - ymax));
 }
 
+double RectSweep::rect_distance(const Rect& r, const convex::Polygon& poly) const {
+  convex::Polygon rect;
+  rect.count = 4;
+  rect.v[0] = r.p + x1_ * r.e1 + y1_ * r.e2;
+  rect.v[1] = r.p + x0_ * r.e1 + y1_ * r.e2;
+  rect.v[2] = r.p + x0_ * r.e1 + y0_ * r.e2;
+  rect.v[3] = r.p + x1_ * r.e1 + y0_ * r.e2;
+  convex::finish(rect);
+  return convex::signed_distance(rect, poly, kInf);
+}
+
 Verdict RectSweep::classify(const convex::Shape& s) {
   if (s.kind == convex::Shape::Kind::Other) return Verdict::Unsure;
   if (!prepared_) prepare();
@@ -212,9 +223,15 @@ Verdict RectSweep::classify(const convex::Shape& s) {
     gap = std::max(gap, std::max(smin - hi_[k], lo_[k] - smax));
   }
   if (gap - skins > kBand) return Verdict::Clear;
-  // Blocked: overlapping either placement, which the hull contains.
-  for (const Rect& r : r_)
-    if (rect_gap(r, s) - skins < -kBand) return Verdict::Overlap;
+  // Blocked: overlapping either placement, which the hull contains. A
+  // polygon's gap is exact only while the cores overlap: apart, the faces'
+  // normals underestimate it (corner facing corner), so within the skins
+  // the distance itself decides.
+  for (const Rect& r : r_) {
+    const double g = rect_gap(r, s);
+    if (g - skins < -kBand && (circle || g <= 0 || rect_distance(r, s.poly) - skins < -kBand))
+      return Verdict::Overlap;
+  }
   // Clear: apart along one of the shape's faces, or, for a circle, along the
   // direction to either rectangle's nearest point.
   if (circle) {

@@ -93,6 +93,7 @@ class RectSweep {
   };
   void prepare();  // on the first shape the boxes do not separate
   double rect_gap(const Rect& r, const convex::Shape& s) const;
+  double rect_distance(const Rect& r, const convex::Polygon& poly) const;  // exact
   double hull_low(const Vec2& axis);  // min over the corners (pts) of axis . corner
   const FreeRegion& region_;
   const Placement &a_, &b_;
