@@ -135,6 +135,10 @@ void RectSweep::prepare() {
   axis_[1] = r_[0].e2;
   axis_[2] = r_[1].e1;
   axis_[3] = r_[1].e2;
+}
+
+void RectSweep::make_extents() {
+  extents_made_ = true;
   // The corners' extent along each axis, from the placements: a corner is
   // p + x e1 + y e2 with x in {x0, x1}, y in {y0, y1}. This reads the exact
   // corners, not their float roundings in pts_; kBand covers the difference.
@@ -199,11 +203,29 @@ double RectSweep::rect_distance(const Rect& r, const convex::Polygon& poly) cons
   return convex::signed_distance(rect, poly, kInf);
 }
 
-Verdict RectSweep::classify(const convex::Shape& s) {
+bool RectSweep::meets_placement(const convex::Shape& s, double skins) const {
+  // Overlapping either placement, which the hull contains. A polygon's gap
+  // is exact only while the cores overlap: apart, the faces' normals
+  // underestimate it (corner facing corner), so within the skins the
+  // distance itself decides.
+  const bool circle = s.kind == convex::Shape::Kind::Circle;
+  for (const Rect& r : r_) {
+    const double g = rect_gap(r, s);
+    if (g - skins < -kBand && (circle || g <= 0 || rect_distance(r, s.poly) - skins < -kBand))
+      return true;
+  }
+  return false;
+}
+
+Verdict RectSweep::classify(const convex::Shape& s, bool blocked_first) {
   if (s.kind == convex::Shape::Kind::Other) return Verdict::Unsure;
   if (!prepared_) prepare();
   const double skins = kSkin + s.skin;
   const bool circle = s.kind == convex::Shape::Kind::Circle;
+  // A shape that meets a placement is no shape apart from the hull: either
+  // test may come first.
+  if (blocked_first && meets_placement(s, skins)) return Verdict::Overlap;
+  if (!extents_made_) make_extents();
   // Clear: apart along one of the rectangles' axes (the hull's extent along
   // an axis is its corners').
   double gap = -kInf;
@@ -223,15 +245,7 @@ Verdict RectSweep::classify(const convex::Shape& s) {
     gap = std::max(gap, std::max(smin - hi_[k], lo_[k] - smax));
   }
   if (gap - skins > kBand) return Verdict::Clear;
-  // Blocked: overlapping either placement, which the hull contains. A
-  // polygon's gap is exact only while the cores overlap: apart, the faces'
-  // normals underestimate it (corner facing corner), so within the skins
-  // the distance itself decides.
-  for (const Rect& r : r_) {
-    const double g = rect_gap(r, s);
-    if (g - skins < -kBand && (circle || g <= 0 || rect_distance(r, s.poly) - skins < -kBand))
-      return Verdict::Overlap;
-  }
+  if (!blocked_first && meets_placement(s, skins)) return Verdict::Overlap;
   // Clear: apart along one of the shape's faces, or, for a circle, along the
   // direction to either rectangle's nearest point.
   if (circle) {

@@ -85,20 +85,24 @@ class RectSweep {
   // Keeps references: the arguments must outlive the sweep.
   RectSweep(const FreeRegion& region, const Placement& a, const Placement& b, const b2Vec2* pts)
       : region_(region), a_(a), b_(b), pts_(pts) {}
-  Verdict classify(const convex::Shape& shape);
+  // `blocked_first`: the shape likely overlaps (it blocked a sweep like
+  // this before), so that is tested first; the verdict is the same.
+  Verdict classify(const convex::Shape& shape, bool blocked_first = false);
 
  private:
   struct Rect {
     Vec2 p, e1, e2;  // placement: origin and axes
   };
-  void prepare();  // on the first shape the boxes do not separate
+  void prepare();       // on the first shape the boxes do not separate
+  void make_extents();  // lo_, hi_: on the first shape not tested blocked first
+  bool meets_placement(const convex::Shape& s, double skins) const;
   double rect_gap(const Rect& r, const convex::Shape& s) const;
   double rect_distance(const Rect& r, const convex::Polygon& poly) const;  // exact
   double hull_low(const Vec2& axis);  // min over the corners (pts) of axis . corner
   const FreeRegion& region_;
   const Placement &a_, &b_;
   const b2Vec2* pts_;
-  bool prepared_ = false;
+  bool prepared_ = false, extents_made_ = false;
   bool corners_made_ = false;  // d_, for hull_low
   Vec2 d_[8];
   Rect r_[2];
@@ -153,13 +157,13 @@ void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
   bool hull_made = false;
   b2PolygonShape exact;
   bool exact_made = false;
-  auto overlaps = [&](int index, const KnownShape& k) {
+  auto overlaps = [&](int index, const KnownShape& k, bool blocked_before) {
     // The box bound holds for set_hull's polygon too: it lies in the points'
     // box, or in that box grown by b2_linearSlop when degenerate.
     if (boxes_apart(lo, hi, kSkin, k.exact) || !filter.admits(memory, index, k.fixture))
       return false;
     Verdict v = Verdict::Unsure;
-    if (fast && sweep) v = sweep->classify(k.exact);
+    if (fast && sweep) v = sweep->classify(k.exact, blocked_before);
     if (fast && v == Verdict::Unsure) {
       if (!hull_made) {
         hull_of(pts, n, hull);
@@ -180,12 +184,12 @@ void polygon_overlaps(const b2Vec2* pts, int n, bool fast, RectSweep* sweep,
   if (witness && *witness >= 0)
     if (const KnownShape* k = memory.shape_if(*witness)) {
       tested = *witness;
-      if (overlaps(tested, *k) && !on(k->fixture)) return;
+      if (overlaps(tested, *k, true) && !on(k->fixture)) return;
     }
   for (const int index : memory.shapes_near(box, kQuerySlack)) {
     if (index == tested) continue;
     const KnownShape& k = memory.shape(index);
-    if (!overlaps(index, k)) continue;
+    if (!overlaps(index, k, false)) continue;
     if (witness) *witness = index;
     if (!on(k.fixture)) return;
   }
