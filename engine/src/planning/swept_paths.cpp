@@ -19,12 +19,24 @@ namespace formsim {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// A path's heading psi, with its cosine and sine once one step needs them.
+struct PsiTrig {
+  double psi;
+  bool made = false;
+  double cos_psi = 0, sin_psi = 0;
+};
+
 // One unsaturated step of eq. (1) in the proportional tail of a turn toward
 // psi: the pose moves `len` along its mid-step heading psi - x. There x is
 // small, and cos x and sin x by their series (within 3e-15 below 0.1) spare
 // the step a call to sincos; psi's own cosine and sine come once per path.
-Vec2 tail_step(double psi, double cos_psi, double sin_psi, double x, double len) {
-  if (std::abs(x) >= 0.1) return len * heading(psi - x);
+Vec2 tail_step(PsiTrig& t, double x, double len) {
+  if (std::abs(x) >= 0.1) return len * heading(t.psi - x);
+  if (!t.made) {
+    sincos_of(t.psi, t.sin_psi, t.cos_psi);
+    t.made = true;
+  }
+  const double cos_psi = t.cos_psi, sin_psi = t.sin_psi;
   // Multiplied by the reciprocals: a division costs several multiplications.
   const double x2 = x * x;
   const double c =
@@ -142,8 +154,7 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       u.w = std::clamp(u.w, last_w - turn_accel_ * dt, last_w + turn_accel_ * dt);
     return u;
   };
-  double sin_psi = 0, cos_psi = 0;
-  sincos_of(psi, sin_psi, cos_psi);
+  PsiTrig trig{psi};
   // Appends the path's next tested segments; false once the path is complete.
   // The turn is integrated with the leader's own steering law: the formation
   // rotates about the leader, so the region's placements carry its swing.
@@ -194,8 +205,7 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
       } else {
         // integrate_unicycle's chord, its mid-step heading written from psi.
         const double half = 0.5 * u.w * dt;
-        pose.p += tail_step(psi, cos_psi, sin_psi, wrap_angle(psi - pose.theta) - half,
-                            u.v * dt * sinc(half));
+        pose.p += tail_step(trig, wrap_angle(psi - pose.theta) - half, u.v * dt * sinc(half));
       }
       pose.theta = theta;
       s.p = pose.p;
@@ -253,9 +263,10 @@ double FreeRegionPlanner::sweep_path(const SweepSpec& spec, const UnicycleState&
     if (!g.straight || !measure) return g.clear_before;
     const Pose& a = i == 0 ? start : segments_[i - 1].end;
     double lo = 0, hi = g.rest;
+    const Vec2 along = heading(g.base.theta);
     for (int it = 0; it < 6; ++it) {
       const double mid = 0.5 * (lo + hi);
-      const Pose p{g.base.p + mid * heading(g.base.theta), g.base.theta};
+      const Pose p{g.base.p + mid * along, g.base.theta};
       (open || sweep_ok(*spec.region, a, p, memory) ? lo : hi) = mid;
     }
     return g.clear_before + lo;
