@@ -104,11 +104,4 @@ SscResult ssc_command(const UnicycleState& li, const Vec2& e_i, const UnicycleSt
   return res;
 }
 
-bool saturate(Command& u, double max_v, double max_w) {
-  const Command before = u;
-  u.v = std::clamp(u.v, -max_v, max_v);
-  u.w = std::clamp(u.w, -max_w, max_w);
-  return u.v != before.v || u.w != before.w;
-}
-
 }  // namespace formsim

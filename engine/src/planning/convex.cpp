@@ -123,9 +123,4 @@ double signed_distance(const Polygon& a, const Polygon& b, double enough) {
   return std::min(vertex_edge_distance(a, b), vertex_edge_distance(b, a));
 }
 
-double box_gap(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b) {
-  return std::max(std::max(lo_b.x() - hi_a.x(), lo_a.x() - hi_b.x()),
-                  std::max(lo_b.y() - hi_a.y(), lo_a.y() - hi_b.y()));
-}
-
 }  // namespace formsim::convex

@@ -63,7 +63,8 @@ bool in_sweep(const FreeRegion& r, const Pose& a, const Pose& b, const Vec2& pt)
 
 }  // namespace
 
-bool ShapeFilter::admits(const ObstacleMemory& memory, int index, const b2Fixture* f) const {
+bool ShapeFilter::admits_filtered(const ObstacleMemory& memory, int index,
+                                  const b2Fixture* f) const {
   if (skip_tracks && ObstacleMemory::is_sweep(index) && (*skip_tracks)[memory.sweep_track(index)])
     return false;
   if (!list) return true;

@@ -308,13 +308,4 @@ Command FreeRegionPlanner::plan(const PlannerInput& in, PlannerView& view) {
   return steer_towards(in.leader, steer_heading_, v, rates_at(v), limits_.heading_gain);
 }
 
-TurnRates FreeRegionPlanner::rates_at(double v) const {
-  for (const RatesAt& r : rates_cache_)
-    if (r.v == v) return r.rates;
-  RatesAt& slot = rates_cache_[rates_next_];
-  rates_next_ = (rates_next_ + 1) % rates_cache_.size();
-  slot = {v, turn_rates(limits_, v)};
-  return slot.rates;
-}
-
 }  // namespace formsim

@@ -1,9 +1,7 @@
 #include "region_overlap.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace formsim::region_overlap {
@@ -17,24 +15,6 @@ Verdict verdict_of(double gap) {
 }
 
 }  // namespace
-
-Placement cached_placement(const Pose& pose) {
-  // Keyed by theta's exact bits, so a hit is the very same rotation.
-  struct Entry {
-    std::uint64_t key;
-    double c, s;
-    bool used;
-  };
-  thread_local Entry cache[4] = {};
-  thread_local int next = 0;
-  const std::uint64_t key = std::bit_cast<std::uint64_t>(pose.theta);
-  for (const Entry& e : cache)
-    if (e.used && e.key == key) return {pose.p, e.c, e.s};
-  const Placement at = placement(pose);
-  cache[next] = {key, at.c, at.s, true};
-  next = (next + 1) % 4;
-  return at;
-}
 
 // b2PolygonShape::Set's gift wrapping asserts on nearly collinear input (as a
 // zero-length sweep gives). This builds the convex hull itself (monotone
@@ -87,11 +67,6 @@ void set_hull(b2PolygonShape& shape, const b2Vec2* in, int n) {
     c += hull[i];
   }
   shape.m_centroid = (1.0f / static_cast<float>(w)) * c;
-}
-
-bool boxes_apart(const Vec2& lo, const Vec2& hi, double skin, const convex::Shape& s) {
-  return s.kind != convex::Shape::Kind::Other &&
-         convex::box_gap(lo, hi, s.lo, s.hi) - skin - s.skin > kBand;
 }
 
 Verdict classify(const convex::Polygon& region, const convex::Shape& s) {

@@ -13,7 +13,9 @@
 
 #include <box2d/box2d.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace formsim::region_overlap {
 
@@ -51,7 +53,23 @@ inline Placement placement(const Pose& pose) {
 }
 // The same, remembering the last few rotations: the planner tests each pose
 // several times (nested regions; consecutive sweeps share an end).
-Placement cached_placement(const Pose& pose);
+inline Placement cached_placement(const Pose& pose) {
+  // Keyed by theta's exact bits, so a hit is the very same rotation.
+  struct Entry {
+    std::uint64_t key;
+    double c, s;
+    bool used;
+  };
+  thread_local Entry cache[4] = {};
+  thread_local int next = 0;
+  const std::uint64_t key = std::bit_cast<std::uint64_t>(pose.theta);
+  for (const Entry& e : cache)
+    if (e.used && e.key == key) return {pose.p, e.c, e.s};
+  const Placement at = placement(pose);
+  cache[next] = {key, at.c, at.s, true};
+  next = (next + 1) % 4;
+  return at;
+}
 
 // The rectangle's corners at a placement, counter-clockwise from front left.
 inline void rect_corners(const FreeRegion& r, const Placement& at, b2Vec2* out) {
@@ -137,7 +155,10 @@ bool disk_meets(const Vec2& c, float radius, const ObstacleMemory& memory,
 // --- implementation of the templates ---
 
 // A shape whose box is this far from the region's box is clear (a lower bound).
-bool boxes_apart(const Vec2& lo, const Vec2& hi, double skin, const convex::Shape& s);
+inline bool boxes_apart(const Vec2& lo, const Vec2& hi, double skin, const convex::Shape& s) {
+  return s.kind != convex::Shape::Kind::Other &&
+         convex::box_gap(lo, hi, s.lo, s.hi) - skin - s.skin > kBand;
+}
 Verdict classify(const convex::Polygon& region, const convex::Shape& s);
 Verdict classify(const Vec2& centre, double radius, const convex::Shape& s);
 void hull_of(const b2Vec2* pts, int n, convex::Polygon& out);

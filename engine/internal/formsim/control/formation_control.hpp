@@ -6,6 +6,7 @@
 #include "formsim/scene/scene.hpp"
 #include "formsim/scene/slots.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace formsim {
@@ -71,6 +72,11 @@ Command sbc_command_in_frame(const UnicycleState& leader, const Vec2& e_leader,
                              double delta, const Gains& gains);
 
 // Clips v to [-max_v, max_v] and w to [-max_w, max_w]; says whether it clipped.
-bool saturate(Command& u, double max_v, double max_w);
+inline bool saturate(Command& u, double max_v, double max_w) {
+  const Command before = u;
+  u.v = std::clamp(u.v, -max_v, max_v);
+  u.w = std::clamp(u.w, -max_w, max_w);
+  return u.v != before.v || u.w != before.w;
+}
 
 }  // namespace formsim

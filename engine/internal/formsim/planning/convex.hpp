@@ -8,6 +8,8 @@
 
 #include "formsim/scene/scene.hpp"
 
+#include <algorithm>
+
 namespace formsim::convex {
 
 // Box2D's b2_maxPolygonVertices: the hull of two placed rectangles has at most 8.
@@ -49,6 +51,10 @@ double signed_distance(const Polygon& p, const Vec2& point);
 double signed_distance(const Polygon& a, const Polygon& b, double enough);
 
 // Lower bound of the distance between two boxes (negative when they overlap).
-double box_gap(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b);
+// Inline: the planner's tests call it for every shape near them.
+inline double box_gap(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b) {
+  return std::max(std::max(lo_b.x() - hi_a.x(), lo_a.x() - hi_b.x()),
+                  std::max(lo_b.y() - hi_a.y(), lo_a.y() - hi_b.y()));
+}
 
 }  // namespace formsim::convex

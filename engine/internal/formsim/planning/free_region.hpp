@@ -42,7 +42,10 @@ struct ShapeFilter {
   bool only = false;
   // Per track (ObstacleMemory::sweep_track): its sweep is left out.
   const std::vector<char>* skip_tracks = nullptr;
-  bool admits(const ObstacleMemory& memory, int index, const b2Fixture* f) const;
+  bool admits(const ObstacleMemory& memory, int index, const b2Fixture* f) const {
+    return (!list && !skip_tracks) || admits_filtered(memory, index, f);  // mostly no filter
+  }
+  bool admits_filtered(const ObstacleMemory& memory, int index, const b2Fixture* f) const;
 };
 
 // Does the region, swept from leader pose a to leader pose b (a short move),

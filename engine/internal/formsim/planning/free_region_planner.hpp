@@ -431,4 +431,14 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<double> mover_start_gap_;  // agent-major: gap at t = 0 to each mover
 };
 
+// Inline: every swept path and every steering command asks.
+inline TurnRates FreeRegionPlanner::rates_at(double v) const {
+  for (const RatesAt& r : rates_cache_)
+    if (r.v == v) return r.rates;
+  RatesAt& slot = rates_cache_[rates_next_];
+  rates_next_ = (rates_next_ + 1) % rates_cache_.size();
+  slot = {v, turn_rates(limits_, v)};
+  return slot.rates;
+}
+
 }  // namespace formsim
