@@ -32,6 +32,10 @@ constexpr double kStandStep = 0.25;
 constexpr double kMaxMoverSpeed = 15.0;
 // The most a mover's predicted disk grows with its uncertainty.
 constexpr double kMaxMoverGrowth = 5.0;
+// A predicted agent's disk tests read the shapes within this much beyond
+// its disk (gathered again as it moves on), and this slack.
+constexpr double kNearReach = 6.0;
+constexpr double kNearSlack = 1e-3;
 }  // namespace
 
 void FreeRegionPlanner::gather_movers(const Vec2& c, double reach, const ObstacleMemory& memory,
@@ -141,13 +145,34 @@ void FreeRegionPlanner::advance_predicted(const Command& u, double dt) const {
   }
 }
 
+void FreeRegionPlanner::start_predicted_tests() const {
+  tested_.resize(predicted_.size());
+  for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
+  near_agents_.resize(predicted_.size());
+  for (NearAgent& n : near_agents_) n.reach = -1;
+}
+
 bool FreeRegionPlanner::predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const {
   if (follower_radius_[i] <= 0) return false;
   const Vec2 mid = 0.5 * (predicted_[i].p + tested_[i]);
   const double half = 0.5 * (predicted_[i].p - tested_[i]).norm();
   tested_[i] = predicted_[i].p;
-  return region_overlap::disk_meets(mid, follower_radius_[i] + static_cast<float>(half), memory,
-                                    near_followers_);
+  const float radius = follower_radius_[i] + static_cast<float>(half);
+  // A shape whose box is more than `reach` from `at` (box_gap's distance,
+  // the larger of the axes') is further than reach - |mid - at| from mid,
+  // and disk_meets would pass it by. (The slack covers the disk's float
+  // centre and radius.) Gathered again once the disk leaves that reach.
+  NearAgent& near = near_agents_[i];
+  const Vec2 off = (mid - near.at).cwiseAbs();
+  if (std::max(off.x(), off.y()) + radius > near.reach - kNearSlack) {
+    near.at = mid;
+    near.reach = radius + kNearReach;
+    near.shapes.clear();
+    for (const int index : near_followers_)
+      if (!region_overlap::boxes_apart(mid, mid, near.reach, memory.shape(index).exact))
+        near.shapes.push_back(index);
+  }
+  return region_overlap::disk_meets(mid, radius, memory, near.shapes);
 }
 
 bool FreeRegionPlanner::off_slot(double tolerance) const { return off_slot_by() > tolerance; }
@@ -229,8 +254,7 @@ double FreeRegionPlanner::followers_clear(const SweepSpec& spec, const UnicycleS
       v > 0 ? length / v
             : std::abs(wrap_angle(psi - from.theta)) / std::max(w_in_place, 1e-9) + 2.0;
   // Where each follower's disk was last tested.
-  tested_.resize(predicted_.size());
-  for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
+  start_predicted_tests();
   mover_start_gap_.assign(predicted_.size() * movers_.size(), 0.0);
   for (std::size_t i = 0; i < predicted_.size(); ++i)
     for (std::size_t m = 0; m < movers_.size(); ++m) meets_mover(i, m, predicted_[i].p, 0.0);

@@ -47,8 +47,7 @@ FreeRegionPlanner::Timing FreeRegionPlanner::time_clear(double v, bool turn, dou
   // and their starting gaps to the movers, are gather_timed's.
   predicted_ = *agents_;
   predicted_saturated_.assign(predicted_.size(), 0);
-  tested_.resize(predicted_.size());
-  for (std::size_t i = 0; i < predicted_.size(); ++i) tested_[i] = predicted_[i].p;
+  start_predicted_tests();
   const double w_in_place = in_place_rate_;
   Timing out{horizon, std::numeric_limits<double>::infinity()};
   double last_v = predicted_[0].v, last_w = predicted_[0].w;

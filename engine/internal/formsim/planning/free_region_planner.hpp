@@ -157,6 +157,8 @@ class FreeRegionPlanner : public Planner {
   // from where it was last tested (tested_, then moved on), meet one of the
   // known shapes near_followers_ lists?
   bool predicted_meets_shape(std::size_t i, const ObstacleMemory& memory) const;
+  // Before a prediction's tests: each agent last tested where it stands.
+  void start_predicted_tests() const;
   // Is any follower farther than `tolerance` from its slot (leader frame)?
   bool off_slot(double tolerance) const;
   double off_slot_by() const;  // the farthest follower's distance from its slot (0: unknown)
@@ -410,6 +412,14 @@ class FreeRegionPlanner : public Planner {
   mutable std::vector<float> follower_radius_;
   mutable std::vector<Vec2> tested_;
   mutable std::vector<int> near_followers_;  // the known shapes within their reach
+  // Per predicted agent, those of near_followers_ whose boxes lie within
+  // `reach` of `at`: its disk's tests read them while the disk stays inside.
+  struct NearAgent {
+    Vec2 at{0, 0};
+    double reach = -1;  // none gathered
+    std::vector<int> shapes;
+  };
+  mutable std::vector<NearAgent> near_agents_;
   // What moves near the formation at this decision, in space and time: the
   // swept shapes forget when a body is where, which a body crossing behind
   // the leader needs (docs/design.md §4.8).
