@@ -109,7 +109,7 @@ std::vector<Case> cases() {
 
 // All of them are found: a broken glob would leave the parameterised test
 // below with nothing to run. (A new bad scene raises the count.)
-TEST(BadScenes, AllOfThemAreFound) { EXPECT_EQ(bad_scenes().size(), 106u); }
+TEST(BadScenes, AllOfThemAreFound) { EXPECT_EQ(bad_scenes().size(), 107u); }
 
 class BadScene : public testing::TestWithParam<Case> {};
 

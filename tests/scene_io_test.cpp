@@ -155,7 +155,7 @@ TEST(OpenFieldScene, NeedsATurnOfAtLeast60Degrees) {
 // ---- bad fixtures -----------------------------------------------------------
 
 // All of them are found (a new bad scene raises the count).
-TEST(BadFixtures, AllOfThemAreFound) { EXPECT_EQ(bad_fixtures().size(), 106u); }
+TEST(BadFixtures, AllOfThemAreFound) { EXPECT_EQ(bad_fixtures().size(), 107u); }
 
 class BadFixture : public testing::TestWithParam<std::string> {};
 
@@ -558,16 +558,17 @@ TEST(Vocabulary, NamesRoundTrip) {
 // The route, recovery, reshape and outcome keys, absent from the file, can
 // all be set, and land in the model.
 TEST(Overrides, RouteReshapeAndOutcomeKeys) {
-  const Scene s =
-      load_scene_string(
-          kMinimal, "m",
-          {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
-           "formation.min_spacing=8", "formation.reshape_gain=0.5", "expect.outcome=unreachable",
-           "expect.route_grid.reached_goal=false", "expect.route_grid.reason=walled in",
-           "expect.paper_test.reached_goal=false", "expect.paper_test.reason=too wide",
-           "formation.max_turn_accel_deg=40", "formation.max_accel=3",
-           "leader.predict_followers=false", "leader.predict_movers=true"})
-          .scene;
+  const Scene s = load_scene_string(
+                      kMinimal, "m",
+                      {"leader.route=grid", "leader.stall_time=4", "formation.reshape=scale",
+                       "formation.min_spacing=8", "formation.reshape_gain=0.5",
+                       "expect.outcome=unreachable", "expect.route_grid.reached_goal=false",
+                       "expect.route_grid.reason=walled in", "expect.paper_test.reached_goal=false",
+                       "expect.paper_test.reason=too wide", "formation.max_turn_accel_deg=40",
+                       "formation.max_accel=3", "leader.predict_followers=false",
+                       "leader.predict_movers=true", "leader.nearer_heading_deg=45"})
+                      .scene;
+  EXPECT_EQ(s.formations[0].leader.nearer_heading_deg, 45);
   EXPECT_FALSE(s.formations[0].leader.predict_followers);
   EXPECT_TRUE(s.formations[0].leader.predict_movers);
   // And it is saved, so that the scene loads back the same.

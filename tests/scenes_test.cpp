@@ -380,6 +380,23 @@ TEST(Table1Recovery, ATurnRoundInPlaceIsOneStop) {
   EXPECT_EQ(stops, 1);
 }
 
+// leader.nearer_heading_deg: in mazes (generate --family mazes, seeds 628,
+// 6000 and 6003) Table 1 alone drives on past a door beside the formation,
+// or back through the one just passed, at full speed (its turn into the
+// door too wide), and times out; at 45 it takes the nearer heading at half
+// speed, and each reaches the goal without a contact.
+TEST(Table1, ANearerHeadingAtHalfSpeedTakesTheDoorBeside) {
+  for (std::uint64_t seed : {628, 6000, 6003}) {
+    Scene maze = registry::mazes_scene(seed);
+    maze.time.seed = 1;
+    EXPECT_EQ(run(maze).outcome, "timed_out") << maze.name;
+    maze.formations[0].leader.nearer_heading_deg = 45;
+    const Metrics m = run(maze);
+    EXPECT_TRUE(m.reached_goal) << maze.name;
+    EXPECT_EQ(m.contacts, 0) << maze.name;
+  }
+}
+
 // A limit of Table 1 alone (docs/limits.md): just through a maze's first
 // door (generate --family mazes, seeds 612, 628 and 663), the formation
 // goes back through it, and the run times out. In 612 its rear is still in

@@ -43,6 +43,7 @@ FreeRegionPlanner::FreeRegionPlanner(const Scene& scene, const FormationEntry& f
   hard_grow_ = f.formation.agent_radius + f.formation.epsilon / 3;
   body_grow_ = f.formation.agent_radius + kBodyMargin;
   turn_accel_ = leader_turn_accel_deg(f.formation, false) * std::numbers::pi / 180;
+  nearer_heading_ = f.leader.nearer_heading_deg * std::numbers::pi / 180;
   accel_ = leader_accel(f.formation, false);
   // leader_only is the paper's Figure 5: only the leader's own disk plus
   // epsilon must stay clear.

@@ -24,6 +24,9 @@ constexpr double kMaxCrossingDeg = 90;
 constexpr int kCrossingEvery = 2;
 // A goal passed within this of straight behind the leader is backed onto.
 constexpr double kReverseConeDeg = 20;
+// leader.nearer_heading_deg looks for a nearer heading only past a
+// full-speed detour this wide.
+constexpr double kNearerFromDeg = 60;
 // Does anything in sight move? A track that stands (another formation
 // stopped, or a post that flickered in and out of the map) is waited for in
 // vain.
@@ -144,6 +147,36 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     });
     if (found) break;
     ++phase;
+  }
+  // leader.nearer_heading_deg: a heading that much nearer the goal direction,
+  // clear at a shorter look-ahead at half speed (a door beside the formation
+  // toward the goal, whose turn the full speed's wider one cannot take),
+  // before a detour more than kNearerFromDeg wide. With a route its
+  // waypoints lead to the door.
+  if (found && phase == 0 && nearer_heading_ > 0 && !route_) {
+    const double dev = std::abs(wrap_angle(best_psi - goal_dir));
+    if (dev > kNearerFromDeg * kDeg) {
+      const double limit = dev - nearer_heading_;
+      bool nearer = false;
+      int ph = 1;
+      for (double scale : {0.6, 0.35}) {
+        const double l =
+            std::min(look, std::max(look * scale, 0.5 * region_length_ + params_.segment));
+        each_heading([&](double psi, int k, double sgn) {
+          if (k * params_.heading_step_deg * kDeg > limit) return true;
+          const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) <
+                                             0.5 * params_.heading_step_deg * kDeg;
+          if (!heading_clear(at, psi, l, held, slow, hint_for(ph, k, sgn))) return false;
+          best_psi = psi;
+          found_look = l;
+          verified_ = {l, slow};
+          nearer = true;
+          return true;
+        });
+        if (nearer) break;
+        ++ph;
+      }
+    }
   }
   // Turning in place, from heading psi after the turn.
   auto can_turn_to = [&](double psi, Witness* hint) {

@@ -290,6 +290,7 @@ constexpr Field<LeaderSpec> kLeaderKeys[] = {
     if_changed<&LeaderSpec::predict_followers>("predict_followers"),
     if_changed<&LeaderSpec::predict_movers>("predict_movers"),
     if_changed<&LeaderSpec::speed_for_movers>("speed_for_movers"),
+    if_changed<&LeaderSpec::nearer_heading_deg>("nearer_heading_deg"),
 };
 
 // The parts of an agent and an obstacle that map one to one onto members.

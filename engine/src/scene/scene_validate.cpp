@@ -325,6 +325,10 @@ void validate_one_formation(const Scene& s, const FormationEntry& fe, const std:
   if (L.sensor.dropout >= 1)
     c.fail("leader.sensor.dropout", "a probability below 1, got " + number_text(L.sensor.dropout));
   c.positive("leader.stall_time", L.stall_time);
+  c.non_negative("leader.nearer_heading_deg", L.nearer_heading_deg);
+  if (L.nearer_heading_deg > 180)
+    c.fail("leader.nearer_heading_deg",
+           "at most 180 (degrees), got " + number_text(L.nearer_heading_deg));
   const PlannerInfo* planner = find_planner(L.planner);
   if (!planner) c.fail("leader.planner", unknown_planner_message(L.planner));
   for (const auto& [name, value] : L.planner_options)

@@ -119,6 +119,11 @@ struct LeaderSpec {
   // meets one over the next seconds (docs/design.md §4.10); false: at the
   // speed Table 1 chose.
   bool speed_for_movers = true;
+  // Without a route: a heading Table 1 finds at the full look-ahead more
+  // than 60 degrees off the goal direction gives way to one at least this
+  // much nearer (deg) that a shorter look-ahead finds clear at half speed
+  // (docs/design.md §4); 0: off, the full look-ahead first as in the paper.
+  double nearer_heading_deg = 0;
 };
 
 // How an obstacle moves; it translates and never turns. Either a

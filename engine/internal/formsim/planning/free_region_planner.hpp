@@ -312,6 +312,8 @@ class FreeRegionPlanner : public Planner {
   // formation.max_turn_accel_deg (rad/s^2), 0 without: the swept paths ramp
   // the turn rate as the leader's command does.
   double turn_accel_ = 0;
+  // leader.nearer_heading_deg (rad), 0 without.
+  double nearer_heading_ = 0;
   double accel_ = 0;  // formation.max_accel, as turn_accel_
   struct RatesAt {
     double v = -1;
