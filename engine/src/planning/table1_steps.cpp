@@ -127,18 +127,22 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
             f(wrap_angle(goal_dir + sgn * k * params_.heading_step_deg * kDeg), k, sgn))
           return;
   };
+  // A look-ahead `scale` of the full one, never longer than it (it stops at the goal).
+  auto look_at = [&](double scale) {
+    return std::min(look, std::max(look * scale, 0.5 * region_length_ + params_.segment));
+  };
+  // The candidates move with the goal direction: the one within half a
+  // step of the heading followed is that heading, still held.
+  auto held_at = [&](double psi) {
+    return avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
+  };
   int phase = 0;
   for (double scale : {1.0, 0.6, 0.35}) {
-    // Never longer than the full look-ahead, which stops at the goal.
-    const double l = std::min(look, std::max(look * scale, 0.5 * region_length_ + params_.segment));
+    const double l = look_at(scale);
     // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
     const double v = scale == 1.0 ? speed_ : slow;
     each_heading([&](double psi, int k, double sgn) {
-      // The candidates move with the goal direction: the one within half a
-      // step of the heading followed is that heading, still held.
-      const bool held =
-          avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
-      if (!heading_clear(at, psi, l, held, v, hint_for(phase, k, sgn))) return false;
+      if (!heading_clear(at, psi, l, held_at(psi), v, hint_for(phase, k, sgn))) return false;
       best_psi = psi;
       found = true;
       found_look = l;
@@ -160,13 +164,10 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
       bool nearer = false;
       int ph = 1;
       for (double scale : {0.6, 0.35}) {
-        const double l =
-            std::min(look, std::max(look * scale, 0.5 * region_length_ + params_.segment));
+        const double l = look_at(scale);
         each_heading([&](double psi, int k, double sgn) {
           if (k * params_.heading_step_deg * kDeg > limit) return true;
-          const bool held = avoiding_ && std::abs(wrap_angle(psi - chosen_)) <
-                                             0.5 * params_.heading_step_deg * kDeg;
-          if (!heading_clear(at, psi, l, held, slow, hint_for(ph, k, sgn))) return false;
+          if (!heading_clear(at, psi, l, held_at(psi), slow, hint_for(ph, k, sgn))) return false;
           best_psi = psi;
           found_look = l;
           verified_ = {l, slow};
@@ -180,7 +181,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   }
   // Turning in place, from heading psi after the turn.
   auto can_turn_to = [&](double psi, Witness* hint) {
-    const double l = std::min(look, std::max(look * 0.6, 0.5 * region_length_ + params_.segment));
+    const double l = look_at(0.6);
     UnicycleState turned = at.in.leader;
     turned.theta = psi;
     return verdict({&region_, slow}, turned, psi, l, look, at.memory, false, hint) >= l &&
@@ -213,9 +214,7 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
     each_heading([&](double psi, int k, double) {
       if (k * params_.heading_step_deg > kMaxCrossingDeg) return true;
       if (k % kCrossingEvery != 0) return false;
-      const bool held =
-          avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
-      timed_v = timed_crossing(at, psi, look, held, gathered);
+      timed_v = timed_crossing(at, psi, look, held_at(psi), gathered);
       best_psi = psi;
       return timed_v >= 0;
     });
