@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace formsim {
@@ -136,22 +137,25 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   auto held_at = [&](double psi) {
     return avoiding_ && std::abs(wrap_angle(psi - chosen_)) < 0.5 * params_.heading_step_deg * kDeg;
   };
-  int phase = 0;
-  for (double scale : {1.0, 0.6, 0.35}) {
-    const double l = look_at(scale);
-    // The shorter look-aheads are driven slower, and turn tighter (steering.cpp).
-    const double v = scale == 1.0 ? speed_ : slow;
+  // Search phase p (0: the full look-ahead at cruising speed; 1 and 2:
+  // shorter ones, driven slower, turning tighter: steering.cpp) among the
+  // headings within max_dev of the goal direction; true when one is clear.
+  constexpr double kScales[] = {1.0, 0.6, 0.35};
+  auto search = [&](int p, double max_dev) {
+    const double l = look_at(kScales[p]), v = p == 0 ? speed_ : slow;
+    bool hit = false;
     each_heading([&](double psi, int k, double sgn) {
-      if (!heading_clear(at, psi, l, held_at(psi), v, hint_for(phase, k, sgn))) return false;
+      if (k * params_.heading_step_deg * kDeg > max_dev) return true;
+      if (!heading_clear(at, psi, l, held_at(psi), v, hint_for(p, k, sgn))) return false;
       best_psi = psi;
-      found = true;
       found_look = l;
       verified_ = {l, v};
-      return true;
+      return hit = true;
     });
-    if (found) break;
-    ++phase;
-  }
+    return hit;
+  };
+  int phase = 0;
+  while (phase < 3 && !(found = search(phase, std::numeric_limits<double>::infinity()))) ++phase;
   // leader.nearer_heading_deg: a heading that much nearer the goal direction,
   // clear at a shorter look-ahead at half speed (a door beside the formation
   // toward the goal, whose turn the full speed's wider one cannot take),
@@ -159,25 +163,9 @@ void FreeRegionPlanner::look_for_free_region(const Situation& at) {
   // waypoints lead to the door.
   if (found && phase == 0 && nearer_heading_ > 0 && !route_) {
     const double dev = std::abs(wrap_angle(best_psi - goal_dir));
-    if (dev > kNearerFromDeg * kDeg) {
-      const double limit = dev - nearer_heading_;
-      bool nearer = false;
-      int ph = 1;
-      for (double scale : {0.6, 0.35}) {
-        const double l = look_at(scale);
-        each_heading([&](double psi, int k, double sgn) {
-          if (k * params_.heading_step_deg * kDeg > limit) return true;
-          if (!heading_clear(at, psi, l, held_at(psi), slow, hint_for(ph, k, sgn))) return false;
-          best_psi = psi;
-          found_look = l;
-          verified_ = {l, slow};
-          nearer = true;
-          return true;
-        });
-        if (nearer) break;
-        ++ph;
-      }
-    }
+    if (dev > kNearerFromDeg * kDeg)
+      for (int p = 1; p < 3; ++p)
+        if (search(p, dev - nearer_heading_)) break;
   }
   // Turning in place, from heading psi after the turn.
   auto can_turn_to = [&](double psi, Witness* hint) {
